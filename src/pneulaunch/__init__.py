@@ -1,0 +1,37 @@
+"""pneulaunch: interior ballistics and design of pneumatic launchers.
+
+>>> import pneulaunch
+>>> result = pneulaunch.simulate(pneulaunch.load_config(preset="minirobot"))
+>>> result.summary["exit_velocity_m_s"]  # doctest: +SKIP
+
+Heavy modules (scipy, matplotlib, pandas, pint) are imported only when used.
+"""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING, Any
+
+__version__ = "0.1.0"
+
+if TYPE_CHECKING:
+    from pneulaunch.config import LaunchConfig
+    from pneulaunch.result import Result
+
+from pneulaunch.config import ConfigError, LaunchConfig, load_config
+from pneulaunch.presets import list_presets
+
+
+def simulate(config: LaunchConfig | Any) -> Result:
+    """Simulate one launch with the reference integrator.
+
+    ``config``: a :class:`LaunchConfig`, or anything :func:`load_config` accepts (a path or
+    a mapping). Returns a :class:`~pneulaunch.result.Result`.
+    """
+    from pneulaunch.solvers.reference import simulate as reference_simulate
+
+    if not isinstance(config, LaunchConfig):
+        config = load_config(config)
+    return reference_simulate(config)
+
+
+__all__ = ["ConfigError", "LaunchConfig", "__version__", "list_presets", "load_config", "simulate"]

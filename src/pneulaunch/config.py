@@ -1,0 +1,409 @@
+"""The launch configuration: one pydantic model per TOML table, units parsed at the edge.
+
+A config is a TOML file with the tables ``[cylinder]``, ``[valve]``, ``[tube]``, ``[robot]``,
+``[environment]``, ``[leakage]`` and ``[solver]``. A bare number is SI; a string carries its
+unit (``"2 MPa"``, ``"30 L"``). Every value is validated, and a bad one raises
+:class:`ConfigError` with one line naming the key and what is allowed. Unknown keys are errors.
+"""
+
+from __future__ import annotations
+
+import itertools
+import tomllib
+from pathlib import Path
+from typing import Annotated, Any, Literal
+
+from pydantic import BaseModel, BeforeValidator, ConfigDict, Field, ValidationError, model_validator
+
+from pneulaunch.physics.environment import (
+    AIR_DENSITY,
+    SEAWATER_DENSITY,
+    STANDARD_ATMOSPHERE,
+    STANDARD_GRAVITY,
+    hydrostatic_pressure,
+)
+from pneulaunch.physics.gas import GASES, STANDARD_TEMPERATURE
+from pneulaunch.units import UnitError, to_si
+
+
+class ConfigError(ValueError):
+    """Invalid launch configuration; the message is one line: ``key: what is allowed``."""
+
+
+def _bound_text(unit: str, gt: float | None, ge: float | None, le: float | None) -> str:
+    suffix = f" {unit}" if unit else ""
+    parts = []
+    if gt is not None:
+        parts.append(f"> {gt:g}{suffix}")
+    if ge is not None:
+        parts.append(f">= {ge:g}{suffix}")
+    if le is not None:
+        parts.append(f"<= {le:g}{suffix}")
+    return " and ".join(parts)
+
+
+def quantity(
+    unit: str,
+    *,
+    gt: float | None = None,
+    ge: float | None = None,
+    le: float | None = None,
+) -> Any:
+    """A float field given in SI or as a unit string, converted to ``unit`` and bound-checked."""
+
+    def convert(value: Any) -> Any:
+        if value is None:
+            return None
+        try:
+            number = to_si(value, unit)
+        except UnitError as error:
+            raise ValueError(str(error)) from None
+        if (
+            (gt is not None and not number > gt)
+            or (ge is not None and not number >= ge)
+            or (le is not None and not number <= le)
+        ):
+            raise ValueError(f"must be {_bound_text(unit, gt, ge, le)}, got {value!r}")
+        return number
+
+    return BeforeValidator(convert)
+
+
+def _strict() -> ConfigDict:
+    return ConfigDict(extra="forbid", validate_assignment=True)
+
+
+Pressure = Annotated[float, quantity("Pa", gt=0)]
+Volume = Annotated[float, quantity("m^3", gt=0)]
+Length = Annotated[float, quantity("m", gt=0)]
+Time = Annotated[float, quantity("s", gt=0)]
+
+GasName = Literal["air", "nitrogen", "helium", "carbon_dioxide"]
+assert set(GasName.__args__) == set(GASES)  # type: ignore[attr-defined]
+
+
+class CylinderConfig(BaseModel):
+    """``[cylinder]``: the high-pressure gas source."""
+
+    model_config = _strict()
+    pressure: Pressure = Field(description="initial absolute pressure P_B0 [Pa]")
+    volume: Volume = Field(description="internal volume V_B [m^3]")
+    temperature: Annotated[float, quantity("K", gt=0)] = Field(
+        STANDARD_TEMPERATURE, description="initial gas temperature T_B0 [K], also the tube's"
+    )
+    gas: GasName = Field("air", description="gas species")
+
+
+class ValveConfig(BaseModel):
+    """``[valve]``: the launch valve between cylinder and tube."""
+
+    model_config = _strict()
+    area: Annotated[float, quantity("m^2", gt=0)] = Field(description="full opening area A_i [m^2]")
+    opening_time: Time = Field(0.02, description="time to full opening t_i [s]")
+    discharge_coefficient: Annotated[float, quantity("", gt=0, le=1)] = Field(
+        0.6, description="discharge (flow) coefficient phi [-]"
+    )
+    opening_law: Literal["instant", "linear", "cosine", "table"] = Field(
+        "linear", description="how the area opens over opening_time"
+    )
+    closing_time: Annotated[float | None, quantity("s", gt=0)] = Field(
+        None, description="time the valve starts to close [s]; omit for never"
+    )
+    table: (
+        list[tuple[Annotated[float, quantity("s", ge=0)], Annotated[float, quantity("", ge=0, le=1)]]] | None
+    ) = Field(None, description="(time [s], open fraction [-]) pairs for opening_law = 'table'")
+
+    @model_validator(mode="after")
+    def _check_table(self) -> ValveConfig:
+        if self.opening_law == "table":
+            if not self.table or len(self.table) < 2:
+                raise ValueError("table: opening_law 'table' needs at least two [time, fraction] pairs")
+            times = [t for t, _ in self.table]
+            if any(b <= a for a, b in itertools.pairwise(times)):
+                raise ValueError("table: times must increase strictly")
+            if self.closing_time is not None:
+                raise ValueError(
+                    "closing_time: not allowed with opening_law 'table' (the table closes the valve)"
+                )
+        elif self.table is not None:
+            raise ValueError("table: only allowed with opening_law = 'table'")
+        return self
+
+
+class TubeConfig(BaseModel):
+    """``[tube]``: the launch tube."""
+
+    model_config = _strict()
+    diameter: Length = Field(description="bore (inner diameter) [m]")
+    length: Length = Field(description="length from breech to muzzle [m]")
+    dead_volume: Volume = Field(
+        description="gas volume behind the robot at t = 0 (breech chamber and piping) [m^3]"
+    )
+
+
+class RobotConfig(BaseModel):
+    """``[robot]``: the launched body (a cylinder with a flat tail)."""
+
+    model_config = _strict()
+    diameter: Length = Field(description="outer diameter [m]")
+    length: Length = Field(description="length [m]")
+    mass: Annotated[float, quantity("kg", gt=0)] = Field(description="mass [kg]")
+    drag_coefficient: Annotated[float | None, quantity("", ge=0)] = Field(
+        None, description="drag coefficient C_D on the cross-section [-]; default 0.8 in water, 0 in air"
+    )
+    friction_coefficient: Annotated[float, quantity("", ge=0)] = Field(
+        0.0, description="Coulomb friction coefficient against the tube mu [-]"
+    )
+    seal_friction: Annotated[float, quantity("N", ge=0)] = Field(
+        0.0, description="constant friction force of the seal rings [N]"
+    )
+
+
+class EnvironmentConfig(BaseModel):
+    """``[environment]``: the medium around and ahead of the robot."""
+
+    model_config = _strict()
+    medium: Literal["water", "air"] = Field("water", description="'water' (underwater launch) or 'air'")
+    depth: Annotated[float | None, quantity("m", ge=0)] = Field(
+        None, description="depth of the muzzle below the surface [m] (water only)"
+    )
+    density: Annotated[float | None, quantity("kg/m^3", gt=0)] = Field(
+        None, description="density of the medium [kg/m^3]; default seawater 1025 or air 1.204"
+    )
+    ambient_pressure: Annotated[float | None, quantity("Pa", gt=0)] = Field(
+        None, description="absolute pressure at the muzzle [Pa]; in water give it or depth, not both"
+    )
+    surface_pressure: Pressure = Field(STANDARD_ATMOSPHERE, description="pressure at the surface [Pa]")
+    gravity: Annotated[float, quantity("m/s^2", ge=0)] = Field(STANDARD_GRAVITY, description="[m/s^2]")
+
+    @model_validator(mode="after")
+    def _check_medium(self) -> EnvironmentConfig:
+        if self.medium == "water" and self.depth is not None and self.ambient_pressure is not None:
+            raise ValueError("depth: give either depth or ambient_pressure for water, not both")
+        if self.medium == "air" and self.depth is not None:
+            raise ValueError("depth: not allowed for medium 'air' (give ambient_pressure)")
+        return self
+
+    @property
+    def medium_density(self) -> float:
+        """Density of the medium [kg/m^3]."""
+        if self.density is not None:
+            return self.density
+        return SEAWATER_DENSITY if self.medium == "water" else AIR_DENSITY
+
+    @property
+    def muzzle_pressure(self) -> float:
+        """Absolute ambient pressure P_h at the muzzle [Pa]."""
+        if self.ambient_pressure is not None:
+            return self.ambient_pressure
+        if self.medium == "air":
+            return self.surface_pressure
+        return hydrostatic_pressure(
+            self.surface_pressure, self.medium_density, self.depth or 0.0, self.gravity
+        )
+
+
+class LeakageConfig(BaseModel):
+    """``[leakage]``: water expelled through the annular gap between robot and tube (eq. 16)."""
+
+    model_config = _strict()
+    gap_flow_coefficient: Annotated[float, quantity("", ge=0, le=1)] = Field(
+        0.0, description="flow coefficient phi_j of the annular gap [-]; 0 means sealed"
+    )
+
+
+class SolverConfig(BaseModel):
+    """``[solver]``: the reference integrator."""
+
+    model_config = _strict()
+    max_time: Time = Field(2.0, description="simulated time after which the run ends as stalled [s]")
+    rtol: Annotated[float, quantity("", gt=0, le=0.1)] = Field(1e-9, description="relative tolerance [-]")
+    atol: Annotated[float, quantity("", gt=0, le=0.1)] = Field(
+        1e-9, description="absolute tolerance on the states scaled by their initial sizes [-]"
+    )
+    method: Literal["DOP853", "RK45", "Radau", "LSODA", "BDF"] = Field(
+        "DOP853", description="scipy solve_ivp method"
+    )
+    output_interval: Time = Field(2e-4, description="spacing of the stored histories [s]")
+
+
+class LaunchConfig(BaseModel):
+    """A whole launcher: every table of the config file."""
+
+    model_config = _strict()
+    name: str = Field("custom", description="a name for the design")
+    description: str = Field("", description="free text")
+    cylinder: CylinderConfig
+    valve: ValveConfig
+    tube: TubeConfig
+    robot: RobotConfig
+    environment: EnvironmentConfig = Field(default_factory=EnvironmentConfig)
+    leakage: LeakageConfig = Field(default_factory=LeakageConfig)
+    solver: SolverConfig = Field(default_factory=SolverConfig)
+
+    @model_validator(mode="after")
+    def _check_consistency(self) -> LaunchConfig:
+        if self.robot.diameter >= self.tube.diameter:
+            raise ValueError(
+                f"robot.diameter: must be smaller than tube.diameter ({self.tube.diameter:g} m), "
+                f"got {self.robot.diameter:g} m"
+            )
+        ambient = self.environment.muzzle_pressure
+        if self.cylinder.pressure <= ambient:
+            raise ValueError(
+                f"cylinder.pressure: must exceed the ambient pressure at the muzzle ({ambient:g} Pa), "
+                f"got {self.cylinder.pressure:g} Pa"
+            )
+        if self.environment.medium == "air" and self.leakage.gap_flow_coefficient > 0:
+            raise ValueError("leakage.gap_flow_coefficient: must be 0 for medium 'air' (no water in the gap)")
+        return self
+
+    @property
+    def drag_coefficient(self) -> float:
+        """C_D used by the model: the configured one, else 0.8 in water and 0 in air."""
+        if self.robot.drag_coefficient is not None:
+            return self.robot.drag_coefficient
+        return 0.8 if self.environment.medium == "water" else 0.0
+
+    def to_dict(self) -> dict[str, Any]:
+        """The fully resolved config in SI units, as plain TOML-ready data (no None values)."""
+        return _drop_none(self.model_dump(mode="python"))
+
+    def to_toml(self) -> str:
+        """The fully resolved config as TOML text, every number in SI units."""
+        import tomli_w
+
+        header = "# Fully resolved pneulaunch config; every number is in SI units.\n"
+        return header + tomli_w.dumps(self.to_dict())
+
+
+def _drop_none(data: Any) -> Any:
+    if isinstance(data, dict):
+        return {k: _drop_none(v) for k, v in data.items() if v is not None}
+    if isinstance(data, list | tuple):
+        return [_drop_none(v) for v in data]
+    return data
+
+
+def _format_error(error: ValidationError) -> str:
+    """The first error of a pydantic ValidationError as one line: ``key: message``."""
+    first = error.errors()[0]
+    location = ".".join(str(part) for part in first["loc"] if not isinstance(part, int))
+    message = first["msg"].removeprefix("Value error, ")
+    kind = first["type"]
+    if kind == "extra_forbidden":
+        message = "unknown key"
+        section, _, _key = location.rpartition(".")
+        model = _section_model(section)
+        if model is not None:
+            message += f" (allowed: {', '.join(model.model_fields)})"
+    elif kind == "missing":
+        message = "required key is missing"
+    elif kind == "literal_error":
+        message = message.replace("Input should be", "must be")
+    if ":" in message.split(" ")[0] and not location:
+        return message  # model-level validators already name their key
+    if not location:
+        return message
+    return f"{location}: {message}"
+
+
+def _section_model(section: str) -> type[BaseModel] | None:
+    if not section:
+        return LaunchConfig
+    field = LaunchConfig.model_fields.get(section)
+    annotation = getattr(field, "annotation", None)
+    return annotation if isinstance(annotation, type) and issubclass(annotation, BaseModel) else None
+
+
+def parse_config(data: dict[str, Any]) -> LaunchConfig:
+    """Validate a config mapping (as read from TOML) into a :class:`LaunchConfig`."""
+    try:
+        return LaunchConfig.model_validate(data)
+    except ValidationError as error:
+        raise ConfigError(_format_error(error)) from None
+
+
+def read_toml(path: str | Path) -> dict[str, Any]:
+    """Read a TOML file into a mapping; a missing or malformed file raises :class:`ConfigError`."""
+    path = Path(path)
+    try:
+        text = path.read_text(encoding="utf-8")
+    except FileNotFoundError:
+        raise ConfigError(f"config file not found: {path}") from None
+    except OSError as error:
+        raise ConfigError(f"cannot read config file {path}: {error.strerror}") from None
+    try:
+        return tomllib.loads(text)
+    except tomllib.TOMLDecodeError as error:
+        raise ConfigError(f"{path}: not valid TOML ({error})") from None
+
+
+def parse_override(assignment: str) -> tuple[list[str], Any]:
+    """Split ``table.key=value`` into its key path and value.
+
+    The value is read as a TOML value when it is one (``3``, ``"2 MPa"``, ``[[0, 0], [0.02, 1]]``)
+    and taken as a plain string otherwise (``2 MPa`` after the shell removed the quotes).
+    """
+    key, sep, raw = assignment.partition("=")
+    key = key.strip()
+    if not sep or not key:
+        raise ConfigError(f"--set {assignment!r}: expected KEY=VALUE, e.g. valve.area='1e-4 m^2'")
+    raw = raw.strip()
+    try:
+        value = tomllib.loads(f"v = {raw}")["v"]
+    except tomllib.TOMLDecodeError:
+        value = raw
+    return key.split("."), value
+
+
+def apply_overrides(data: dict[str, Any], assignments: list[str]) -> dict[str, Any]:
+    """Return a copy of the config mapping with each ``table.key=value`` override applied."""
+    import copy
+
+    result = copy.deepcopy(data)
+    for assignment in assignments:
+        path, value = parse_override(assignment)
+        node = result
+        for part in path[:-1]:
+            child = node.setdefault(part, {})
+            if not isinstance(child, dict):
+                raise ConfigError(f"--set {assignment!r}: {part} is not a table")
+            node = child
+        node[path[-1]] = value
+    return result
+
+
+def load_config(
+    source: str | Path | dict[str, Any] | None = None,
+    *,
+    preset: str | None = None,
+    overrides: list[str] | None = None,
+) -> LaunchConfig:
+    """Load and validate a launch configuration.
+
+    source: a TOML file path, or a mapping of tables; ``preset``: the name of a shipped preset
+    (see :func:`pneulaunch.presets.list_presets`); with neither, the ``minirobot`` preset.
+    ``overrides``: ``table.key=value`` strings applied on top, as ``--set`` does.
+    """
+    from pneulaunch import presets
+
+    if source is not None and preset is not None:
+        raise ConfigError("give either a config file or a preset, not both")
+    if isinstance(source, dict):
+        data = source
+    elif source is not None:
+        data = read_toml(source)
+    else:
+        data = presets.preset_data(preset or presets.DEFAULT_PRESET)
+    if overrides:
+        data = apply_overrides(data, overrides)
+    return parse_config(data)
+
+
+__all__ = [
+    "ConfigError",
+    "LaunchConfig",
+    "load_config",
+    "parse_config",
+]

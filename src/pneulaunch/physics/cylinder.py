@@ -1,0 +1,46 @@
+"""The gas cylinder: an adiabatic, rigid, well-mixed volume that discharges through the valve.
+
+First law for a constant-volume control volume with no heat and no work (eqs. 1-2):
+d(m c_v T) = h dm, with h the specific enthalpy of the gas that crosses the boundary.
+"""
+
+from __future__ import annotations
+
+
+def temperature_rate(
+    mass: float,
+    temperature: float,
+    outflow: float,
+    inflow_temperature: float,
+    kappa: float,
+) -> float:
+    """Rate of change of the cylinder gas temperature dT_B/dt [K/s].
+
+    mass m_B [kg], temperature T_B [K], outflow = -dm_B/dt [kg/s] (negative when gas flows
+    back in from the tube), inflow_temperature [K] of gas entering on back-flow, kappa [-].
+
+    Outflow (eq. 3 of the paper): dT_B/dt = (kappa - 1) (T_B / m_B) dm_B/dt.
+    Back-flow at temperature T_in: dT_B/dt = (dm_B/dt / m_B) (kappa T_in - T_B), from the same
+    energy balance with the enthalpy c_p T_in of the entering gas.
+    """
+    if outflow >= 0.0:
+        return -(kappa - 1.0) * temperature * outflow / mass
+    return -outflow / mass * (kappa * inflow_temperature - temperature)
+
+
+def pressure_rate(mass: float, pressure: float, outflow: float, kappa: float) -> float:
+    """Rate of change of the cylinder pressure during discharge dP_B/dt [Pa/s]; eq. (5).
+
+    dP_B/dt = kappa (P_B / m_B) dm_B/dt with dm_B/dt = -outflow. mass [kg], pressure [Pa],
+    outflow [kg/s]. Implied by the state (m_B, T_B) and the equation of state; kept for
+    reference and tests, the solver integrates temperature (eq. 3) instead.
+    """
+    return -kappa * pressure * outflow / mass
+
+
+def isentropic_pressure(initial_pressure: float, mass_fraction: float, kappa: float) -> float:
+    """Pressure [Pa] after adiabatic discharge to mass_fraction = m / m0 [-]: P0 (m/m0)^kappa.
+
+    The closed-form integral of eqs. (3) and (5) for outflow only.
+    """
+    return initial_pressure * mass_fraction**kappa

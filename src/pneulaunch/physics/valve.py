@@ -1,0 +1,161 @@
+"""The launch valve: isentropic orifice flow and the opening law.
+
+Mass flow (eqs. 6-10 of the paper, corrected): the leading factor is the upstream pressure,
+not the downstream one as printed in eqs. (8) and (10), and the choked branch uses
+(2/(kappa+1))^((kappa+1)/(kappa-1)); with these the two branches meet continuously at the
+critical ratio of eq. (9). Reference: Saad, *Compressible Fluid Flow*, 2nd ed., Sect. 3.5;
+ISO 6358-1 for the discharge coefficient.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from pneulaunch.physics.gas import critical_pressure_ratio
+
+# Opening-law codes; integers so that the compiled batch path can branch on them.
+INSTANT = 0
+LINEAR = 1
+COSINE = 2
+TABLE = 3
+OPENING_LAWS: dict[str, int] = {"instant": INSTANT, "linear": LINEAR, "cosine": COSINE, "table": TABLE}
+
+
+def choked_flow_function(kappa: float, R: float) -> float:  # noqa: N803
+    """Choked flow factor C* = sqrt(kappa / R (2/(kappa+1))^((kappa+1)/(kappa-1))) [s sqrt(K)/m].
+
+    The choked mass flux per unit area and unit discharge coefficient is C* P / sqrt(T); for
+    air (kappa 1.4, R 287.05 J/(kg K)) C* = 0.040415, the figure of the corrected eq. (10).
+    """
+    return math.sqrt(kappa / R * (2.0 / (kappa + 1.0)) ** ((kappa + 1.0) / (kappa - 1.0)))
+
+
+def orifice_mass_flow(
+    area: float,
+    discharge_coefficient: float,
+    upstream_pressure: float,
+    upstream_temperature: float,
+    downstream_pressure: float,
+    kappa: float,
+    R: float,  # noqa: N803
+) -> float:
+    """Mass flow through an orifice from the upstream to the downstream side [kg/s].
+
+    Corrected eqs. (8) and (10), r = P_down / P_up, beta from eq. (9):
+
+    - subsonic, r > beta:
+      mdot = phi A P_up sqrt(2 kappa / ((kappa-1) R T_up) (r^(2/kappa) - r^((kappa+1)/kappa)))
+    - choked, r <= beta:
+      mdot = phi A P_up sqrt(kappa / (R T_up) (2/(kappa+1))^((kappa+1)/(kappa-1)))
+
+    area A [m^2], discharge_coefficient phi [-], pressures [Pa], temperature [K],
+    R [J/(kg K)]. Requires P_down <= P_up (use :func:`valve_mass_flow` for either direction).
+    """
+    if area <= 0.0 or upstream_pressure <= 0.0:
+        return 0.0
+    ratio = downstream_pressure / upstream_pressure
+    if ratio >= 1.0:
+        return 0.0
+    if ratio <= critical_pressure_ratio(kappa):
+        return (
+            discharge_coefficient
+            * area
+            * upstream_pressure
+            * choked_flow_function(kappa, R)
+            / math.sqrt(upstream_temperature)
+        )
+    flux = (
+        2.0
+        * kappa
+        / ((kappa - 1.0) * R * upstream_temperature)
+        * (ratio ** (2.0 / kappa) - ratio ** ((kappa + 1.0) / kappa))
+    )
+    return discharge_coefficient * area * upstream_pressure * math.sqrt(max(flux, 0.0))
+
+
+def valve_mass_flow(
+    area: float,
+    discharge_coefficient: float,
+    cylinder_pressure: float,
+    cylinder_temperature: float,
+    tube_pressure: float,
+    tube_temperature: float,
+    kappa: float,
+    R: float,  # noqa: N803
+) -> float:
+    """Signed mass flow through the launch valve, positive from cylinder to tube [kg/s].
+
+    Forward flow takes the cylinder as the upstream side; if the tube pressure ever exceeds
+    the cylinder's, gas flows back with the tube as the upstream side (the same law).
+    """
+    if cylinder_pressure >= tube_pressure:
+        return orifice_mass_flow(
+            area,
+            discharge_coefficient,
+            cylinder_pressure,
+            cylinder_temperature,
+            tube_pressure,
+            kappa,
+            R,
+        )
+    return -orifice_mass_flow(
+        area, discharge_coefficient, tube_pressure, tube_temperature, cylinder_pressure, kappa, R
+    )
+
+
+def _ramp(s: float, law: int) -> float:
+    """Opening progress in [0, 1] at normalised time s = t / t_open of a ramp law."""
+    if s <= 0.0:
+        return 0.0
+    if s >= 1.0:
+        return 1.0
+    if law == LINEAR:
+        return s
+    # COSINE: half a cosine wave, an S-curve with zero slope at both ends.
+    return 0.5 * (1.0 - math.cos(math.pi * s))
+
+
+def opening_fraction(
+    t: float,
+    law: int,
+    opening_time: float,
+    closing_time: float,
+    table_time: np.ndarray,
+    table_fraction: np.ndarray,
+) -> float:
+    """Fraction of the full valve area open at time t [-], in [0, 1].
+
+    t [s]; law one of :data:`OPENING_LAWS`; opening_time t_i [s], the time from the launch
+    command to full opening (the paper's "opens progressively" read as ``linear``);
+    closing_time [s], the time at which the valve starts to close again, ``inf`` for never:
+    it then closes with the mirror image of its opening law, taking opening_time again
+    (``instant`` closes at once). ``table`` interpolates linearly in (table_time [s],
+    table_fraction [-]) and holds the end values outside the table; it carries its own
+    closing, so closing_time is ignored.
+    """
+    if law == TABLE:
+        return float(np.interp(t, table_time, table_fraction))
+    if t < 0.0:
+        return 0.0
+    if law == INSTANT:
+        return 0.0 if t >= closing_time else 1.0
+    opening = _ramp(t / opening_time, law)
+    if t <= closing_time:
+        return opening
+    return opening * (1.0 - _ramp((t - closing_time) / opening_time, law))
+
+
+def law_breakpoints(
+    law: int, opening_time: float, closing_time: float, table_time: np.ndarray
+) -> list[float]:
+    """Times [s] at which the opening law has a kink or a jump (for the integrator to stop at)."""
+    if law == TABLE:
+        return sorted(float(x) for x in table_time)
+    points = [] if law == INSTANT else [opening_time]
+    if math.isfinite(closing_time):
+        points.append(closing_time)
+        if law != INSTANT:
+            points.append(closing_time + opening_time)
+    return sorted(points)

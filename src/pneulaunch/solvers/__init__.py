@@ -1,0 +1,1 @@
+"""Time integrators for the launcher model, kept apart from the model itself."""
