@@ -9,6 +9,7 @@ unit (``"2 MPa"``, ``"30 L"``). Every value is validated, and a bad one raises
 from __future__ import annotations
 
 import itertools
+import re
 import tomllib
 from pathlib import Path
 from typing import Annotated, Any, Literal
@@ -222,7 +223,7 @@ class SolverConfig(BaseModel):
         1e-9, description="absolute tolerance on the states scaled by their initial sizes [-]"
     )
     method: Literal["DOP853", "RK45", "Radau", "LSODA", "BDF"] = Field(
-        "DOP853", description="scipy solve_ivp method"
+        "LSODA", description="scipy solve_ivp method (LSODA switches to a stiff method when needed)"
     )
     output_interval: Time = Field(2e-4, description="spacing of the stored histories [s]")
 
@@ -301,8 +302,8 @@ def _format_error(error: ValidationError) -> str:
         message = "required key is missing"
     elif kind == "literal_error":
         message = message.replace("Input should be", "must be")
-    if ":" in message.split(" ")[0] and not location:
-        return message  # model-level validators already name their key
+    if re.match(r"^[a-z_.]+: ", message):  # a model validator that names its own key
+        return f"{location}.{message}" if location else message
     if not location:
         return message
     return f"{location}: {message}"

@@ -155,6 +155,10 @@ class Quantities(NamedTuple):
     rates: np.ndarray
 
 
+_NAN_RATES = np.full(len(STATE_NAMES), math.nan)
+_INVALID = Quantities(*([math.nan] * 12), rates=_NAN_RATES)
+
+
 def initial_state(p: LaunchParameters) -> np.ndarray:
     """State at t = 0: full cylinder, dead volume at ambient pressure and T0, robot at rest."""
     y = np.zeros(len(STATE_NAMES))
@@ -182,6 +186,10 @@ def state_scales(p: LaunchParameters) -> np.ndarray:
 def evaluate(t: float, y: np.ndarray, p: LaunchParameters, moving: bool) -> Quantities:
     """All model quantities and the state derivative at time t [s], state y, robot mode."""
     m_b, t_b, m_e, u_e, v_e, x, v = y[M_B], y[T_B], y[M_E], y[U_E], y[V_E], y[X], y[V]
+    if not (m_b > 0.0 and t_b > 0.0 and m_e > 0.0 and u_e > 0.0 and v_e > 0.0):
+        # An adaptive integrator's trial stage overshot into an unphysical state: answer NaN
+        # so that the step is rejected and retried smaller (never returned to the user).
+        return _INVALID
     t_e = gas.temperature_from_internal_energy(u_e, m_e, p.cv)
     p_b = gas.pressure(m_b, t_b, p.cylinder_volume, p.R)
     p_e = gas.pressure(m_e, t_e, v_e, p.R)

@@ -20,6 +20,9 @@ INSTANT = 0
 LINEAR = 1
 COSINE = 2
 TABLE = 3
+# Pressure ratio above which the subsonic flow is continued linearly to zero at ratio 1.
+LINEAR_RATIO = 0.999
+
 OPENING_LAWS: dict[str, int] = {"instant": INSTANT, "linear": LINEAR, "cosine": COSINE, "table": TABLE}
 
 
@@ -66,6 +69,32 @@ def orifice_mass_flow(
             * choked_flow_function(kappa, R)
             / math.sqrt(upstream_temperature)
         )
+    if ratio > LINEAR_RATIO:
+        # Near equal pressures the root has an infinite slope, which makes the equalisation of
+        # cylinder and tube infinitely stiff; below 0.1 % pressure difference the flow falls
+        # linearly to zero instead (laminar-like), continuous with the isentropic law.
+        return (
+            _subsonic_flow(
+                area, discharge_coefficient, upstream_pressure, upstream_temperature, LINEAR_RATIO, kappa, R
+            )
+            * (1.0 - ratio)
+            / (1.0 - LINEAR_RATIO)
+        )
+    return _subsonic_flow(
+        area, discharge_coefficient, upstream_pressure, upstream_temperature, ratio, kappa, R
+    )
+
+
+def _subsonic_flow(
+    area: float,
+    discharge_coefficient: float,
+    upstream_pressure: float,
+    upstream_temperature: float,
+    ratio: float,
+    kappa: float,
+    R: float,  # noqa: N803
+) -> float:
+    """Corrected eq. (8) at the pressure ratio ``ratio`` [kg/s]."""
     flux = (
         2.0
         * kappa

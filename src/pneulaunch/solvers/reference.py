@@ -7,7 +7,8 @@ discontinuous derivative. Within a segment, terminal events end it early:
 - at rest: the pressure force reaches the static friction ("robot starts moving");
 - moving: the tail passes the muzzle ("robot exits") or the velocity falls to zero ("robot stops").
 
-The default tolerances (rtol = atol = 1e-9 on scaled states, DOP853) converge the exit
+The default tolerances (rtol = atol = 1e-9 on scaled states, LSODA, which switches to a
+stiff method where cylinder and tube pressures equalise) converge the exit
 velocity to better than 1e-6 relative; ``tests/test_solver.py`` checks this.
 """
 
@@ -101,6 +102,10 @@ def simulate(config: LaunchConfig) -> Result:
 
     for _ in range(MAX_SEGMENTS):
         segment_end = next(b for b in breakpoints if b > t)
+        if not moving and breakaway_margin(t, y, params) >= 0.0:
+            # nothing holds the robot (e.g. no friction at all): it moves from here on
+            events.append(Event("start", t, "robot starts moving"))
+            moving = True
         if moving:
             handlers = [
                 ("exit", _terminal(exit_margin, params, 1.0)),

@@ -1,0 +1,59 @@
+"""Gap flow (eq. 16), volume growth (eq. 17), robot forces (eqs. 18-19), hydrostatics."""
+
+import math
+
+import pytest
+
+from pneulaunch.physics import environment, robot, tube
+
+
+def test_annulus_of_the_paper():
+    assert tube.annulus_area(0.102, 0.100) == pytest.approx(math.pi / 4 * (0.102**2 - 0.1**2))
+
+
+def test_gap_flow_is_bernoulli_far_from_zero():
+    q = tube.gap_volume_flow(0.6, 3.17e-4, 3e5, 2e5, 1025.0)
+    assert q == pytest.approx(0.6 * 3.17e-4 * math.sqrt(2 * 1e5 / 1025.0), rel=1e-8)
+
+
+def test_gap_flow_sign_zero_and_seal():
+    assert tube.gap_volume_flow(0.6, 3e-4, 2e5, 2e5, 1025.0) == 0.0
+    assert tube.gap_volume_flow(0.6, 3e-4, 1.5e5, 2e5, 1025.0) < 0.0
+    assert tube.gap_volume_flow(0.0, 3e-4, 5e5, 2e5, 1025.0) == 0.0
+
+
+def test_volume_rate_and_energy_rate():
+    assert tube.gas_volume_rate(0.01, 2.0, 0.001) == pytest.approx(0.021)
+    assert tube.internal_energy_rate(0.1, 3e5, 4e5, 0.02) == pytest.approx(0.1 * 3e5 - 4e5 * 0.02)
+
+
+def test_hydrostatic_pressure_10_m_seawater():
+    p = environment.hydrostatic_pressure(101325.0, 1025.0, 10.0)
+    assert p == pytest.approx(101325 + 1025 * 9.80665 * 10)
+
+
+def test_friction_on_net_weight_plus_seal():
+    b = robot.buoyancy_force(1025.0, 3.1416e-3, 9.80665)
+    f = robot.friction_force(0.1, 3.3, 9.80665, b, 50.0)
+    assert f == pytest.approx(0.1 * abs(3.3 * 9.80665 - b) + 50.0)
+    neutral = robot.friction_force(0.2, 1.0, 9.81, 9.81, 0.0)
+    assert neutral == 0.0
+
+
+def test_robot_at_rest_is_held_until_breakaway():
+    assert robot.acceleration(100.0, 0.0, 150.0, 5.0, moving=False) == 0.0
+    assert robot.acceleration(200.0, 0.0, 150.0, 5.0, moving=False) == pytest.approx(10.0)
+    assert robot.acceleration(100.0, 20.0, 150.0, 5.0, moving=True) == pytest.approx(-14.0)
+
+
+def test_moving_mass_includes_water_column_ahead():
+    s = robot.circle_area(0.102)
+    assert robot.moving_mass(3.3, 1025.0, s, 0.4) == pytest.approx(3.3 + 1025 * s * 0.4)
+    assert robot.moving_mass(3.3, 1025.0, s, -0.1) == 3.3
+
+
+def test_drag_and_pressure_force():
+    s = robot.circle_area(0.1)
+    assert robot.drag_force(0.8, 1025.0, s, 10.0) == pytest.approx(0.5 * 0.8 * 1025 * s * 100)
+    assert robot.drag_force(0.8, 1025.0, s, -10.0) < 0
+    assert robot.pressure_force(3e5, 3e5, s) == 0.0

@@ -1,0 +1,105 @@
+"""Orifice flow (corrected eqs. 8-10) and the valve opening laws."""
+
+import itertools
+import math
+
+import numpy as np
+import pytest
+from hypothesis import given
+from hypothesis import strategies as st
+
+from pneulaunch.physics import gas, valve
+
+AIR = gas.GASES["air"]
+
+
+def test_choked_flow_function_air_is_0_040415():
+    assert valve.choked_flow_function(AIR.kappa, AIR.R) == pytest.approx(0.040415, abs=2e-6)
+
+
+def test_choked_mass_flow_textbook():
+    phi, area, p, t = 0.62, 9.683e-5, 2e6, 293.15
+    expected = 0.040415 * phi * area * p / math.sqrt(t)
+    assert valve.orifice_mass_flow(area, phi, p, t, 0.3e6, AIR.kappa, AIR.R) == pytest.approx(
+        expected, rel=1e-4
+    )
+
+
+def test_choked_flow_independent_of_downstream_pressure():
+    flows = [valve.orifice_mass_flow(1e-4, 0.6, 1e6, 300, pd, 1.4, AIR.R) for pd in (1e5, 3e5, 5e5)]
+    assert flows[0] == pytest.approx(flows[1]) == pytest.approx(flows[2])
+
+
+@given(kappa=st.floats(1.05, 1.7), scale=st.floats(1e4, 1e7))
+def test_branches_meet_at_critical_ratio(kappa, scale):
+    beta = gas.critical_pressure_ratio(kappa)
+    below = valve.orifice_mass_flow(1e-4, 0.6, scale, 300.0, scale * beta * (1 - 1e-9), kappa, 287.0)
+    above = valve.orifice_mass_flow(1e-4, 0.6, scale, 300.0, scale * beta * (1 + 1e-9), kappa, 287.0)
+    assert above == pytest.approx(below, rel=1e-6)
+
+
+def test_subsonic_flow_falls_to_zero_at_equal_pressure():
+    ratios = np.linspace(0.53, 1.0, 50)
+    flows = [valve.orifice_mass_flow(1e-4, 0.6, 1e6, 300.0, 1e6 * r, 1.4, AIR.R) for r in ratios]
+    assert all(a >= b for a, b in itertools.pairwise(flows))
+    assert flows[-1] == 0.0
+
+
+def test_subsonic_value_from_saint_venant_wantzel():
+    # r = 0.8, air: flux function sqrt(2k/(k-1) (r^(2/k) - r^((k+1)/k)))
+    r, k = 0.8, 1.4
+    psi = math.sqrt(2 * k / (k - 1) * (r ** (2 / k) - r ** ((k + 1) / k)))
+    expected = 0.6 * 1e-4 * 1e6 * psi / math.sqrt(AIR.R * 300.0)
+    assert valve.orifice_mass_flow(1e-4, 0.6, 1e6, 300.0, 8e5, k, AIR.R) == pytest.approx(expected)
+
+
+def test_reverse_flow_uses_tube_as_upstream():
+    forward = valve.valve_mass_flow(1e-4, 0.6, 5e5, 300.0, 2e5, 350.0, 1.4, AIR.R)
+    reverse = valve.valve_mass_flow(1e-4, 0.6, 2e5, 350.0, 5e5, 300.0, 1.4, AIR.R)
+    assert forward > 0
+    assert reverse == pytest.approx(-forward)
+
+
+NO_TABLE = np.array([0.0, 1.0])
+
+
+@pytest.mark.parametrize("law", ["linear", "cosine"])
+def test_ramp_laws_open_fully_at_opening_time(law):
+    code = valve.OPENING_LAWS[law]
+    times = np.linspace(-0.01, 0.05, 121)
+    f = [valve.opening_fraction(t, code, 0.02, math.inf, NO_TABLE, NO_TABLE) for t in times]
+    assert f[0] == 0.0
+    assert valve.opening_fraction(0.02, code, 0.02, math.inf, NO_TABLE, NO_TABLE) == 1.0
+    assert valve.opening_fraction(0.01, code, 0.02, math.inf, NO_TABLE, NO_TABLE) == pytest.approx(0.5)
+    assert all(b >= a for a, b in itertools.pairwise(f))
+
+
+def test_linear_is_linear_and_cosine_is_smooth():
+    lin = valve.opening_fraction(0.005, valve.LINEAR, 0.02, math.inf, NO_TABLE, NO_TABLE)
+    cos = valve.opening_fraction(0.005, valve.COSINE, 0.02, math.inf, NO_TABLE, NO_TABLE)
+    assert lin == pytest.approx(0.25)
+    assert cos == pytest.approx(0.5 * (1 - math.cos(math.pi / 4)))
+    eps = 1e-7  # zero slope at both ends for the S-curve
+    assert valve.opening_fraction(eps, valve.COSINE, 0.02, math.inf, NO_TABLE, NO_TABLE) < 1e-9
+
+
+def test_instant_and_closing():
+    assert valve.opening_fraction(0.0, valve.INSTANT, 0.02, math.inf, NO_TABLE, NO_TABLE) == 1.0
+    assert valve.opening_fraction(0.2, valve.INSTANT, 0.02, 0.1, NO_TABLE, NO_TABLE) == 0.0
+    # linear closing mirrors the opening: half closed half an opening time after closing starts
+    assert valve.opening_fraction(0.11, valve.LINEAR, 0.02, 0.1, NO_TABLE, NO_TABLE) == pytest.approx(0.5)
+    assert valve.opening_fraction(0.13, valve.LINEAR, 0.02, 0.1, NO_TABLE, NO_TABLE) == 0.0
+
+
+def test_table_law_interpolates_and_holds_ends():
+    t = np.array([0.0, 0.01, 0.03])
+    f = np.array([0.0, 0.2, 1.0])
+    assert valve.opening_fraction(0.005, valve.TABLE, 0, math.inf, t, f) == pytest.approx(0.1)
+    assert valve.opening_fraction(0.02, valve.TABLE, 0, math.inf, t, f) == pytest.approx(0.6)
+    assert valve.opening_fraction(1.0, valve.TABLE, 0, math.inf, t, f) == 1.0
+
+
+def test_breakpoints():
+    assert valve.law_breakpoints(valve.LINEAR, 0.02, math.inf, NO_TABLE) == [0.02]
+    assert valve.law_breakpoints(valve.COSINE, 0.02, 0.1, NO_TABLE) == [0.02, 0.1, pytest.approx(0.12)]
+    assert valve.law_breakpoints(valve.INSTANT, 0.02, 0.1, NO_TABLE) == [0.1]

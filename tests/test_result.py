@@ -1,0 +1,58 @@
+"""The Result object: histories with units, DataFrame export, saving and plotting."""
+
+import json
+
+import numpy as np
+import pytest
+
+import pneulaunch
+from pneulaunch.result import HISTORY_UNITS, SUMMARY_FIELDS
+
+
+@pytest.fixture(scope="module")
+def result():
+    return pneulaunch.simulate(pneulaunch.load_config(preset="minirobot"))
+
+
+def test_histories_have_units_and_equal_lengths(result):
+    lengths = {len(v) for v in result.histories.values()}
+    assert len(lengths) == 1
+    assert set(result.units) == set(HISTORY_UNITS)
+    assert result.units["tube_pressure"] == "Pa"
+    assert np.all(np.diff(result["time"]) > 0)
+
+
+def test_summary_keys_and_json(result):
+    assert set(SUMMARY_FIELDS) <= set(result.summary)
+    text = json.dumps(result.to_dict(), allow_nan=False)
+    assert json.loads(text)["events"][-1]["name"] == "exit"
+
+
+def test_dataframe(result):
+    frame = result.to_dataframe()
+    assert list(frame.columns) == list(result.histories)
+    assert frame.attrs["units"]["velocity"] == "m/s"
+    with_units = result.to_dataframe(units_in_header=True)
+    assert "velocity [m/s]" in with_units.columns
+
+
+def test_gas_used_equals_tube_gain(result):
+    gained = result["tube_gas_mass"][-1] - result["tube_gas_mass"][0]
+    assert result.summary["gas_used_kg"] == pytest.approx(gained, rel=1e-9)
+
+
+def test_plot_has_four_labelled_panels(result):
+    figure = result.plot()
+    labels = [ax.get_ylabel() for ax in figure.axes]
+    assert labels == [
+        "cylinder pressure [MPa]",
+        "tube pressure [MPa]",
+        "robot velocity [m/s]",
+        "robot displacement [m]",
+    ]
+    assert all(ax.get_xlabel() == "time [s]" for ax in figure.axes[2:])
+
+
+def test_save(result, tmp_path):
+    paths = result.save(tmp_path)
+    assert all(p.exists() for p in paths.values())
