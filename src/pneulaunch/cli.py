@@ -39,16 +39,17 @@ def _load(config: Path | None, preset: str | None, overrides: list[str] | None) 
         _fail(str(error))
 
 
-def _format_value(value: Any, unit: str) -> str:
+def _format_value(value: Any, unit: str) -> tuple[str, str]:
+    """A summary value as (number, unit) for display; pressures in MPa."""
     if value is None:
-        return "-"
+        return "-", ""
     if isinstance(value, bool):
-        return "yes" if value else "no"
+        return ("yes" if value else "no"), ""
     if unit == "Pa":
-        return f"{value / 1e6:.4f} MPa"
-    if unit == "-" and isinstance(value, float) and abs(value) < 1e-3:
-        return f"{value:.2e}"
-    return f"{value:.4g} {unit}" if unit != "-" else f"{value:.4g}"
+        return f"{value / 1e6:.4f}", "MPa"
+    if unit == "-":
+        return (f"{value:.2e}" if abs(value) < 1e-3 else f"{value:.4g}"), "-"
+    return f"{value:.4g}", unit
 
 
 def _print_summary(result: Any) -> None:
@@ -63,10 +64,11 @@ def _print_summary(result: Any) -> None:
     table = Table(title=f"pneulaunch: {result.config.name}", title_justify="left")
     table.add_column("quantity")
     table.add_column("value", justify="right")
-    table.add_row("outcome", f"[{colour}]{result.outcome}[/{colour}]")
-    table.add_row("reason", result.reason)
+    table.add_column("unit")
+    table.add_row("outcome", f"[{colour}]{result.outcome}[/{colour}]", "")
+    table.add_row("reason", result.reason, "")
     for key, (label, unit) in SUMMARY_FIELDS.items():
-        table.add_row(f"{label} [{unit}]", _format_value(s[key], unit))
+        table.add_row(label, *_format_value(s[key], unit))
     console.print(table)
     events = ", ".join(f"{e.description} at {e.time:.4f} s" for e in result.events)
     console.print(f"events: {events}")

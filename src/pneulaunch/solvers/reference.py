@@ -142,24 +142,24 @@ def simulate(config: LaunchConfig) -> Result:
             name = handlers[index][0]
             t, y = t_event, y_event
             if name == "exit":
-                events.append(Event("exit", t, "robot's tail passes the muzzle"))
+                events.append(Event("exit", float(t), "robot's tail passes the muzzle"))
                 outcome, reason, exit_state = "exited", "robot left the tube", y
                 break
             if name == "head_out":
-                events.append(Event("head_out", t, "robot's head reaches the muzzle"))
+                events.append(Event("head_out", float(t), "robot's head reaches the muzzle"))
                 head_out = True
                 continue
             if name == "start":
                 first = not any(e.name == "start" for e in events)
                 label = "robot starts moving" if first else "robot moves again"
-                events.append(Event("start", t, label))
+                events.append(Event("start", float(t), label))
                 moving = True
             else:
                 y[V] = 0.0
                 if breakaway_margin(t, y, params) > 0.0:
                     # v touched zero while the pressure still beats friction: it goes on
                     continue
-                events.append(Event("stop", t, f"robot stops in the tube at x = {y[X]:.4g} m"))
+                events.append(Event("stop", float(t), f"robot stops in the tube at x = {y[X]:.4g} m"))
                 moving = False
             continue
         pieces.append((solution.sol, t, segment_end, moving))
