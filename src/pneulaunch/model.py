@@ -213,9 +213,8 @@ def evaluate(t: float, y: np.ndarray, p: LaunchParameters, moving: bool) -> Quan
     mass = robot.moving_mass(p.robot_mass, p.medium_density, p.bore_area, water_length)
     force = robot.pressure_force(p_e, p.ambient_pressure, p.robot_area)
     drag = robot.drag_force(p.drag_coefficient, p.medium_density, p.robot_area, speed)
-    accel = robot.acceleration(force, drag, p.friction, mass, moving)
-    if not moving:
-        accel = 0.0  # at rest until the solver's breakaway event switches the mode
+    # at rest until the solver's breakaway event switches the mode
+    accel = robot.acceleration(force, drag, p.friction, mass) if moving else 0.0
 
     rates = np.empty(len(STATE_NAMES))
     rates[M_B] = -mdot
@@ -259,7 +258,7 @@ def breakaway_margin(t: float, y: np.ndarray, p: LaunchParameters) -> float:
     """Pressure force minus static friction [N]; the robot starts moving where it turns positive."""
     m_e, u_e, v_e = y[M_E], y[U_E], y[V_E]
     p_e = gas.pressure(m_e, gas.temperature_from_internal_energy(u_e, m_e, p.cv), v_e, p.R)
-    return robot.pressure_force(p_e, p.ambient_pressure, p.robot_area) - p.friction
+    return robot.breakaway_margin(robot.pressure_force(p_e, p.ambient_pressure, p.robot_area), p.friction)
 
 
 def exit_margin(t: float, y: np.ndarray, p: LaunchParameters) -> float:

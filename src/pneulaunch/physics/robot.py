@@ -61,14 +61,16 @@ def friction_force(
     return friction_coefficient * abs(robot_mass * gravity - buoyancy) + seal_friction
 
 
-def acceleration(drive_force: float, drag: float, friction: float, mass: float, moving: bool) -> float:
-    """Robot acceleration dv/dt [m/s^2] from eq. (18), m_d dv/dt = F_p - R_x.
+def acceleration(drive_force: float, drag: float, friction: float, mass: float) -> float:
+    """Acceleration of the moving robot dv/dt [m/s^2] from eq. (18), m_d dv/dt = F_p - R_x.
 
-    drive_force (P_E - P_h) S [N], drag [N], friction [N] (magnitudes), mass m_d [kg].
-    At rest (moving False) the robot stays put until the drive force beats the static
-    friction, and friction never pushes it backwards.
+    drive_force (P_E - P_h) S [N], drag [N] and friction [N] as magnitudes against the motion,
+    mass m_d [kg]. Negative when the robot decelerates. At rest the robot does not accelerate:
+    it waits until :func:`breakaway_margin` turns positive (the solver's ``start`` event).
     """
-    if not moving:
-        net = drive_force - friction
-        return net / mass if net > 0.0 else 0.0
     return (drive_force - drag - friction) / mass
+
+
+def breakaway_margin(drive_force: float, friction: float) -> float:
+    """Drive force minus static friction [N]: a robot at rest starts moving where it is > 0."""
+    return drive_force - friction
