@@ -140,3 +140,26 @@ def test_console_script_help():
     )
     assert done.returncode == 0
     assert "simulate" in done.stdout
+
+
+def test_unwritable_out_is_invalid_input(tmp_path):
+    blocker = tmp_path / "file"
+    blocker.write_text("")
+    result = runner.invoke(app, ["simulate", "--out", str(blocker / "sub")])
+    assert result.exit_code == 2
+    assert "cannot write" in result.output
+
+
+def test_integrator_failure_exits_1(monkeypatch):
+    from scipy.integrate import _ivp
+
+    def failing(*args, **kwargs):
+        solution = _ivp.ivp.OdeResult(status=-1, message="step size too small", nfev=0)
+        return solution
+
+    monkeypatch.setattr("scipy.integrate.solve_ivp", failing)
+    result = runner.invoke(app, ["simulate", "--json"])
+    assert result.exit_code == 1
+    data = json.loads(result.output)
+    assert data["outcome"] == "failed"
+    assert "step size too small" in data["reason"]

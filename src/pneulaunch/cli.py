@@ -1,6 +1,8 @@
 """The ``pneulaunch`` command line: a thin layer over the Python API.
 
-Exit codes: 0 for a completed simulation whatever its outcome, 2 for invalid input.
+Exit codes: 0 for a completed simulation whatever its outcome (exited or stalled), 2 for invalid
+input, 1 if the integrator failed (outcome ``failed``: a numerical failure, reported with its
+reason in the summary).
 """
 
 from __future__ import annotations
@@ -23,6 +25,7 @@ app = typer.Typer(
 )
 
 INVALID_INPUT = 2
+SOLVER_FAILED = 1  # the integrator gave up: the run did not complete
 
 
 def _fail(message: str) -> None:
@@ -95,13 +98,18 @@ def simulate(
     launch = _load(config, preset, set_)
     result = run(launch)
     if out is not None:
-        paths = result.save(out)
+        try:
+            paths = result.save(out)
+        except OSError as error:
+            _fail(f"--out {out}: cannot write ({error.strerror or error})")
         if not as_json:
             typer.echo(f"wrote {', '.join(str(p) for p in paths.values())}")
     if as_json:
         typer.echo(json.dumps(result.to_dict(), allow_nan=False))
     else:
         _print_summary(result)
+    if result.outcome == "failed":
+        raise typer.Exit(SOLVER_FAILED)
 
 
 @app.command()

@@ -5,6 +5,7 @@ from __future__ import annotations
 import json
 import math
 from dataclasses import dataclass, field
+from enum import StrEnum
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
@@ -86,6 +87,14 @@ SUMMARY_FIELDS: dict[str, tuple[str, str]] = {
 }
 
 
+class Outcome(StrEnum):
+    """How a launch ended. A ``str``: compares and serialises as its value."""
+
+    EXITED = "exited"  # the robot's tail passed the muzzle
+    STALLED = "stalled"  # still in the tube at solver.max_time, or stopped for good
+    FAILED = "failed"  # the integrator gave up (a numerical failure, not a physical one)
+
+
 @dataclass(frozen=True)
 class Event:
     """Something that happened during a launch at ``time`` [s]."""
@@ -121,7 +130,7 @@ class Result:
     """
 
     config: LaunchConfig
-    outcome: str
+    outcome: Outcome
     reason: str
     histories: dict[str, np.ndarray]
     summary: dict[str, Any]
@@ -137,7 +146,7 @@ class Result:
     @property
     def exited(self) -> bool:
         """Whether the robot left the tube."""
-        return self.outcome == "exited"
+        return self.outcome is Outcome.EXITED
 
     def __getitem__(self, name: str) -> np.ndarray:
         return self.histories[name]
@@ -202,7 +211,7 @@ def build_result(
     *,
     config: LaunchConfig,
     params: LaunchParameters,
-    outcome: str,
+    outcome: Outcome,
     reason: str,
     histories: dict[str, np.ndarray],
     events: list[Event],
@@ -217,12 +226,12 @@ def build_result(
     time = histories["time"]
     tube_pressure = histories["tube_pressure"]
     peak = int(np.argmax(tube_pressure))
-    exited = outcome == "exited"
+    exited = outcome is Outcome.EXITED
     start = next((e.time for e in events if e.name == "start"), None)
     cylinder_final = y[M_B] * params.R * y[T_B] / params.cylinder_volume
     robot_ke = 0.5 * params.robot_mass * y[V] ** 2
     summary: dict[str, Any] = {
-        "outcome": outcome,
+        "outcome": outcome.value,
         "exited": exited,
         "reason": reason,
         "exit_time_s": float(time[-1]) if exited else None,

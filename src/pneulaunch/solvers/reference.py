@@ -36,7 +36,7 @@ from pneulaunch.model import (
     stop_margin,
 )
 from pneulaunch.physics import valve
-from pneulaunch.result import Event, Result, build_result
+from pneulaunch.result import Event, Outcome, Result, build_result
 
 MAX_SEGMENTS = 2_000  # a robot that sticks and slips more often than this is reported stalled
 
@@ -95,7 +95,7 @@ def simulate(config: LaunchConfig) -> Result:
     head_out = params.robot_length >= params.tube_length
     events: list[Event] = []
     pieces: list[tuple[Any, float, float, bool]] = []  # (dense solution, t0, t1, moving)
-    outcome, reason = "stalled", ""
+    outcome, reason = Outcome.STALLED, ""
     peak_breakaway = -math.inf
     evaluations = 0
     exit_state = None
@@ -129,7 +129,7 @@ def simulate(config: LaunchConfig) -> Result:
         )
         evaluations += solution.nfev
         if solution.status < 0:
-            outcome, reason = "failed", f"integrator failed at t = {t:.6g} s: {solution.message}"
+            outcome, reason = Outcome.FAILED, f"integrator failed at t = {t:.6g} s: {solution.message}"
             break
         if not moving:
             margins = [breakaway_margin(0.0, state, params) for state in solution.y.T]
@@ -143,7 +143,7 @@ def simulate(config: LaunchConfig) -> Result:
             t, y = t_event, y_event
             if name == "exit":
                 events.append(Event("exit", float(t), "robot's tail passes the muzzle"))
-                outcome, reason, exit_state = "exited", "robot left the tube", y
+                outcome, reason, exit_state = Outcome.EXITED, "robot left the tube", y
                 break
             if name == "head_out":
                 events.append(Event("head_out", float(t), "robot's head reaches the muzzle"))
@@ -167,13 +167,16 @@ def simulate(config: LaunchConfig) -> Result:
         if t >= horizon:
             break
     else:
-        outcome = "stalled"
+        outcome = Outcome.STALLED
         reason = f"robot stuck and slipped more than {MAX_SEGMENTS} times"
 
-    if outcome == "stalled" and not reason:
+    if outcome is Outcome.STALLED and not reason:
         reason = _stall_reason(events, y, params, horizon, peak_breakaway)
     events.extend(_valve_events(params, t))
     events.sort(key=lambda e: e.time)
+    if not pieces:  # failed before the first segment: the histories hold the last good state
+        last = y.copy()
+        pieces.append((lambda times: last[:, None], t, t, moving))
     histories = _sample(pieces, params, settings.output_interval)
     return build_result(
         config=config,
@@ -234,7 +237,7 @@ def _sample(
     for dense, t0, t1, moving in pieces:
         grid = np.arange(math.ceil(t0 / interval), math.floor(t1 / interval) + 1) * interval
         times = np.unique(np.concatenate(([t0], grid[(grid > t0) & (grid < t1)], [t1])))
-        states = dense(times) if t1 > t0 else np.tile(dense(t0)[:, None], (1, len(times)))
+        states = dense(times) if t1 > t0 else np.tile(np.reshape(dense(t0), (-1, 1)), (1, len(times)))
         for k, tk in enumerate(times):
             state = states[:, k]
             q = evaluate(float(tk), state, params, moving)
