@@ -18,7 +18,6 @@ stop. The mode is switched by the solver at the events below.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
 from typing import NamedTuple
 
 import numpy as np
@@ -60,9 +59,12 @@ STATE_NAMES = (
 ) = range(len(STATE_NAMES))
 
 
-@dataclass(frozen=True)
-class LaunchParameters:
-    """Every model input in SI units, resolved from a :class:`~pneulaunch.config.LaunchConfig`."""
+class LaunchParameters(NamedTuple):
+    """Every model input in SI units, resolved from a :class:`~pneulaunch.config.LaunchConfig`.
+
+    A NamedTuple of floats (and the two valve-table arrays, last) so that the compiled batch
+    solver can take it as it is; :func:`parameters_from_row` rebuilds one from a float row.
+    """
 
     kappa: float  # [-]
     R: float  # [J/(kg K)]
@@ -76,8 +78,6 @@ class LaunchParameters:
     opening_law: int  # valve.OPENING_LAWS code
     opening_time: float  # [s]
     closing_time: float  # [s], inf for never
-    table_time: np.ndarray = field(repr=False)  # [s]
-    table_fraction: np.ndarray = field(repr=False)  # [-]
     bore_area: float  # [m^2]
     robot_area: float  # [m^2]
     gap_area: float  # [m^2]
@@ -90,6 +90,8 @@ class LaunchParameters:
     medium_density: float  # [kg/m^3]
     ambient_pressure: float  # [Pa]
     gap_flow_coefficient: float  # [-]
+    table_time: np.ndarray  # [s]
+    table_fraction: np.ndarray  # [-]
 
     @classmethod
     def from_config(cls, config: LaunchConfig) -> LaunchParameters:
@@ -120,8 +122,6 @@ class LaunchParameters:
             opening_law=valve.OPENING_LAWS[config.valve.opening_law],
             opening_time=config.valve.opening_time,
             closing_time=math.inf if config.valve.closing_time is None else config.valve.closing_time,
-            table_time=np.ascontiguousarray(table[:, 0]),
-            table_fraction=np.ascontiguousarray(table[:, 1]),
             bore_area=robot.circle_area(config.tube.diameter),
             robot_area=robot_area,
             gap_area=tube.annulus_area(config.tube.diameter, config.robot.diameter),
@@ -134,6 +134,8 @@ class LaunchParameters:
             medium_density=density,
             ambient_pressure=env.muzzle_pressure,
             gap_flow_coefficient=config.leakage.gap_flow_coefficient,
+            table_time=np.ascontiguousarray(table[:, 0]),
+            table_fraction=np.ascontiguousarray(table[:, 1]),
         )
 
 
@@ -155,8 +157,28 @@ class Quantities(NamedTuple):
     rates: np.ndarray
 
 
-_NAN_RATES = np.full(len(STATE_NAMES), math.nan)
-_INVALID = Quantities(*([math.nan] * 12), rates=_NAN_RATES)
+N_SCALARS = len(LaunchParameters._fields) - 2  # the float fields, before the two table arrays
+
+
+def parameters_to_row(p: LaunchParameters) -> np.ndarray:
+    """The scalar fields of ``p`` as a float row, in field order (for batches of designs)."""
+    return np.array(p[:N_SCALARS], dtype=float)
+
+
+def parameters_from_row(
+    row: np.ndarray, table_time: np.ndarray, table_fraction: np.ndarray
+) -> LaunchParameters:
+    """Inverse of :func:`parameters_to_row`; compiled by the batch solver, hence spelled out."""
+    return LaunchParameters(
+        row[0], row[1], row[2], row[3], row[4], row[5], row[6], row[7], row[8], int(row[9]),
+        row[10], row[11], row[12], row[13], row[14], row[15], row[16], row[17], row[18],
+        row[19], row[20], row[21], row[22], row[23], table_time, table_fraction,
+    )  # fmt: skip
+
+
+def _invalid(rates: np.ndarray) -> Quantities:
+    nan = math.nan
+    return Quantities(nan, nan, nan, nan, nan, False, nan, nan, nan, nan, nan, nan, rates)
 
 
 def initial_state(p: LaunchParameters) -> np.ndarray:
@@ -185,11 +207,19 @@ def state_scales(p: LaunchParameters) -> np.ndarray:
 
 def evaluate(t: float, y: np.ndarray, p: LaunchParameters, moving: bool) -> Quantities:
     """All model quantities and the state derivative at time t [s], state y, robot mode."""
+    return evaluate_into(t, y, p, moving, np.empty(len(STATE_NAMES)))
+
+
+def evaluate_into(
+    t: float, y: np.ndarray, p: LaunchParameters, moving: bool, rates: np.ndarray
+) -> Quantities:
+    """:func:`evaluate`, writing the derivative into ``rates`` (no allocation, for the batch solver)."""
     m_b, t_b, m_e, u_e, v_e, x, v = y[M_B], y[T_B], y[M_E], y[U_E], y[V_E], y[X], y[V]
     if not (m_b > 0.0 and t_b > 0.0 and m_e > 0.0 and u_e > 0.0 and v_e > 0.0):
         # An adaptive integrator's trial stage overshot into an unphysical state: answer NaN
         # so that the step is rejected and retried smaller (never returned to the user).
-        return _INVALID
+        rates[:] = math.nan
+        return _invalid(rates)
     t_e = gas.temperature_from_internal_energy(u_e, m_e, p.cv)
     p_b = gas.pressure(m_b, t_b, p.cylinder_volume, p.R)
     p_e = gas.pressure(m_e, t_e, v_e, p.R)
@@ -216,7 +246,6 @@ def evaluate(t: float, y: np.ndarray, p: LaunchParameters, moving: bool) -> Quan
     # at rest until the solver's breakaway event switches the mode
     accel = robot.acceleration(force, drag, p.friction, mass) if moving else 0.0
 
-    rates = np.empty(len(STATE_NAMES))
     rates[M_B] = -mdot
     rates[T_B] = cylinder.temperature_rate(m_b, t_b, mdot, t_e, p.kappa)
     rates[M_E] = mdot
@@ -254,11 +283,16 @@ def derivative(t: float, y: np.ndarray, p: LaunchParameters, moving: bool) -> np
     return evaluate(t, y, p, moving).rates
 
 
+def tube_pressure(y: np.ndarray, p: LaunchParameters) -> float:
+    """Pressure of the tube gas [Pa] from the state (eqs. 12-13)."""
+    m_e = y[M_E]
+    return gas.pressure(m_e, gas.temperature_from_internal_energy(y[U_E], m_e, p.cv), y[V_E], p.R)
+
+
 def breakaway_margin(t: float, y: np.ndarray, p: LaunchParameters) -> float:
     """Pressure force minus static friction [N]; the robot starts moving where it turns positive."""
-    m_e, u_e, v_e = y[M_E], y[U_E], y[V_E]
-    p_e = gas.pressure(m_e, gas.temperature_from_internal_energy(u_e, m_e, p.cv), v_e, p.R)
-    return robot.breakaway_margin(robot.pressure_force(p_e, p.ambient_pressure, p.robot_area), p.friction)
+    drive = robot.pressure_force(tube_pressure(y, p), p.ambient_pressure, p.robot_area)
+    return robot.breakaway_margin(drive, p.friction)
 
 
 def exit_margin(t: float, y: np.ndarray, p: LaunchParameters) -> float:

@@ -100,6 +100,7 @@ def test_table_law_interpolates_and_holds_ends():
 
 
 def test_breakpoints():
-    assert valve.law_breakpoints(valve.LINEAR, 0.02, math.inf, NO_TABLE) == [0.02]
-    assert valve.law_breakpoints(valve.COSINE, 0.02, 0.1, NO_TABLE) == [0.02, 0.1, pytest.approx(0.12)]
-    assert valve.law_breakpoints(valve.INSTANT, 0.02, 0.1, NO_TABLE) == [0.1]
+    assert list(valve.law_breakpoints(valve.LINEAR, 0.02, math.inf, NO_TABLE)) == [0.02]
+    assert list(valve.law_breakpoints(valve.COSINE, 0.02, 0.1, NO_TABLE)) == [0.02, 0.1, pytest.approx(0.12)]
+    assert list(valve.law_breakpoints(valve.INSTANT, 0.02, 0.1, NO_TABLE)) == [0.1]
+    assert list(valve.law_breakpoints(valve.INSTANT, 0.02, math.inf, NO_TABLE)) == []

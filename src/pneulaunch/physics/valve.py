@@ -176,15 +176,22 @@ def opening_fraction(
     return opening * (1.0 - _ramp((t - closing_time) / opening_time, law))
 
 
-def law_breakpoints(
-    law: int, opening_time: float, closing_time: float, table_time: np.ndarray
-) -> list[float]:
-    """Times [s] at which the opening law has a kink or a jump (for the integrator to stop at)."""
+def law_breakpoints(law: int, opening_time: float, closing_time: float, table_time: np.ndarray) -> np.ndarray:
+    """Times [s] at which the opening law has a kink or a jump (for the integrator to stop at).
+
+    Sorted; the table's own times for ``table``.
+    """
     if law == TABLE:
-        return sorted(float(x) for x in table_time)
-    points = [] if law == INSTANT else [opening_time]
+        return np.sort(table_time)
+    points = np.empty(3)
+    count = 0
+    if law != INSTANT:
+        points[count] = opening_time
+        count += 1
     if math.isfinite(closing_time):
-        points.append(closing_time)
+        points[count] = closing_time
+        count += 1
         if law != INSTANT:
-            points.append(closing_time + opening_time)
-    return sorted(points)
+            points[count] = closing_time + opening_time
+            count += 1
+    return np.sort(points[:count])

@@ -82,13 +82,10 @@ def simulate(config: LaunchConfig) -> Result:
     y = initial_state(params)
     atol = settings.atol * state_scales(params)
     horizon = settings.max_time
-    breakpoints = [
-        b
-        for b in valve.law_breakpoints(
-            params.opening_law, params.opening_time, params.closing_time, params.table_time
-        )
-        if 0.0 < b < horizon
-    ] + [horizon]
+    kinks = valve.law_breakpoints(
+        params.opening_law, params.opening_time, params.closing_time, params.table_time
+    )
+    breakpoints = [float(b) for b in kinks if 0.0 < b < horizon] + [horizon]
 
     t = 0.0
     moving = False

@@ -1,0 +1,341 @@
+"""The batch kernel: one launch integrated by an adaptive Dormand-Prince 5(4) method with events.
+
+Written as plain Python over :mod:`pneulaunch.model` and compiled by numba through
+:mod:`pneulaunch.solvers.compiled` (which points ``model`` at its compiled twin); it also runs
+uncompiled, slowly, which the tests use to check it line by line.
+
+Why our own integrator: scipy's ``solve_ivp`` cannot be called from compiled code, and the
+numba-compatible ODE packages on PyPI have no event location. What this one does is exactly
+what the reference solver does with the same model: integrate segment by segment between the
+valve law's kinks, switch the robot between rest and motion at the breakaway and stop
+events, mark the head at the muzzle, end at exit or at ``max_time``. Events are located on the
+cubic Hermite interpolant of the step (from the states and slopes at both ends, which
+Dormand-Prince has for free) and the state at the event is then computed by a real step to it.
+
+Method: Dormand & Prince (1980), coefficients from Hairer, Norsett & Wanner, *Solving Ordinary
+Differential Equations I*, 2nd ed., Table 5.2; error norm and step control as in scipy's RK45.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import prange
+
+from pneulaunch import model
+from pneulaunch.physics import valve
+
+EXITED = 0
+STALLED = 1
+FAILED = 2
+
+# Columns of a batch summary row.
+OUTCOME = 0
+EXIT_TIME = 1
+EXIT_VELOCITY = 2
+PEAK_ACCELERATION = 3
+PEAK_TUBE_PRESSURE = 4
+CYLINDER_PRESSURE_END = 5
+GAS_USED = 6
+START_TIME = 7
+FINAL_TIME = 8
+FINAL_DISPLACEMENT = 9
+RHS_EVALUATIONS = 10
+N_COLUMNS = 11
+
+MAX_STEPS = 200_000
+
+# Dormand-Prince 5(4) tableau.
+C2, C3, C4, C5 = 1.0 / 5.0, 3.0 / 10.0, 4.0 / 5.0, 8.0 / 9.0
+A21 = 1.0 / 5.0
+A31, A32 = 3.0 / 40.0, 9.0 / 40.0
+A41, A42, A43 = 44.0 / 45.0, -56.0 / 15.0, 32.0 / 9.0
+A51, A52, A53, A54 = 19372.0 / 6561.0, -25360.0 / 2187.0, 64448.0 / 6561.0, -212.0 / 729.0
+A61, A62, A63, A64, A65 = 9017.0 / 3168.0, -355.0 / 33.0, 46732.0 / 5247.0, 49.0 / 176.0, -5103.0 / 18656.0
+B1, B3, B4, B5, B6 = 35.0 / 384.0, 500.0 / 1113.0, 125.0 / 192.0, -2187.0 / 6784.0, 11.0 / 84.0
+# error weights: b - b_hat
+E1, E3, E4, E5, E6, E7 = (
+    71.0 / 57600.0,
+    -71.0 / 16695.0,
+    71.0 / 1920.0,
+    -17253.0 / 339200.0,
+    22.0 / 525.0,
+    -1.0 / 40.0,
+)
+
+
+def rates(t: float, y: np.ndarray, p: model.LaunchParameters, moving: bool, out: np.ndarray) -> None:
+    """The model's state derivative into ``out`` (the function the reference solver integrates)."""
+    model.evaluate_into(t, y, p, moving, out)
+
+
+def dp_step(t, y, h, K, p, moving, work, y_new, error):  # noqa: N803
+    """One Dormand-Prince step of size h from (t, y); K[0] holds the slope at (t, y).
+
+    Writes the stages into K[1:7] (K[6] is the slope at the new state), the new state into
+    y_new and the local error estimate into error. Written as loops over the state so the hot
+    path allocates nothing but the model's rate vectors; each stage reads only the stages it
+    needs (a NaN left in K by a rejected trial step must not leak into the next one).
+    """
+    n = y.size
+    for i in range(n):
+        work[i] = y[i] + h * (A21 * K[0, i])
+    rates(t + C2 * h, work, p, moving, K[1])
+    for i in range(n):
+        work[i] = y[i] + h * (A31 * K[0, i] + A32 * K[1, i])
+    rates(t + C3 * h, work, p, moving, K[2])
+    for i in range(n):
+        work[i] = y[i] + h * (A41 * K[0, i] + A42 * K[1, i] + A43 * K[2, i])
+    rates(t + C4 * h, work, p, moving, K[3])
+    for i in range(n):
+        work[i] = y[i] + h * (A51 * K[0, i] + A52 * K[1, i] + A53 * K[2, i] + A54 * K[3, i])
+    rates(t + C5 * h, work, p, moving, K[4])
+    for i in range(n):
+        work[i] = y[i] + h * (A61 * K[0, i] + A62 * K[1, i] + A63 * K[2, i] + A64 * K[3, i] + A65 * K[4, i])
+    rates(t + h, work, p, moving, K[5])
+    for i in range(n):
+        y_new[i] = y[i] + h * (B1 * K[0, i] + B3 * K[2, i] + B4 * K[3, i] + B5 * K[4, i] + B6 * K[5, i])
+    rates(t + h, y_new, p, moving, K[6])
+    for i in range(n):
+        error[i] = h * (
+            E1 * K[0, i] + E3 * K[2, i] + E4 * K[3, i] + E5 * K[4, i] + E6 * K[5, i] + E7 * K[6, i]
+        )
+
+
+def hermite(y0, f0, y1, f1, h, s):
+    """Cubic Hermite interpolant of a step at the fraction s in [0, 1]."""
+    h00 = (1.0 + 2.0 * s) * (1.0 - s) ** 2
+    h10 = s * (1.0 - s) ** 2
+    h01 = s * s * (3.0 - 2.0 * s)
+    h11 = s * s * (s - 1.0)
+    return h00 * y0 + h10 * h * f0 + h01 * y1 + h11 * h * f1
+
+
+def event_value(kind: int, t: float, y: np.ndarray, p: model.LaunchParameters) -> float:
+    """The event functions: 0 exit, 1 stop, 2 head at muzzle, 3 breakaway (rising through 0)."""
+    if kind == 0:
+        return model.exit_margin(t, y, p)
+    if kind == 1:
+        return -model.stop_margin(t, y, p)  # rising through zero as the velocity falls to it
+    if kind == 2:
+        return model.head_margin(t, y, p)
+    return model.breakaway_margin(t, y, p)
+
+
+def locate(kind, t, y, f0, y1, f1, h, p):
+    """Fraction s of the step at which event ``kind`` crosses zero (Illinois on the interpolant)."""
+    lo, hi = 0.0, 1.0
+    g_lo = event_value(kind, t, y, p)
+    g_hi = event_value(kind, t + h, y1, p)
+    side = 0
+    s = 1.0
+    for _ in range(100):
+        if g_hi == g_lo:
+            break
+        s = (lo * g_hi - hi * g_lo) / (g_hi - g_lo)
+        g = event_value(kind, t + s * h, hermite(y, f0, y1, f1, h, s), p)
+        if g > 0.0:
+            hi, g_hi = s, g
+            if side == 1:
+                g_lo *= 0.5
+            side = 1
+        else:
+            lo, g_lo = s, g
+            if side == -1:
+                g_hi *= 0.5
+            side = -1
+        if hi - lo < 1e-14:
+            break
+    return hi
+
+
+def refine_event(kind, t, y, h, s, K, p, moving, work, y_new, error):  # noqa: N803
+    """Step to the event: secant iterations on real steps from the interpolant's estimate s.
+
+    Returns (step size, right-hand-side evaluations used); leaves the state there in y_new.
+    The interpolant alone can miss the root by more than the tolerance on a long step.
+    """
+    g_start = event_value(kind, t, y, p)
+    a, g_a = 0.0, g_start
+    step = s * h
+    used = 0
+    for _ in range(4):
+        dp_step(t, y, step, K, p, moving, work, y_new, error)
+        used += 6
+        g = event_value(kind, t + step, y_new, p)
+        if g == g_a or abs(g) <= 1e-12 * (1.0 + abs(g_start)):
+            break
+        a, g_a, step = step, g, step - g * (step - a) / (g - g_a)
+        if not (0.0 < step <= h):
+            step = s * h
+            dp_step(t, y, step, K, p, moving, work, y_new, error)
+            used += 6
+            break
+    return step, used
+
+
+def error_norm(error, y, y_new, rtol, atol):
+    """RMS of the error scaled by atol + rtol |y| (as scipy's RK45)."""
+    total = 0.0
+    for i in range(y.size):
+        scale = atol[i] + rtol * max(abs(y[i]), abs(y_new[i]))
+        total += (error[i] / scale) ** 2
+    return math.sqrt(total / y.size)
+
+
+def peak_of_three(t0, v0, t1, v1, t2, v2):
+    """Vertex value of the parabola through three points with a maximum at the middle one."""
+    d1 = (v1 - v0) / (t1 - t0)
+    d2 = (v2 - v1) / (t2 - t1)
+    curvature = (d2 - d1) / (t2 - t0)
+    if curvature >= 0.0:
+        return v1
+    slope = d1 + curvature * (t1 - t0)  # at t1 for the parabola v0 + d1 (t - t0) + c (t - t0)(t - t1)
+    return v1 - slope * slope / (4.0 * curvature)
+
+
+def integrate(p, rtol, atol_fraction, max_time, out):
+    """Integrate one launch; write its summary row into ``out`` (see the column constants)."""
+    y = model.initial_state(p)
+    atol = atol_fraction * model.state_scales(p)
+    y0_cylinder_mass = y[model.M_B]
+    kinks = valve.law_breakpoints(p.opening_law, p.opening_time, p.closing_time, p.table_time)
+    t = 0.0
+    moving = False
+    head_out = p.robot_length >= p.tube_length
+    started = -1.0
+    outcome = STALLED
+    evaluations = 0
+    h = 1e-4
+    h_max = 0.02 * max_time  # long steps would make event location on the interpolant coarse
+    n = y.size
+    K = np.zeros((7, n))  # noqa: N806 - the stages of the method
+    work = np.empty(n)
+    y_new = np.empty(n)
+    error = np.empty(n)
+    q = model.evaluate_into(t, y, p, moving, K[0])
+    evaluations += 1
+    peak_pressure = q.tube_pressure
+    peak_accel = q.acceleration
+    # the last three accepted points, for parabolic refinement of the peaks
+    tp = np.array([-2.0, -1.0, 0.0])
+    pp = np.full(3, q.tube_pressure)
+    ap = np.full(3, q.acceleration)
+    steps = 0
+    k = 0
+    while t < max_time and steps < MAX_STEPS:
+        while k < kinks.size and kinks[k] <= t:
+            k += 1
+        segment_end = kinks[k] if k < kinks.size and kinks[k] < max_time else max_time
+        if not moving and model.breakaway_margin(t, y, p) >= 0.0:
+            moving = True
+            if started < 0.0:
+                started = t
+            rates(t, y, p, moving, K[0])
+            evaluations += 1
+        reached_end = False
+        while not reached_end and steps < MAX_STEPS:
+            steps += 1
+            step = min(h, h_max, segment_end - t)
+            last = step >= segment_end - t
+            dp_step(t, y, step, K, p, moving, work, y_new, error)
+            evaluations += 6
+            norm = error_norm(error, y, y_new, rtol, atol)
+            if not (norm <= 1.0):  # also rejects NaN from an overshooting trial state
+                factor = 0.2 if not math.isfinite(norm) else max(0.2, 0.9 * norm**-0.2)
+                h = step * factor
+                if h < 1e-14 * max(1.0, t):
+                    outcome = FAILED
+                    steps = MAX_STEPS
+                continue
+            # which events cross zero in this step, and the earliest of them
+            kind = -1
+            s_event = 2.0
+            if moving:
+                for candidate in range(3):
+                    if candidate == 2 and head_out:
+                        continue
+                    g_old = event_value(candidate, t, y, p)
+                    g_new = event_value(candidate, t + step, y_new, p)
+                    # the velocity starts at zero, so a stop right after a start is g_old == 0
+                    crossed = g_old <= 0.0 < g_new if candidate == 1 else g_old < 0.0 <= g_new
+                    if crossed:
+                        s = locate(candidate, t, y, K[0], y_new, K[6], step, p)
+                        if s < s_event:
+                            kind, s_event = candidate, s
+            else:
+                g_old = event_value(3, t, y, p)
+                g_new = event_value(3, t + step, y_new, p)
+                if g_old < 0.0 < g_new:
+                    kind, s_event = 3, locate(3, t, y, K[0], y_new, K[6], step, p)
+            if kind >= 0:
+                step, used = refine_event(kind, t, y, step, s_event, K, p, moving, work, y_new, error)
+                evaluations += used
+                last = False
+            h = step * min(10.0, max(0.2, 0.9 * max(norm, 1e-10) ** -0.2)) if kind < 0 else h
+            t = t + step
+            y[:] = y_new
+            K[0] = K[6]
+            # K[0] is the slope at the new point: its velocity rate is the acceleration
+            tube_pressure = model.tube_pressure(y, p)
+            acceleration = K[0, model.V]
+            # running peaks with a parabola through the last three points
+            tp[0], tp[1], tp[2] = tp[1], tp[2], t
+            pp[0], pp[1], pp[2] = pp[1], pp[2], tube_pressure
+            ap[0], ap[1], ap[2] = ap[1], ap[2], acceleration
+            peak_pressure = max(peak_pressure, tube_pressure)
+            peak_accel = max(peak_accel, acceleration)
+            if pp[1] > pp[0] and pp[1] >= pp[2] and tp[0] < tp[1] < tp[2]:
+                peak_pressure = max(peak_pressure, peak_of_three(tp[0], pp[0], tp[1], pp[1], tp[2], pp[2]))
+            if ap[1] > ap[0] and ap[1] >= ap[2] and tp[0] < tp[1] < tp[2]:
+                peak_accel = max(peak_accel, peak_of_three(tp[0], ap[0], tp[1], ap[1], tp[2], ap[2]))
+            if kind == 0:
+                outcome = EXITED
+                steps = MAX_STEPS + 1
+                break
+            if kind == 2:
+                head_out = True
+            elif kind == 1:
+                y[model.V] = 0.0
+                if model.breakaway_margin(t, y, p) <= 0.0:
+                    moving = False
+                rates(t, y, p, moving, K[0])
+                evaluations += 1
+            elif kind == 3:
+                moving = True
+                if started < 0.0:
+                    started = t
+                rates(t, y, p, moving, K[0])
+                evaluations += 1
+            if last:
+                t = segment_end
+                reached_end = True
+        if outcome != STALLED:
+            break
+    if outcome == STALLED and steps >= MAX_STEPS and t < max_time:
+        outcome = FAILED
+    out[OUTCOME] = outcome
+    out[EXIT_TIME] = t if outcome == EXITED else math.nan
+    out[EXIT_VELOCITY] = y[model.V] if outcome == EXITED else math.nan
+    out[PEAK_ACCELERATION] = peak_accel
+    out[PEAK_TUBE_PRESSURE] = peak_pressure
+    out[CYLINDER_PRESSURE_END] = y[model.M_B] * p.R * y[model.T_B] / p.cylinder_volume
+    out[GAS_USED] = y0_cylinder_mass - y[model.M_B]
+    out[START_TIME] = started if started >= 0.0 else math.nan
+    out[FINAL_TIME] = t
+    out[FINAL_DISPLACEMENT] = y[model.X]
+    out[RHS_EVALUATIONS] = evaluations
+
+
+def integrate_rows(rows, table_time, table_fraction, rtol, atol, max_time):
+    """Summaries of many designs, one per row of parameters, in parallel (prange)."""
+    n = rows.shape[0]
+    out = np.empty((n, N_COLUMNS))
+    for i in prange(n):
+        p = model.parameters_from_row(rows[i], table_time, table_fraction)
+        integrate(p, rtol, atol, max_time, out[i])
+    return out
+
+
+integrate_rows.parallel = True  # compiled with numba's parallel=True (see compiled.py)

@@ -1,0 +1,273 @@
+"""The fast path: many designs in one call, compiled with numba, summaries only.
+
+``simulate_batch(config, {"cylinder.pressure": [...], "valve.area": [...]})`` evaluates one
+design per row on top of a base config and returns their summaries. It integrates exactly the
+model the reference solver integrates (the same functions, compiled: see
+:mod:`pneulaunch.solvers.compiled`), with its own event-locating Dormand-Prince integrator
+(:mod:`pneulaunch.solvers._kernel`) running designs in parallel. Agreement with the reference
+is tested over 1,000 random designs (``tests/solvers/test_batch.py``).
+
+Any numeric config key can be varied. Keys that map one to one onto a model parameter
+(:data:`DIRECT_KEYS`) are written straight into the parameter rows; the others rebuild and
+validate a config per design (about 0.3 ms each), and designs that fail validation come back
+with the outcome ``invalid`` and their error message.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+
+from pneulaunch.config import ConfigError, LaunchConfig, apply_overrides, parse_config
+from pneulaunch.model import LaunchParameters, parameters_to_row
+
+if TYPE_CHECKING:
+    import pandas as pd
+
+# config key -> LaunchParameters field, for keys that enter the model unchanged
+DIRECT_KEYS: dict[str, str] = {
+    "cylinder.pressure": "cylinder_pressure",
+    "cylinder.volume": "cylinder_volume",
+    "cylinder.temperature": "initial_temperature",
+    "valve.area": "valve_area",
+    "valve.opening_time": "opening_time",
+    "valve.discharge_coefficient": "discharge_coefficient",
+    "valve.closing_time": "closing_time",
+    "tube.length": "tube_length",
+    "tube.dead_volume": "dead_volume",
+    "robot.drag_coefficient": "drag_coefficient",
+}
+OUTCOMES = ("exited", "stalled", "failed", "invalid")
+INVALID = 3
+
+DEFAULT_RTOL = 1e-7
+DEFAULT_ATOL = 1e-7
+
+
+@dataclass
+class BatchResult:
+    """Summaries of a batch of designs; arrays in design order, SI units.
+
+    ``exit_time_s`` and ``exit_velocity_m_s`` are NaN where the robot did not exit (see
+    ``outcome``); ``errors`` holds the validation message of each ``invalid`` design.
+    """
+
+    designs: dict[str, np.ndarray]
+    outcome: np.ndarray  # str: exited | stalled | failed | invalid
+    exit_time_s: np.ndarray
+    exit_velocity_m_s: np.ndarray
+    peak_acceleration_m_s2: np.ndarray
+    peak_tube_pressure_pa: np.ndarray
+    cylinder_pressure_at_exit_pa: np.ndarray
+    gas_used_kg: np.ndarray
+    start_time_s: np.ndarray
+    final_time_s: np.ndarray
+    final_displacement_m: np.ndarray
+    rhs_evaluations: np.ndarray
+    errors: dict[int, str] = field(default_factory=dict)
+
+    @property
+    def exited(self) -> np.ndarray:
+        """Boolean mask of the designs whose robot left the tube."""
+        return self.outcome == "exited"
+
+    def __len__(self) -> int:
+        return len(self.outcome)
+
+    def to_dataframe(self) -> pd.DataFrame:
+        """One row per design: the design variables, then the summary columns."""
+        import pandas as pd
+
+        columns: dict[str, Any] = dict(self.designs)
+        for name in SUMMARY_COLUMNS:
+            columns[name] = getattr(self, name)
+        return pd.DataFrame(columns)
+
+
+SUMMARY_COLUMNS = (
+    "outcome",
+    "exit_time_s",
+    "exit_velocity_m_s",
+    "peak_acceleration_m_s2",
+    "peak_tube_pressure_pa",
+    "cylinder_pressure_at_exit_pa",
+    "gas_used_kg",
+    "start_time_s",
+    "final_time_s",
+    "final_displacement_m",
+    "rhs_evaluations",
+)
+
+
+def _kernel() -> Any:
+    from pneulaunch.solvers.compiled import compiled_modules
+
+    return compiled_modules()["pneulaunch.solvers._kernel"]
+
+
+def warm_up() -> float:
+    """Load (or compile, the first time) the compiled kernel; returns the wall time [s]."""
+    import time
+
+    from pneulaunch.config import load_config
+
+    start = time.perf_counter()
+    simulate_batch(load_config(preset="minirobot"), {"valve.area": [9.683e-5]})
+    return time.perf_counter() - start
+
+
+def _check_direct_column(base: dict[str, Any], key: str, values: np.ndarray) -> None:
+    """Validate a directly written column by its extremes (every field's allowed set is an interval)."""
+    for value in (float(np.min(values)), float(np.max(values))):
+        parse_config(apply_overrides(base, [f"{key}={value!r}"]))
+
+
+def parameter_rows(
+    config: LaunchConfig, designs: Mapping[str, Sequence[float] | np.ndarray]
+) -> tuple[np.ndarray, np.ndarray, LaunchParameters, dict[int, str]]:
+    """Model parameter rows for each design on top of ``config``.
+
+    Returns (rows, valid mask, base parameters, errors of invalid designs by index).
+    Raises :class:`ConfigError` for an unknown key or a direct column out of its allowed range.
+    """
+    base = LaunchParameters.from_config(config)
+    columns = {key: np.atleast_1d(np.asarray(values, dtype=float)) for key, values in designs.items()}
+    sizes = {len(v) for v in columns.values()}
+    if len(sizes) > 1:
+        raise ConfigError(f"designs: all columns must have the same length, got {sorted(sizes)}")
+    n = sizes.pop() if sizes else 1
+    rows = np.tile(parameters_to_row(base), (n, 1))
+    valid = np.ones(n, dtype=bool)
+    errors: dict[int, str] = {}
+    base_data = config.to_dict()
+    fields = list(LaunchParameters._fields)
+    indirect = []
+    for key, values in columns.items():
+        if key in DIRECT_KEYS and not (key == "valve.closing_time" and config.valve.opening_law == "table"):
+            _check_direct_column(base_data, key, values)
+            rows[:, fields.index(DIRECT_KEYS[key])] = values
+        else:
+            indirect.append(key)
+    if indirect:
+        _check_keys_exist(base_data, indirect)
+        for i in range(n):
+            overrides = [f"{key}={float(columns[key][i])!r}" for key in indirect]
+            overrides += [f"{key}={float(columns[key][i])!r}" for key in columns if key not in indirect]
+            try:
+                design = parse_config(apply_overrides(base_data, overrides))
+            except ConfigError as error:
+                valid[i] = False
+                errors[i] = str(error)
+                continue
+            rows[i] = parameters_to_row(LaunchParameters.from_config(design))
+    return rows, valid, base, errors
+
+
+def _check_keys_exist(data: dict[str, Any], keys: list[str]) -> None:
+    from pneulaunch.config import LaunchConfig as Model
+
+    for key in keys:
+        table, _, name = key.partition(".")
+        section = Model.model_fields.get(table)
+        annotation = getattr(section, "annotation", None)
+        fields = getattr(annotation, "model_fields", {})
+        if name not in fields:
+            raise ConfigError(f"{key}: not a config key (tables: {', '.join(Model.model_fields)})")
+
+
+def simulate_batch(
+    config: LaunchConfig,
+    designs: Mapping[str, Sequence[float] | np.ndarray] | None = None,
+    *,
+    rtol: float = DEFAULT_RTOL,
+    atol: float = DEFAULT_ATOL,
+    max_time: float | None = None,
+) -> BatchResult:
+    """Evaluate many designs at once with the compiled solver.
+
+    ``designs`` maps config keys (``"cylinder.pressure"``) to equal-length arrays in SI units;
+    with none, the base config alone is evaluated. ``rtol``/``atol`` as in ``[solver]`` (the
+    defaults give exit velocity and time within 1e-6 of the reference); ``max_time``
+    defaults to the config's ``solver.max_time``.
+    """
+    designs = designs or {}
+    rows, valid, base, errors = parameter_rows(config, designs)
+    horizon = config.solver.max_time if max_time is None else max_time
+    summary = np.full((len(rows), 11), np.nan)
+    if valid.any():
+        kernel = _kernel()
+        summary[valid] = kernel.integrate_rows(
+            np.ascontiguousarray(rows[valid]), base.table_time, base.table_fraction, rtol, atol, horizon
+        )
+    codes = np.where(valid, np.nan_to_num(summary[:, 0], nan=INVALID), INVALID).astype(int)
+    outcome = np.array(OUTCOMES, dtype=object)[codes]
+    n = len(rows)
+    designs_out = {k: np.broadcast_to(np.asarray(v, dtype=float), (n,)).copy() for k, v in designs.items()}
+    return BatchResult(
+        designs=designs_out,
+        outcome=outcome,
+        exit_time_s=summary[:, 1],
+        exit_velocity_m_s=summary[:, 2],
+        peak_acceleration_m_s2=summary[:, 3],
+        peak_tube_pressure_pa=summary[:, 4],
+        cylinder_pressure_at_exit_pa=np.where(codes == 0, summary[:, 5], np.nan),
+        gas_used_kg=summary[:, 6],
+        start_time_s=summary[:, 7],
+        final_time_s=summary[:, 8],
+        final_displacement_m=summary[:, 9],
+        rhs_evaluations=summary[:, 10],
+        errors=errors,
+    )
+
+
+def compare_with_reference(config: LaunchConfig, designs: Mapping[str, np.ndarray]) -> dict[str, Any]:
+    """Evaluate ``designs`` with both paths and report their agreement and speed.
+
+    Returns the number of designs and of exits, outcome mismatches (and their indices), the
+    largest and median relative errors of exit velocity and exit time, and the wall time per
+    design of each path [us]. The reference runs without dense histories.
+    """
+    import time
+
+    import pneulaunch
+
+    n = len(next(iter(designs.values())))
+    start = time.perf_counter()
+    batch = simulate_batch(config, designs)
+    batch_time = time.perf_counter() - start
+
+    data = config.to_dict()
+    data["solver"]["output_interval"] = config.solver.max_time  # summaries only
+    outcomes = np.empty(n, dtype=object)
+    v_ref, t_ref = np.full(n, np.nan), np.full(n, np.nan)
+    start = time.perf_counter()
+    for i in range(n):
+        overrides = [f"{key}={float(values[i])!r}" for key, values in designs.items()]
+        try:
+            result = pneulaunch.simulate(parse_config(apply_overrides(data, overrides)))
+        except ConfigError:
+            outcomes[i] = "invalid"
+            continue
+        outcomes[i] = str(result.outcome)
+        if result.exited:
+            v_ref[i] = result.summary["exit_velocity_m_s"]
+            t_ref[i] = result.summary["exit_time_s"]
+    reference_time = time.perf_counter() - start
+    same = outcomes == batch.outcome
+    both = (outcomes == "exited") & batch.exited
+    dv = np.abs(batch.exit_velocity_m_s[both] / v_ref[both] - 1)
+    dt = np.abs(batch.exit_time_s[both] / t_ref[both] - 1)
+    return {
+        "designs": n,
+        "exited": int(both.sum()),
+        "outcome_mismatches": int((~same).sum()),
+        "max_rel_error_exit_velocity": float(dv.max()) if dv.size else 0.0,
+        "max_rel_error_exit_time": float(dt.max()) if dt.size else 0.0,
+        "median_rel_error_exit_velocity": float(np.median(dv)) if dv.size else 0.0,
+        "batch_us_per_design": batch_time / n * 1e6,
+        "reference_us_per_design": reference_time / n * 1e6,
+        "mismatch_indices": np.flatnonzero(~same).tolist(),
+    }

@@ -1,0 +1,111 @@
+"""The compiled batch path against the reference integrator (issue 3: 1,000 random designs)."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+import pneulaunch
+from pneulaunch.solvers.batch import DIRECT_KEYS, compare_with_reference, parameter_rows, simulate_batch
+
+# wide bounds (SI) over the launcher and the environment, around the minirobot
+WIDE_BOUNDS = {
+    "cylinder.pressure": (0.8e6, 5e6),
+    "cylinder.volume": (5e-3, 60e-3),
+    "valve.area": (1e-5, 4e-4),
+    "valve.opening_time": (1e-3, 0.1),
+    "valve.discharge_coefficient": (0.4, 0.9),
+    "tube.dead_volume": (5e-4, 2e-2),
+    "robot.mass": (1.0, 20.0),
+    "robot.seal_friction": (0.0, 2000.0),
+    "environment.depth": (0.0, 30.0),
+    "leakage.gap_flow_coefficient": (0.0, 1.0),
+}
+
+
+@pytest.fixture(scope="module")
+def minirobot():
+    return pneulaunch.load_config(preset="minirobot")
+
+
+@pytest.mark.parametrize(("law", "n"), [("linear", 1000), ("cosine", 200), ("instant", 200)])
+def test_batch_agrees_with_reference_over_random_designs(law, n):
+    rng = np.random.default_rng(12345)
+    designs = {key: rng.uniform(low, high, n) for key, (low, high) in WIDE_BOUNDS.items()}
+    base = pneulaunch.load_config(preset="minirobot", overrides=[f"valve.opening_law='{law}'"])
+    figures = compare_with_reference(base, designs)
+    assert figures["outcome_mismatches"] == 0, figures["mismatch_indices"]
+    assert figures["exited"] > n // 2  # the sample is not all failures
+    assert figures["max_rel_error_exit_velocity"] < 1e-3
+    assert figures["max_rel_error_exit_time"] < 1e-3
+
+
+def test_minirobot_summary_matches_reference(minirobot):
+    batch = simulate_batch(minirobot)
+    reference = pneulaunch.simulate(minirobot).summary
+    assert batch.outcome[0] == "exited"
+    for key in (
+        "exit_time_s",
+        "exit_velocity_m_s",
+        "cylinder_pressure_at_exit_pa",
+        "gas_used_kg",
+        "start_time_s",
+    ):
+        assert getattr(batch, key)[0] == pytest.approx(reference[key], rel=1e-5), key
+    assert batch.peak_tube_pressure_pa[0] == pytest.approx(reference["peak_tube_pressure_pa"], rel=1e-3)
+    assert batch.peak_acceleration_m_s2[0] == pytest.approx(reference["peak_acceleration_m_s2"], rel=1e-3)
+
+
+def test_stalled_and_stopping_designs(minirobot):
+    batch = simulate_batch(
+        minirobot,
+        {"valve.closing_time": [0.07, 1.0], "valve.area": [9.683e-5, 1e-6]},
+        max_time=0.6,
+    )
+    assert list(batch.outcome) == ["stalled", "stalled"]
+    assert np.isnan(batch.exit_velocity_m_s).all()
+    assert batch.final_displacement_m[1] == 0.0  # never broke away
+    assert 0.0 < batch.final_displacement_m[0] < 0.8  # stopped in the tube
+
+
+def test_direct_and_validated_keys_agree(minirobot):
+    """A key written straight into the parameters equals the same key through validation."""
+    direct = simulate_batch(minirobot, {"valve.area": [1.2e-4]})
+    data = minirobot.to_dict()
+    data["valve"]["area"] = 1.2e-4
+    validated = simulate_batch(pneulaunch.load_config(data))
+    assert direct.exit_velocity_m_s[0] == validated.exit_velocity_m_s[0]
+    assert "valve.area" in DIRECT_KEYS
+
+
+def test_invalid_designs_are_reported_not_raised(minirobot):
+    batch = simulate_batch(minirobot, {"robot.diameter": [0.1, 0.2]})
+    assert list(batch.outcome) == ["exited", "invalid"]
+    assert "robot.diameter" in batch.errors[1]
+
+
+def test_bad_keys_and_ranges_raise(minirobot):
+    with pytest.raises(pneulaunch.ConfigError, match="not a config key"):
+        simulate_batch(minirobot, {"valve.colour": [1.0]})
+    with pytest.raises(pneulaunch.ConfigError, match=r"valve\.area"):
+        simulate_batch(minirobot, {"valve.area": [-1.0, 1e-4]})
+    with pytest.raises(pneulaunch.ConfigError, match="same length"):
+        parameter_rows(minirobot, {"valve.area": [1e-4], "cylinder.volume": [0.02, 0.03]})
+
+
+def test_dataframe(minirobot):
+    frame = simulate_batch(minirobot, {"valve.area": [8e-5, 1e-4]}).to_dataframe()
+    assert list(frame.columns[:2]) == ["valve.area", "outcome"]
+    assert len(frame) == 2
+
+
+def test_uncompiled_kernel_equals_compiled(minirobot):
+    """The kernel is plain Python over the model: run it uncompiled as a check of the twins."""
+    from pneulaunch.model import LaunchParameters
+    from pneulaunch.solvers import _kernel
+
+    p = LaunchParameters.from_config(minirobot)
+    out = np.empty(_kernel.N_COLUMNS)
+    _kernel.integrate(p, 1e-7, 1e-7, 2.0, out)
+    compiled = simulate_batch(minirobot)
+    assert out[_kernel.EXIT_VELOCITY] == pytest.approx(compiled.exit_velocity_m_s[0], rel=1e-12)
