@@ -112,6 +112,222 @@ def simulate(
         raise typer.Exit(SOLVER_FAILED)
 
 
+def _progress_bar(total: int, label: str, disable: bool = False) -> Any:
+    from rich.console import Console
+    from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
+
+    return Progress(
+        TextColumn("{task.description}"),
+        BarColumn(),
+        MofNCompleteColumn(),
+        TimeElapsedColumn(),
+        TextColumn("{task.fields[status]}"),
+        console=Console(stderr=True),
+        transient=True,
+        disable=disable,
+    )
+
+
+@app.command()
+def optimize(
+    config: Annotated[
+        Path | None, typer.Argument(help="TOML config file (default: the minirobot preset)")
+    ] = None,
+    preset: Annotated[str | None, typer.Option("--preset", "-p", help="name of a shipped preset")] = None,
+    set_: Annotated[
+        list[str] | None, typer.Option("--set", "-s", help="override one key, e.g. optimize.seed=3")
+    ] = None,
+    particles: Annotated[int | None, typer.Option(help="swarm size N (paper: 50)", min=2)] = None,
+    generations: Annotated[int | None, typer.Option(help="generations G (paper: 500)", min=1)] = None,
+    seed: Annotated[int | None, typer.Option(help="random seed", min=0)] = None,
+    algorithm: Annotated[str | None, typer.Option(help="pso (the paper's) or de (scipy)")] = None,
+    objective: Annotated[
+        str | None,
+        typer.Option(help="paper | max_exit_velocity | min_gas_used | min_peak_acceleration"),
+    ] = None,
+    as_json: Annotated[bool, typer.Option("--json", help="print one JSON object instead of a table")] = False,
+    out: Annotated[
+        Path | None, typer.Option("--out", "-o", help="write summary, convergence, plots here")
+    ] = None,
+    resume: Annotated[bool, typer.Option(help="continue from the checkpoint in --out")] = False,
+) -> None:
+    """Optimize the design variables of [optimize] (default: the paper's Table 1 and PSO)."""
+    from pneulaunch.optimize import optimize as run
+
+    launch = _load(config, preset, set_)
+    if resume and out is None:
+        _fail("--resume needs --out DIR (the checkpoint is DIR/checkpoint.json)")
+    checkpoint = out / "checkpoint.json" if out is not None else None
+    total = generations or launch.optimize.generations
+    with _progress_bar(total, "optimize") as bar:
+        task = bar.add_task(f"{algorithm or launch.optimize.algorithm} generations", total=total, status="")
+
+        def report(generation: int, best: float | None, violation: float) -> None:
+            status = (
+                f"best {best:.5g}"
+                if best is not None
+                else f"no feasible design yet (violation {violation:.3g})"
+            )
+            bar.update(task, completed=generation, status=status)
+
+        try:
+            result = run(
+                launch,
+                algorithm=algorithm,
+                particles=particles,
+                generations=generations,
+                seed=seed,
+                objective=objective,
+                checkpoint=checkpoint,
+                resume=resume,
+                progress=report,
+            )
+        except ConfigError as error:
+            _fail(str(error))
+        except (FileNotFoundError, ValueError) as error:
+            _fail(str(error))
+    if out is not None:
+        try:
+            paths = result.save(out)
+        except OSError as error:
+            _fail(f"--out {out}: cannot write ({error.strerror or error})")
+        if not as_json:
+            typer.echo(f"wrote {', '.join(str(p) for p in paths.values())}")
+    if as_json:
+        typer.echo(json.dumps(result.to_dict(), allow_nan=False))
+    else:
+        _print_optimum(result)
+
+
+# SI unit -> (display unit, factor) for design variables in tables
+DISPLAY_UNITS = {"Pa": ("MPa", 1e-6), "m^3": ("L", 1e3), "m^2": ("mm^2", 1e6)}
+
+
+def _display(key: str) -> tuple[str, float]:
+    from pneulaunch.config import unit_of
+
+    unit = unit_of(key)
+    return DISPLAY_UNITS.get(unit, (unit, 1.0))
+
+
+def _print_optimum(result: Any) -> None:
+    from rich.console import Console
+    from rich.markup import escape
+    from rich.table import Table
+
+    from pneulaunch.result import SUMMARY_FIELDS
+
+    console = Console()
+    table = Table(
+        title=f"{result.algorithm.upper()} optimum of {result.problem.config.name}", title_justify="left"
+    )
+    for column in ("design variable", "start", "optimum", "lower", "upper", "unit"):
+        table.add_column(column, justify="left" if column == "design variable" else "right")
+    start = result.problem.variables_of(result.problem.config)
+    for j, name in enumerate(result.problem.names):
+        shown, scale = _display(name)
+        values = (start[j], result.best[name], result.problem.lower[j], result.problem.upper[j])
+        table.add_row(name, *(f"{v * scale:.5g}" for v in values), shown)
+    console.print(table)
+    objective = "-" if result.objective is None else f"{result.objective:.6g}"
+    console.print(
+        f"objective ({escape(result.problem.objective_label)}): {objective}; feasible: {result.feasible}; "
+        f"{result.evaluations} evaluations, {result.generations} generations, "
+        f"{result.wall_time_s:.2f} s, seed {result.seed}"
+    )
+    summary = Table(
+        title="launch of the optimum (reference integrator) against the start", title_justify="left"
+    )
+    for column in ("quantity", "start", "optimum", "unit"):
+        summary.add_column(column, justify="left" if column == "quantity" else "right")
+    for key in ("exit_time_s", "exit_velocity_m_s", "peak_acceleration_m_s2", "peak_tube_pressure_pa",
+                "cylinder_pressure_at_exit_pa", "gas_used_kg"):  # fmt: skip
+        label, unit = SUMMARY_FIELDS[key]
+        a, _ = _format_value(result.start_result.summary[key], unit)
+        b, shown = _format_value(result.summary[key], unit)
+        summary.add_row(label, a, b, shown)
+    console.print(summary)
+
+
+@app.command()
+def pareto(
+    config: Annotated[
+        Path | None, typer.Argument(help="TOML config file (default: the minirobot preset)")
+    ] = None,
+    preset: Annotated[str | None, typer.Option("--preset", "-p", help="name of a shipped preset")] = None,
+    set_: Annotated[list[str] | None, typer.Option("--set", "-s", help="override one key")] = None,
+    population: Annotated[int, typer.Option(help="NSGA-II population size", min=4)] = 100,
+    generations: Annotated[int, typer.Option(help="generations", min=1)] = 100,
+    seed: Annotated[int, typer.Option(help="random seed", min=0)] = 0,
+    as_json: Annotated[bool, typer.Option("--json", help="print one JSON object instead of a table")] = False,
+    out: Annotated[
+        Path | None, typer.Option("--out", "-o", help="write the front (CSV, JSON) and plot")
+    ] = None,
+) -> None:
+    """Front of exit velocity against peak acceleration and gas used (pymoo NSGA-II)."""
+    from pneulaunch.config import TABLE_1_VARIABLES, load_config
+    from pneulaunch.optimize.pareto import pareto_front
+    from pneulaunch.optimize.problem import DesignProblem
+
+    launch = _load(config, preset, set_)
+    try:
+        problem = DesignProblem(launch)
+    except ConfigError as error:
+        _fail(str(error))
+    paper = DesignProblem(load_config(preset="minirobot"), dict(TABLE_1_VARIABLES))
+    table_2 = paper.variables_of(paper.config)
+    reference = (
+        dict(zip(paper.names, table_2, strict=True)) if set(problem.names) == set(paper.names) else None
+    )
+    with _progress_bar(generations, "pareto") as bar:
+        task = bar.add_task("NSGA-II generations", total=generations, status="")
+        result = pareto_front(
+            problem,
+            population=population,
+            generations=generations,
+            seed=seed,
+            reference_design=reference,
+            progress=lambda g, size: bar.update(task, completed=g, status=f"front {size}"),
+        )
+    if out is not None:
+        paths = result.save(out)
+        if not as_json:
+            typer.echo(f"wrote {', '.join(str(p) for p in paths.values())}")
+    if as_json:
+        typer.echo(json.dumps(result.to_dict(), allow_nan=False))
+        return
+    from rich.console import Console
+    from rich.table import Table
+
+    frame = result.to_dataframe()
+    table = Table(
+        title=f"NSGA-II front: {len(frame)} designs ({result.evaluations} evaluations)", title_justify="left"
+    )
+    shown = {name: _display(name) for name in problem.names}
+    headers = [f"{n} [{shown[n][0]}]" for n in problem.names]
+    headers += ["exit velocity [m/s]", "peak acceleration [m/s^2]", "gas used [g]"]
+    from rich.markup import escape
+
+    for header in headers:
+        table.add_column(escape(header), justify="right")
+    step = max(1, len(frame) // 15)
+    for _, row in frame.iloc[::step].iterrows():
+        table.add_row(
+            *(f"{row[name] * shown[name][1]:.4g}" for name in problem.names),
+            f"{row['exit_velocity_m_s']:.3f}",
+            f"{row['peak_acceleration_m_s2']:.1f}",
+            f"{row['gas_used_kg'] * 1e3:.2f}",
+        )
+    console = Console()
+    console.print(table)
+    if result.reference is not None:
+        r = result.reference
+        console.print(
+            f"paper's optimum (Table 2): {r['exit_velocity_m_s']:.3f} m/s, "
+            f"{r['peak_acceleration_m_s2']:.1f} m/s^2, {r['gas_used_kg'] * 1e3:.2f} g"
+        )
+
+
 @app.command()
 def presets() -> None:
     """List the shipped presets."""

@@ -67,6 +67,7 @@ def quantity(
             raise ValueError(f"must be {_bound_text(unit, gt, ge, le)}, got {value!r}")
         return number
 
+    convert.si_unit = unit  # type: ignore[attr-defined]  # read back by unit_of()
     return BeforeValidator(convert)
 
 
@@ -228,6 +229,66 @@ class SolverConfig(BaseModel):
     output_interval: Time = Field(2e-4, description="spacing of the stored histories [s]")
 
 
+# The paper's Table 1: the design variables and their bounds, the default of [optimize.variables].
+TABLE_1_VARIABLES: dict[str, tuple[str, str]] = {
+    "cylinder.pressure": ("1.5 MPa", "3 MPa"),
+    "cylinder.volume": ("20 L", "50 L"),
+    "valve.opening_time": ("0.02 s", "0.05 s"),
+    "valve.area": ("1.96625e-5 m^2", "1.76625e-4 m^2"),
+}
+OBJECTIVES = ("paper", "max_exit_velocity", "min_gas_used", "min_peak_acceleration")
+
+
+class ConstraintsConfig(BaseModel):
+    """``[optimize.constraints]``: limits a design must respect (feasibility rules, no penalties)."""
+
+    model_config = _strict()
+    min_exit_velocity: Annotated[float | None, quantity("m/s", gt=0)] = Field(
+        None, description="the design velocity: exit at least this fast [m/s]"
+    )
+    max_acceleration: Annotated[float | None, quantity("m/s^2", gt=0)] = Field(
+        None, description="the robot's g-limit: peak acceleration at most this [m/s^2]"
+    )
+    max_tube_pressure: Annotated[float | None, quantity("Pa", gt=0)] = Field(
+        None, description="peak absolute tube pressure at most this [Pa]"
+    )
+    min_cylinder_pressure: Annotated[float | None, quantity("Pa", gt=0)] = Field(
+        None, description="absolute cylinder pressure left after the launch at least this [Pa]"
+    )
+
+
+class OptimizeConfig(BaseModel):
+    """``[optimize]``: design optimization (the paper's PSO, Sections 2.2 and 3.1)."""
+
+    model_config = _strict()
+    objective: Literal["paper", "max_exit_velocity", "min_gas_used", "min_peak_acceleration"] = Field(
+        "paper", description="'paper': minimize -v_exit + alpha * peak acceleration (eq. 22, corrected)"
+    )
+    alpha: Annotated[float, quantity("s", ge=0)] = Field(
+        0.1, description="weight of the peak acceleration in the paper's objective [s]"
+    )
+    algorithm: Literal["pso", "de"] = Field("pso", description="'pso' (the paper's) or 'de' (scipy)")
+    particles: int = Field(50, ge=2, description="swarm (or population) size N")
+    generations: int = Field(500, ge=1, description="generations G")
+    inertia: float = Field(0.8, ge=0, description="inertia weight w")
+    cognitive: float = Field(2.0, ge=0, description="learning factor c1 (own best)")
+    social: float = Field(2.0, ge=0, description="learning factor c2 (swarm best)")
+    velocity_limit: float = Field(0.2, gt=0, le=1, description="v_max as a fraction of each range")
+    seed: int = Field(0, ge=0, description="seed of the numpy random Generator")
+    checkpoint_every: int = Field(25, ge=1, description="generations between checkpoints")
+    variables: dict[str, tuple[Any, Any]] = Field(
+        default_factory=lambda: dict(TABLE_1_VARIABLES),
+        description="config key -> [lower, upper] bounds (units allowed); default Table 1",
+    )
+    constraints: ConstraintsConfig = Field(default_factory=ConstraintsConfig)
+
+    @model_validator(mode="after")
+    def _check_variables(self) -> OptimizeConfig:
+        if not self.variables:
+            raise ValueError("variables: give at least one design variable")
+        return self
+
+
 class LaunchConfig(BaseModel):
     """A whole launcher: every table of the config file."""
 
@@ -241,6 +302,7 @@ class LaunchConfig(BaseModel):
     environment: EnvironmentConfig = Field(default_factory=EnvironmentConfig)
     leakage: LeakageConfig = Field(default_factory=LeakageConfig)
     solver: SolverConfig = Field(default_factory=SolverConfig)
+    optimize: OptimizeConfig = Field(default_factory=OptimizeConfig)
 
     @model_validator(mode="after")
     def _check_consistency(self) -> LaunchConfig:
@@ -276,6 +338,21 @@ class LaunchConfig(BaseModel):
 
         header = "# Fully resolved pneulaunch config; every number is in SI units.\n"
         return header + tomli_w.dumps(self.to_dict())
+
+
+def unit_of(key: str) -> str:
+    """The SI unit of a numeric config key such as ``"cylinder.pressure"`` ("Pa"); "-" if none."""
+    table, _, name = key.partition(".")
+    section = LaunchConfig.model_fields.get(table)
+    model = getattr(section, "annotation", None)
+    field = getattr(model, "model_fields", {}).get(name)
+    if field is None:
+        raise ConfigError(f"{key}: not a config key")
+    for item in field.metadata:
+        unit = getattr(getattr(item, "func", None), "si_unit", None)
+        if unit is not None:
+            return unit or "-"
+    return "-"
 
 
 def _drop_none(data: Any) -> Any:

@@ -70,6 +70,8 @@ class LaunchParameters(NamedTuple):
     R: float  # [J/(kg K)]
     cv: float  # [J/(kg K)]
     cp: float  # [J/(kg K)]
+    critical_ratio: float  # [-], eq. (9) for kappa
+    choked_factor: float  # [s sqrt(K)/m], valve.choked_flow_function(kappa, R)
     cylinder_volume: float  # [m^3]
     cylinder_pressure: float  # [Pa], initial
     initial_temperature: float  # [K]
@@ -114,6 +116,8 @@ class LaunchParameters(NamedTuple):
             R=species.R,
             cv=species.cv,
             cp=species.cp,
+            critical_ratio=gas.critical_pressure_ratio(species.kappa),
+            choked_factor=valve.choked_flow_function(species.kappa, species.R),
             cylinder_volume=config.cylinder.volume,
             cylinder_pressure=config.cylinder.pressure,
             initial_temperature=config.cylinder.temperature,
@@ -170,9 +174,9 @@ def parameters_from_row(
 ) -> LaunchParameters:
     """Inverse of :func:`parameters_to_row`; compiled by the batch solver, hence spelled out."""
     return LaunchParameters(
-        row[0], row[1], row[2], row[3], row[4], row[5], row[6], row[7], row[8], int(row[9]),
-        row[10], row[11], row[12], row[13], row[14], row[15], row[16], row[17], row[18],
-        row[19], row[20], row[21], row[22], row[23], table_time, table_fraction,
+        row[0], row[1], row[2], row[3], row[4], row[5], row[6], row[7], row[8], row[9], row[10],
+        int(row[11]), row[12], row[13], row[14], row[15], row[16], row[17], row[18], row[19],
+        row[20], row[21], row[22], row[23], row[24], row[25], table_time, table_fraction,
     )  # fmt: skip
 
 
@@ -228,9 +232,11 @@ def evaluate_into(
         t, p.opening_law, p.opening_time, p.closing_time, p.table_time, p.table_fraction
     )
     area = p.valve_area * fraction
-    mdot = valve.valve_mass_flow(area, p.discharge_coefficient, p_b, t_b, p_e, t_e, p.kappa, p.R)
+    mdot = valve.valve_mass_flow(
+        area, p.discharge_coefficient, p_b, t_b, p_e, t_e, p.kappa, p.R, p.critical_ratio, p.choked_factor
+    )
     lo, hi = (p_e, p_b) if p_b >= p_e else (p_b, p_e)
-    choked = area > 0.0 and lo <= hi * gas.critical_pressure_ratio(p.kappa)
+    choked = area > 0.0 and lo <= hi * p.critical_ratio
     upstream_temperature = t_b if mdot >= 0.0 else t_e
 
     q_gap = tube.gap_volume_flow(

@@ -7,6 +7,8 @@ from typing import TYPE_CHECKING
 if TYPE_CHECKING:
     from matplotlib.figure import Figure
 
+    from pneulaunch.optimize import OptimizationResult
+    from pneulaunch.optimize.pareto import ParetoResult
     from pneulaunch.result import Result
 
 
@@ -49,4 +51,80 @@ def plot_launch(result: Result) -> Figure:
         s = result.summary
         title += f" at {s['exit_time_s']:.3f} s, {s['exit_velocity_m_s']:.2f} m/s"
     fig.suptitle(title)
+    return fig
+
+
+def plot_convergence(result: OptimizationResult) -> Figure:
+    """Best and mean objective per generation of an optimization run (and the feasible share)."""
+    import numpy as np
+
+    fig, axes = _figure(2, 1, (8, 6))
+    h = result.history
+    gen = np.asarray(h["generation"])
+    label = result.problem.objective_label
+    axes[0].plot(gen, h["best_objective"], label="best", color="C0")
+    if "mean_objective" in h:
+        axes[0].plot(gen, h["mean_objective"], label="swarm mean (feasible)", color="C1", alpha=0.7)
+    axes[0].set_ylabel(f"objective {label.split(' [')[0]}\n[{label.rsplit('[', 1)[-1]}")
+    axes[0].legend()
+    axes[0].grid(alpha=0.3)
+    if "feasible_fraction" in h:
+        axes[1].plot(gen, h["feasible_fraction"], color="C2")
+        axes[1].set_ylabel("feasible fraction [-]")
+    else:
+        axes[1].plot(gen, h["best_violation"], color="C3")
+        axes[1].set_ylabel("best violation [-]")
+    axes[1].grid(alpha=0.3)
+    axes[1].set_xlabel("generation [-]")
+    fig.suptitle(f"{result.algorithm.upper()} convergence, {result.evaluations} evaluations")
+    return fig
+
+
+def plot_comparison(results: list[Result], labels: list[str]) -> Figure:
+    """Cylinder pressure, tube pressure and velocity of several launches overlaid (paper Fig. 8)."""
+    fig, axes = _figure(1, 3, (14, 4.2))
+    panels = [
+        ("cylinder_pressure", 1e-6, "cylinder pressure [MPa]"),
+        ("tube_pressure", 1e-6, "tube pressure [MPa]"),
+        ("velocity", 1.0, "robot velocity [m/s]"),
+    ]
+    for index, (result, label) in enumerate(zip(results, labels, strict=True)):
+        h = result.histories
+        for ax, (name, scale, _) in zip(axes, panels, strict=True):
+            ax.plot(h["time"], h[name] * scale, color=f"C{index}", label=label)
+    for ax, (_, _, ylabel) in zip(axes, panels, strict=True):
+        ax.set_ylabel(ylabel)
+        ax.set_xlabel("time [s]")
+        ax.grid(alpha=0.3)
+    axes[0].legend()
+    return fig
+
+
+def plot_pareto(result: ParetoResult) -> Figure:
+    """The front: exit velocity against peak acceleration, coloured by gas used; the reference
+    design (the paper's optimum) marked."""
+    import matplotlib.pyplot as plt
+
+    fig, axes = _figure(1, 2, (13, 5))
+    o = result.objectives
+    scatter = axes[0].scatter(
+        o["exit_velocity_m_s"], o["peak_acceleration_m_s2"], c=o["gas_used_kg"] * 1e3, s=18
+    )
+    fig.colorbar(scatter, ax=axes[0], label="gas used [g]")
+    axes[0].set_xlabel("exit velocity [m/s]")
+    axes[0].set_ylabel("peak acceleration [m/s^2]")
+    axes[1].scatter(o["exit_velocity_m_s"], o["gas_used_kg"] * 1e3, c=o["peak_acceleration_m_s2"], s=18)
+    axes[1].set_xlabel("exit velocity [m/s]")
+    axes[1].set_ylabel("gas used [g]")
+    if result.reference is not None:
+        r = result.reference
+        for ax, y in ((axes[0], r["peak_acceleration_m_s2"]), (axes[1], r["gas_used_kg"] * 1e3)):
+            ax.plot(
+                r["exit_velocity_m_s"], y, marker="*", ms=16, color="C3", ls="none", label="paper's optimum"
+            )
+            ax.legend()
+    for ax in axes:
+        ax.grid(alpha=0.3)
+    fig.suptitle(f"NSGA-II front: {len(o['exit_velocity_m_s'])} designs, {result.evaluations} evaluations")
+    del plt
     return fig

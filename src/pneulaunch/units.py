@@ -22,6 +22,7 @@ SI_UNITS: dict[str, str] = {
     "N": "force",
     "kg/m^3": "density",
     "m/s^2": "acceleration",
+    "m/s": "velocity",
     "": "dimensionless",
 }
 
@@ -97,6 +98,7 @@ _FAST_UNITS: dict[str, tuple[str, float, float]] = {
     "degC": ("K", 1.0, 273.15),
     "kg/m^3": ("kg/m^3", 1.0, 0.0),
     "m/s^2": ("m/s^2", 1.0, 0.0),
+    "m/s": ("m/s", 1.0, 0.0),
 }
 
 

@@ -13,6 +13,13 @@ from pneulaunch.physics import gas, valve
 AIR = gas.GASES["air"]
 
 
+def orifice(area, phi, p_up, t_up, p_down, kappa, R):
+    """orifice_mass_flow with the gas constants computed from kappa and R."""
+    beta = gas.critical_pressure_ratio(kappa)
+    c_star = valve.choked_flow_function(kappa, R)
+    return valve.orifice_mass_flow(area, phi, p_up, t_up, p_down, kappa, R, beta, c_star)
+
+
 def test_choked_flow_function_air_is_0_040415():
     assert valve.choked_flow_function(AIR.kappa, AIR.R) == pytest.approx(0.040415, abs=2e-6)
 
@@ -20,27 +27,25 @@ def test_choked_flow_function_air_is_0_040415():
 def test_choked_mass_flow_textbook():
     phi, area, p, t = 0.62, 9.683e-5, 2e6, 293.15
     expected = 0.040415 * phi * area * p / math.sqrt(t)
-    assert valve.orifice_mass_flow(area, phi, p, t, 0.3e6, AIR.kappa, AIR.R) == pytest.approx(
-        expected, rel=1e-4
-    )
+    assert orifice(area, phi, p, t, 0.3e6, AIR.kappa, AIR.R) == pytest.approx(expected, rel=1e-4)
 
 
 def test_choked_flow_independent_of_downstream_pressure():
-    flows = [valve.orifice_mass_flow(1e-4, 0.6, 1e6, 300, pd, 1.4, AIR.R) for pd in (1e5, 3e5, 5e5)]
+    flows = [orifice(1e-4, 0.6, 1e6, 300, pd, 1.4, AIR.R) for pd in (1e5, 3e5, 5e5)]
     assert flows[0] == pytest.approx(flows[1]) == pytest.approx(flows[2])
 
 
 @given(kappa=st.floats(1.05, 1.7), scale=st.floats(1e4, 1e7))
 def test_branches_meet_at_critical_ratio(kappa, scale):
     beta = gas.critical_pressure_ratio(kappa)
-    below = valve.orifice_mass_flow(1e-4, 0.6, scale, 300.0, scale * beta * (1 - 1e-9), kappa, 287.0)
-    above = valve.orifice_mass_flow(1e-4, 0.6, scale, 300.0, scale * beta * (1 + 1e-9), kappa, 287.0)
+    below = orifice(1e-4, 0.6, scale, 300.0, scale * beta * (1 - 1e-9), kappa, 287.0)
+    above = orifice(1e-4, 0.6, scale, 300.0, scale * beta * (1 + 1e-9), kappa, 287.0)
     assert above == pytest.approx(below, rel=1e-6)
 
 
 def test_subsonic_flow_falls_to_zero_at_equal_pressure():
     ratios = np.linspace(0.53, 1.0, 50)
-    flows = [valve.orifice_mass_flow(1e-4, 0.6, 1e6, 300.0, 1e6 * r, 1.4, AIR.R) for r in ratios]
+    flows = [orifice(1e-4, 0.6, 1e6, 300.0, 1e6 * r, 1.4, AIR.R) for r in ratios]
     assert all(a >= b for a, b in itertools.pairwise(flows))
     assert flows[-1] == 0.0
 
@@ -50,12 +55,13 @@ def test_subsonic_value_from_saint_venant_wantzel():
     r, k = 0.8, 1.4
     psi = math.sqrt(2 * k / (k - 1) * (r ** (2 / k) - r ** ((k + 1) / k)))
     expected = 0.6 * 1e-4 * 1e6 * psi / math.sqrt(AIR.R * 300.0)
-    assert valve.orifice_mass_flow(1e-4, 0.6, 1e6, 300.0, 8e5, k, AIR.R) == pytest.approx(expected)
+    assert orifice(1e-4, 0.6, 1e6, 300.0, 8e5, k, AIR.R) == pytest.approx(expected)
 
 
 def test_reverse_flow_uses_tube_as_upstream():
-    forward = valve.valve_mass_flow(1e-4, 0.6, 5e5, 300.0, 2e5, 350.0, 1.4, AIR.R)
-    reverse = valve.valve_mass_flow(1e-4, 0.6, 2e5, 350.0, 5e5, 300.0, 1.4, AIR.R)
+    constants = (gas.critical_pressure_ratio(1.4), valve.choked_flow_function(1.4, AIR.R))
+    forward = valve.valve_mass_flow(1e-4, 0.6, 5e5, 300.0, 2e5, 350.0, 1.4, AIR.R, *constants)
+    reverse = valve.valve_mass_flow(1e-4, 0.6, 2e5, 350.0, 5e5, 300.0, 1.4, AIR.R, *constants)
     assert forward > 0
     assert reverse == pytest.approx(-forward)
 

@@ -37,7 +37,7 @@ def gap_volume_flow(
     if flow_coefficient == 0.0:
         return 0.0
     dp = tube_pressure - ambient_pressure
-    root = dp / (dp * dp + GAP_PRESSURE_SMOOTHING**2) ** 0.25
+    root = dp / math.sqrt(math.sqrt(dp * dp + GAP_PRESSURE_SMOOTHING**2))  # (.)^(1/4), cheaper
     return flow_coefficient * gap_area * math.sqrt(2.0 / water_density) * root
 
 

@@ -13,8 +13,6 @@ import math
 
 import numpy as np
 
-from pneulaunch.physics.gas import critical_pressure_ratio
-
 # Opening-law codes; integers so that the compiled batch path can branch on them.
 INSTANT = 0
 LINEAR = 1
@@ -43,6 +41,8 @@ def orifice_mass_flow(
     downstream_pressure: float,
     kappa: float,
     R: float,  # noqa: N803
+    critical_ratio: float,
+    choked_factor: float,
 ) -> float:
     """Mass flow through an orifice from the upstream to the downstream side [kg/s].
 
@@ -54,32 +54,28 @@ def orifice_mass_flow(
       mdot = phi A P_up sqrt(kappa / (R T_up) (2/(kappa+1))^((kappa+1)/(kappa-1)))
 
     area A [m^2], discharge_coefficient phi [-], pressures [Pa], temperature [K],
-    R [J/(kg K)]. Requires P_down <= P_up (use :func:`valve_mass_flow` for either direction).
+    R [J/(kg K)]. ``critical_ratio`` = :func:`~pneulaunch.physics.gas.critical_pressure_ratio`
+    (kappa) and ``choked_factor`` = :func:`choked_flow_function` (kappa, R) are constants of the
+    gas, passed in precomputed because this function runs millions of times in an
+    optimization. Requires P_down <= P_up (use :func:`valve_mass_flow` for either direction).
     """
     if area <= 0.0 or upstream_pressure <= 0.0:
         return 0.0
     ratio = downstream_pressure / upstream_pressure
     if ratio >= 1.0:
         return 0.0
-    if ratio <= critical_pressure_ratio(kappa):
+    if ratio <= critical_ratio:
         return (
-            discharge_coefficient
-            * area
-            * upstream_pressure
-            * choked_flow_function(kappa, R)
-            / math.sqrt(upstream_temperature)
+            discharge_coefficient * area * upstream_pressure * choked_factor / math.sqrt(upstream_temperature)
         )
     if ratio > LINEAR_RATIO:
         # Near equal pressures the root has an infinite slope, which makes the equalisation of
         # cylinder and tube infinitely stiff; below 0.1 % pressure difference the flow falls
         # linearly to zero instead (laminar-like), continuous with the isentropic law.
-        return (
-            _subsonic_flow(
-                area, discharge_coefficient, upstream_pressure, upstream_temperature, LINEAR_RATIO, kappa, R
-            )
-            * (1.0 - ratio)
-            / (1.0 - LINEAR_RATIO)
+        at_linear = _subsonic_flow(
+            area, discharge_coefficient, upstream_pressure, upstream_temperature, LINEAR_RATIO, kappa, R
         )
+        return at_linear * (1.0 - ratio) / (1.0 - LINEAR_RATIO)
     return _subsonic_flow(
         area, discharge_coefficient, upstream_pressure, upstream_temperature, ratio, kappa, R
     )
@@ -113,11 +109,14 @@ def valve_mass_flow(
     tube_temperature: float,
     kappa: float,
     R: float,  # noqa: N803
+    critical_ratio: float,
+    choked_factor: float,
 ) -> float:
     """Signed mass flow through the launch valve, positive from cylinder to tube [kg/s].
 
     Forward flow takes the cylinder as the upstream side; if the tube pressure ever exceeds
-    the cylinder's, gas flows back with the tube as the upstream side (the same law).
+    the cylinder's, gas flows back with the tube as the upstream side (the same law,
+    :func:`orifice_mass_flow`, whose arguments these are).
     """
     if cylinder_pressure >= tube_pressure:
         return orifice_mass_flow(
@@ -128,9 +127,19 @@ def valve_mass_flow(
             tube_pressure,
             kappa,
             R,
+            critical_ratio,
+            choked_factor,
         )
     return -orifice_mass_flow(
-        area, discharge_coefficient, tube_pressure, tube_temperature, cylinder_pressure, kappa, R
+        area,
+        discharge_coefficient,
+        tube_pressure,
+        tube_temperature,
+        cylinder_pressure,
+        kappa,
+        R,
+        critical_ratio,
+        choked_factor,
     )
 
 

@@ -62,6 +62,7 @@ class BatchResult:
     peak_acceleration_m_s2: np.ndarray
     peak_tube_pressure_pa: np.ndarray
     cylinder_pressure_at_exit_pa: np.ndarray
+    final_cylinder_pressure_pa: np.ndarray
     gas_used_kg: np.ndarray
     start_time_s: np.ndarray
     final_time_s: np.ndarray
@@ -94,6 +95,7 @@ SUMMARY_COLUMNS = (
     "peak_acceleration_m_s2",
     "peak_tube_pressure_pa",
     "cylinder_pressure_at_exit_pa",
+    "final_cylinder_pressure_pa",
     "gas_used_kg",
     "start_time_s",
     "final_time_s",
@@ -126,12 +128,17 @@ def _check_direct_column(base: dict[str, Any], key: str, values: np.ndarray) -> 
 
 
 def parameter_rows(
-    config: LaunchConfig, designs: Mapping[str, Sequence[float] | np.ndarray]
+    config: LaunchConfig,
+    designs: Mapping[str, Sequence[float] | np.ndarray],
+    *,
+    check_ranges: bool = True,
 ) -> tuple[np.ndarray, np.ndarray, LaunchParameters, dict[int, str]]:
     """Model parameter rows for each design on top of ``config``.
 
     Returns (rows, valid mask, base parameters, errors of invalid designs by index).
-    Raises :class:`ConfigError` for an unknown key or a direct column out of its allowed range.
+    Raises :class:`ConfigError` for an unknown key or a direct column out of its allowed range;
+    ``check_ranges=False`` skips that check (for a caller, such as an optimizer, that keeps
+    every value inside bounds it has validated).
     """
     base = LaunchParameters.from_config(config)
     columns = {key: np.atleast_1d(np.asarray(values, dtype=float)) for key, values in designs.items()}
@@ -142,15 +149,14 @@ def parameter_rows(
     rows = np.tile(parameters_to_row(base), (n, 1))
     valid = np.ones(n, dtype=bool)
     errors: dict[int, str] = {}
-    base_data = config.to_dict()
     fields = list(LaunchParameters._fields)
-    indirect = []
+    indirect = [k for k in columns if k not in DIRECT_KEYS or _table_closing(config, k)]
+    base_data = config.to_dict() if indirect or check_ranges else {}
     for key, values in columns.items():
-        if key in DIRECT_KEYS and not (key == "valve.closing_time" and config.valve.opening_law == "table"):
-            _check_direct_column(base_data, key, values)
+        if key not in indirect:
+            if check_ranges:
+                _check_direct_column(base_data, key, values)
             rows[:, fields.index(DIRECT_KEYS[key])] = values
-        else:
-            indirect.append(key)
     if indirect:
         _check_keys_exist(base_data, indirect)
         for i in range(n):
@@ -164,6 +170,11 @@ def parameter_rows(
                 continue
             rows[i] = parameters_to_row(LaunchParameters.from_config(design))
     return rows, valid, base, errors
+
+
+def _table_closing(config: LaunchConfig, key: str) -> bool:
+    """closing_time with a table law is a validation error, so it takes the validated path."""
+    return key == "valve.closing_time" and config.valve.opening_law == "table"
 
 
 def _check_keys_exist(data: dict[str, Any], keys: list[str]) -> None:
@@ -185,6 +196,7 @@ def simulate_batch(
     rtol: float = DEFAULT_RTOL,
     atol: float = DEFAULT_ATOL,
     max_time: float | None = None,
+    check_ranges: bool = True,
 ) -> BatchResult:
     """Evaluate many designs at once with the compiled solver.
 
@@ -194,7 +206,7 @@ def simulate_batch(
     defaults to the config's ``solver.max_time``.
     """
     designs = designs or {}
-    rows, valid, base, errors = parameter_rows(config, designs)
+    rows, valid, base, errors = parameter_rows(config, designs, check_ranges=check_ranges)
     horizon = config.solver.max_time if max_time is None else max_time
     summary = np.full((len(rows), 11), np.nan)
     if valid.any():
@@ -214,6 +226,7 @@ def simulate_batch(
         peak_acceleration_m_s2=summary[:, 3],
         peak_tube_pressure_pa=summary[:, 4],
         cylinder_pressure_at_exit_pa=np.where(codes == 0, summary[:, 5], np.nan),
+        final_cylinder_pressure_pa=summary[:, 5],
         gas_used_kg=summary[:, 6],
         start_time_s=summary[:, 7],
         final_time_s=summary[:, 8],

@@ -1,0 +1,179 @@
+"""Multi-objective fronts with pymoo's NSGA-II: exit velocity against peak acceleration and gas.
+
+The three objectives are: maximize the exit velocity, minimize the peak acceleration and
+minimize the gas drawn from the cylinder, over the design variables of ``[optimize]`` and
+subject to its constraints (and to exiting the tube). pymoo handles constraints by
+constrained domination, the multi-objective form of the feasibility rules.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from pneulaunch.optimize.problem import DesignProblem
+
+OBJECTIVES = (
+    ("exit_velocity_m_s", "exit velocity [m/s]", -1.0),  # maximised: pymoo minimises -v
+    ("peak_acceleration_m_s2", "peak acceleration [m/s^2]", 1.0),
+    ("gas_used_kg", "gas used [kg]", 1.0),
+)
+INFEASIBLE_OBJECTIVE = 1e9  # objectives of designs that do not exit (dominated anyway)
+
+
+@dataclass
+class ParetoResult:
+    """The non-dominated feasible designs, sorted by exit velocity."""
+
+    problem: DesignProblem
+    designs: np.ndarray  # (n, variables), SI
+    objectives: dict[str, np.ndarray]  # by OBJECTIVES key, natural signs
+    reference: dict[str, float] | None  # the objectives of the reference design (the paper's)
+    reference_design: dict[str, float] | None
+    evaluations: int
+    generations: int
+    wall_time_s: float
+    seed: int
+
+    def to_dataframe(self) -> Any:
+        """One row per front member: the design variables then the objectives (SI units)."""
+        import pandas as pd
+
+        columns = {name: self.designs[:, j] for j, name in enumerate(self.problem.names)}
+        columns.update(self.objectives)
+        return pd.DataFrame(columns)
+
+    def to_dict(self) -> dict[str, Any]:
+        return {
+            "front": self.to_dataframe().to_dict(orient="records"),
+            "reference": self.reference,
+            "reference_design": self.reference_design,
+            "evaluations": self.evaluations,
+            "generations": self.generations,
+            "wall_time_s": self.wall_time_s,
+            "seed": self.seed,
+        }
+
+    def save(self, directory: str | Path) -> dict[str, Path]:
+        """Write the front (CSV with units), a summary (JSON) and the plot (PNG)."""
+        import json
+
+        import matplotlib.pyplot as plt
+
+        from pneulaunch.plotting import plot_pareto
+
+        out = Path(directory)
+        out.mkdir(parents=True, exist_ok=True)
+        paths = {"front": out / "pareto.csv", "summary": out / "pareto.json", "plot": out / "pareto.png"}
+        frame = self.to_dataframe()
+        units = {
+            **_variable_units(self.problem),
+            **{k: label.split(" [")[1][:-1] for k, label, _ in OBJECTIVES},
+        }
+        frame.columns = [f"{c} [{units.get(c, '-')}]" for c in frame.columns]
+        frame.to_csv(paths["front"], index=False, float_format="%.10g")
+        paths["summary"].write_text(json.dumps(self.to_dict(), indent=2, allow_nan=False) + "\n")
+        figure = plot_pareto(self)
+        figure.savefig(paths["plot"], dpi=120)
+        plt.close(figure)
+        return paths
+
+
+def _variable_units(problem: DesignProblem) -> dict[str, str]:
+    from pneulaunch.config import unit_of
+
+    return {name: unit_of(name) for name in problem.names}
+
+
+def pareto_front(
+    problem: DesignProblem,
+    *,
+    population: int = 100,
+    generations: int = 100,
+    seed: int = 0,
+    reference_design: dict[str, float] | None = None,
+    progress: Callable[[int, int], None] | None = None,
+) -> ParetoResult:
+    """Run NSGA-II and return the feasible non-dominated front.
+
+    ``reference_design`` (variables by key, SI) is evaluated and reported next to the front,
+    e.g. the paper's optimum. ``progress(generation, front size)`` is called per generation.
+    """
+    from pymoo.algorithms.moo.nsga2 import NSGA2
+    from pymoo.core.callback import Callback
+    from pymoo.core.problem import Problem
+    from pymoo.optimize import minimize
+
+    started = time.perf_counter()
+    counter = {"evaluations": 0}
+
+    class LaunchProblem(Problem):
+        def __init__(self) -> None:
+            n_constraints = 1 + sum(v is not None for v in problem.constraints.model_dump().values())
+            super().__init__(
+                n_var=problem.dimension,
+                n_obj=len(OBJECTIVES),
+                n_ieq_constr=n_constraints,
+                xl=problem.lower,
+                xu=problem.upper,
+            )
+
+        def _evaluate(self, x: np.ndarray, out: dict, *args: Any, **kwargs: Any) -> None:
+            evaluation = problem.evaluate(x)
+            counter["evaluations"] += len(x)
+            batch = evaluation.batch
+            columns = []
+            for key, _, sign in OBJECTIVES:
+                values = sign * getattr(batch, key)
+                columns.append(np.where(batch.exited, values, INFEASIBLE_OBJECTIVE))
+            out["F"] = np.column_stack(columns)
+            out["G"] = np.column_stack(list(evaluation.violations.values()))
+            # designs the config rejects violate everything
+            out["G"][batch.outcome == "invalid"] = 10.0
+
+    class Report(Callback):
+        def notify(self, algorithm: Any) -> None:
+            if progress is not None:
+                progress(algorithm.n_gen, len(algorithm.opt))
+
+    result = minimize(
+        LaunchProblem(),
+        NSGA2(pop_size=population),
+        ("n_gen", generations),
+        seed=seed,
+        callback=Report(),
+        verbose=False,
+    )
+    designs = np.empty((0, problem.dimension)) if result.X is None else np.atleast_2d(result.X)
+    # re-evaluate the front for its natural-sign objectives, keep the feasible, sort by velocity
+    evaluation = problem.evaluate(designs) if len(designs) else None
+    if evaluation is not None:
+        keep = evaluation.feasible
+        designs = designs[keep]
+        batch_values = {key: getattr(evaluation.batch, key)[keep] for key, _, _ in OBJECTIVES}
+        order = np.argsort(batch_values["exit_velocity_m_s"])
+        designs = designs[order]
+        objectives = {key: values[order] for key, values in batch_values.items()}
+    else:
+        objectives = {key: np.empty(0) for key, _, _ in OBJECTIVES}
+    reference = None
+    if reference_design is not None:
+        x = np.array([[reference_design[name] for name in problem.names]])
+        ref = problem.evaluate(x).batch
+        reference = {key: float(getattr(ref, key)[0]) for key, _, _ in OBJECTIVES}
+    return ParetoResult(
+        problem=problem,
+        designs=designs,
+        objectives=objectives,
+        reference=reference,
+        reference_design=reference_design,
+        evaluations=counter["evaluations"],
+        generations=generations,
+        wall_time_s=time.perf_counter() - started,
+        seed=seed,
+    )
