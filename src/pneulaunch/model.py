@@ -250,7 +250,7 @@ def evaluate_into(
     force = robot.pressure_force(p_e, p.ambient_pressure, p.robot_area)
     drag = robot.drag_force(p.drag_coefficient, p.medium_density, p.robot_area, speed)
     # at rest until the solver's breakaway event switches the mode
-    accel = robot.acceleration(force, drag, p.friction, mass) if moving else 0.0
+    accel = robot.acceleration(force, drag, p.friction, mass, speed) if moving else 0.0
 
     rates[M_B] = -mdot
     rates[T_B] = cylinder.temperature_rate(m_b, t_b, mdot, t_e, p.kappa)
@@ -299,6 +299,18 @@ def breakaway_margin(t: float, y: np.ndarray, p: LaunchParameters) -> float:
     """Pressure force minus static friction [N]; the robot starts moving where it turns positive."""
     drive = robot.pressure_force(tube_pressure(y, p), p.ambient_pressure, p.robot_area)
     return robot.breakaway_margin(drive, p.friction)
+
+
+def gap_band_entry_from_above(t: float, y: np.ndarray, p: LaunchParameters) -> float:
+    """GAP_EVENT_BAND minus (tube - ambient) pressure [Pa]: rises through zero as the tube
+    pressure falls into the band around ambient where the gap flow law is steep."""
+    return tube.GAP_EVENT_BAND - (tube_pressure(y, p) - p.ambient_pressure)
+
+
+def gap_band_entry_from_below(t: float, y: np.ndarray, p: LaunchParameters) -> float:
+    """(tube - ambient) pressure plus GAP_EVENT_BAND [Pa]: rises through zero as the tube
+    pressure climbs into the band around ambient."""
+    return tube_pressure(y, p) - p.ambient_pressure + tube.GAP_EVENT_BAND
 
 
 def exit_margin(t: float, y: np.ndarray, p: LaunchParameters) -> float:

@@ -43,8 +43,9 @@ def test_friction_on_net_weight_plus_seal():
 def test_breakaway_and_motion():
     assert robot.breakaway_margin(100.0, 150.0) < 0  # held
     assert robot.breakaway_margin(200.0, 150.0) == pytest.approx(50.0)  # breaks away
-    assert robot.acceleration(100.0, 20.0, 150.0, 5.0) == pytest.approx(-14.0)  # decelerates
-    assert robot.acceleration(200.0, 0.0, 150.0, 5.0) == pytest.approx(10.0)
+    assert robot.acceleration(100.0, 20.0, 150.0, 5.0, 1.0) == pytest.approx(-14.0)  # decelerates
+    assert robot.acceleration(200.0, 0.0, 150.0, 5.0, 0.0) == pytest.approx(10.0)
+    assert robot.acceleration(100.0, 0.0, 150.0, 5.0, 0.0) == 0.0  # stiction: never backwards
 
 
 def test_moving_mass_includes_water_column_ahead():

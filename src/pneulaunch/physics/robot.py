@@ -61,14 +61,19 @@ def friction_force(
     return friction_coefficient * abs(robot_mass * gravity - buoyancy) + seal_friction
 
 
-def acceleration(drive_force: float, drag: float, friction: float, mass: float) -> float:
+def acceleration(drive_force: float, drag: float, friction: float, mass: float, velocity: float) -> float:
     """Acceleration of the moving robot dv/dt [m/s^2] from eq. (18), m_d dv/dt = F_p - R_x.
 
     drive_force (P_E - P_h) S [N], drag [N] and friction [N] as magnitudes against the motion,
-    mass m_d [kg]. Negative when the robot decelerates. At rest the robot does not accelerate:
-    it waits until :func:`breakaway_margin` turns positive (the solver's ``start`` event).
+    mass m_d [kg], velocity [m/s]. Negative when the robot decelerates; but with no forward
+    velocity left, friction can hold the robot, never push it back (Coulomb stiction), so the
+    acceleration is then at least zero. At rest the robot does not accelerate at all: it waits
+    until :func:`breakaway_margin` turns positive (the solver's ``start`` event).
     """
-    return (drive_force - drag - friction) / mass
+    net = drive_force - drag - friction
+    if velocity <= 0.0 and net < 0.0:
+        return 0.0
+    return net / mass
 
 
 def breakaway_margin(drive_force: float, friction: float) -> float:

@@ -13,6 +13,10 @@ import math
 # slope at dp = 0, which would stall an implicit or adaptive integrator whenever the tube
 # pressure crosses the ambient one. 10 Pa is 1e-4 of the smallest pressures of interest.
 GAP_PRESSURE_SMOOTHING = 10.0
+# Where a fast sweep of the tube pressure through the ambient one is about to meet the smoothed
+# root (|dp| < this), the solvers end their step and restart small, so that no long step jumps
+# across the steep part of the law. Ten times the smoothing width.
+GAP_EVENT_BAND = 100.0
 
 
 def annulus_area(bore_diameter: float, robot_diameter: float) -> float:

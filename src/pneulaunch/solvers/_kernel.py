@@ -113,21 +113,31 @@ def hermite(y0, f0, y1, f1, h, s):
 
 
 def event_value(kind: int, t: float, y: np.ndarray, p: model.LaunchParameters) -> float:
-    """The event functions: 0 exit, 1 stop, 2 head at muzzle, 3 breakaway (rising through 0)."""
+    """The event functions: 0 exit, 1 stop, 2 head at muzzle, 3 breakaway (rising through 0),
+    4 and 5: tube pressure entering the band around ambient where the gap law is steep,
+    from above / from below."""
     if kind == 0:
         return model.exit_margin(t, y, p)
     if kind == 1:
         return -model.stop_margin(t, y, p)  # rising through zero as the velocity falls to it
     if kind == 2:
         return model.head_margin(t, y, p)
+    if kind == 4:
+        return model.gap_band_entry_from_above(t, y, p)
+    if kind == 5:
+        return model.gap_band_entry_from_below(t, y, p)
     return model.breakaway_margin(t, y, p)
 
 
-def locate(kind, t, y, f0, y1, f1, h, p):
-    """Fraction s of the step at which event ``kind`` crosses zero (Illinois on the interpolant)."""
-    lo, hi = 0.0, 1.0
+def locate(kind, t, y, f0, y1, f1, h, p, s_hi):
+    """Fraction s in (0, s_hi] of the step at which event ``kind`` crosses zero.
+
+    Illinois iterations on the interpolant; the event function must be <= 0 at s = 0 and > 0
+    at s_hi.
+    """
+    lo, hi = 0.0, s_hi
     g_lo = event_value(kind, t, y, p)
-    g_hi = event_value(kind, t + h, y1, p)
+    g_hi = event_value(kind, t + s_hi * h, hermite(y, f0, y1, f1, h, s_hi), p)
     side = 0
     s = 1.0
     for _ in range(100):
@@ -173,6 +183,37 @@ def refine_event(kind, t, y, h, s, K, p, moving, work, y_new, error):  # noqa: N
             used += 6
             break
     return step, used
+
+
+def velocity_dip(v0, a0, v1, a1, h):
+    """Fraction s of the step where the interpolated velocity is lowest, if it dips below zero.
+
+    The velocity's cubic Hermite interpolant (from v and dv/dt at both ends) can go negative
+    inside a step whose ends are both positive: a robot that stops for an instant. Returns the
+    fraction of its minimum when that minimum is negative, else -1.
+    """
+    b = h * a0
+    cubic = 2.0 * v0 + b - 2.0 * v1 + h * a1
+    square = -3.0 * v0 - 2.0 * b + 3.0 * v1 - h * a1
+    best_s, best_v = -1.0, 0.0
+    # roots of the derivative 3 cubic s^2 + 2 square s + b in (0, 1)
+    first, second = math.nan, math.nan
+    if cubic == 0.0:
+        if square != 0.0:
+            first = -b / (2.0 * square)
+    else:
+        disc = square * square - 3.0 * cubic * b
+        if disc < 0.0:
+            return -1.0
+        root = math.sqrt(disc)
+        first = (-square - root) / (3.0 * cubic)
+        second = (-square + root) / (3.0 * cubic)
+    for s in (first, second):
+        if 0.0 < s < 1.0:
+            v = ((cubic * s + square) * s + b) * s + v0
+            if v < best_v:
+                best_s, best_v = s, v
+    return best_s
 
 
 def error_norm(error, y, y_new, rtol, atol):
@@ -224,6 +265,7 @@ def integrate(p, rtol, atol_fraction, max_time, out):
     ap = np.full(3, q.acceleration)
     steps = 0
     k = 0
+    last_kind = -1  # the event of the last accepted step, if any
     while t < max_time and steps < MAX_STEPS:
         while k < kinks.size and kinks[k] <= t:
             k += 1
@@ -258,17 +300,38 @@ def integrate(p, rtol, atol_fraction, max_time, out):
                         continue
                     g_old = event_value(candidate, t, y, p)
                     g_new = event_value(candidate, t + step, y_new, p)
-                    # the velocity starts at zero, so a stop right after a start is g_old == 0
-                    crossed = g_old <= 0.0 < g_new if candidate == 1 else g_old < 0.0 <= g_new
+                    s_hi = 1.0
+                    if candidate == 1:
+                        # the velocity starts at zero, so a stop right after a start is g_old == 0
+                        crossed = g_old <= 0.0 < g_new
+                        if not crossed:  # or it touches zero inside the step
+                            s_hi = velocity_dip(
+                                y[model.V], K[0, model.V], y_new[model.V], K[6, model.V], step
+                            )
+                            crossed = s_hi > 0.0
+                    else:
+                        crossed = g_old < 0.0 <= g_new
                     if crossed:
-                        s = locate(candidate, t, y, K[0], y_new, K[6], step, p)
+                        s = locate(candidate, t, y, K[0], y_new, K[6], step, p, s_hi)
                         if s < s_event:
                             kind, s_event = candidate, s
-            else:
+            if p.gap_flow_coefficient > 0.0:
+                # the gap flow law has a root singularity where the tube pressure crosses the
+                # ambient one: end the step there, as the reference solver does
+                for candidate in range(4, 6):
+                    if candidate == last_kind:
+                        continue  # just fired: the state sits on it
+                    g_old = event_value(candidate, t, y, p)
+                    g_new = event_value(candidate, t + step, y_new, p)
+                    if g_old < 0.0 <= g_new:
+                        s = locate(candidate, t, y, K[0], y_new, K[6], step, p, 1.0)
+                        if s < s_event:
+                            kind, s_event = candidate, s
+            if not moving:
                 g_old = event_value(3, t, y, p)
                 g_new = event_value(3, t + step, y_new, p)
                 if g_old < 0.0 < g_new:
-                    kind, s_event = 3, locate(3, t, y, K[0], y_new, K[6], step, p)
+                    kind, s_event = 3, locate(3, t, y, K[0], y_new, K[6], step, p, 1.0)
             if kind >= 0:
                 step, used = refine_event(kind, t, y, step, s_event, K, p, moving, work, y_new, error)
                 evaluations += used
@@ -294,7 +357,10 @@ def integrate(p, rtol, atol_fraction, max_time, out):
                 outcome = EXITED
                 steps = MAX_STEPS + 1
                 break
-            if kind == 2:
+            last_kind = kind
+            if kind >= 4:
+                h = 1e-3 * h  # restart small: the gap flow law is steep just ahead
+            elif kind == 2:
                 head_out = True
             elif kind == 1:
                 y[model.V] = 0.0

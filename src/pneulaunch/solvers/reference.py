@@ -30,6 +30,8 @@ from pneulaunch.model import (
     derivative,
     evaluate,
     exit_margin,
+    gap_band_entry_from_above,
+    gap_band_entry_from_below,
     head_margin,
     initial_state,
     state_scales,
@@ -96,6 +98,7 @@ def simulate(config: LaunchConfig) -> Result:
     peak_breakaway = -math.inf
     evaluations = 0
     exit_state = None
+    just_fired = ""
 
     for _ in range(MAX_SEGMENTS):
         segment_end = next(b for b in breakpoints if b > t)
@@ -113,6 +116,16 @@ def simulate(config: LaunchConfig) -> Result:
                 handlers.append(("head_out", _terminal(head_margin, params, 1.0)))
         else:
             handlers = [("start", _terminal(breakaway_margin, params, 1.0))]
+        if params.gap_flow_coefficient > 0.0:
+            # the gap flow law is steep within a few Pa of ambient: end the segment where the
+            # tube pressure enters that band, so the next one restarts with small steps
+            for name, function in (
+                ("band_above", gap_band_entry_from_above),
+                ("band_below", gap_band_entry_from_below),
+            ):
+                if name != just_fired:  # the state sits on the event that ended the last segment
+                    handlers.append((name, _terminal(function, params, 1.0)))
+        just_fired = ""
         solution = solve_ivp(
             derivative,
             (t, segment_end),
@@ -142,6 +155,9 @@ def simulate(config: LaunchConfig) -> Result:
                 events.append(Event("exit", float(t), "robot's tail passes the muzzle"))
                 outcome, reason, exit_state = Outcome.EXITED, "robot left the tube", y
                 break
+            if name.startswith("band_"):
+                just_fired = name
+                continue  # only a segment boundary
             if name == "head_out":
                 events.append(Event("head_out", float(t), "robot's head reaches the muzzle"))
                 head_out = True
