@@ -65,7 +65,8 @@ def plot_convergence(result: OptimizationResult) -> Figure:
     axes[0].plot(gen, h["best_objective"], label="best", color="C0")
     if "mean_objective" in h:
         axes[0].plot(gen, h["mean_objective"], label="swarm mean (feasible)", color="C1", alpha=0.7)
-    axes[0].set_ylabel(f"objective {label.split(' [')[0]}\n[{label.rsplit('[', 1)[-1]}")
+    axes[0].set_ylabel(f"objective [{label.rsplit('[', 1)[-1]}")
+    axes[0].set_title(f"objective: {label.split(' [')[0]}", fontsize="medium")
     axes[0].legend()
     axes[0].grid(alpha=0.3)
     if "feasible_fraction" in h:
