@@ -14,26 +14,7 @@ import time
 import numpy as np
 
 import pneulaunch
-from pneulaunch.solvers.batch import compare_with_reference, simulate_batch, warm_up
-
-# wide bounds (SI) over the launcher and the environment, around the minirobot
-WIDE_BOUNDS = {
-    "cylinder.pressure": (0.8e6, 5e6),
-    "cylinder.volume": (5e-3, 60e-3),
-    "valve.area": (1e-5, 4e-4),
-    "valve.opening_time": (1e-3, 0.1),
-    "valve.discharge_coefficient": (0.4, 0.9),
-    "tube.dead_volume": (5e-4, 2e-2),
-    "robot.mass": (1.0, 20.0),
-    "robot.seal_friction": (0.0, 2000.0),
-    "environment.depth": (0.0, 30.0),
-    "leakage.gap_flow_coefficient": (0.0, 1.0),
-}
-
-
-def random_designs(n: int, seed: int) -> dict[str, np.ndarray]:
-    rng = np.random.default_rng(seed)
-    return {key: rng.uniform(low, high, n) for key, (low, high) in WIDE_BOUNDS.items()}
+from pneulaunch.solvers.batch import compare_with_reference, random_designs, simulate_batch, warm_up
 
 
 def compare(n: int, seed: int, law: str = "linear") -> dict[str, object]:

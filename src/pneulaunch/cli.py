@@ -77,6 +77,21 @@ def _print_summary(result: Any) -> None:
     console.print(f"events: {events}")
 
 
+def _emit(result: Any, out: Path | None, as_json: bool, show: Any) -> None:
+    """Save a result to --out (if given), then print it as one JSON object or with ``show``."""
+    if out is not None:
+        try:
+            paths = result.save(out)
+        except OSError as error:
+            _fail(f"--out {out}: cannot write ({error.strerror or error})")
+        if not as_json:
+            typer.echo(f"wrote {', '.join(str(p) for p in paths.values())}")
+    if as_json:
+        typer.echo(json.dumps(result.to_dict(), allow_nan=False))
+    else:
+        show(result)
+
+
 @app.command()
 def simulate(
     config: Annotated[
@@ -97,17 +112,7 @@ def simulate(
 
     launch = _load(config, preset, set_)
     result = run(launch)
-    if out is not None:
-        try:
-            paths = result.save(out)
-        except OSError as error:
-            _fail(f"--out {out}: cannot write ({error.strerror or error})")
-        if not as_json:
-            typer.echo(f"wrote {', '.join(str(p) for p in paths.values())}")
-    if as_json:
-        typer.echo(json.dumps(result.to_dict(), allow_nan=False))
-    else:
-        _print_summary(result)
+    _emit(result, out, as_json, _print_summary)
     if result.outcome == "failed":
         raise typer.Exit(SOLVER_FAILED)
 
@@ -182,21 +187,9 @@ def optimize(
                 resume=resume,
                 progress=report,
             )
-        except ConfigError as error:
+        except (FileNotFoundError, ValueError) as error:  # ConfigError is a ValueError
             _fail(str(error))
-        except (FileNotFoundError, ValueError) as error:
-            _fail(str(error))
-    if out is not None:
-        try:
-            paths = result.save(out)
-        except OSError as error:
-            _fail(f"--out {out}: cannot write ({error.strerror or error})")
-        if not as_json:
-            typer.echo(f"wrote {', '.join(str(p) for p in paths.values())}")
-    if as_json:
-        typer.echo(json.dumps(result.to_dict(), allow_nan=False))
-    else:
-        _print_optimum(result)
+    _emit(result, out, as_json, _print_optimum)
 
 
 # SI unit -> (display unit, factor) for design variables in tables
@@ -289,13 +282,10 @@ def pareto(
             reference_design=reference,
             progress=lambda g, size: bar.update(task, completed=g, status=f"front {size}"),
         )
-    if out is not None:
-        paths = result.save(out)
-        if not as_json:
-            typer.echo(f"wrote {', '.join(str(p) for p in paths.values())}")
-    if as_json:
-        typer.echo(json.dumps(result.to_dict(), allow_nan=False))
-        return
+    _emit(result, out, as_json, lambda r: _print_front(r, problem))
+
+
+def _print_front(result: Any, problem: Any) -> None:
     from rich.console import Console
     from rich.table import Table
 

@@ -6,21 +6,13 @@ import numpy as np
 import pytest
 
 import pneulaunch
-from pneulaunch.solvers.batch import DIRECT_KEYS, compare_with_reference, parameter_rows, simulate_batch
-
-# wide bounds (SI) over the launcher and the environment, around the minirobot
-WIDE_BOUNDS = {
-    "cylinder.pressure": (0.8e6, 5e6),
-    "cylinder.volume": (5e-3, 60e-3),
-    "valve.area": (1e-5, 4e-4),
-    "valve.opening_time": (1e-3, 0.1),
-    "valve.discharge_coefficient": (0.4, 0.9),
-    "tube.dead_volume": (5e-4, 2e-2),
-    "robot.mass": (1.0, 20.0),
-    "robot.seal_friction": (0.0, 2000.0),
-    "environment.depth": (0.0, 30.0),
-    "leakage.gap_flow_coefficient": (0.0, 1.0),
-}
+from pneulaunch.solvers.batch import (
+    DIRECT_KEYS,
+    compare_with_reference,
+    parameter_rows,
+    random_designs,
+    simulate_batch,
+)
 
 
 @pytest.fixture(scope="module")
@@ -30,8 +22,7 @@ def minirobot():
 
 @pytest.mark.parametrize(("law", "n"), [("linear", 1000), ("cosine", 200), ("instant", 200)])
 def test_batch_agrees_with_reference_over_random_designs(law, n):
-    rng = np.random.default_rng(12345)
-    designs = {key: rng.uniform(low, high, n) for key, (low, high) in WIDE_BOUNDS.items()}
+    designs = random_designs(n, seed=12345)
     base = pneulaunch.load_config(preset="minirobot", overrides=[f"valve.opening_law='{law}'"])
     figures = compare_with_reference(base, designs)
     assert figures["outcome_mismatches"] == 0, figures["mismatch_indices"]

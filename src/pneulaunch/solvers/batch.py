@@ -43,6 +43,30 @@ DIRECT_KEYS: dict[str, str] = {
 OUTCOMES = ("exited", "stalled", "failed", "invalid")
 INVALID = 3
 
+# The envelope over which the batch solver is checked against the reference (SI): wide
+# around the minirobot launcher, through every regime (stalls, stick-slip, deep launches).
+VALIDATION_BOUNDS: dict[str, tuple[float, float]] = {
+    "cylinder.pressure": (0.8e6, 5e6),
+    "cylinder.volume": (5e-3, 60e-3),
+    "valve.area": (1e-5, 4e-4),
+    "valve.opening_time": (1e-3, 0.1),
+    "valve.discharge_coefficient": (0.4, 0.9),
+    "tube.dead_volume": (5e-4, 2e-2),
+    "robot.mass": (1.0, 20.0),
+    "robot.seal_friction": (0.0, 2000.0),
+    "environment.depth": (0.0, 30.0),
+    "leakage.gap_flow_coefficient": (0.0, 1.0),
+}
+
+
+def random_designs(
+    n: int, seed: int, bounds: Mapping[str, tuple[float, float]] | None = None
+) -> dict[str, np.ndarray]:
+    """``n`` designs drawn uniformly within ``bounds`` (default :data:`VALIDATION_BOUNDS`)."""
+    rng = np.random.default_rng(seed)
+    return {key: rng.uniform(low, high, n) for key, (low, high) in (bounds or VALIDATION_BOUNDS).items()}
+
+
 DEFAULT_RTOL = 1e-7
 DEFAULT_ATOL = 1e-7
 
