@@ -216,7 +216,6 @@ def build_result(
     histories: dict[str, np.ndarray],
     events: list[Event],
     final_state: np.ndarray,
-    exit_state: np.ndarray | None,
     solver_info: dict[str, Any],
 ) -> Result:
     """Assemble a :class:`Result`: summary figures and the mass and energy balances."""
@@ -252,7 +251,6 @@ def build_result(
         "mass_balance_error": balances["mass_balance_error"],
         "energy_balance_error": balances["energy_balance_error"],
     }
-    del exit_state  # the final state is the exit state of an exited run
     return Result(
         config=config,
         outcome=outcome,

@@ -193,13 +193,12 @@ def optimize(
         if v is not None
     }
     if updates:
-        from pneulaunch.config import OptimizeConfig, parse_config
+        from pneulaunch.config import parse_config
 
         data = config.to_dict()
         data["optimize"] = {**data.get("optimize", {}), **updates}
         config = parse_config(data)
         settings = config.optimize
-        assert isinstance(settings, OptimizeConfig)
     problem = DesignProblem(config)
     started = time.perf_counter()
     if settings.algorithm == "de":

@@ -202,8 +202,7 @@ def _table_closing(config: LaunchConfig, key: str) -> bool:
 
 
 def _check_keys_exist(data: dict[str, Any], keys: list[str]) -> None:
-    from pneulaunch.config import LaunchConfig as Model
-
+    Model = LaunchConfig  # noqa: N806
     for key in keys:
         table, _, name = key.partition(".")
         section = Model.model_fields.get(table)

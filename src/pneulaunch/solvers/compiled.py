@@ -95,13 +95,3 @@ def compiled_modules() -> dict[str, types.ModuleType]:
             elif isinstance(value, types.ModuleType) and value.__name__ in twins:
                 namespace[name] = twins[value.__name__]
     return twins
-
-
-def numba_cache_enabled() -> bool:
-    """Whether compiled code is cached on disk (the cache folder is writable)."""
-    try:
-        folder = cache_folder()
-        folder.mkdir(parents=True, exist_ok=True)
-        return os.access(folder, os.W_OK)
-    except OSError:
-        return False

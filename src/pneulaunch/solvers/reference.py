@@ -97,7 +97,6 @@ def simulate(config: LaunchConfig) -> Result:
     outcome, reason = Outcome.STALLED, ""
     peak_breakaway = -math.inf
     evaluations = 0
-    exit_state = None
     just_fired = ""
 
     for _ in range(MAX_SEGMENTS):
@@ -153,7 +152,7 @@ def simulate(config: LaunchConfig) -> Result:
             t, y = t_event, y_event
             if name == "exit":
                 events.append(Event("exit", float(t), "robot's tail passes the muzzle"))
-                outcome, reason, exit_state = Outcome.EXITED, "robot left the tube", y
+                outcome, reason = Outcome.EXITED, "robot left the tube"
                 break
             if name.startswith("band_"):
                 just_fired = name
@@ -199,7 +198,6 @@ def simulate(config: LaunchConfig) -> Result:
         histories=histories,
         events=events,
         final_state=y,
-        exit_state=exit_state,
         solver_info={
             "method": settings.method,
             "rtol": settings.rtol,
