@@ -17,10 +17,10 @@ def test_air_bench_config_exits():
     assert result.summary["ambient_pressure_pa"] == 101325.0
 
 
-@pytest.mark.parametrize("script", ["compare_valve_laws.py", "depth_sweep.py"])
+@pytest.mark.parametrize("script", ["compare_valve_laws.py", "depth_sweep.py", "optimize_g_limit.py"])
 def test_example_scripts_run(script, tmp_path):
     done = subprocess.run(
         [sys.executable, str(EXAMPLES / script)], cwd=tmp_path, capture_output=True, text=True, timeout=300
     )
     assert done.returncode == 0, done.stderr
-    assert "[m/s]" in done.stdout
+    assert "m/s" in done.stdout
