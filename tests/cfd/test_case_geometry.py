@@ -1,5 +1,6 @@
 """CFD case generation, checked without OpenFOAM (issue 4, in progress): mesh geometry from the config."""
 
+import itertools
 import math
 import re
 
@@ -70,3 +71,85 @@ def test_finer_means_more_cells(config):
         return sum(int(a) * int(b) for a, b in hexes)
 
     assert cells("coarse") < cells("medium") < cells("fine")
+
+
+def test_write_case_writes_a_complete_case(config, tmp_path):
+    """Every dictionary exists and parses (foamlib), tables follow the lumped model."""
+    pytest.importorskip("foamlib")
+    from foamlib import FoamFile
+
+    from pneulaunch.cfd.case import write_case
+
+    lumped = pneulaunch.simulate(config)
+    info = write_case(config, tmp_path / "case", turbulence="realizableKE", lumped=lumped)
+    case = info.path
+    for name in (
+        "alpha.water",
+        "p_rgh",
+        "p",
+        "T",
+        "T.air",
+        "T.water",
+        "U",
+        "pointDisplacement",
+        "k",
+        "epsilon",
+        "nut",
+        "alphat",
+    ):
+        assert (case / "0" / name).exists(), name
+    for name in (
+        "controlDict",
+        "fvSchemes",
+        "fvSolution",
+        "topoSetDict",
+        "setFieldsDict",
+        "blockMeshDict",
+        "meshModifiers",
+    ):
+        assert (case / "system" / name).exists(), name
+    assert (case / "Allrun").stat().st_mode & 0o111
+    control = FoamFile(case / "system" / "controlDict")
+    assert control["application"] == "compressibleInterDyMFoam"
+    assert control["endTime"] == pytest.approx(1.15 * lumped.summary["exit_time_s"], rel=1e-4)
+    turbulence = FoamFile(case / "constant" / "turbulenceProperties")
+    assert turbulence["RAS"]["RASModel"] == "realizableKE"
+    p_rgh = FoamFile(case / "0" / "p_rgh")
+    assert p_rgh["internalField"] == pytest.approx(config.environment.muzzle_pressure)
+    assert p_rgh["boundaryField"]["outlet"]["value"] == pytest.approx(config.environment.muzzle_pressure)
+    # the breech inflow is the lumped valve flow times the wedge share
+    u = FoamFile(case / "0" / "U")
+    flow = u["boundaryField"]["breech"]["massFlowRate"]
+    table = flow[1] if isinstance(flow, tuple | list) and flow[0] == "table" else flow
+    times = [row[0] for row in table]
+    assert all(b > a for a, b in itertools.pairwise(times))  # monotonic table
+    peak = max(row[1] for row in table)
+    assert peak == pytest.approx(max(lumped["valve_mass_flow"]) * 5 / 360, rel=1e-3)
+    assert info.choked_until is None  # the minirobot's valve stays choked
+
+
+def test_coupled_motion_uses_the_wedge_mass(config, tmp_path):
+    pytest.importorskip("foamlib")
+    from foamlib import FoamFile
+
+    from pneulaunch.cfd.case import write_case
+
+    info = write_case(config, tmp_path / "coupled", motion="coupled")
+    body = FoamFile(info.path / "0" / "pointDisplacement")["boundaryField"]["body"]
+    assert body["type"] == "sixDoFRigidBodyDisplacement"
+    assert body["mass"] == pytest.approx(wedge_mass(config.robot.mass))
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "message"),
+    [
+        ({"resolution": "huge"}, "resolution"),
+        ({"turbulence": "kOmega"}, "turbulence"),
+        ({"motion": "free"}, "motion"),
+    ],
+)
+def test_bad_options(config, tmp_path, kwargs, message):
+    from pneulaunch.cfd.case import write_case
+
+    with pytest.raises(ValueError, match=message):
+        write_case(config, tmp_path / "x", **kwargs)

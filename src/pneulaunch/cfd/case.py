@@ -1,8 +1,8 @@
 """OpenFOAM case generation for the launch: a 2D axisymmetric wedge, gas-water VOF.
 
-Work in progress towards issue 4: this module writes the mesh and topology dictionaries of the
-case (blockMesh, topoSet, meshModifiers, dynamicMeshDict), following the topology recorded
-in ``shared/notes/openfoam-v1912.md`` for Debian's OpenFOAM v1912:
+Work in progress towards issue 4: :func:`write_case` writes a complete case (mesh, topology,
+fields, thermophysics, numerics, an ``Allrun`` script), following the topology recorded in
+``shared/notes/openfoam-v1912.md`` for Debian's OpenFOAM v1912:
 
 - a 5 degree wedge about the tube axis (x), y radial, z across the wedge;
 - a moving **column** (cellZone ``column``) from the axis to the middle of the annular gap over
@@ -21,8 +21,14 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 from pathlib import Path
+from typing import TYPE_CHECKING
+
+import numpy as np
 
 from pneulaunch.config import LaunchConfig
+
+if TYPE_CHECKING:
+    from pneulaunch.result import Result
 
 WEDGE_ANGLE_DEG = 5.0
 HEADER = """/*--------------------------------*- C++ -*----------------------------------*\\
@@ -234,6 +240,347 @@ def block_mesh_dict(geometry: WedgeGeometry, resolution: str = "coarse") -> str:
         + "\n".join(boundary)
         + "\n);\n\nmergePatchPairs\n(\n);\n"
     )
+
+
+PATCHES = ("breech", "body", "amiColumn", "amiOuter", "tubeWall", "muzzleWall", "outlet", "front", "back")
+WALLS = ("breech", "body", "tubeWall", "muzzleWall")
+TABLE_POINTS = 400  # rows of the time tables taken from the lumped model
+
+
+def _file(case: Path, relative: str, cls: str, body: str) -> None:
+    path = case / relative
+    path.parent.mkdir(parents=True, exist_ok=True)
+    location = str(Path(relative).parent)
+    path.write_text(
+        HEADER.format(note="launch case", cls=cls, location=location, obj=path.name) + body, "utf-8"
+    )
+
+
+def _field(case: Path, name: str, cls: str, dims: str, internal: str, bcs: dict[str, str]) -> None:
+    """Write ``0/name``: wedge and AMI patches automatically, the others from ``bcs``
+    (by patch name, or ``"wall"`` for the walls not named)."""
+    entries = []
+    for patch in PATCHES:
+        if patch in ("front", "back"):
+            bc = "type wedge;"
+        elif patch.startswith("ami"):
+            bc = f"type cyclicAMI; value {internal};"
+        else:
+            bc = bcs.get(patch) or bcs["wall"]
+        entries.append(f"    {patch}\n    {{\n        {bc}\n    }}")
+    body = (
+        f"dimensions {dims};\ninternalField {internal};\nboundaryField\n{{\n" + "\n".join(entries) + "\n}\n"
+    )
+    _file(case, f"0/{name}", cls, body)
+
+
+def _table(times: np.ndarray, values: np.ndarray, vector: bool = False) -> str:
+    """An OpenFOAM ``table`` of (time value) rows, held constant after the last one."""
+    step = max(1, len(times) // TABLE_POINTS)
+    index = list(range(0, len(times), step))
+    if index[-1] != len(times) - 1:
+        index.append(len(times) - 1)
+    pairs = [(times[i], values[i]) for i in index]
+    pairs.append((max(1e3, 10 * times[-1]), values[-1]))
+    rows = [f"({t:.8g} ({v:.10g} 0 0))" if vector else f"({t:.8g} {v:.10g})" for t, v in pairs]
+    return "table (" + " ".join(rows) + ")"
+
+
+@dataclass(frozen=True)
+class CaseInfo:
+    """What ``write_case`` wrote: the geometry, the options and the inflow's validity."""
+
+    path: Path
+    geometry: WedgeGeometry
+    resolution: str
+    turbulence: str
+    motion: str
+    end_time: float
+    choked_until: float | None  # end of the lumped model's choked valve flow [s], None if always
+
+
+def write_case(
+    config: LaunchConfig,
+    case: str | Path,
+    *,
+    resolution: str = "coarse",
+    turbulence: str = "laminar",
+    motion: str = "prescribed",
+    lumped: Result | None = None,
+) -> CaseInfo:
+    """Write a complete OpenFOAM case for ``config`` into ``case`` (run it with ``./Allrun``).
+
+    ``turbulence``: ``laminar`` or ``realizableKE`` (the paper's). ``motion``: ``prescribed``
+    (the robot follows the lumped model's displacement) or ``coupled`` (6-DOF along the axis,
+    mass scaled to the wedge). The gas enters at the breech with the lumped model's valve mass
+    flow and cylinder temperature: while the valve is choked (tube below 0.528 of the cylinder
+    pressure for air) that flow depends on the cylinder state alone, which the lumped model
+    computes exactly, so it is the same inflow the CFD would get from a coupled valve.
+    """
+    if resolution not in RESOLUTIONS:
+        raise ValueError(f"resolution: must be one of {', '.join(RESOLUTIONS)}, got {resolution!r}")
+    if turbulence not in ("laminar", "realizableKE"):
+        raise ValueError(f"turbulence: must be 'laminar' or 'realizableKE', got {turbulence!r}")
+    if motion not in ("prescribed", "coupled"):
+        raise ValueError(f"motion: must be 'prescribed' or 'coupled', got {motion!r}")
+    if config.environment.medium != "water":
+        raise ValueError("environment.medium: the CFD case is a gas-water launch; 'air' is not supported")
+    from pneulaunch.solvers.reference import simulate
+
+    case = Path(case)
+    result = lumped if lumped is not None else simulate(config)
+    geometry = write_mesh_dictionaries(config, case, resolution)
+    share = WEDGE_ANGLE_DEG / 360.0
+    p_h = config.environment.muzzle_pressure
+    t0 = config.cylinder.temperature
+    time = result["time"]
+    end_time = float(time[-1]) * 1.15 if result.exited else float(time[-1])
+    choked = result["valve_choked"].astype(bool) | (result["valve_area"] <= 0)
+    choked_until = None if choked.all() else float(time[np.argmin(choked)])
+
+    _write_fields(case, config, result, p_h, t0, share, turbulence, motion, geometry)
+    _write_constant(case, config, turbulence, motion)
+    _write_system(case, config, geometry, end_time, turbulence, resolution)
+    _write_allrun(case)
+    return CaseInfo(case, geometry, resolution, turbulence, motion, end_time, choked_until)
+
+
+def _write_fields(
+    case: Path,
+    config: LaunchConfig,
+    result: Result,
+    p_h: float,
+    t0: float,
+    share: float,
+    turbulence: str,
+    motion: str,
+    geometry: WedgeGeometry,
+) -> None:
+    time = result["time"]
+    inflow = _table(time, result["valve_mass_flow"] * share)  # the wedge's share of the flow
+    inflow_temperature = _table(time, result["cylinder_temperature"])
+    _field(case, "alpha.water", "volScalarField", "[0 0 0 0 0 0 0]", "uniform 1", {
+        "wall": "type zeroGradient;",
+        "breech": "type fixedValue; value uniform 0;",
+        "outlet": "type inletOutlet; inletValue uniform 1; value uniform 1;",
+    })  # fmt: skip
+    _field(case, "p_rgh", "volScalarField", "[1 -1 -2 0 0 0 0]", f"uniform {p_h:.10g}", {
+        "wall": f"type fixedFluxPressure; value uniform {p_h:.10g};",
+        "outlet": f"type fixedValue; value uniform {p_h:.10g};",
+    })  # fmt: skip
+    _field(case, "p", "volScalarField", "[1 -1 -2 0 0 0 0]", f"uniform {p_h:.10g}", {
+        "wall": f"type calculated; value uniform {p_h:.10g};",
+    })  # fmt: skip
+    outlet_t = f"type inletOutlet; inletValue uniform {t0}; value uniform {t0};"
+    for name in ("T", "T.air", "T.water"):
+        bcs = {"wall": "type zeroGradient;", "outlet": outlet_t}
+        if name == "T":
+            bcs["breech"] = f"type uniformFixedValue; uniformValue {inflow_temperature}; value uniform {t0};"
+        _field(case, name, "volScalarField", "[0 0 0 1 0 0 0]", f"uniform {t0}", bcs)
+    _field(case, "U", "volVectorField", "[0 1 -1 0 0 0 0]", "uniform (0 0 0)", {
+        "wall": "type noSlip;",
+        "body": "type movingWallVelocity; value uniform (0 0 0);",
+        "breech": f"type flowRateInletVelocity; massFlowRate {inflow}; rhoInlet 1; value uniform (0 0 0);",
+        "outlet": "type pressureInletOutletVelocity; value uniform (0 0 0);",
+    })  # fmt: skip
+    if motion == "prescribed":
+        body = f"type uniformFixedValue; uniformValue {_table(time, result['displacement'], vector=True)};"
+    else:
+        mass = wedge_mass(config.robot.mass)
+        centre = 0.5 * (geometry.x_tail + geometry.x_head)
+        inertia = mass * (geometry.r_robot**2) / 2.0
+        body = (
+            f"type sixDoFRigidBodyDisplacement; centreOfMass ({centre:.6g} 0 0); "
+            f"momentOfInertia ({inertia:.6g} {inertia:.6g} {inertia:.6g}); mass {mass:.8g}; "
+            "velocity (0 0 0); report on; accelerationRelaxation 1; accelerationDamping 1; "
+            f"constraints {{ axis {{ sixDoFRigidBodyMotionConstraint line; centreOfRotation ({centre:.6g} 0 0); "
+            "direction (1 0 0); } fixedOrientation { sixDoFRigidBodyMotionConstraint orientation; } } "
+            "solver { type Newmark; }"
+        )
+    _field(case, "pointDisplacement", "pointVectorField", "[0 1 0 0 0 0 0]", "uniform (0 0 0)", {
+        "wall": "type fixedValue; value uniform (0 0 0);",
+        "outlet": "type fixedValue; value uniform (0 0 0);",
+        "body": body + " value uniform (0 0 0);",
+    })  # fmt: skip
+    if turbulence == "realizableKE":
+        k0, eps0 = 1e-6, 1e-6  # quiescent start
+        wall_k = f"type kqRWallFunction; value uniform {k0};"
+        _field(case, "k", "volScalarField", "[0 2 -2 0 0 0 0]", f"uniform {k0}", {
+            "wall": wall_k, "breech": f"type fixedValue; value uniform {k0};",
+            "outlet": f"type inletOutlet; inletValue uniform {k0}; value uniform {k0};",
+        })  # fmt: skip
+        _field(case, "epsilon", "volScalarField", "[0 2 -3 0 0 0 0]", f"uniform {eps0}", {
+            "wall": f"type epsilonWallFunction; value uniform {eps0};",
+            "breech": f"type fixedValue; value uniform {eps0};",
+            "outlet": f"type inletOutlet; inletValue uniform {eps0}; value uniform {eps0};",
+        })  # fmt: skip
+        _field(case, "nut", "volScalarField", "[0 2 -1 0 0 0 0]", "uniform 0", {
+            "wall": "type nutkWallFunction; value uniform 0;", "breech": "type calculated; value uniform 0;",
+            "outlet": "type calculated; value uniform 0;",
+        })  # fmt: skip
+        _field(case, "alphat", "volScalarField", "[1 -1 -1 0 0 0 0]", "uniform 0", {
+            "wall": "type compressible::alphatWallFunction; Prt 0.85; value uniform 0;",
+            "breech": "type calculated; value uniform 0;", "outlet": "type calculated; value uniform 0;",
+        })  # fmt: skip
+
+
+def _write_constant(case: Path, config: LaunchConfig, turbulence: str, motion: str) -> None:
+    from pneulaunch.physics.gas import get_gas
+
+    species = get_gas(config.cylinder.gas)
+    _file(
+        case, "constant/g", "uniformDimensionedVectorField", "dimensions [0 1 -2 0 0 0 0];\nvalue (0 0 0);\n"
+    )
+    if turbulence == "laminar":
+        _file(case, "constant/turbulenceProperties", "dictionary", "simulationType laminar;\n")
+    else:
+        _file(case, "constant/turbulenceProperties", "dictionary",
+              "simulationType RAS;\nRAS { RASModel realizableKE; turbulence on; printCoeffs on; }\n")  # fmt: skip
+    _file(
+        case,
+        "constant/thermophysicalProperties",
+        "dictionary",
+        "phases (water air);\npMin 1000;\nsigma 0.07;\n",
+    )
+    _file(case, "constant/thermophysicalProperties.air", "dictionary",
+          "thermoType { type heRhoThermo; mixture pureMixture; transport const; thermo hConst; "
+          "equationOfState perfectGas; specie specie; energy sensibleInternalEnergy; }\n"
+          f"mixture {{ specie {{ molWeight {species.molar_mass * 1e3:.6g}; }} "
+          f"thermodynamics {{ Cp {species.cp:.6g}; Hf 0; }} transport {{ mu 1.81e-05; Pr 0.71; }} }}\n")  # fmt: skip
+    _file(case, "constant/thermophysicalProperties.water", "dictionary",
+          "thermoType { type heRhoThermo; mixture pureMixture; transport const; thermo hConst; "
+          "equationOfState rhoConst; specie specie; energy sensibleInternalEnergy; }\n"
+          f"mixture {{ specie {{ molWeight 18.0; }} equationOfState {{ rho {config.environment.medium_density:.6g}; }} "
+          "thermodynamics { Cp 4184; Hf 0; } transport { mu 1.0e-3; Pr 7.0; } }\n")  # fmt: skip
+    _file(case, "constant/dynamicMeshDict", "dictionary",
+          "dynamicFvMesh dynamicMotionSolverTopoFvMesh;\nmotionSolverLibs (fvMotionSolvers);\n"
+          "solver displacementLayeredMotion;\ndisplacementLayeredMotionCoeffs\n{\n    regions\n    {\n"
+          "        column\n        {\n            interpolationScheme oneSided;\n            boundaryField\n"
+          "            {\n                breechFaces { type uniformFollow; patch body; }\n"
+          "                farFaces { type slip; }\n            }\n        }\n    }\n}\n")  # fmt: skip
+    del motion
+
+
+def _write_system(
+    case: Path,
+    config: LaunchConfig,
+    geometry: WedgeGeometry,
+    end_time: float,
+    turbulence: str,
+    resolution: str,
+) -> None:
+    dx, _ = RESOLUTIONS[resolution]
+    layer_min, layer_max = 0.4 * dx, 1.6 * dx
+    _file(case, "system/meshModifiers", "polyTopoChanger",
+          "2\n(\n"
+          f"breechLayers {{ type layerAdditionRemoval; faceZoneName breechFaces; minLayerThickness {layer_min:.4g}; "
+          f"maxLayerThickness {layer_max:.4g}; thicknessFromVolume false; active true; }}\n"
+          f"farLayers {{ type layerAdditionRemoval; faceZoneName farFaces; minLayerThickness {layer_min:.4g}; "
+          f"maxLayerThickness {layer_max:.4g}; thicknessFromVolume false; active true; }}\n)\n")  # fmt: skip
+    _file(case, "system/topoSetDict", "dictionary",
+          "actions\n(\n"
+          "    { name columnCells; type cellSet; action new; source zoneToCell; zone column; }\n"
+          "    { name breechFaces; type faceSet; action new; source patchToFace; patch breech; }\n"
+          "    { name breechFaces; type faceSet; action subset; source cellToFace; set columnCells; option all; }\n"
+          "    { name breechFaces; type faceZoneSet; action new; source setAndNormalToFaceZone; "
+          "faceSet breechFaces; normal (1 0 0); }\n"
+          "    { name farFaces; type faceSet; action new; source patchToFace; patch outlet; }\n"
+          "    { name farFaces; type faceSet; action subset; source cellToFace; set columnCells; option all; }\n"
+          "    { name farFaces; type faceZoneSet; action new; source setAndNormalToFaceZone; "
+          "faceSet farFaces; normal (-1 0 0); }\n);\n")  # fmt: skip
+    _file(case, "system/setFieldsDict", "dictionary",
+          "defaultFieldValues ( volScalarFieldValue alpha.water 1 );\n"
+          f"regions ( boxToCell {{ box ({geometry.x_breech - 1:.6g} -1 -1) (0 {geometry.r_ami:.6g} 1); "
+          "fieldValues ( volScalarFieldValue alpha.water 0 ); } );\n")  # fmt: skip
+    _file(case, "system/controlDict", "dictionary",
+          f"application compressibleInterDyMFoam;\nstartFrom latestTime;\nstartTime 0;\nstopAt endTime;\n"
+          f"endTime {end_time:.6g};\ndeltaT 1e-5;\nwriteControl adjustable;\nwriteInterval 0.005;\n"
+          "purgeWrite 0;\nwriteFormat ascii;\nwritePrecision 10;\nwriteCompression off;\ntimeFormat general;\n"
+          "timePrecision 8;\nrunTimeModifiable true;\nadjustTimeStep yes;\nmaxCo 0.25;\nmaxAlphaCo 0.25;\n"
+          "maxDeltaT 1e-4;\nlibs (sixDoFRigidBodyMotion topoChangerFvMesh);\n"
+          "functions\n{\n    bodyForces\n    {\n        type forces;\n        libs (forces);\n"
+          "        patches (body);\n        rho rhoInf;\n        rhoInf 1;\n        CofR (0 0 0);\n"
+          "        writeControl timeStep;\n        writeInterval 1;\n    }\n}\n")  # fmt: skip
+    _file(
+        case,
+        "system/fvSchemes",
+        "dictionary",
+        FV_SCHEMES + (TURBULENCE_SCHEMES if turbulence != "laminar" else ""),
+    )
+    _file(case, "system/fvSolution", "dictionary", FV_SOLUTION)
+    _file(case, "system/decomposeParDict", "dictionary",
+          "numberOfSubdomains 2;\nmethod hierarchical;\nhierarchicalCoeffs { n (2 1 1); order xyz; }\n")  # fmt: skip
+    del config
+
+
+def _write_allrun(case: Path) -> None:
+    script = case / "Allrun"
+    script.write_text(
+        "#!/bin/sh\n"
+        "# Run this case by hand with Debian's OpenFOAM v1912 (pneulaunch cfd run does the same).\n"
+        'cd "${0%/*}" || exit 1\n'
+        "export WM_PROJECT_DIR=${WM_PROJECT_DIR:-/usr/share/openfoam}\n"
+        "blockMesh > log.blockMesh 2>&1 || exit 1\n"
+        "topoSet > log.topoSet 2>&1 || exit 1\n"
+        "cp system/meshModifiers constant/polyMesh/meshModifiers  # blockMesh does not write it\n"
+        "setFields > log.setFields 2>&1 || exit 1\n"
+        "compressibleInterDyMFoam > log.compressibleInterDyMFoam 2>&1\n",
+        encoding="utf-8",
+    )
+    script.chmod(0o755)
+
+
+FV_SCHEMES = """ddtSchemes { default Euler; }
+gradSchemes { default Gauss linear; grad(U) cellLimited Gauss linear 1; }
+divSchemes
+{
+    default none;
+    div(rhoPhi,U) Gauss linearUpwind grad(U);
+    div(phi,alpha) Gauss vanLeer;
+    div(phirb,alpha) Gauss linear;
+    div(rhoPhi,K) Gauss linear;
+    div(rhoPhi,T) Gauss linear;
+    div(phi,thermo:rho.water) Gauss linear;
+    div(phi,thermo:rho.air) Gauss linear;
+    div(((rho*nuEff)*dev2(T(grad(U))))) Gauss linear;
+    div((phi+meshPhi),p) Gauss linear;
+    div(phi,p) Gauss linear;
+    div((muEff*dev2(T(grad(U))))) Gauss linear;
+    div(rhoPhi,k) Gauss upwind;
+    div(rhoPhi,epsilon) Gauss upwind;
+}
+laplacianSchemes { default Gauss linear corrected; }
+interpolationSchemes { default linear; }
+snGradSchemes { default corrected; }
+wallDist { method meshWave; }
+"""
+TURBULENCE_SCHEMES = ""
+
+FV_SOLUTION = """solvers
+{
+    "alpha.water.*" { nAlphaCorr 1; nAlphaSubCycles 1; cAlpha 1; }
+    "rho.*|pcorr.*" { solver PCG; preconditioner DIC; tolerance 1e-8; relTol 0; }
+    p_rgh
+    {
+        solver GAMG; tolerance 1e-7; relTol 0.01; smoother DICGaussSeidel; nPreSweeps 0; nPostSweeps 2;
+        cacheAgglomeration on; agglomerator faceAreaPair; nCellsInCoarsestLevel 10; mergeLevels 1;
+    }
+    p_rghFinal { $p_rgh; tolerance 1e-7; relTol 0; }
+    "(U|k|epsilon|T)" { solver smoothSolver; smoother symGaussSeidel; tolerance 1e-8; relTol 0.1; }
+    "(U|k|epsilon|T)Final" { $U; tolerance 1e-8; relTol 0; }
+}
+PIMPLE
+{
+    momentumPredictor no;
+    nOuterCorrectors 2;
+    nCorrectors 3;
+    nNonOrthogonalCorrectors 0;
+    correctPhi yes;
+    checkMeshCourantNo no;
+    moveMeshOuterCorrectors no;
+    transonic false;
+}
+"""
 
 
 def write_mesh_dictionaries(config: LaunchConfig, case: Path, resolution: str = "coarse") -> WedgeGeometry:
