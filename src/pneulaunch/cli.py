@@ -318,6 +318,91 @@ def _print_front(result: Any, problem: Any) -> None:
         )
 
 
+cfd_app = typer.Typer(
+    help="CFD of the launch with OpenFOAM (2D axisymmetric gas-water VOF).", no_args_is_help=True
+)
+app.add_typer(cfd_app, name="cfd")
+
+
+@cfd_app.command("setup")
+def cfd_setup(
+    config: Annotated[
+        Path | None, typer.Argument(help="TOML config file (default: the minirobot preset)")
+    ] = None,
+    case: Annotated[Path, typer.Option("--case", help="folder to write the OpenFOAM case into")] = Path(
+        "case"
+    ),
+    preset: Annotated[str | None, typer.Option("--preset", "-p", help="name of a shipped preset")] = None,
+    set_: Annotated[list[str] | None, typer.Option("--set", "-s", help="override one key")] = None,
+    resolution: Annotated[str, typer.Option(help="coarse | medium | fine")] = "coarse",
+    turbulence: Annotated[str, typer.Option(help="laminar | realizableKE (the paper's)")] = "laminar",
+    motion: Annotated[
+        str, typer.Option(help="prescribed (lumped displacement) | coupled (6-DOF)")
+    ] = "prescribed",
+) -> None:
+    """Write a complete OpenFOAM case for a design (run it with `pneulaunch cfd run` or ./Allrun)."""
+    from pneulaunch.cfd.case import write_case
+
+    launch = _load(config, preset, set_)
+    try:
+        info = write_case(launch, case, resolution=resolution, turbulence=turbulence, motion=motion)
+    except ValueError as error:
+        _fail(str(error))
+    valve = "choked throughout" if info.choked_until is None else f"unchokes at {info.choked_until:.4f} s"
+    typer.echo(
+        f"wrote {info.path} ({resolution}, {turbulence}, {motion} motion, end {info.end_time:.4g} s; "
+        f"lumped valve {valve})"
+    )
+
+
+@cfd_app.command("run")
+def cfd_run(
+    case: Annotated[Path, typer.Argument(help="case folder written by `cfd setup`")],
+    np_: Annotated[int, typer.Option("--np", help="MPI processes (1: serial)", min=1)] = 1,
+    until: Annotated[float | None, typer.Option(help="stop at this simulated time [s]")] = None,
+) -> None:
+    """Mesh (first time) and run the case, resuming from its last written time."""
+    from pneulaunch.cfd.run import CFDError, end_time, run
+
+    try:
+        total = until if until is not None else end_time(case)
+    except (OSError, KeyError):
+        _fail(f"{case}: not a case folder (no system/controlDict); write one with `pneulaunch cfd setup`")
+    with _progress_bar(0, "cfd") as bar:
+        task = bar.add_task("simulated time [s]", total=total, status="")
+        try:
+            log = run(
+                case,
+                processes=np_,
+                until=until,
+                progress=lambda t, end: bar.update(task, completed=t, status=f"t = {t:.5f} s"),
+            )
+        except CFDError as error:
+            typer.echo(f"error: {error}", err=True)
+            raise typer.Exit(1) from None
+    typer.echo(f"done; log in {log}")
+
+
+@cfd_app.command("post")
+def cfd_post(
+    case: Annotated[Path, typer.Argument(help="case folder")],
+    as_json: Annotated[bool, typer.Option("--json", help="print one JSON object")] = False,
+) -> None:
+    """The robot's motion and the chamber pressure of a run, exit time and velocity."""
+    from pneulaunch.cfd.post import read_launch
+
+    try:
+        launch = read_launch(case)
+    except (OSError, KeyError) as error:
+        _fail(f"{case}: cannot read the case ({error})")
+    summary = launch.summary()
+    if as_json:
+        typer.echo(json.dumps(summary, allow_nan=False))
+        return
+    for key, value in summary.items():
+        typer.echo(f"{key:28s} {value}")
+
+
 @app.command()
 def presets() -> None:
     """List the shipped presets."""

@@ -342,6 +342,27 @@ def write_case(
     _write_constant(case, config, turbulence, motion)
     _write_system(case, config, geometry, end_time, turbulence, resolution)
     _write_allrun(case)
+    import json
+
+    (case / "pneulaunch.json").write_text(
+        json.dumps(
+            {
+                "tube_length": config.tube.length,
+                "robot_length": config.robot.length,
+                "centre_of_mass": 0.5 * (geometry.x_tail + geometry.x_head),
+                "ambient_pressure": p_h,
+                "resolution": resolution,
+                "turbulence": turbulence,
+                "motion": motion,
+                "choked_until": choked_until,
+                "lumped_exit_time_s": result.summary["exit_time_s"],
+                "lumped_exit_velocity_m_s": result.summary["exit_velocity_m_s"],
+            },
+            indent=2,
+        )
+        + "\n"
+    )
+    (case / "pneulaunch-config.toml").write_text(config.to_toml(), encoding="utf-8")
     return CaseInfo(case, geometry, resolution, turbulence, motion, end_time, choked_until)
 
 
@@ -497,10 +518,13 @@ def _write_system(
           f"endTime {end_time:.6g};\ndeltaT 1e-5;\nwriteControl adjustable;\nwriteInterval 0.005;\n"
           "purgeWrite 0;\nwriteFormat ascii;\nwritePrecision 10;\nwriteCompression off;\ntimeFormat general;\n"
           "timePrecision 8;\nrunTimeModifiable true;\nadjustTimeStep yes;\nmaxCo 0.25;\nmaxAlphaCo 0.25;\n"
-          "maxDeltaT 1e-4;\nlibs (sixDoFRigidBodyMotion topoChangerFvMesh);\n"
+          "maxDeltaT 2e-4;\nlibs (sixDoFRigidBodyMotion topoChangerFvMesh);\n"
           "functions\n{\n    bodyForces\n    {\n        type forces;\n        libs (forces);\n"
           "        patches (body);\n        rho rhoInf;\n        rhoInf 1;\n        CofR (0 0 0);\n"
-          "        writeControl timeStep;\n        writeInterval 1;\n    }\n}\n")  # fmt: skip
+          "        writeControl timeStep;\n        writeInterval 1;\n    }\n"
+          "    chamberPressure\n    {\n        type probes;\n        libs (sampling);\n"
+          "        writeControl timeStep;\n        writeInterval 1;\n        fields (p);\n"
+          f"        probeLocations (({0.5 * geometry.x_breech:.6g} {0.5 * geometry.r_robot:.6g} 0));\n    }}\n}}\n")  # fmt: skip
     _file(
         case,
         "system/fvSchemes",
