@@ -387,6 +387,9 @@ def cfd_run(
 def cfd_post(
     case: Annotated[Path, typer.Argument(help="case folder")],
     as_json: Annotated[bool, typer.Option("--json", help="print one JSON object")] = False,
+    images: Annotated[
+        str | None, typer.Option(help="comma-separated written times to draw the phase field of, e.g. 0,0.1")
+    ] = None,
 ) -> None:
     """The robot's motion and the chamber pressure of a run, exit time and velocity."""
     from pneulaunch.cfd.post import read_launch
@@ -395,6 +398,17 @@ def cfd_post(
         launch = read_launch(case)
     except (OSError, KeyError) as error:
         _fail(f"{case}: cannot read the case ({error})")
+    if images:
+        from pneulaunch.cfd.images import phase_figure
+
+        times = [t.strip() for t in images.split(",") if t.strip()]
+        missing = [t for t in times if not (case / t / "alpha.water").exists()]
+        if missing:
+            _fail(f"--images: no written time {', '.join(missing)} in {case}")
+        figure = phase_figure(case, times)
+        figure.savefig(case / "phase.png", dpi=120)
+        if not as_json:
+            typer.echo(f"wrote {case / 'phase.png'}")
     summary = launch.summary()
     if as_json:
         typer.echo(json.dumps(summary, allow_nan=False))

@@ -45,12 +45,15 @@ def test_robot_moves_forward_as_the_pressure_behind_it_says(coupled_case):
     assert launch.velocity[-1] == pytest.approx(impulse / mass, rel=0.5)
 
 
-def test_post_json(coupled_case):
-    result = runner.invoke(app, ["cfd", "post", str(coupled_case), "--json"])
+def test_post_json_and_phase_image(coupled_case):
+    result = runner.invoke(app, ["cfd", "post", str(coupled_case), "--json", "--images", "0"])
     assert result.exit_code == 0
     data = json.loads(result.stdout)
     assert set(data) >= {"simulated_time_s", "displacement_m", "velocity_m_s", "exited", "exit_time_s"}
     assert data["exited"] is False and data["exit_time_s"] is None
+    assert (coupled_case / "phase.png").read_bytes()[:4] == b"\x89PNG"
+    missing = runner.invoke(app, ["cfd", "post", str(coupled_case), "--images", "9"])
+    assert missing.exit_code == 2 and "no written time 9" in missing.output
 
 
 def test_failure_reports_the_log_tail(tmp_path):

@@ -307,10 +307,13 @@ def write_case(
     turbulence: str = "laminar",
     motion: str = "prescribed",
     lumped: Result | None = None,
+    far_lengths: float = 3.0,
+    far_radii: float = 10.0,
 ) -> CaseInfo:
     """Write a complete OpenFOAM case for ``config`` into ``case`` (run it with ``./Allrun``).
 
-    ``turbulence``: ``laminar`` or ``realizableKE`` (the paper's). ``motion``: ``prescribed``
+    ``far_lengths`` and ``far_radii`` size the water domain beyond the muzzle (tube lengths,
+    robot diameters). ``turbulence``: ``laminar`` or ``realizableKE`` (the paper's). ``motion``: ``prescribed``
     (the robot follows the lumped model's displacement) or ``coupled`` (6-DOF along the axis,
     mass scaled to the wedge). The gas enters at the breech with the lumped model's valve mass
     flow and cylinder temperature: while the valve is choked (tube below 0.528 of the cylinder
@@ -329,7 +332,7 @@ def write_case(
 
     case = Path(case)
     result = lumped if lumped is not None else simulate(config)
-    geometry = write_mesh_dictionaries(config, case, resolution)
+    geometry = write_mesh_dictionaries(config, case, resolution, far_lengths=far_lengths, far_radii=far_radii)
     share = WEDGE_ANGLE_DEG / 360.0
     p_h = config.environment.muzzle_pressure
     t0 = config.cylinder.temperature
@@ -607,9 +610,18 @@ PIMPLE
 """
 
 
-def write_mesh_dictionaries(config: LaunchConfig, case: Path, resolution: str = "coarse") -> WedgeGeometry:
-    """Write ``system/blockMeshDict`` (and the folders of a case) for ``config``."""
-    geometry = WedgeGeometry.from_config(config)
+def write_mesh_dictionaries(
+    config: LaunchConfig,
+    case: Path,
+    resolution: str = "coarse",
+    *,
+    far_lengths: float = 3.0,
+    far_radii: float = 10.0,
+) -> WedgeGeometry:
+    """Write ``system/blockMeshDict`` (and the folders of a case) for ``config``; the water
+    domain reaches ``far_lengths`` tube lengths past the muzzle and ``far_radii`` robot
+    diameters out (see :meth:`WedgeGeometry.from_config`)."""
+    geometry = WedgeGeometry.from_config(config, far_lengths=far_lengths, far_radii=far_radii)
     (case / "system").mkdir(parents=True, exist_ok=True)
     (case / "constant").mkdir(parents=True, exist_ok=True)
     (case / "system" / "blockMeshDict").write_text(block_mesh_dict(geometry, resolution), encoding="utf-8")

@@ -1,0 +1,92 @@
+"""Images of the gas-water phase field like the paper's Figure 9, from a case's written times.
+
+Cell centres are computed here from the mesh files (the mean of each cell's face centres, exact
+enough for a picture) because ``postProcess -func writeCellCentres`` is unreliable on time
+directories written after a topology change in Debian's v1912 (see the v1912 notes).
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
+
+
+def _mesh_file(case: Path, time: str, name: str) -> Path:
+    written = case / time / "polyMesh" / name
+    return written if written.exists() else case / "constant" / "polyMesh" / name
+
+
+def _latest_topology(case: Path, time: str, name: str) -> Path:
+    """Faces, owner and neighbour change only at topology changes: the latest written ones."""
+    candidates = [case / "constant" / "polyMesh" / name]
+    for folder in sorted((p for p in case.iterdir() if _is_time(p.name)), key=lambda p: float(p.name)):
+        if float(folder.name) <= float(time) and (folder / "polyMesh" / name).exists():
+            candidates.append(folder / "polyMesh" / name)
+    return candidates[-1]
+
+
+def _is_time(name: str) -> bool:
+    try:
+        float(name)
+    except ValueError:
+        return False
+    return True
+
+
+def cell_polygons(case: str | Path, time: str) -> tuple[list[np.ndarray], np.ndarray]:
+    """Each cell as its polygon in the (x, r) plane, from the wedge's front patch, and its cell.
+
+    Returns (polygons, cell index of each). Every cell of a wedge mesh has exactly one face on
+    the front patch, so this draws the mesh exactly, holes (the robot) and walls included.
+    """
+    from foamlib import FoamFile
+
+    case = Path(case)
+    points = np.asarray(FoamFile(_mesh_file(case, time, "points"))[None], dtype=float)
+    faces = FoamFile(_latest_topology(case, time, "faces"))[None]
+    owner = np.asarray(FoamFile(_latest_topology(case, time, "owner"))[None], dtype=int)
+    boundary = FoamFile(_latest_topology(case, time, "boundary"))[None]
+    entries = dict(boundary) if not isinstance(boundary, dict) else boundary
+    front = entries["front"]
+    start, count = int(front["startFace"]), int(front["nFaces"])
+    polygons = []
+    for face in faces[start : start + count]:
+        xyz = points[np.asarray(face, dtype=int)]
+        polygons.append(np.column_stack([xyz[:, 0], np.hypot(xyz[:, 1], xyz[:, 2])]))
+    return polygons, owner[start : start + count]
+
+
+def phase_figure(case: str | Path, times: list[str], x_range: tuple[float, float] = (-0.3, 1.6),
+                 r_max: float = 0.3) -> Figure:  # fmt: skip
+    """Water volume fraction at each of ``times`` (time folder names), mirrored about the axis;
+    the robot shows as the hole in the mesh."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    from foamlib import FoamFieldFile
+    from matplotlib.collections import PolyCollection
+
+    case = Path(case)
+    fig, axes = plt.subplots(len(times), 1, figsize=(10, 1.8 * len(times) + 0.6), sharex=True, squeeze=False)
+    for ax, time in zip(axes[:, 0], times, strict=True):
+        polygons, cells = cell_polygons(case, time)
+        alpha = np.asarray(FoamFieldFile(case / time / "alpha.water").internal_field, dtype=float)
+        mirrored = polygons + [p * np.array([1.0, -1.0]) for p in polygons]
+        values = np.concatenate([alpha[cells], alpha[cells]])
+        collection = PolyCollection(mirrored, array=values, cmap="Blues", clim=(0, 1), edgecolors="none")
+        ax.add_collection(collection)
+        ax.set_xlim(*x_range)
+        ax.set_ylim(-r_max, r_max)
+        ax.set_facecolor("0.6")  # the robot and the tube wall: outside the fluid
+        ax.set_aspect("equal")
+        ax.set_ylabel("r [m]")
+        ax.set_title(f"t = {float(time) * 1e3:.1f} ms", fontsize="small")
+    axes[-1, 0].set_xlabel("x [m] (robot tail at 0 at t = 0, muzzle at the tube length)")
+    fig.colorbar(collection, ax=axes[:, 0].tolist(), label="water volume fraction [-]", shrink=0.8)
+    return fig
