@@ -342,8 +342,8 @@ def write_case(
     choked_until = None if choked.all() else float(time[np.argmin(choked)])
 
     _write_fields(case, config, result, p_h, t0, share, turbulence, motion, geometry)
-    _write_constant(case, config, turbulence, motion)
-    _write_system(case, config, geometry, end_time, turbulence, resolution)
+    _write_constant(case, config, turbulence)
+    _write_system(case, geometry, end_time, resolution)
     _write_allrun(case)
     import json
 
@@ -448,7 +448,7 @@ def _write_fields(
         })  # fmt: skip
 
 
-def _write_constant(case: Path, config: LaunchConfig, turbulence: str, motion: str) -> None:
+def _write_constant(case: Path, config: LaunchConfig, turbulence: str) -> None:
     from pneulaunch.physics.gas import get_gas
 
     species = get_gas(config.cylinder.gas)
@@ -482,17 +482,9 @@ def _write_constant(case: Path, config: LaunchConfig, turbulence: str, motion: s
           "        column\n        {\n            interpolationScheme oneSided;\n            boundaryField\n"
           "            {\n                breechFaces { type uniformFollow; patch body; }\n"
           "                farFaces { type slip; }\n            }\n        }\n    }\n}\n")  # fmt: skip
-    del motion
 
 
-def _write_system(
-    case: Path,
-    config: LaunchConfig,
-    geometry: WedgeGeometry,
-    end_time: float,
-    turbulence: str,
-    resolution: str,
-) -> None:
+def _write_system(case: Path, geometry: WedgeGeometry, end_time: float, resolution: str) -> None:
     dx, _ = RESOLUTIONS[resolution]
     layer_min, layer_max = 0.4 * dx, 1.6 * dx
     _file(case, "system/meshModifiers", "polyTopoChanger",
@@ -528,16 +520,10 @@ def _write_system(
           "    chamberPressure\n    {\n        type probes;\n        libs (sampling);\n"
           "        writeControl timeStep;\n        writeInterval 1;\n        fields (p);\n"
           f"        probeLocations (({0.5 * geometry.x_breech:.6g} {0.5 * geometry.r_robot:.6g} 0));\n    }}\n}}\n")  # fmt: skip
-    _file(
-        case,
-        "system/fvSchemes",
-        "dictionary",
-        FV_SCHEMES + (TURBULENCE_SCHEMES if turbulence != "laminar" else ""),
-    )
+    _file(case, "system/fvSchemes", "dictionary", FV_SCHEMES)
     _file(case, "system/fvSolution", "dictionary", FV_SOLUTION)
     _file(case, "system/decomposeParDict", "dictionary",
           "numberOfSubdomains 2;\nmethod hierarchical;\nhierarchicalCoeffs { n (2 1 1); order xyz; }\n")  # fmt: skip
-    del config
 
 
 def _write_allrun(case: Path) -> None:
@@ -581,7 +567,6 @@ interpolationSchemes { default linear; }
 snGradSchemes { default corrected; }
 wallDist { method meshWave; }
 """
-TURBULENCE_SCHEMES = ""
 
 FV_SOLUTION = """solvers
 {
