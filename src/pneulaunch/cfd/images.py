@@ -24,13 +24,14 @@ def _mesh_file(case: Path, time: str, name: str) -> Path:
 def _latest_topology(case: Path, time: str, name: str) -> Path:
     """Faces, owner and neighbour change only at topology changes: the latest written ones."""
     candidates = [case / "constant" / "polyMesh" / name]
-    for folder in sorted((p for p in case.iterdir() if _is_time(p.name)), key=lambda p: float(p.name)):
+    for folder in sorted((p for p in case.iterdir() if is_time_folder(p.name)), key=lambda p: float(p.name)):
         if float(folder.name) <= float(time) and (folder / "polyMesh" / name).exists():
             candidates.append(folder / "polyMesh" / name)
     return candidates[-1]
 
 
-def _is_time(name: str) -> bool:
+def is_time_folder(name: str) -> bool:
+    """Whether a case sub-folder name is a written time ("0", "0.05", ...)."""
     try:
         float(name)
     except ValueError:
