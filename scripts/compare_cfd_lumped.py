@@ -18,6 +18,7 @@ import numpy as np
 import pneulaunch
 from pneulaunch.cfd.images import is_time_folder, phase_figure
 from pneulaunch.cfd.post import read_launch
+from pneulaunch.plotting import save_figure
 
 
 def main(case: str, out: str) -> None:
@@ -55,14 +56,14 @@ def main(case: str, out: str) -> None:
     ax.grid(alpha=0.3)
     ax.legend()
     ax.set_title(f"{config.name}: pressure behind the robot, robot on the lumped kinematics")
-    fig.savefig(out_path / "pressure.png", dpi=120)
+    save_figure(fig, out_path / "pressure.png")
     times = sorted(
         (p.name for p in case_path.iterdir() if is_time_folder(p.name) and float(p.name) > 0), key=float
     )
     if times:
         picks = [times[int(k)] for k in np.linspace(0, len(times) - 1, min(4, len(times)))]
-        phase_figure(case_path, picks, x_range=(-0.3, 1.6), r_max=0.2).savefig(
-            out_path / "phase.png", dpi=110
+        save_figure(
+            phase_figure(case_path, picks, x_range=(-0.3, 1.6), r_max=0.2), out_path / "phase.png", dpi=110
         )
     print(json.dumps(figures, indent=2))
 

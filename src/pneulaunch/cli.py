@@ -117,7 +117,8 @@ def simulate(
         raise typer.Exit(SOLVER_FAILED)
 
 
-def _progress_bar(total: int, label: str, disable: bool = False) -> Any:
+def _progress_bar() -> Any:
+    """A rich progress bar on stderr (stdout stays clean for --json)."""
     from rich.console import Console
     from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
 
@@ -129,7 +130,6 @@ def _progress_bar(total: int, label: str, disable: bool = False) -> Any:
         TextColumn("{task.fields[status]}"),
         console=Console(stderr=True),
         transient=True,
-        disable=disable,
     )
 
 
@@ -164,7 +164,7 @@ def optimize(
         _fail("--resume needs --out DIR (the checkpoint is DIR/checkpoint.json)")
     checkpoint = out / "checkpoint.json" if out is not None else None
     total = generations or launch.optimize.generations
-    with _progress_bar(total, "optimize") as bar:
+    with _progress_bar() as bar:
         task = bar.add_task(f"{algorithm or launch.optimize.algorithm} generations", total=total, status="")
 
         def report(generation: int, best: float | None, violation: float) -> None:
@@ -272,7 +272,7 @@ def pareto(
     reference = (
         dict(zip(paper.names, table_2, strict=True)) if set(problem.names) == set(paper.names) else None
     )
-    with _progress_bar(generations, "pareto") as bar:
+    with _progress_bar() as bar:
         task = bar.add_task("NSGA-II generations", total=generations, status="")
         result = pareto_front(
             problem,
@@ -368,7 +368,7 @@ def cfd_run(
         total = until if until is not None else end_time(case)
     except (OSError, KeyError):
         _fail(f"{case}: not a case folder (no system/controlDict); write one with `pneulaunch cfd setup`")
-    with _progress_bar(0, "cfd") as bar:
+    with _progress_bar() as bar:
         task = bar.add_task("simulated time [s]", total=total, status="")
         try:
             log = run(
@@ -405,8 +405,9 @@ def cfd_post(
         missing = [t for t in times if not (case / t / "alpha.water").exists()]
         if missing:
             _fail(f"--images: no written time {', '.join(missing)} in {case}")
-        figure = phase_figure(case, times)
-        figure.savefig(case / "phase.png", dpi=120)
+        from pneulaunch.plotting import save_figure
+
+        save_figure(phase_figure(case, times), case / "phase.png")
         if not as_json:
             typer.echo(f"wrote {case / 'phase.png'}")
     summary = launch.summary()

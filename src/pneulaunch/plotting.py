@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from pathlib import Path
 from typing import TYPE_CHECKING
 
 if TYPE_CHECKING:
@@ -19,6 +20,15 @@ def _figure(rows: int, cols: int, size: tuple[float, float]) -> tuple[Figure, ob
     import matplotlib.pyplot as plt
 
     return plt.subplots(rows, cols, figsize=size, sharex=True, constrained_layout=True)
+
+
+def save_figure(figure: Figure, path: str | Path, dpi: int = 120) -> Path:
+    """Write a figure to ``path`` (PNG by its suffix) and free its memory; returns the path."""
+    import matplotlib.pyplot as plt
+
+    figure.savefig(path, dpi=dpi)
+    plt.close(figure)
+    return Path(path)
 
 
 def plot_launch(result: Result) -> Figure:

@@ -189,11 +189,9 @@ class Result:
         self.to_dataframe(units_in_header=True).to_csv(paths["histories"], index=False, float_format="%.10g")
         paths["summary"].write_text(json.dumps(self.to_dict(), indent=2) + "\n", encoding="utf-8")
         paths["config"].write_text(self.config.to_toml(), encoding="utf-8")
-        figure = self.plot()
-        figure.savefig(paths["plot"], dpi=120)
-        import matplotlib.pyplot as plt
+        from pneulaunch.plotting import save_figure
 
-        plt.close(figure)
+        save_figure(self.plot(), paths["plot"])
         return paths
 
     def plot(self) -> Figure:

@@ -89,9 +89,7 @@ class OptimizationResult:
 
     def save(self, directory: str | Path) -> dict[str, Path]:
         """Write summary (JSON), convergence (CSV, PNG), best vs start (PNG) and the best config."""
-        import matplotlib.pyplot as plt
-
-        from pneulaunch.plotting import plot_comparison, plot_convergence
+        from pneulaunch.plotting import plot_comparison, plot_convergence, save_figure
 
         out = Path(directory)
         out.mkdir(parents=True, exist_ok=True)
@@ -116,14 +114,9 @@ class OptimizationResult:
             }
         )
         frame.to_csv(paths["convergence_csv"], index=False, float_format="%.10g")
-        figure = plot_convergence(self)
-        figure.savefig(paths["convergence_plot"], dpi=120)
-        plt.close(figure)
-        figure = plot_comparison(
-            [self.start_result, self.best_result], ["starting design", f"{self.algorithm.upper()} optimum"]
-        )
-        figure.savefig(paths["comparison_plot"], dpi=120)
-        plt.close(figure)
+        save_figure(plot_convergence(self), paths["convergence_plot"])
+        labels = ["starting design", f"{self.algorithm.upper()} optimum"]
+        save_figure(plot_comparison([self.start_result, self.best_result], labels), paths["comparison_plot"])
         paths["best_config"].write_text(self.best_result.config.to_toml(), encoding="utf-8")
         return paths
 

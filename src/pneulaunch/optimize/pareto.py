@@ -63,31 +63,22 @@ class ParetoResult:
         """Write the front (CSV with units), a summary (JSON) and the plot (PNG)."""
         import json
 
-        import matplotlib.pyplot as plt
-
-        from pneulaunch.plotting import plot_pareto
+        from pneulaunch.config import unit_of
+        from pneulaunch.plotting import plot_pareto, save_figure
 
         out = Path(directory)
         out.mkdir(parents=True, exist_ok=True)
         paths = {"front": out / "pareto.csv", "summary": out / "pareto.json", "plot": out / "pareto.png"}
         frame = self.to_dataframe()
         units = {
-            **_variable_units(self.problem),
+            **{name: unit_of(name) for name in self.problem.names},
             **{k: label.split(" [")[1][:-1] for k, label, _ in OBJECTIVES},
         }
         frame.columns = [f"{c} [{units.get(c, '-')}]" for c in frame.columns]
         frame.to_csv(paths["front"], index=False, float_format="%.10g")
         paths["summary"].write_text(json.dumps(self.to_dict(), indent=2, allow_nan=False) + "\n")
-        figure = plot_pareto(self)
-        figure.savefig(paths["plot"], dpi=120)
-        plt.close(figure)
+        save_figure(plot_pareto(self), paths["plot"])
         return paths
-
-
-def _variable_units(problem: DesignProblem) -> dict[str, str]:
-    from pneulaunch.config import unit_of
-
-    return {name: unit_of(name) for name in problem.names}
 
 
 def pareto_front(

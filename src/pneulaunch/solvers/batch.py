@@ -182,7 +182,7 @@ def parameter_rows(
                 _check_direct_column(base_data, key, values)
             rows[:, fields.index(DIRECT_KEYS[key])] = values
     if indirect:
-        _check_keys_exist(base_data, indirect)
+        _check_keys_exist(indirect)
         for i in range(n):
             overrides = [f"{key}={float(columns[key][i])!r}" for key in indirect]
             overrides += [f"{key}={float(columns[key][i])!r}" for key in columns if key not in indirect]
@@ -201,15 +201,11 @@ def _table_closing(config: LaunchConfig, key: str) -> bool:
     return key == "valve.closing_time" and config.valve.opening_law == "table"
 
 
-def _check_keys_exist(data: dict[str, Any], keys: list[str]) -> None:
-    Model = LaunchConfig  # noqa: N806
+def _check_keys_exist(keys: list[str]) -> None:
+    from pneulaunch.config import unit_of
+
     for key in keys:
-        table, _, name = key.partition(".")
-        section = Model.model_fields.get(table)
-        annotation = getattr(section, "annotation", None)
-        fields = getattr(annotation, "model_fields", {})
-        if name not in fields:
-            raise ConfigError(f"{key}: not a config key (tables: {', '.join(Model.model_fields)})")
+        unit_of(key)  # raises "KEY: not a config key"
 
 
 def simulate_batch(
