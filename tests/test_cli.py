@@ -163,3 +163,43 @@ def test_integrator_failure_exits_1(monkeypatch):
     data = json.loads(result.output)
     assert data["outcome"] == "failed"
     assert "step size too small" in data["reason"]
+
+
+def test_compare_two_saved_runs(tmp_path):
+    base, wide = tmp_path / "base", tmp_path / "wide"
+    assert runner.invoke(app, ["simulate", "--out", str(base)]).exit_code == 0
+    assert (
+        runner.invoke(app, ["simulate", "--set", "valve.area=1.2e-4 m^2", "--out", str(wide)]).exit_code == 0
+    )
+    result = runner.invoke(
+        app, ["compare", str(base), str(wide), "--label", "paper", "--label", "wider valve"]
+    )
+    assert result.exit_code == 0, result.output
+    assert "exit velocity" in result.output and "m/s" in result.output and "%" in result.output
+    out = tmp_path / "cmp"
+    result = runner.invoke(app, ["compare", str(base), str(wide), "--json", "--out", str(out)])
+    report = json.loads(result.stdout)
+    first, second = report["runs"]
+    assert first["relative_difference"]["exit_velocity_m_s"] == 0.0
+    ratio = second["exit_velocity_m_s"] / first["exit_velocity_m_s"] - 1
+    assert second["relative_difference"]["exit_velocity_m_s"] == pytest.approx(ratio)
+    assert first["history_difference"]["velocity"]["rms"] == 0.0
+    assert second["history_difference"]["velocity"]["max_abs"] > 0
+    assert (out / "compare.png").read_bytes()[:4] == b"\x89PNG"
+    assert json.loads((out / "compare.json").read_text()) == report
+
+
+@pytest.mark.parametrize(
+    ("args", "message"),
+    [
+        (["nowhere"], "neither a result folder"),
+        (["RUN", "--label", "a", "--label", "b"], "--label: give one per run"),
+    ],
+)
+def test_compare_bad_input_exit_2(tmp_path, args, message):
+    run = tmp_path / "run"
+    assert runner.invoke(app, ["simulate", "--out", str(run)]).exit_code == 0
+    args = [str(run) if a == "RUN" else (str(tmp_path / a) if a == "nowhere" else a) for a in args]
+    result = runner.invoke(app, ["compare", *args])
+    assert result.exit_code == 2 and message in result.output
+    assert "Traceback" not in result.output

@@ -17,9 +17,27 @@ def result():
 def test_histories_have_units_and_equal_lengths(result):
     lengths = {len(v) for v in result.histories.values()}
     assert len(lengths) == 1
-    assert set(result.units) == set(HISTORY_UNITS)
+    assert set(result.units) == set(HISTORY_UNITS) - {"flow_force"}  # flow_force: CFD runs only
     assert result.units["tube_pressure"] == "Pa"
     assert np.all(np.diff(result["time"]) > 0)
+
+
+def test_save_and_load_round_trip(result, tmp_path):
+    result.save(tmp_path / "run")
+    loaded = pneulaunch.Result.load(tmp_path / "run")
+    assert loaded.outcome == result.outcome and loaded.balances == result.balances
+    assert loaded.summary["exit_velocity_m_s"] == result.summary["exit_velocity_m_s"]
+    assert [e.name for e in loaded.events] == [e.name for e in result.events]
+    assert np.allclose(loaded["velocity"], result["velocity"], rtol=1e-9)
+    assert loaded.config.cylinder.pressure == result.config.cylinder.pressure
+
+
+def test_load_rejects_unknown_columns(result, tmp_path):
+    paths = result.save(tmp_path / "run")
+    text = paths["histories"].read_text().replace("velocity [m/s]", "speed [m/s]", 1)
+    paths["histories"].write_text(text)
+    with pytest.raises(ValueError, match="unknown columns speed"):
+        pneulaunch.Result.load(tmp_path / "run")
 
 
 def test_summary_keys_and_json(result):

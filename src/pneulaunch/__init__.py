@@ -34,4 +34,12 @@ def simulate(config: LaunchConfig | Any) -> Result:
     return reference_simulate(config)
 
 
-__all__ = ["ConfigError", "LaunchConfig", "__version__", "list_presets", "load_config", "simulate"]
+def __getattr__(name: str) -> Any:
+    if name == "Result":  # imported on first use, like the solvers
+        from pneulaunch.result import Result
+
+        return Result
+    raise AttributeError(f"module 'pneulaunch' has no attribute {name!r}")
+
+
+__all__ = ["ConfigError", "LaunchConfig", "Result", "__version__", "list_presets", "load_config", "simulate"]

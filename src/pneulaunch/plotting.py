@@ -91,19 +91,33 @@ def plot_convergence(result: OptimizationResult) -> Figure:
     return fig
 
 
-def plot_comparison(results: list[Result], labels: list[str]) -> Figure:
-    """Cylinder pressure, tube pressure and velocity of several launches overlaid (paper Fig. 8)."""
-    fig, axes = _figure(1, 3, (14, 4.2))
-    panels = [
-        ("cylinder_pressure", 1e-6, "cylinder pressure [MPa]"),
-        ("tube_pressure", 1e-6, "tube pressure [MPa]"),
-        ("velocity", 1.0, "robot velocity [m/s]"),
-    ]
+COMPARISON_PANELS = (
+    ("cylinder_pressure", 1e-6, "cylinder pressure [MPa]"),
+    ("tube_pressure", 1e-6, "tube pressure [MPa]"),
+    ("velocity", 1.0, "robot velocity [m/s]"),
+)
+
+
+def plot_comparison(
+    results: list[Result],
+    labels: list[str],
+    panels: tuple[tuple[str, float, str], ...] = COMPARISON_PANELS,
+) -> Figure:
+    """Histories of several launches overlaid, one panel per (name, scale, axis label);
+    by default cylinder pressure, tube pressure and velocity (paper Fig. 8). A run without a
+    history is left out of that panel."""
+    import numpy as np
+
+    rows = 1 if len(panels) <= 3 else 2
+    columns = len(panels) if rows == 1 else int(np.ceil(len(panels) / 2))
+    fig, grid = _figure(rows, columns, (4.7 * columns, 4.2 * rows))
+    axes = list(np.atleast_1d(grid).flat)
     for index, (result, label) in enumerate(zip(results, labels, strict=True)):
         h = result.histories
-        for ax, (name, scale, _) in zip(axes, panels, strict=True):
-            ax.plot(h["time"], h[name] * scale, color=f"C{index}", label=label)
-    for ax, (_, _, ylabel) in zip(axes, panels, strict=True):
+        for ax, (name, scale, _) in zip(axes, panels, strict=False):
+            if name in h:
+                ax.plot(h["time"], h[name] * scale, color=f"C{index}", label=label)
+    for ax, (_, _, ylabel) in zip(axes, panels, strict=False):
         ax.set_ylabel(ylabel)
         ax.set_xlabel("time [s]")
         ax.grid(alpha=0.3)

@@ -63,6 +63,7 @@ HISTORY_UNITS: dict[str, str] = {
     "drag_force": "N",
     "friction_force": "N",
     "acceleration": "m/s^2",
+    "flow_force": "N",  # CFD: axial pressure and viscous force of the flow on the robot
 }
 
 # The summary's keys with their units and a label, in display order.
@@ -193,6 +194,30 @@ class Result:
 
         save_figure(self.plot(), paths["plot"])
         return paths
+
+    @classmethod
+    def load(cls, directory: str | Path) -> Result:
+        """A result written by :meth:`save` (histories, summary, config), for comparisons.
+
+        Balances and solver statistics come back as saved; events with their times.
+        """
+        import pandas as pd
+
+        from pneulaunch.config import load_config
+
+        folder = Path(directory)
+        data = json.loads((folder / "summary.json").read_text(encoding="utf-8"))
+        frame = pd.read_csv(folder / "histories.csv")
+        histories = {str(c).split(" [")[0]: frame[c].to_numpy(dtype=float) for c in frame.columns}
+        unknown = sorted(set(histories) - set(HISTORY_UNITS))
+        if unknown:
+            raise ValueError(f"{folder / 'histories.csv'}: unknown columns {', '.join(unknown)}")
+        events = [Event(e["name"], e["time_s"], e["description"]) for e in data.pop("events", [])]
+        balances = data.pop("balances", {})
+        solver = data.pop("solver", {})
+        outcome = Outcome(data["outcome"])
+        config = load_config(folder / "config.toml")
+        return cls(config, outcome, data.get("reason", ""), histories, data, events, balances, solver)
 
     def plot(self) -> Figure:
         """The paper's Figure 8 and more: pressures, velocity and displacement against time."""

@@ -1,0 +1,77 @@
+"""Comparing launches: saved lumped results, CFD runs, later experiments, side by side.
+
+Every run is a :class:`~pneulaunch.result.Result`: a folder written by ``simulate --out`` (or
+:meth:`Result.save`) is loaded back, an OpenFOAM case written by ``cfd setup`` is read with
+:func:`pneulaunch.cfd.post.read_launch` and converted. The figures of merit are compared with
+the first run, and the histories on the time span they share.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from pneulaunch.result import Result
+
+COMPARED = (
+    "exit_time_s",
+    "exit_velocity_m_s",
+    "peak_acceleration_m_s2",
+    "peak_tube_pressure_pa",
+    "start_time_s",
+)
+HISTORIES = ("velocity", "displacement", "tube_pressure")
+
+
+def load_run(path: str | Path) -> Result:
+    """A result folder (``summary.json``) or a CFD case folder (``pneulaunch.json``)."""
+    folder = Path(path)
+    if (folder / "summary.json").exists():
+        return Result.load(folder)
+    if (folder / "pneulaunch.json").exists():
+        from pneulaunch.cfd.post import read_launch
+        from pneulaunch.config import load_config
+
+        return read_launch(folder).to_result(load_config(folder / "pneulaunch-config.toml"))
+    raise ValueError(f"{folder}: neither a result folder (summary.json) nor a CFD case (pneulaunch.json)")
+
+
+def compare(results: list[Result], labels: list[str]) -> dict[str, Any]:
+    """Figures of merit of each run and their differences from the first; RMS and largest
+    differences of the histories from the first's, over the time they share (SI units)."""
+    reference = results[0]
+    runs = []
+    for result, label in zip(results, labels, strict=True):
+        figures = {key: result.summary.get(key) for key in COMPARED}
+        differences: dict[str, float | None] = {}
+        for key in COMPARED:
+            a, b = reference.summary.get(key), figures[key]
+            differences[key] = None if a is None or b is None or a == 0 else (b - a) / abs(a)
+        histories: dict[str, dict[str, float]] = {}
+        for name in HISTORIES:
+            if name not in result.histories or name not in reference.histories:
+                continue
+            t_ref, t = reference["time"], result["time"]
+            lo, hi = max(t_ref[0], t[0]), min(t_ref[-1], t[-1])
+            if hi <= lo:
+                continue
+            grid = np.linspace(lo, hi, 2000)
+            delta = np.interp(grid, t, result[name]) - np.interp(grid, t_ref, reference[name])
+            if np.isfinite(delta).all():
+                histories[name] = {
+                    "rms": float(np.sqrt(np.mean(delta**2))),
+                    "max_abs": float(np.max(np.abs(delta))),
+                }
+        runs.append(
+            {
+                "label": label,
+                "solver": result.solver.get("solver", "lumped"),
+                "outcome": str(result.outcome),
+                **figures,
+                "relative_difference": differences,
+                "history_difference": histories,
+            }
+        )
+    return {"reference": labels[0], "runs": runs}
