@@ -33,6 +33,19 @@ def _fail(message: str) -> None:
     raise typer.Exit(INVALID_INPUT)
 
 
+def _length(option: str, text: str) -> float:
+    """A length option ("10 cm", "0.1 m", or a bare number in m) in metres, >= 0."""
+    from pneulaunch.units import UnitError, to_si
+
+    try:
+        value = to_si(text, "m")
+    except UnitError as error:
+        _fail(f"{option}: {error}")
+    if value < 0:
+        _fail(f"{option}: must be a distance >= 0 m, got {text!r}")
+    return value
+
+
 def _load(config: Path | None, preset: str | None, overrides: list[str] | None) -> Any:
     from pneulaunch.config import load_config
 
@@ -71,7 +84,7 @@ def _print_summary(result: Any) -> None:
     table.add_row("outcome", f"[{colour}]{result.outcome}[/{colour}]", "")
     table.add_row("reason", result.reason, "")
     for key, (label, unit) in SUMMARY_FIELDS.items():
-        table.add_row(label, *_format_value(s[key], unit))
+        table.add_row(label, *_format_value(s.get(key), unit))
     console.print(table)
     events = ", ".join(f"{e.description} at {e.time:.4f} s" for e in result.events)
     console.print(f"events: {events}")
@@ -115,6 +128,88 @@ def simulate(
     _emit(result, out, as_json, _print_summary)
     if result.outcome == "failed":
         raise typer.Exit(SOLVER_FAILED)
+
+
+@app.command("compare")
+def compare_runs(
+    runs: Annotated[
+        list[Path],
+        typer.Argument(
+            help="result folders (simulate --out) or CFD case folders; the first is the reference"
+        ),
+    ],
+    label: Annotated[
+        list[str] | None, typer.Option("--label", "-l", help="a name per run (repeatable)")
+    ] = None,
+    as_json: Annotated[bool, typer.Option("--json", help="print one JSON object instead of a table")] = False,
+    out: Annotated[
+        Path | None, typer.Option("--out", "-o", help="write compare.json and compare.png here")
+    ] = None,
+) -> None:
+    """Compare launches: exit figures against the first run, histories overlaid."""
+    from pneulaunch.compare import compare, load_run
+
+    labels = list(label or [])
+    if labels and len(labels) != len(runs):
+        _fail(f"--label: give one per run ({len(runs)}), got {len(labels)}")
+    labels = labels or [p.name for p in runs]
+    results = []
+    for path in runs:
+        try:
+            results.append(load_run(path))
+        except (OSError, ValueError, KeyError) as error:
+            _fail(f"{path}: cannot read ({error})")
+    report = compare(results, labels)
+    if out is not None:
+        from pneulaunch.plotting import plot_comparison, save_figure
+
+        try:
+            out.mkdir(parents=True, exist_ok=True)
+            (out / "compare.json").write_text(json.dumps(report, indent=2) + "\n", encoding="utf-8")
+            save_figure(plot_comparison(results, labels, panels=COMPARE_PANELS), out / "compare.png")
+        except OSError as error:
+            _fail(f"--out {out}: cannot write ({error.strerror or error})")
+    if as_json:
+        typer.echo(json.dumps(report, allow_nan=False))
+        return
+    _print_comparison(report)
+    if out is not None:
+        typer.echo(f"wrote {out / 'compare.json'}, {out / 'compare.png'}")
+
+
+COMPARE_PANELS = (
+    ("tube_pressure", 1e-6, "pressure behind the robot [MPa]"),
+    ("velocity", 1.0, "robot velocity [m/s]"),
+    ("displacement", 1.0, "robot displacement [m]"),
+    ("acceleration", 1.0, "robot acceleration [m/s^2]"),
+)
+
+
+def _print_comparison(report: dict[str, Any]) -> None:
+    from rich.console import Console
+    from rich.table import Table
+
+    from pneulaunch.compare import COMPARED
+    from pneulaunch.result import SUMMARY_FIELDS
+
+    table = Table(title=f"compared with {report['reference']}", title_justify="left")
+    table.add_column("quantity")
+    table.add_column("unit")
+    for run in report["runs"]:
+        table.add_column(run["label"], justify="right")
+    table.add_row("solver", "", *[run["solver"] for run in report["runs"]])
+    table.add_row("outcome", "", *[run["outcome"] for run in report["runs"]])
+    for key in COMPARED:
+        name, unit = SUMMARY_FIELDS[key]
+        cells = []
+        for run in report["runs"]:
+            number, _ = _format_value(run[key], unit)
+            difference = run["relative_difference"][key]
+            cells.append(
+                number if difference is None or run is report["runs"][0] else f"{number} ({difference:+.1%})"
+            )
+        table.add_row(name, "MPa" if unit == "Pa" else unit, *cells)
+    Console().print(table)
 
 
 def _progress_bar() -> Any:
@@ -339,13 +434,23 @@ def cfd_setup(
     motion: Annotated[
         str, typer.Option(help="prescribed (lumped displacement) | coupled (6-DOF)")
     ] = "prescribed",
+    past: Annotated[
+        str, typer.Option(help="the run stops when the robot's tail is this far past the muzzle")
+    ] = "10 cm",
 ) -> None:
     """Write a complete OpenFOAM case for a design (run it with `pneulaunch cfd run` or ./Allrun)."""
     from pneulaunch.cfd.case import write_case
 
     launch = _load(config, preset, set_)
     try:
-        info = write_case(launch, case, resolution=resolution, turbulence=turbulence, motion=motion)
+        info = write_case(
+            launch,
+            case,
+            resolution=resolution,
+            turbulence=turbulence,
+            motion=motion,
+            past=_length("--past", past),
+        )
     except ValueError as error:
         _fail(str(error))
     valve = "choked throughout" if info.choked_until is None else f"unchokes at {info.choked_until:.4f} s"
@@ -360,9 +465,17 @@ def cfd_run(
     case: Annotated[Path, typer.Argument(help="case folder written by `cfd setup`")],
     np_: Annotated[int, typer.Option("--np", help="MPI processes (1: serial)", min=1)] = 1,
     until: Annotated[float | None, typer.Option(help="stop at this simulated time [s]")] = None,
+    past: Annotated[
+        str | None,
+        typer.Option(
+            help="stop when the robot's tail is this far past the muzzle, e.g. '10 cm' (default: as set up)"
+        ),
+    ] = None,
 ) -> None:
     """Mesh (first time) and run the case, resuming from its last written time."""
     from pneulaunch.cfd.run import CFDError, end_time, run
+
+    past_m = _length("--past", past) if past is not None else None
 
     try:
         total = until if until is not None else end_time(case)
@@ -375,6 +488,7 @@ def cfd_run(
                 case,
                 processes=np_,
                 until=until,
+                past=past_m,
                 progress=lambda t, end: bar.update(task, completed=t, status=f"t = {t:.5f} s"),
             )
         except CFDError as error:
@@ -389,6 +503,12 @@ def cfd_post(
     as_json: Annotated[bool, typer.Option("--json", help="print one JSON object")] = False,
     images: Annotated[
         str | None, typer.Option(help="comma-separated written times to draw the phase field of, e.g. 0,0.1")
+    ] = None,
+    out: Annotated[
+        Path | None,
+        typer.Option(
+            "--out", "-o", help="write the run as a result (CSV, JSON, TOML, plot) like simulate --out"
+        ),
     ] = None,
 ) -> None:
     """The robot's motion and the chamber pressure of a run, exit time and velocity."""
@@ -410,6 +530,15 @@ def cfd_post(
         save_figure(phase_figure(case, times), case / "phase.png")
         if not as_json:
             typer.echo(f"wrote {case / 'phase.png'}")
+    if out is not None:
+        from pneulaunch.config import load_config
+
+        try:
+            paths = launch.to_result(load_config(case / "pneulaunch-config.toml")).save(out)
+        except OSError as error:
+            _fail(f"--out {out}: cannot write ({error.strerror or error})")
+        if not as_json:
+            typer.echo(f"wrote {', '.join(str(p) for p in paths.values())}")
     summary = launch.summary()
     if as_json:
         typer.echo(json.dumps(summary, allow_nan=False))

@@ -1,9 +1,10 @@
-"""CFD case generation, checked without OpenFOAM (issue 4, in progress): mesh geometry from the config."""
+"""CFD case generation, checked without OpenFOAM: mesh geometry, motion stages and tables from the config."""
 
 import itertools
 import math
 import re
 
+import numpy as np
 import pytest
 
 import pneulaunch
@@ -111,7 +112,11 @@ def test_write_case_writes_a_complete_case(config, tmp_path):
     assert (case / "Allrun").stat().st_mode & 0o111
     control = FoamFile(case / "system" / "controlDict")
     assert control["application"] == "compressibleInterDyMFoam"
-    assert control["endTime"] == pytest.approx(1.15 * lumped.summary["exit_time_s"], rel=1e-4)
+    past = config.tube.length + 0.1  # the default stop: tail 0.1 m past the muzzle
+    exit_time, exit_velocity = lumped.summary["exit_time_s"], lumped.summary["exit_velocity_m_s"]
+    assert control["endTime"] == pytest.approx(
+        exit_time + (past - config.tube.length) / exit_velocity, rel=1e-6
+    )
     turbulence = FoamFile(case / "constant" / "turbulenceProperties")
     assert turbulence["RAS"]["RASModel"] == "realizableKE"
     p_rgh = FoamFile(case / "0" / "p_rgh")
@@ -128,16 +133,68 @@ def test_write_case_writes_a_complete_case(config, tmp_path):
     assert info.choked_until is None  # the minirobot's valve stays choked
 
 
-def test_coupled_motion_uses_the_wedge_mass(config, tmp_path):
+def test_coupled_motion_holds_then_frees_the_wedge_mass_with_friction(config, tmp_path):
+    pytest.importorskip("foamlib")
+    from foamlib import FoamFile
+
+    from pneulaunch.cfd.case import FRICTION_ANCHOR, write_case
+    from pneulaunch.model import LaunchParameters
+
+    lumped = pneulaunch.simulate(config)
+    info = write_case(config, tmp_path / "coupled", motion="coupled", lumped=lumped)
+    # first stage: held (OpenFOAM's 6-DOF body has no static friction) until breakaway
+    held = FoamFile(info.path / "0" / "pointDisplacement")["boundaryField"]["body"]
+    assert held["type"] == "uniformFixedValue"
+    assert info.hold_until == pytest.approx(lumped.summary["start_time_s"])
+    control = FoamFile(info.path / "system" / "controlDict")
+    assert control["endTime"] == pytest.approx(info.hold_until)
+    written = info.hold_until / control["writeInterval"]
+    assert written == pytest.approx(round(written), abs=1e-9)  # breakaway is a written time
+    # second stage: 6-DOF with the wedge's mass and the running friction as a constant pull
+    body = FoamFile(info.path / "system" / "bodyMotion")
+    assert body["type"] == "sixDoFRigidBodyDisplacement"
+    assert body["mass"] == pytest.approx(wedge_mass(config.robot.mass))
+    spring = body["restraints"]["friction"]
+    length = spring["refAttachmentPt"][0] - spring["anchor"][0]
+    assert length == pytest.approx(FRICTION_ANCHOR)
+    friction = LaunchParameters.from_config(config).friction
+    assert spring["stiffness"] * length == pytest.approx(wedge_mass(friction), rel=1e-6)
+    # over a 1 m launch the pull changes by at most 0.01 %
+    assert 1.0 / length <= 1e-4
+    # the run stops when the tail is `past` beyond the muzzle; endTime leaves a margin
+    assert info.stop_displacement == pytest.approx(config.tube.length + 0.1)
+    assert info.end_time > lumped.summary["exit_time_s"]
+    allrun = (info.path / "Allrun").read_text()
+    assert "foamDictionary -entry boundaryField/body" in allrun and "bodyMotion" in allrun
+
+
+def test_prescribed_motion_runs_on_past_the_muzzle(config, tmp_path):
     pytest.importorskip("foamlib")
     from foamlib import FoamFile
 
     from pneulaunch.cfd.case import write_case
 
-    info = write_case(config, tmp_path / "coupled", motion="coupled")
+    lumped = pneulaunch.simulate(config)
+    info = write_case(config, tmp_path / "prescribed", lumped=lumped, past=0.2)
     body = FoamFile(info.path / "0" / "pointDisplacement")["boundaryField"]["body"]
-    assert body["type"] == "sixDoFRigidBodyDisplacement"
-    assert body["mass"] == pytest.approx(wedge_mass(config.robot.mass))
+    rows = body["uniformValue"][1]
+    t = np.array([r[0] for r in rows])
+    x = np.array([r[1][0] for r in rows])
+    # at the exit velocity until the tail is 0.2 m past the muzzle, where the run ends
+    assert info.end_time == pytest.approx(
+        lumped.summary["exit_time_s"] + 0.2 / lumped.summary["exit_velocity_m_s"], rel=1e-6
+    )
+    assert np.interp(info.end_time, t, x) == pytest.approx(config.tube.length + 0.2, rel=1e-4)
+    assert np.all(np.diff(x) >= 0)
+
+
+def test_write_interval_divides_the_run():
+    from pneulaunch.cfd.case import WRITE_INTERVAL, write_interval
+
+    for duration in (0.0041800179, 0.2, 0.31235638, 1e-4):
+        interval = write_interval(duration)
+        assert interval <= WRITE_INTERVAL * (1 + 1e-12)
+        assert duration / interval == pytest.approx(round(duration / interval), abs=1e-9)
 
 
 @pytest.mark.parametrize(
@@ -146,6 +203,7 @@ def test_coupled_motion_uses_the_wedge_mass(config, tmp_path):
         ({"resolution": "huge"}, "resolution"),
         ({"turbulence": "kOmega"}, "turbulence"),
         ({"motion": "free"}, "motion"),
+        ({"past": -0.1}, "past"),
     ],
 )
 def test_bad_options(config, tmp_path, kwargs, message):

@@ -12,48 +12,104 @@ from pneulaunch.cli import app
 
 pytestmark = pytest.mark.skipif(not openfoam_available(), reason="OpenFOAM is not installed")
 runner = CliRunner()
+UNTIL = 0.008
 
 
 @pytest.fixture(scope="module")
 def coupled_case(tmp_path_factory):
     """Coarse minirobot case, 6-DOF motion, an instant valve and a 1 L chamber so that the
-    pressure and the robot respond within the 2 ms a CI run can afford."""
+    pressure builds up, the robot breaks away and moves within the 8 ms a CI run can afford."""
     case = tmp_path_factory.mktemp("cfd") / "coupled"
     overrides = ["--set", "valve.opening_law=instant", "--set", "tube.dead_volume=1 L"]
     result = runner.invoke(app, ["cfd", "setup", "--case", str(case), "--motion", "coupled", *overrides])
     assert result.exit_code == 0, result.output
-    result = runner.invoke(app, ["cfd", "run", str(case), "--until", "0.002"])
+    result = runner.invoke(app, ["cfd", "run", str(case), "--until", str(UNTIL)])
     assert result.exit_code == 0, result.output
     return case
 
 
-def test_robot_moves_forward_as_the_pressure_behind_it_says(coupled_case):
+@pytest.fixture(scope="module")
+def launch(coupled_case):
     from pneulaunch.cfd.post import read_launch
 
-    launch = read_launch(coupled_case)
-    assert launch.time[-1] == pytest.approx(0.002, rel=0.05)
-    assert launch.displacement[-1] > 0 and launch.velocity[-1] > 0
-    # Newton: the robot and the water column ahead, pushed by the chamber over ambient
+    return read_launch(coupled_case)
+
+
+def test_robot_is_held_until_the_flow_beats_the_friction(launch):
+    friction = launch.info["friction_force"]
+    start = int(np.argmax(launch.displacement > 0)) - 1  # the last step at rest
+    assert 0 < start < len(launch.time) - 5  # it broke away, and moved for some steps
+    assert np.all(launch.displacement[:start] == 0) and np.all(launch.velocity[:start] == 0)
+    # held while the force was below the friction; freed within two steps of exceeding it
+    assert np.all(launch.force[: start - 2] < friction)
+    assert launch.force[start] > friction
+    assert np.all(np.diff(launch.displacement[start:]) > 0)  # forward, never back
+
+
+def test_robot_moves_as_the_flow_force_minus_friction_says(launch):
+    """The 6-DOF body obeys Newton with the flow's force less the friction spring's pull."""
+    friction = launch.info["friction_force"]
+    mass = pneulaunch.load_config(preset="minirobot").robot.mass
+    start = int(np.argmax(launch.displacement > 0))
+    t, v, f = launch.time[start:], launch.velocity[start:], launch.force[start:]
+    # explicit coupling: the step to t[i+1] uses the force of t[i]
+    accelerations = np.diff(v) / np.diff(t)
+    expected = (f[:-1] - friction) / mass
+    assert np.median(accelerations[1:] / expected[1:]) == pytest.approx(1.0, rel=0.05)
+
+
+def test_acceleration_is_consistent_with_the_pressure_behind_it(launch, coupled_case):
+    # Newton for the robot and the water column ahead, pushed by the chamber over ambient
     config = pneulaunch.load_config(coupled_case / "pneulaunch-config.toml")
     ambient = config.environment.muzzle_pressure
     area = np.pi / 4 * config.robot.diameter**2
     bore = np.pi / 4 * config.tube.diameter**2
-    mass = config.robot.mass + config.environment.medium_density * bore * (
-        config.tube.length - config.robot.length
-    )
-    impulse = np.trapezoid((launch.chamber_pressure - ambient) * area, launch.chamber_time)
-    assert launch.velocity[-1] == pytest.approx(impulse / mass, rel=0.5)
+    column = config.environment.medium_density * bore * (config.tube.length - config.robot.length)
+    start = launch.start_time()
+    moving = launch.time >= start
+    pressure = np.interp(launch.time[moving], launch.chamber_time, launch.chamber_pressure)
+    drive = (pressure - ambient) * area - launch.info["friction_force"]
+    predicted = np.trapezoid(drive, launch.time[moving]) / (config.robot.mass + column)
+    assert launch.velocity[-1] > 0
+    assert launch.velocity[-1] == pytest.approx(predicted, rel=0.5)
 
 
-def test_post_json_and_phase_image(coupled_case):
+def test_post_json_result_and_phase_image(coupled_case, tmp_path):
     result = runner.invoke(app, ["cfd", "post", str(coupled_case), "--json", "--images", "0"])
     assert result.exit_code == 0
     data = json.loads(result.stdout)
     assert set(data) >= {"simulated_time_s", "displacement_m", "velocity_m_s", "exited", "exit_time_s"}
-    assert data["exited"] is False and data["exit_time_s"] is None
+    assert data["simulated_time_s"] == pytest.approx(UNTIL, rel=0.02)
+    assert data["exited"] is False and data["exit_time_s"] is None and data["exit_velocity_m_s"] is None
     assert (coupled_case / "phase.png").read_bytes()[:4] == b"\x89PNG"
     missing = runner.invoke(app, ["cfd", "post", str(coupled_case), "--images", "9"])
     assert missing.exit_code == 2 and "no written time 9" in missing.output
+    # in the lumped model's result format: saved, loaded back, compared
+    out = tmp_path / "cfd-result"
+    assert runner.invoke(app, ["cfd", "post", str(coupled_case), "--out", str(out)]).exit_code == 0
+    saved = pneulaunch.Result.load(out)
+    assert saved.outcome == "stalled" and saved["velocity"][-1] == pytest.approx(data["velocity_m_s"])
+    lumped = tmp_path / "lumped"
+    config = str(coupled_case / "pneulaunch-config.toml")
+    assert runner.invoke(app, ["simulate", config, "--out", str(lumped)]).exit_code == 0
+    compared = runner.invoke(app, ["compare", str(lumped), str(coupled_case), "--json"])
+    assert compared.exit_code == 0, compared.output
+    report = json.loads(compared.stdout)
+    assert [r["solver"] for r in report["runs"]][1].startswith("OpenFOAM")
+
+
+def test_a_run_resumes_from_its_last_written_time(coupled_case):
+    from pneulaunch.cfd.run import latest_time
+
+    log = coupled_case / "log.compressibleInterDyMFoam"
+    before = log.read_text()
+    assert latest_time(coupled_case) == pytest.approx(UNTIL)
+    result = runner.invoke(app, ["cfd", "run", str(coupled_case), "--until", str(UNTIL + 0.0004)])
+    assert result.exit_code == 0, result.output
+    added = log.read_text()[len(before) :]
+    first = float(next(line for line in added.splitlines() if line.startswith("Time = ")).split()[2])
+    assert UNTIL < first < UNTIL + 0.0003  # went on from the written time, not from 0
+    assert latest_time(coupled_case) == pytest.approx(UNTIL + 0.0004)
 
 
 def test_failure_reports_the_log_tail(tmp_path):

@@ -26,11 +26,13 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from pneulaunch.config import LaunchConfig
+from pneulaunch.model import LaunchParameters
 
 if TYPE_CHECKING:
     from pneulaunch.result import Result
 
 WEDGE_ANGLE_DEG = 5.0
+SOLVER = "compressibleInterDyMFoam"
 HEADER = """/*--------------------------------*- C++ -*----------------------------------*\\
   Written by pneulaunch (https://www.gnu.org/licenses/gpl-3.0): {note}
 \\*---------------------------------------------------------------------------*/
@@ -245,6 +247,8 @@ def block_mesh_dict(geometry: WedgeGeometry, resolution: str = "coarse") -> str:
 PATCHES = ("breech", "body", "amiColumn", "amiOuter", "tubeWall", "muzzleWall", "outlet", "front", "back")
 WALLS = ("breech", "body", "tubeWall", "muzzleWall")
 TABLE_POINTS = 400  # rows of the time tables taken from the lumped model
+DEFAULT_PAST = 0.1  # the run stops when the robot's tail is this far past the muzzle [m]
+COUPLED_END_MARGIN = 1.5  # endTime of a coupled run: the lumped estimate times this
 
 
 def _file(case: Path, relative: str, cls: str, body: str) -> None:
@@ -297,6 +301,8 @@ class CaseInfo:
     motion: str
     end_time: float
     choked_until: float | None  # end of the lumped model's choked valve flow [s], None if always
+    hold_until: float  # coupled motion: the robot is held until the lumped breakaway [s]
+    stop_displacement: float  # the run stops when the tail is this far from its start [m]
 
 
 def write_case(
@@ -309,8 +315,13 @@ def write_case(
     lumped: Result | None = None,
     far_lengths: float = 3.0,
     far_radii: float = 10.0,
+    past: float = DEFAULT_PAST,
 ) -> CaseInfo:
     """Write a complete OpenFOAM case for ``config`` into ``case`` (run it with ``./Allrun``).
+
+    The run is meant to stop once the robot's tail is ``past`` [m] beyond the muzzle
+    (``pneulaunch cfd run`` watches for it; ``endTime`` is the lumped estimate of that moment,
+    with a margin for a coupled run).
 
     ``far_lengths`` and ``far_radii`` size the water domain beyond the muzzle (tube lengths,
     robot diameters). ``turbulence``: ``laminar`` or ``realizableKE`` (the paper's). ``motion``: ``prescribed``
@@ -319,6 +330,11 @@ def write_case(
     flow and cylinder temperature: while the valve is choked (tube below 0.528 of the cylinder
     pressure for air) that flow depends on the cylinder state alone, which the lumped model
     computes exactly, so it is the same inflow the CFD would get from a coupled valve.
+
+    Coupled motion has two stages, because OpenFOAM's 6-DOF body has no static friction: the
+    robot is held (zero displacement) until the lumped model's breakaway time, then the
+    ``body`` patch switches to ``sixDoFRigidBodyDisplacement`` (``system/bodyMotion``), with the
+    running friction (Coulomb plus seal, wedge share) applied as a constant backward force.
     """
     if resolution not in RESOLUTIONS:
         raise ValueError(f"resolution: must be one of {', '.join(RESOLUTIONS)}, got {resolution!r}")
@@ -326,6 +342,8 @@ def write_case(
         raise ValueError(f"turbulence: must be 'laminar' or 'realizableKE', got {turbulence!r}")
     if motion not in ("prescribed", "coupled"):
         raise ValueError(f"motion: must be 'prescribed' or 'coupled', got {motion!r}")
+    if not past >= 0.0:
+        raise ValueError(f"past: must be a distance >= 0 m beyond the muzzle, got {past!r}")
     if config.environment.medium != "water":
         raise ValueError("environment.medium: the CFD case is a gas-water launch; 'air' is not supported")
     from pneulaunch.solvers.reference import simulate
@@ -337,14 +355,21 @@ def write_case(
     p_h = config.environment.muzzle_pressure
     t0 = config.cylinder.temperature
     time = result["time"]
-    end_time = float(time[-1]) * 1.15 if result.exited else float(time[-1])
+    stop_displacement = config.tube.length + past
+    end_time = _time_to_reach(result, stop_displacement)
+    if motion == "coupled":
+        end_time *= COUPLED_END_MARGIN  # the CFD robot may be slower; the run stops on position
     choked = result["valve_choked"].astype(bool) | (result["valve_area"] <= 0)
     choked_until = None if choked.all() else float(time[np.argmin(choked)])
+    start = result.summary["start_time_s"]
+    hold_until = float(start) if motion == "coupled" and start else 0.0
+    if hold_until >= end_time:
+        hold_until = 0.0  # the robot never breaks away in the lumped model: let the flow decide
 
-    _write_fields(case, config, result, p_h, t0, share, turbulence, motion, geometry)
+    _write_fields(case, config, result, p_h, t0, share, turbulence, motion, geometry, end_time, hold_until)
     _write_constant(case, config, turbulence)
-    _write_system(case, geometry, end_time, resolution)
-    _write_allrun(case)
+    _write_system(case, geometry, end_time, resolution, hold_until)
+    _write_allrun(case, end_time, hold_until)
     import json
 
     (case / "pneulaunch.json").write_text(
@@ -358,6 +383,11 @@ def write_case(
                 "turbulence": turbulence,
                 "motion": motion,
                 "choked_until": choked_until,
+                "end_time": end_time,
+                "hold_until": hold_until,
+                "stop_displacement": stop_displacement,
+                "friction_force": LaunchParameters.from_config(config).friction,
+                "wedge_share": share,
                 "lumped_exit_time_s": result.summary["exit_time_s"],
                 "lumped_exit_velocity_m_s": result.summary["exit_velocity_m_s"],
             },
@@ -366,7 +396,20 @@ def write_case(
         + "\n"
     )
     (case / "pneulaunch-config.toml").write_text(config.to_toml(), encoding="utf-8")
-    return CaseInfo(case, geometry, resolution, turbulence, motion, end_time, choked_until)
+    return CaseInfo(
+        case, geometry, resolution, turbulence, motion, end_time, choked_until, hold_until, stop_displacement
+    )
+
+
+def _time_to_reach(result: Result, displacement: float) -> float:
+    """When the lumped robot's tail is ``displacement`` [m] from its start [s]: interpolated in
+    the tube, extrapolated at the exit velocity beyond it; the simulated time if it stalls."""
+    x, t = result["displacement"], result["time"]
+    if not result.exited:
+        return float(t[-1])
+    if displacement <= x[-1]:
+        return float(np.interp(displacement, x, t))
+    return float(t[-1] + (displacement - x[-1]) / max(result["velocity"][-1], 1e-9))
 
 
 def _write_fields(
@@ -379,6 +422,8 @@ def _write_fields(
     turbulence: str,
     motion: str,
     geometry: WedgeGeometry,
+    end_time: float,
+    hold_until: float,
 ) -> None:
     time = result["time"]
     inflow = _table(time, result["valve_mass_flow"] * share)  # the wedge's share of the flow
@@ -408,19 +453,17 @@ def _write_fields(
         "outlet": "type pressureInletOutletVelocity; value uniform (0 0 0);",
     })  # fmt: skip
     if motion == "prescribed":
-        body = f"type uniformFixedValue; uniformValue {_table(time, result['displacement'], vector=True)};"
+        t, x = time, result["displacement"]
+        if result.exited and end_time > t[-1]:  # on at the exit velocity past the muzzle
+            t = np.append(t, end_time)
+            x = np.append(x, x[-1] + result["velocity"][-1] * (end_time - time[-1]))
+        body = f"type uniformFixedValue; uniformValue {_table(t, x, vector=True)};"
     else:
-        mass = wedge_mass(config.robot.mass)
-        centre = 0.5 * (geometry.x_tail + geometry.x_head)
-        inertia = mass * (geometry.r_robot**2) / 2.0
-        body = (
-            f"type sixDoFRigidBodyDisplacement; centreOfMass ({centre:.6g} 0 0); "
-            f"momentOfInertia ({inertia:.6g} {inertia:.6g} {inertia:.6g}); mass {mass:.8g}; "
-            "velocity (0 0 0); report on; accelerationRelaxation 1; accelerationDamping 1; "
-            f"constraints {{ axis {{ sixDoFRigidBodyMotionConstraint line; centreOfRotation ({centre:.6g} 0 0); "
-            "direction (1 0 0); } fixedOrientation { sixDoFRigidBodyMotionConstraint orientation; } } "
-            "solver { type Newmark; }"
-        )
+        body = body_motion(config, geometry)
+        if hold_until > 0.0:
+            # held until breakaway; `pneulaunch cfd run` (or Allrun) then sets system/bodyMotion
+            (case / "system" / "bodyMotion").write_text(body + " value uniform (0 0 0);\n", "utf-8")
+            body = "type uniformFixedValue; uniformValue constant (0 0 0);"
     _field(case, "pointDisplacement", "pointVectorField", "[0 1 0 0 0 0 0]", "uniform (0 0 0)", {
         "wall": "type fixedValue; value uniform (0 0 0);",
         "outlet": "type fixedValue; value uniform (0 0 0);",
@@ -446,6 +489,38 @@ def _write_fields(
             "wall": "type compressible::alphatWallFunction; Prt 0.85; value uniform 0;",
             "breech": "type calculated; value uniform 0;", "outlet": "type calculated; value uniform 0;",
         })  # fmt: skip
+
+
+FRICTION_ANCHOR = 1.0e4  # [m] behind the robot: the friction spring's length (see body_motion)
+
+
+def body_motion(config: LaunchConfig, geometry: WedgeGeometry) -> str:
+    """The ``body`` patch's ``sixDoFRigidBodyDisplacement`` entry (without ``value``).
+
+    The body is the wedge's share of the robot (mass, inertia), free along the axis only. The
+    running friction of the lumped model (Coulomb on the net weight plus the seal,
+    :func:`pneulaunch.physics.robot.friction_force`) has no built-in restraint in v1912 and no
+    coded one can be compiled here, so it is a ``linearSpring`` of zero rest length anchored
+    ``FRICTION_ANCHOR`` behind the robot: its pull, stiffness x length, is the friction force
+    and changes by displacement / length (1e-4 over a 1 m launch). It acts while the robot moves
+    forward, which is all this stage sees (the robot is held until breakaway).
+    """
+    mass = wedge_mass(config.robot.mass)
+    centre = 0.5 * (geometry.x_tail + geometry.x_head)
+    inertia = mass * (geometry.r_robot**2) / 2.0
+    friction = wedge_mass(LaunchParameters.from_config(config).friction)  # the wedge's share [N]
+    stiffness = friction / FRICTION_ANCHOR
+    return (
+        f"type sixDoFRigidBodyDisplacement; centreOfMass ({centre:.9g} 0 0); "
+        f"momentOfInertia ({inertia:.6g} {inertia:.6g} {inertia:.6g}); mass {mass:.8g}; "
+        "velocity (0 0 0); report on; accelerationRelaxation 1; accelerationDamping 1; "
+        f"constraints {{ axis {{ sixDoFRigidBodyMotionConstraint line; centreOfRotation ({centre:.9g} 0 0); "
+        "direction (1 0 0); } fixedOrientation { sixDoFRigidBodyMotionConstraint orientation; } } "
+        f"restraints {{ friction {{ sixDoFRigidBodyMotionRestraint linearSpring; "
+        f"anchor ({centre - FRICTION_ANCHOR:.9g} 0 0); refAttachmentPt ({centre:.9g} 0 0); "
+        f"stiffness {stiffness:.9g}; damping 0; restLength 0; }} }} "
+        "solver { type Newmark; }"
+    )
 
 
 def _write_constant(case: Path, config: LaunchConfig, turbulence: str) -> None:
@@ -484,8 +559,22 @@ def _write_constant(case: Path, config: LaunchConfig, turbulence: str) -> None:
           "                farFaces { type slip; }\n            }\n        }\n    }\n}\n")  # fmt: skip
 
 
-def _write_system(case: Path, geometry: WedgeGeometry, end_time: float, resolution: str) -> None:
+WRITE_INTERVAL = 0.005  # [s] of simulated time between written times
+
+
+def write_interval(duration: float) -> float:
+    """A write interval near WRITE_INTERVAL that ``duration`` [s] is a multiple of, so that a
+    run (or stage) of that length writes its last time: adjustable writeControl hits the
+    multiples of the interval counted from the run's start time."""
+    return duration / max(1, math.ceil(duration / WRITE_INTERVAL))
+
+
+def _write_system(
+    case: Path, geometry: WedgeGeometry, end_time: float, resolution: str, hold_until: float
+) -> None:
     dx, _ = RESOLUTIONS[resolution]
+    stage_end = hold_until if hold_until > 0.0 else end_time  # the first stage ends at breakaway
+    interval = write_interval(stage_end)
     layer_min, layer_max = 0.4 * dx, 1.6 * dx
     _file(case, "system/meshModifiers", "polyTopoChanger",
           "2\n(\n"
@@ -506,14 +595,16 @@ def _write_system(case: Path, geometry: WedgeGeometry, end_time: float, resoluti
           "faceSet farFaces; normal (-1 0 0); }\n);\n")  # fmt: skip
     _file(case, "system/setFieldsDict", "dictionary",
           "defaultFieldValues ( volScalarFieldValue alpha.water 1 );\n"
-          f"regions ( boxToCell {{ box ({geometry.x_breech - 1:.6g} -1 -1) (0 {geometry.r_ami:.6g} 1); "
+          f"regions ( boxToCell {{ box ({geometry.x_breech - 1:.6g} -1 -1) (0 {geometry.r_bore:.6g} 1); "
           "fieldValues ( volScalarFieldValue alpha.water 0 ); } );\n")  # fmt: skip
     _file(case, "system/controlDict", "dictionary",
           f"application compressibleInterDyMFoam;\nstartFrom latestTime;\nstartTime 0;\nstopAt endTime;\n"
-          f"endTime {end_time:.6g};\ndeltaT 1e-5;\nwriteControl adjustable;\nwriteInterval 0.005;\n"
+          f"endTime {stage_end:.10g};\ndeltaT 1e-5;\nwriteControl adjustable;\nwriteInterval {interval:.10g};\n"
           "purgeWrite 0;\nwriteFormat ascii;\nwritePrecision 10;\nwriteCompression off;\ntimeFormat general;\n"
-          "timePrecision 8;\nrunTimeModifiable true;\nadjustTimeStep yes;\nmaxCo 0.25;\nmaxAlphaCo 0.25;\n"
+          "timePrecision 8;\nrunTimeModifiable true;\nadjustTimeStep yes;\nmaxCo 0.5;\nmaxAlphaCo 0.5;\n"
           "maxDeltaT 2e-4;\nlibs (sixDoFRigidBodyMotion topoChangerFvMesh);\n"
+          "// see edits to this file (stopAt writeNow) at once, not 10 s later\n"
+          "OptimisationSwitches { fileModificationSkew 0; }\n"
           "functions\n{\n    bodyForces\n    {\n        type forces;\n        libs (forces);\n"
           "        patches (body);\n        rho rhoInf;\n        rhoInf 1;\n        CofR (0 0 0);\n"
           "        writeControl timeStep;\n        writeInterval 1;\n    }\n"
@@ -526,20 +617,31 @@ def _write_system(case: Path, geometry: WedgeGeometry, end_time: float, resoluti
           "numberOfSubdomains 2;\nmethod hierarchical;\nhierarchicalCoeffs { n (2 1 1); order xyz; }\n")  # fmt: skip
 
 
-def _write_allrun(case: Path) -> None:
+def _write_allrun(case: Path, end_time: float, hold_until: float) -> None:
+    lines = [
+        "#!/bin/sh",
+        "# Run this case by hand with Debian's OpenFOAM v1912 (pneulaunch cfd run does the same,",
+        "# and also stops the run once the robot's tail is past the muzzle by the chosen distance).",
+        'cd "${0%/*}" || exit 1',
+        "export WM_PROJECT_DIR=${WM_PROJECT_DIR:-/usr/share/openfoam}",
+        "blockMesh > log.blockMesh 2>&1 || exit 1",
+        "topoSet > log.topoSet 2>&1 || exit 1",
+        "cp system/meshModifiers constant/polyMesh/meshModifiers  # blockMesh does not write it",
+        "setFields > log.setFields 2>&1 || exit 1",
+        f"{SOLVER} > log.{SOLVER} 2>&1 || exit 1",
+    ]
+    if hold_until > 0.0:
+        lines += [
+            f"# breakaway at {hold_until:.10g} s: free the robot (6-DOF) and run on",
+            "latest=$(foamListTimes -latestTime 2>/dev/null | tail -1)",
+            'foamDictionary -entry boundaryField/body -set "{ $(cat system/bodyMotion) }" '
+            '"$latest/pointDisplacement" > log.foamDictionary 2>&1 || exit 1',
+            f"foamDictionary -entry endTime -set {end_time:.10g} system/controlDict >> log.foamDictionary 2>&1",
+            f"foamDictionary -entry writeInterval -set {write_interval(end_time - hold_until):.10g} system/controlDict >> log.foamDictionary 2>&1",
+            f"{SOLVER} >> log.{SOLVER} 2>&1 || exit 1",
+        ]
     script = case / "Allrun"
-    script.write_text(
-        "#!/bin/sh\n"
-        "# Run this case by hand with Debian's OpenFOAM v1912 (pneulaunch cfd run does the same).\n"
-        'cd "${0%/*}" || exit 1\n'
-        "export WM_PROJECT_DIR=${WM_PROJECT_DIR:-/usr/share/openfoam}\n"
-        "blockMesh > log.blockMesh 2>&1 || exit 1\n"
-        "topoSet > log.topoSet 2>&1 || exit 1\n"
-        "cp system/meshModifiers constant/polyMesh/meshModifiers  # blockMesh does not write it\n"
-        "setFields > log.setFields 2>&1 || exit 1\n"
-        "compressibleInterDyMFoam > log.compressibleInterDyMFoam 2>&1\n",
-        encoding="utf-8",
-    )
+    script.write_text("\n".join(lines) + "\n", encoding="utf-8")
     script.chmod(0o755)
 
 
@@ -551,13 +653,13 @@ divSchemes
     div(rhoPhi,U) Gauss linearUpwind grad(U);
     div(phi,alpha) Gauss vanLeer;
     div(phirb,alpha) Gauss linear;
-    div(rhoPhi,K) Gauss linear;
-    div(rhoPhi,T) Gauss linear;
+    div(rhoPhi,K) Gauss upwind;
+    div(rhoPhi,T) Gauss upwind;
     div(phi,thermo:rho.water) Gauss linear;
     div(phi,thermo:rho.air) Gauss linear;
     div(((rho*nuEff)*dev2(T(grad(U))))) Gauss linear;
-    div((phi+meshPhi),p) Gauss linear;
-    div(phi,p) Gauss linear;
+    div((phi+meshPhi),p) Gauss upwind;
+    div(phi,p) Gauss upwind;
     div((muEff*dev2(T(grad(U))))) Gauss linear;
     div(rhoPhi,k) Gauss upwind;
     div(rhoPhi,epsilon) Gauss upwind;
@@ -571,13 +673,10 @@ wallDist { method meshWave; }
 FV_SOLUTION = """solvers
 {
     "alpha.water.*" { nAlphaCorr 1; nAlphaSubCycles 1; cAlpha 1; }
-    "rho.*|pcorr.*" { solver PCG; preconditioner DIC; tolerance 1e-8; relTol 0; }
-    p_rgh
-    {
-        solver GAMG; tolerance 1e-7; relTol 0.01; smoother DICGaussSeidel; nPreSweeps 0; nPostSweeps 2;
-        cacheAgglomeration on; agglomerator faceAreaPair; nCellsInCoarsestLevel 10; mergeLevels 1;
-    }
-    p_rghFinal { $p_rgh; tolerance 1e-7; relTol 0; }
+    "rho.*" { solver PCG; preconditioner DIC; tolerance 1e-8; relTol 0; }
+    p_rgh { solver PCG; preconditioner DIC; tolerance 1e-7; relTol 0.05; }
+    p_rghFinal { $p_rgh; relTol 0; }
+    "pcorr.*" { $p_rgh; tolerance 1e-5; relTol 0; }
     "(U|k|epsilon|T)" { solver smoothSolver; smoother symGaussSeidel; tolerance 1e-8; relTol 0.1; }
     "(U|k|epsilon|T)Final" { $U; tolerance 1e-8; relTol 0; }
 }
@@ -585,7 +684,7 @@ PIMPLE
 {
     momentumPredictor no;
     nOuterCorrectors 2;
-    nCorrectors 3;
+    nCorrectors 2;
     nNonOrthogonalCorrectors 0;
     correctPhi yes;
     checkMeshCourantNo no;

@@ -15,9 +15,13 @@ import subprocess
 from collections.abc import Callable
 from pathlib import Path
 
-SOLVER = "compressibleInterDyMFoam"
+from pneulaunch.cfd.case import SOLVER, write_interval
+
 DEFAULT_PROJECT_DIR = "/usr/share/openfoam"
 TIME_LINE = re.compile(r"^Time = ([0-9.eE+-]+)\s*$")
+TOTAL_LINE = re.compile(r"^\s*Total\s*: \(([-0-9.eE+]+) ")
+TIME_TOLERANCE = 1e-6  # relative: written time names carry 8 significant digits
+CENTRE_LINE = re.compile(r"^\s*Centre of mass: \(([-0-9.eE+]+) [-0-9.eE+]+ [-0-9.eE+]+\)")
 
 
 class CFDError(RuntimeError):
@@ -75,19 +79,122 @@ def end_time(case: Path) -> float:
     return float(FoamFile(case / "system" / "controlDict")["endTime"])
 
 
+def latest_time(case: Path) -> float:
+    """The latest written time of a case [s] (serial or decomposed), 0 if none."""
+    from pneulaunch.cfd.images import is_time_folder
+
+    folders = [p for p in (case.glob("processor0/*") if (case / "processor0").exists() else case.iterdir())]
+    times = [float(p.name) for p in folders if p.is_dir() and is_time_folder(p.name)]
+    return max(times, default=0.0)
+
+
+def _time_folders(case: Path, time: float) -> list[Path]:
+    """The folders of written time ``time`` (one per processor if decomposed)."""
+    from pneulaunch.cfd.images import is_time_folder
+
+    roots = sorted(case.glob("processor*")) or [case]
+    return [
+        p
+        for root in roots
+        for p in root.iterdir()
+        if is_time_folder(p.name) and abs(float(p.name) - time) < 1e-12
+    ]
+
+
+def release_body(case: Path, time: float) -> None:
+    """Switch the robot from held to 6-DOF (``system/bodyMotion``) in written time ``time``."""
+    motion = (case / "system" / "bodyMotion").read_text(encoding="utf-8").strip()
+    for folder in _time_folders(case, time):
+        _utility(case, "foamDictionary", "-entry", "boundaryField/body", "-set", "{ " + motion + " }",
+                 str((folder / "pointDisplacement").resolve()))  # fmt: skip
+
+
+def body_is_held(case: Path, time: float) -> bool:
+    from foamlib import FoamFile
+
+    folder = _time_folders(case, time)[0]
+    return (
+        FoamFile(folder / "pointDisplacement")["boundaryField"]["body"]["type"]
+        != "sixDoFRigidBodyDisplacement"
+    )
+
+
+class LaunchWatcher:
+    """Follows the solver log: simulated time, the tail's displacement (6-DOF reports) and the
+    axial force on the robot (``bodyForces``). Asks the solver to write and stop
+    (``stopAt writeNow``) once the tail is ``stop_displacement`` [m] out or, while the robot is
+    held, once the force exceeds ``release_force`` [N] (breakaway)."""
+
+    def __init__(
+        self,
+        case: Path,
+        stop_displacement: float | None,
+        centre_of_mass: float,
+        release_force: float | None = None,
+    ) -> None:
+        self.case = case
+        self.stop_displacement = stop_displacement
+        self.release_force = release_force
+        self.centre = centre_of_mass
+        self.time = 0.0
+        self.displacement = 0.0
+        self.force = 0.0
+        self.stopping = False
+        self.released = False
+        self._in_forces = False
+
+    def feed(self, line: str) -> None:
+        if match := TIME_LINE.match(line):
+            self.time = float(match.group(1))
+        elif match := CENTRE_LINE.match(line):
+            self.displacement = float(match.group(1)) - self.centre
+            if self.stop_displacement is not None and self.displacement >= self.stop_displacement:
+                self._stop()
+        elif line.strip() == "Sum of forces":
+            self._in_forces = True
+        elif self._in_forces and (match := TOTAL_LINE.match(line)):
+            self._in_forces = False
+            self.force = float(match.group(1))
+            if self.release_force is not None and self.force > self.release_force:
+                self.released = True
+                self._stop()
+
+    def _stop(self) -> None:
+        if not self.stopping:
+            self.stopping = True
+            _set_control(self.case, stopAt="writeNow")
+
+
+def _set_control(case: Path, **entries: object) -> None:
+    from foamlib import FoamFile
+
+    control = FoamFile(case / "system" / "controlDict")
+    for key, value in entries.items():
+        control[key] = value
+
+
 def run(
     case: str | Path,
     *,
     processes: int = 1,
     until: float | None = None,
+    past: float | None = None,
     progress: Callable[[float, float], None] | None = None,
 ) -> Path:
-    """Mesh (first time), then solve from the latest written time to ``until`` or endTime.
+    """Mesh (first time), then solve from the latest written time until the robot's tail is
+    ``past`` [m] beyond the muzzle (default: as set up), or to ``until`` [s], or to endTime.
 
+    A coupled case is run in two stages: the robot is held until the axial force of the flow
+    on it exceeds the running friction (its breakaway, decided by the CFD itself; a run by hand
+    with ``Allrun`` frees it at the lumped model's breakaway time instead), then it moves by
+    6-DOF (see :func:`pneulaunch.cfd.case.write_case`). A resumed run picks up the stage it
+    was in.
     ``processes`` > 1 decomposes the case and runs ``mpirun``. ``progress(time, end)`` is
     called for every time step. Returns the solver log; raises :class:`CFDError` with the log's
     tail if a step fails.
     """
+    import json
+
     case = Path(case)
     if not (case / "system" / "controlDict").exists():
         raise CFDError(
@@ -95,13 +202,65 @@ def run(
         )
     if not openfoam_available():
         raise CFDError("OpenFOAM not found: install it with `apt-get install openfoam` (Debian)")
+    info = json.loads((case / "pneulaunch.json").read_text()) if (case / "pneulaunch.json").exists() else {}
+    final = float(info.get("end_time", end_time(case)))
+    stop = min(final, until) if until is not None else final
+    stop_displacement = info.get("stop_displacement")
+    if past is not None:
+        stop_displacement = info["tube_length"] + past
     mesh(case)
-    if until is not None:
-        set_end_time(case, until)
-    stop = end_time(case)
-    command: list[str] = [SOLVER]
     if processes > 1:
         _decompose(case, processes)
+    log = case / f"log.{SOLVER}"
+    centre = info.get("centre_of_mass", 0.0)
+    if _held(case):  # coupled, first stage: held until the flow's force beats the friction
+        release = float(info["friction_force"]) * float(info["wedge_share"])
+        watcher = LaunchWatcher(case, None, centre, release_force=release)
+        _stage(case, processes, log, watcher, progress, stop)
+        if not watcher.released:
+            return _finish(case, processes, log)  # still held at the end: it never broke away
+        release_body(case, latest_time(case))
+    watcher = LaunchWatcher(case, stop_displacement, centre)
+    if latest_time(case) < stop * (1 - TIME_TOLERANCE):
+        _stage(case, processes, log, watcher, progress, stop)
+    return _finish(case, processes, log)
+
+
+def _held(case: Path) -> bool:
+    """Whether the robot of a coupled case is still held at the latest written time."""
+    return (case / "system" / "bodyMotion").exists() and body_is_held(case, latest_time(case))
+
+
+def _stage(
+    case: Path,
+    processes: int,
+    log: Path,
+    watcher: LaunchWatcher,
+    progress: Callable[[float, float], None] | None,
+    stop: float,
+) -> None:
+    start = latest_time(case)
+    _set_control(case, endTime=stop, stopAt="endTime", writeInterval=write_interval(stop - start))
+    _solve(case, processes, log, watcher, progress, stop)
+
+
+def _finish(case: Path, processes: int, log: Path) -> Path:
+    _set_control(case, stopAt="endTime")
+    if processes > 1:
+        _utility(case, "reconstructPar", "-newTimes")
+    return log
+
+
+def _solve(
+    case: Path,
+    processes: int,
+    log: Path,
+    watcher: LaunchWatcher,
+    progress: Callable[[float, float], None] | None,
+    stop: float,
+) -> None:
+    command: list[str] = [SOLVER]
+    if processes > 1:
         command = [
             "mpirun",
             "--allow-run-as-root",
@@ -112,7 +271,6 @@ def run(
             SOLVER,
             "-parallel",
         ]
-    log = case / f"log.{SOLVER}"
     with log.open("a") as out:
         process = subprocess.Popen(
             command, cwd=case, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, env=environment(), text=True
@@ -120,15 +278,12 @@ def run(
         assert process.stdout is not None
         for line in process.stdout:
             out.write(line)
-            match = TIME_LINE.match(line)
-            if match and progress is not None:
-                progress(float(match.group(1)), stop)
+            watcher.feed(line)
+            if progress is not None and TIME_LINE.match(line):
+                progress(watcher.time, stop)
         code = process.wait()
     if code != 0:
         raise CFDError(f"{SOLVER} failed (exit {code}); end of {log}:\n{_tail(log)}")
-    if processes > 1:
-        _utility(case, "reconstructPar", "-newTimes")
-    return log
 
 
 def _decompose(case: Path, processes: int) -> None:

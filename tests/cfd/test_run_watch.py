@@ -1,0 +1,51 @@
+"""The run's log watcher (no OpenFOAM needed): it stops the solver at the right moments."""
+
+import pytest
+
+pytest.importorskip("foamlib")
+from foamlib import FoamFile
+
+from pneulaunch.cfd.run import LaunchWatcher
+
+FORCES = """forces bodyForces write:
+    Sum of forces
+        Total    : ({fx} -503.6 0)
+        Pressure : ({fx} -503.6 0)
+        Viscous  : (0.01 0 0)
+    Sum of moments
+        Total    : (99 0 -96.2)
+"""
+
+
+@pytest.fixture
+def case(tmp_path):
+    (tmp_path / "system").mkdir()
+    FoamFile(tmp_path / "system" / "controlDict")["stopAt"] = "endTime"
+    return tmp_path
+
+
+def stop_at(case):
+    return FoamFile(case / "system" / "controlDict")["stopAt"]
+
+
+def test_stops_once_the_tail_is_past_the_muzzle(case):
+    watcher = LaunchWatcher(case, stop_displacement=0.9, centre_of_mass=0.2)
+    for time, centre in ((0.1, 0.5), (0.2, 1.0999)):
+        watcher.feed(f"Time = {time}\n")
+        watcher.feed(f"    Centre of mass: ({centre} 0 0)\n")
+    assert watcher.displacement == pytest.approx(0.8999) and stop_at(case) == "endTime"
+    watcher.feed("Time = 0.21\n")
+    watcher.feed("    Centre of mass: (1.1001 0 0)\n")
+    assert watcher.stopping and stop_at(case) == "writeNow" and watcher.time == 0.21
+
+
+def test_releases_once_the_axial_force_beats_the_friction(case):
+    watcher = LaunchWatcher(case, None, 0.2, release_force=14.7)
+    for fx in (3.0, 14.6):
+        for line in FORCES.format(fx=fx).splitlines():
+            watcher.feed(line + "\n")
+    assert not watcher.released and stop_at(case) == "endTime"
+    assert watcher.force == pytest.approx(14.6)  # the force's x, not the moment's
+    for line in FORCES.format(fx=14.8).splitlines():
+        watcher.feed(line + "\n")
+    assert watcher.released and stop_at(case) == "writeNow"
