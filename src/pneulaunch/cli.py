@@ -516,7 +516,7 @@ def cfd_post(
 
     try:
         launch = read_launch(case)
-    except (OSError, KeyError) as error:
+    except (OSError, KeyError, ValueError) as error:
         _fail(f"{case}: cannot read the case ({error})")
     if images:
         from pneulaunch.cfd.images import phase_figure
@@ -539,7 +539,9 @@ def cfd_post(
             _fail(f"--out {out}: cannot write ({error.strerror or error})")
         if not as_json:
             typer.echo(f"wrote {', '.join(str(p) for p in paths.values())}")
-    summary = launch.summary()
+    from pneulaunch.cfd.post import read_timing
+
+    summary = launch.summary() | read_timing(case)
     if as_json:
         typer.echo(json.dumps(summary, allow_nan=False))
         return

@@ -112,11 +112,14 @@ def test_write_case_writes_a_complete_case(config, tmp_path):
     assert (case / "Allrun").stat().st_mode & 0o111
     control = FoamFile(case / "system" / "controlDict")
     assert control["application"] == "compressibleInterDyMFoam"
+    # the first stage (robot at rest, PCG pressure solver) ends where the lumped robot starts
+    assert control["endTime"] == pytest.approx(lumped.summary["start_time_s"])
     past = config.tube.length + 0.1  # the default stop: tail 0.1 m past the muzzle
     exit_time, exit_velocity = lumped.summary["exit_time_s"], lumped.summary["exit_velocity_m_s"]
-    assert control["endTime"] == pytest.approx(
-        exit_time + (past - config.tube.length) / exit_velocity, rel=1e-6
-    )
+    assert info.end_time == pytest.approx(exit_time + (past - config.tube.length) / exit_velocity, rel=1e-6)
+    assert FoamFile(case / "system" / "fvSolution")["solvers"]["p_rgh"]["solver"] == "PCG"
+    allrun = (case / "Allrun").read_text()
+    assert "-entry solvers/p_rgh" in allrun and "GAMG" in allrun  # the second stage's solver
     turbulence = FoamFile(case / "constant" / "turbulenceProperties")
     assert turbulence["RAS"]["RASModel"] == "realizableKE"
     p_rgh = FoamFile(case / "0" / "p_rgh")

@@ -49,3 +49,24 @@ def test_releases_once_the_axial_force_beats_the_friction(case):
     for line in FORCES.format(fx=14.8).splitlines():
         watcher.feed(line + "\n")
     assert watcher.released and stop_at(case) == "writeNow"
+
+
+def test_stops_when_a_free_robot_turns_back(case):
+    watcher = LaunchWatcher(case, 0.9, 0.2, stop_on_reversal=True)
+    watcher.feed("    Linear velocity: (0.15 0 0)\n")
+    assert not watcher.reversed and stop_at(case) == "endTime"
+    watcher.feed("    Linear velocity: (-0.002 0 0)\n")  # friction cannot push it back: stopped
+    assert watcher.reversed and stop_at(case) == "writeNow"
+
+
+def test_the_pressure_solver_switches_to_gamg_when_the_robot_moves(tmp_path):
+    from pneulaunch.cfd.case import write_case
+    from pneulaunch.cfd.run import P_RGH_MOVING, _set_pressure_solver
+    from pneulaunch.config import load_config
+
+    info = write_case(load_config(preset="minirobot"), tmp_path / "case")
+    _set_pressure_solver(info.path, P_RGH_MOVING)
+    solvers = FoamFile(info.path / "system" / "fvSolution")["solvers"]
+    assert solvers["p_rgh"]["solver"] == "GAMG" and solvers["p_rgh"]["nPostSweeps"] == 2
+    assert solvers["p_rgh"]["cacheAgglomeration"] is True
+    assert solvers["p_rghFinal"]["relTol"] == 0  # still derived from p_rgh

@@ -77,13 +77,12 @@ class WedgeGeometry:
     def from_config(
         cls, config: LaunchConfig, far_lengths: float = 3.0, far_radii: float = 10.0
     ) -> WedgeGeometry:
-        """Chamber length = dead volume / bore area; water domain ``far_lengths`` tube lengths
-        beyond the muzzle and ``far_radii`` robot diameters in radius (so the robot can leave the
-        tube by a tube length and the far boundary stays away from the jet)."""
+        """Chamber length = dead volume / bore area; water domain ``far_lengths`` tube
+        lengths beyond the muzzle and ``far_radii`` robot diameters in radius (so the robot can
+        leave the tube by a tube length and the far boundary stays away from the jet)."""
         r_bore = 0.5 * config.tube.diameter
         r_robot = 0.5 * config.robot.diameter
-        bore_area = math.pi * r_bore**2
-        chamber = config.tube.dead_volume / bore_area
+        chamber = config.tube.dead_volume / (math.pi * r_bore**2)
         length = config.tube.length
         return cls(
             x_breech=-chamber,
@@ -140,7 +139,8 @@ def _cells(length: float, size: float) -> int:
 
 
 def block_mesh_dict(geometry: WedgeGeometry, resolution: str = "coarse") -> str:
-    """The text of ``system/blockMeshDict`` for the launch wedge."""
+    """The text of ``system/blockMeshDict`` for the launch wedge (the 1 mm gap open from the
+    breech to the muzzle)."""
     dx, n_radial = RESOLUTIONS[resolution]
     g = geometry
     v = _Vertices()
@@ -362,14 +362,14 @@ def write_case(
     choked = result["valve_choked"].astype(bool) | (result["valve_area"] <= 0)
     choked_until = None if choked.all() else float(time[np.argmin(choked)])
     start = result.summary["start_time_s"]
-    hold_until = float(start) if motion == "coupled" and start else 0.0
-    if hold_until >= end_time:
-        hold_until = 0.0  # the robot never breaks away in the lumped model: let the flow decide
+    # the run's first stage ends where the lumped robot starts to move (0: no such stage)
+    motion_start = float(start) if start and start < end_time else 0.0
+    hold_until = motion_start if motion == "coupled" else 0.0
 
     _write_fields(case, config, result, p_h, t0, share, turbulence, motion, geometry, end_time, hold_until)
     _write_constant(case, config, turbulence)
-    _write_system(case, geometry, end_time, resolution, hold_until)
-    _write_allrun(case, end_time, hold_until)
+    _write_system(case, geometry, end_time, resolution, motion_start)
+    _write_allrun(case, end_time, motion_start, coupled=motion == "coupled")
     import json
 
     (case / "pneulaunch.json").write_text(
@@ -385,6 +385,7 @@ def write_case(
                 "choked_until": choked_until,
                 "end_time": end_time,
                 "hold_until": hold_until,
+                "motion_start": motion_start,
                 "stop_displacement": stop_displacement,
                 "friction_force": LaunchParameters.from_config(config).friction,
                 "wedge_share": share,
@@ -570,10 +571,10 @@ def write_interval(duration: float) -> float:
 
 
 def _write_system(
-    case: Path, geometry: WedgeGeometry, end_time: float, resolution: str, hold_until: float
+    case: Path, geometry: WedgeGeometry, end_time: float, resolution: str, motion_start: float
 ) -> None:
     dx, _ = RESOLUTIONS[resolution]
-    stage_end = hold_until if hold_until > 0.0 else end_time  # the first stage ends at breakaway
+    stage_end = motion_start if motion_start > 0.0 else end_time  # the first stage: at rest
     interval = write_interval(stage_end)
     layer_min, layer_max = 0.4 * dx, 1.6 * dx
     _file(case, "system/meshModifiers", "polyTopoChanger",
@@ -612,12 +613,12 @@ def _write_system(
           "        writeControl timeStep;\n        writeInterval 1;\n        fields (p);\n"
           f"        probeLocations (({0.5 * geometry.x_breech:.6g} {0.5 * geometry.r_robot:.6g} 0));\n    }}\n}}\n")  # fmt: skip
     _file(case, "system/fvSchemes", "dictionary", FV_SCHEMES)
-    _file(case, "system/fvSolution", "dictionary", FV_SOLUTION)
+    _file(case, "system/fvSolution", "dictionary", FV_SOLUTION % {"p_rgh": P_RGH_AT_REST})
     _file(case, "system/decomposeParDict", "dictionary",
           "numberOfSubdomains 2;\nmethod hierarchical;\nhierarchicalCoeffs { n (2 1 1); order xyz; }\n")  # fmt: skip
 
 
-def _write_allrun(case: Path, end_time: float, hold_until: float) -> None:
+def _write_allrun(case: Path, end_time: float, motion_start: float, coupled: bool) -> None:
     lines = [
         "#!/bin/sh",
         "# Run this case by hand with Debian's OpenFOAM v1912 (pneulaunch cfd run does the same,",
@@ -630,19 +631,36 @@ def _write_allrun(case: Path, end_time: float, hold_until: float) -> None:
         "setFields > log.setFields 2>&1 || exit 1",
         f"{SOLVER} > log.{SOLVER} 2>&1 || exit 1",
     ]
-    if hold_until > 0.0:
+    if motion_start > 0.0:
+        dictionary = "foamDictionary"
+        lines += [f"# the robot starts to move at {motion_start:.10g} s (lumped model)", "latest=$(foamListTimes -latestTime 2>/dev/null | tail -1)"]  # fmt: skip
+        if coupled:
+            lines.append(
+                f'{dictionary} -entry boundaryField/body -set "{{ $(cat system/bodyMotion) }}" '
+                f'"$latest/pointDisplacement" > log.{dictionary} 2>&1 || exit 1'
+            )
         lines += [
-            f"# breakaway at {hold_until:.10g} s: free the robot (6-DOF) and run on",
-            "latest=$(foamListTimes -latestTime 2>/dev/null | tail -1)",
-            'foamDictionary -entry boundaryField/body -set "{ $(cat system/bodyMotion) }" '
-            '"$latest/pointDisplacement" > log.foamDictionary 2>&1 || exit 1',
-            f"foamDictionary -entry endTime -set {end_time:.10g} system/controlDict >> log.foamDictionary 2>&1",
-            f"foamDictionary -entry writeInterval -set {write_interval(end_time - hold_until):.10g} system/controlDict >> log.foamDictionary 2>&1",
+            f'{dictionary} -entry solvers/p_rgh -set "{{ {P_RGH_MOVING} }}" system/fvSolution >> log.{dictionary} 2>&1',
+            f"{dictionary} -entry endTime -set {end_time:.10g} system/controlDict >> log.{dictionary} 2>&1",
+            f"{dictionary} -entry writeInterval -set {write_interval(end_time - motion_start):.10g} "
+            f"system/controlDict >> log.{dictionary} 2>&1",
             f"{SOLVER} >> log.{SOLVER} 2>&1 || exit 1",
         ]
     script = case / "Allrun"
     script.write_text("\n".join(lines) + "\n", encoding="utf-8")
     script.chmod(0o755)
+
+
+# The pressure solver. At rest PCG takes 3.6 CPU s per simulated ms on the coarse mesh where
+# GAMG takes 40 (GAMG needed 350-1000 iterations a step); once the robot moves and gas enters
+# the gap, PCG stalls short of the tolerance (1000 iterations, then a crash at 79 ms) while
+# GAMG converges in tens. So the run starts with PCG and switches to GAMG when the robot starts
+# to move (fvSolution is re-read at run time).
+P_RGH_AT_REST = "solver PCG; preconditioner DIC; tolerance 1e-7; relTol 0.05;"
+P_RGH_MOVING = (
+    "solver GAMG; tolerance 1e-7; relTol 0.05; smoother DICGaussSeidel; nPreSweeps 0; nPostSweeps 2; "
+    "cacheAgglomeration on; agglomerator faceAreaPair; nCellsInCoarsestLevel 10; mergeLevels 1;"
+)
 
 
 FV_SCHEMES = """ddtSchemes { default Euler; }
@@ -674,9 +692,9 @@ FV_SOLUTION = """solvers
 {
     "alpha.water.*" { nAlphaCorr 1; nAlphaSubCycles 1; cAlpha 1; }
     "rho.*" { solver PCG; preconditioner DIC; tolerance 1e-8; relTol 0; }
-    p_rgh { solver PCG; preconditioner DIC; tolerance 1e-7; relTol 0.05; }
+    p_rgh { %(p_rgh)s }
     p_rghFinal { $p_rgh; relTol 0; }
-    "pcorr.*" { $p_rgh; tolerance 1e-5; relTol 0; }
+    "pcorr.*" { solver PCG; preconditioner DIC; tolerance 1e-5; relTol 0; }
     "(U|k|epsilon|T)" { solver smoothSolver; smoother symGaussSeidel; tolerance 1e-8; relTol 0.1; }
     "(U|k|epsilon|T)Final" { $U; tolerance 1e-8; relTol 0; }
 }

@@ -18,13 +18,11 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from pneulaunch.cfd.run import CENTRE_LINE, SOLVER, TIME_LINE, TOTAL_LINE
+from pneulaunch.cfd.run import CENTRE_LINE, SOLVER, TIME_LINE, TOTAL_LINE, VELOCITY_LINE
 
 if TYPE_CHECKING:
     from pneulaunch.config import LaunchConfig
     from pneulaunch.result import Result
-
-VELOCITY_LINE = re.compile(r"^\s*Linear velocity: \(([-0-9.eE+]+) [-0-9.eE+]+ [-0-9.eE+]+\)")
 
 
 @dataclass
@@ -217,6 +215,47 @@ def _log_steps(log: Path, centre: float) -> dict[float, dict[str, float]]:
                 in_forces = False
                 current["force"] = last["force"] = float(m.group(1))
     return steps
+
+
+EXECUTION_LINE = re.compile(r"^ExecutionTime = ([0-9.eE+-]+) s\s+ClockTime = ([0-9.eE+-]+) s")
+
+
+def read_timing(case: str | Path) -> dict[str, float | None]:
+    """Cost of a case's solver runs from its log: CPU and wall-clock time in all [s], and CPU
+    seconds per simulated millisecond before and after the robot starts to move (restarts are
+    added up). CPU time is the fairer figure when other work shares the machine."""
+    log = Path(case) / f"log.{SOLVER}"
+    samples: list[tuple[float, float, float]] = []  # simulated time, cumulative CPU, wall
+    offset, last = np.zeros(2), np.zeros(2)
+    time = None
+    if log.exists():
+        with log.open(encoding="utf-8", errors="replace") as lines:
+            for line in lines:
+                if m := TIME_LINE.match(line):
+                    time = float(m.group(1))
+                elif (m := EXECUTION_LINE.match(line)) and time is not None:
+                    clocks = np.array([float(m.group(1)), float(m.group(2))])
+                    if clocks[0] < last[0]:  # a new solver process: its clocks start again
+                        offset = offset + last
+                    last = clocks
+                    samples.append((time, *(offset + clocks)))
+    timing: dict[str, float | None] = {
+        "cpu_time_s": float(samples[-1][1]) if samples else None,
+        "wall_time_s": float(samples[-1][2]) if samples else None,
+        "held_cpu_s_per_ms": None,
+        "moving_cpu_s_per_ms": None,
+    }
+    if len(samples) < 2:
+        return timing
+    t, cpu = np.array([a for a, _, _ in samples]), np.array([b for _, b, _ in samples])
+    start = read_launch(case).start_time()
+    split = start if start is not None and t[0] < start < t[-1] else t[-1]
+    cpu_split = float(np.interp(split, t, cpu))
+    if split - t[0] > 1e-6:
+        timing["held_cpu_s_per_ms"] = float((cpu_split - cpu[0]) / ((split - t[0]) * 1e3))
+    if t[-1] - split > 1e-6:
+        timing["moving_cpu_s_per_ms"] = float((cpu[-1] - cpu_split) / ((t[-1] - split) * 1e3))
+    return timing
 
 
 def _probe(case: Path) -> tuple[np.ndarray, np.ndarray]:

@@ -15,12 +15,13 @@ import subprocess
 from collections.abc import Callable
 from pathlib import Path
 
-from pneulaunch.cfd.case import SOLVER, write_interval
+from pneulaunch.cfd.case import P_RGH_AT_REST, P_RGH_MOVING, SOLVER, write_interval
 
 DEFAULT_PROJECT_DIR = "/usr/share/openfoam"
 TIME_LINE = re.compile(r"^Time = ([0-9.eE+-]+)\s*$")
 TOTAL_LINE = re.compile(r"^\s*Total\s*: \(([-0-9.eE+]+) ")
 TIME_TOLERANCE = 1e-6  # relative: written time names carry 8 significant digits
+VELOCITY_LINE = re.compile(r"^\s*Linear velocity: \(([-0-9.eE+]+) [-0-9.eE+]+ [-0-9.eE+]+\)")
 CENTRE_LINE = re.compile(r"^\s*Centre of mass: \(([-0-9.eE+]+) [-0-9.eE+]+ [-0-9.eE+]+\)")
 
 
@@ -122,8 +123,10 @@ def body_is_held(case: Path, time: float) -> bool:
 class LaunchWatcher:
     """Follows the solver log: simulated time, the tail's displacement (6-DOF reports) and the
     axial force on the robot (``bodyForces``). Asks the solver to write and stop
-    (``stopAt writeNow``) once the tail is ``stop_displacement`` [m] out or, while the robot is
-    held, once the force exceeds ``release_force`` [N] (breakaway)."""
+    (``stopAt writeNow``) once the tail is ``stop_displacement`` [m] out; while the robot is
+    held, once the force exceeds ``release_force`` [N] (breakaway); with ``stop_on_reversal``,
+    once a 6-DOF robot moves backwards (the friction spring can pull, stiction cannot be
+    modelled: the robot has in fact stopped in the tube)."""
 
     def __init__(
         self,
@@ -131,8 +134,11 @@ class LaunchWatcher:
         stop_displacement: float | None,
         centre_of_mass: float,
         release_force: float | None = None,
+        stop_on_reversal: bool = False,
     ) -> None:
         self.case = case
+        self.stop_on_reversal = stop_on_reversal
+        self.reversed = False
         self.stop_displacement = stop_displacement
         self.release_force = release_force
         self.centre = centre_of_mass
@@ -149,6 +155,10 @@ class LaunchWatcher:
         elif match := CENTRE_LINE.match(line):
             self.displacement = float(match.group(1)) - self.centre
             if self.stop_displacement is not None and self.displacement >= self.stop_displacement:
+                self._stop()
+        elif (match := VELOCITY_LINE.match(line)) and self.stop_on_reversal:
+            if float(match.group(1)) < 0.0:  # friction cannot push the robot back: it stopped
+                self.reversed = True
                 self._stop()
         elif line.strip() == "Sum of forces":
             self._in_forces = True
@@ -213,17 +223,46 @@ def run(
         _decompose(case, processes)
     log = case / f"log.{SOLVER}"
     centre = info.get("centre_of_mass", 0.0)
+    start = float(info.get("motion_start", 0.0))
     if _held(case):  # coupled, first stage: held until the flow's force beats the friction
+        _set_pressure_solver(case, P_RGH_AT_REST)
         release = float(info["friction_force"]) * float(info["wedge_share"])
         watcher = LaunchWatcher(case, None, centre, release_force=release)
         _stage(case, processes, log, watcher, progress, stop)
         if not watcher.released:
             return _finish(case, processes, log)  # still held at the end: it never broke away
         release_body(case, latest_time(case))
-    watcher = LaunchWatcher(case, stop_displacement, centre)
+    elif latest_time(case) < start * (1 - TIME_TOLERANCE):  # prescribed, first stage: at rest
+        _set_pressure_solver(case, P_RGH_AT_REST)
+        _stage(case, processes, log, LaunchWatcher(case, None, centre), progress, min(start, stop))
+    watcher = LaunchWatcher(case, stop_displacement, centre, stop_on_reversal=True)
     if latest_time(case) < stop * (1 - TIME_TOLERANCE):
+        _set_pressure_solver(case, P_RGH_MOVING)
         _stage(case, processes, log, watcher, progress, stop)
     return _finish(case, processes, log)
+
+
+def _number(text: str) -> bool | int | float | str:
+    if text in ("on", "off"):
+        return text == "on"
+    for kind in (int, float):
+        try:
+            return kind(text)
+        except ValueError:
+            pass
+    return text
+
+
+def _set_pressure_solver(case: Path, settings: str) -> None:
+    """Set the p_rgh solver (see :data:`pneulaunch.cfd.case.P_RGH_AT_REST`)."""
+    from foamlib import FoamFile
+
+    entries: dict[str, bool | int | float | str] = {}
+    for item in settings.split(";"):
+        if item.strip():
+            key, value = item.split(maxsplit=1)
+            entries[key] = _number(value)
+    FoamFile(case / "system" / "fvSolution")["solvers"]["p_rgh"] = entries
 
 
 def _held(case: Path) -> bool:

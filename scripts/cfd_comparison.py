@@ -1,0 +1,103 @@
+"""CFD against the lumped model at several mesh resolutions: data and figures for docs/cfd.md.
+
+For each case folder (written by ``pneulaunch cfd setup`` and run by ``pneulaunch cfd run``)
+this writes into OUT: ``<name>.csv`` (the CFD's time series, SI units in the header), the lumped
+model's ``lumped.csv``, ``figures.json`` (exit figures, differences from the lumped model and
+between resolutions, cell counts, cost), ``compare.png`` (all runs overlaid) and
+``phase-<name>.png`` (the water volume fraction at four written times, like the paper's Fig. 9).
+
+Run: python scripts/cfd_comparison.py OUT CASE [CASE ...]   (the first case is the coarsest)
+"""
+
+from __future__ import annotations
+
+import json
+import re
+import sys
+from pathlib import Path
+
+import numpy as np
+
+import pneulaunch
+from pneulaunch.cfd.images import is_time_folder, phase_figure
+from pneulaunch.cfd.post import read_launch, read_timing
+from pneulaunch.cli import COMPARE_PANELS
+from pneulaunch.compare import compare
+from pneulaunch.plotting import plot_comparison, save_figure
+
+ROWS = 1500  # rows kept of each time series
+
+
+def _cells(case: Path) -> int | None:
+    match = re.search(r"nCells: (\d+)", (case / "log.blockMesh").read_text())
+    return int(match.group(1)) if match else None
+
+
+def _save_series(path: Path, columns: dict[str, np.ndarray], units: dict[str, str]) -> None:
+    n = len(next(iter(columns.values())))
+    index = np.unique(np.linspace(0, n - 1, min(n, ROWS)).astype(int))
+    header = ",".join(f"{name} [{units[name]}]" for name in columns)
+    data = np.column_stack([columns[name][index] for name in columns])
+    np.savetxt(path, data, delimiter=",", header=header, comments="", fmt="%.8g")
+
+
+def main(out: str, *cases: str) -> None:
+    out_path = Path(out)
+    out_path.mkdir(parents=True, exist_ok=True)
+    folders = [Path(c) for c in cases]
+    config = pneulaunch.load_config(folders[0] / "pneulaunch-config.toml")
+    lumped = pneulaunch.simulate(config)
+    units = lumped.units | {"flow_force": "N", "chamber_pressure": "Pa"}
+    _save_series(
+        out_path / "lumped.csv",
+        {k: lumped[k] for k in ("time", "displacement", "velocity", "acceleration", "tube_pressure")},
+        units,
+    )
+    results, labels, figures = [lumped], ["lumped model"], {"runs": {}}
+    for folder in folders:
+        launch = read_launch(folder)
+        name = launch.info["resolution"]
+        result = launch.to_result(config, lumped)
+        results.append(result)
+        labels.append(f"CFD {name}")
+        _save_series(
+            out_path / f"{name}.csv",
+            {
+                "time": launch.time,
+                "displacement": launch.displacement,
+                "velocity": launch.velocity,
+                "acceleration": launch.acceleration,
+                "flow_force": launch.force,
+            },
+            units,
+        )
+        _save_series(
+            out_path / f"{name}-chamber.csv",
+            {"time": launch.chamber_time, "chamber_pressure": launch.chamber_pressure},
+            units,
+        )
+        figures["runs"][name] = {
+            "cells": _cells(folder),
+            "motion": launch.motion,
+            **launch.summary(),
+            **read_timing(folder),
+        }
+        times = sorted((p.name for p in folder.iterdir() if is_time_folder(p.name)), key=float)
+        start = launch.start_time() or 0.0
+        moving = [t for t in times if float(t) >= start] or times
+        picks = [moving[int(k)] for k in np.linspace(0, len(moving) - 1, min(4, len(moving)))]
+        save_figure(
+            phase_figure(folder, picks, x_range=(-0.3, 1.8), r_max=0.2),
+            out_path / f"phase-{name}.png",
+            dpi=110,
+        )
+    report = compare(results, labels)
+    figures["lumped"] = {k: lumped.summary[k] for k in ("exit_time_s", "exit_velocity_m_s", "start_time_s")}
+    figures["comparison"] = report
+    (out_path / "figures.json").write_text(json.dumps(figures, indent=2) + "\n")
+    save_figure(plot_comparison(results, labels, panels=COMPARE_PANELS), out_path / "compare.png", dpi=110)
+    print(json.dumps(figures, indent=2))
+
+
+if __name__ == "__main__":
+    main(*sys.argv[1:])
