@@ -4,7 +4,8 @@ For each case folder (written by ``pneulaunch cfd setup`` and run by ``pneulaunc
 this writes into OUT: ``<name>.csv`` (the CFD's time series, SI units in the header), the lumped
 model's ``lumped.csv``, ``figures.json`` (exit figures, differences from the lumped model and
 between resolutions, cell counts, cost), ``compare.png`` (all runs overlaid) and
-``phase-<name>.png`` (the water volume fraction at four written times, like the paper's Fig. 9).
+``phase-<name>.png`` (the water volume fraction at four written times, like the paper's Fig. 9)
+with ``phase-<name>-gap.png``, the same close to the robot and its gap.
 
 Run: python scripts/cfd_comparison.py OUT CASE [CASE ...]   (the first case is the coarsest)
 """
@@ -89,6 +90,13 @@ def main(out: str, *cases: str) -> None:
         save_figure(
             phase_figure(folder, picks, x_range=(-0.3, 1.8), r_max=0.2),
             out_path / f"phase-{name}.png",
+            dpi=110,
+        )
+        # the gap beside the robot, where the gas drives the water out (radii stretched)
+        gap = (-0.05, config.robot.length + 0.15)
+        save_figure(
+            phase_figure(folder, picks, x_range=gap, r_max=0.6 * config.tube.diameter),
+            out_path / f"phase-{name}-gap.png",
             dpi=110,
         )
     report = compare(results, labels)

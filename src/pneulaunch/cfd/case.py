@@ -654,11 +654,14 @@ def _write_allrun(case: Path, end_time: float, motion_start: float, coupled: boo
 # The pressure solver. At rest PCG takes 3.6 CPU s per simulated ms on the coarse mesh where
 # GAMG takes 40 (GAMG needed 350-1000 iterations a step); once the robot moves and gas enters
 # the gap, PCG stalls short of the tolerance (1000 iterations, then a crash at 79 ms) while
-# GAMG converges in tens. So the run starts with PCG and switches to GAMG when the robot starts
-# to move (fvSolution is re-read at run time).
+# GAMG converges. So the run starts with PCG and switches to GAMG when the robot starts to move
+# (fvSolution is re-read at run time). Moving, GAMG still takes 800-1000 iterations to reach
+# 1e-7 (PIMPLE in v1912 uses the Final solver at the last corrector of every outer iteration);
+# at 1e-6 the run is 2.1 x faster (14 against 29 CPU s per simulated ms at 65 ms) and the
+# chamber pressure and the flow force change by 0.015 % and 0.5 %.
 P_RGH_AT_REST = "solver PCG; preconditioner DIC; tolerance 1e-7; relTol 0.05;"
 P_RGH_MOVING = (
-    "solver GAMG; tolerance 1e-7; relTol 0.05; smoother DICGaussSeidel; nPreSweeps 0; nPostSweeps 2; "
+    "solver GAMG; tolerance 1e-6; relTol 0.05; smoother DICGaussSeidel; nPreSweeps 0; nPostSweeps 2; "
     "cacheAgglomeration on; agglomerator faceAreaPair; nCellsInCoarsestLevel 10; mergeLevels 1;"
 )
 

@@ -262,7 +262,9 @@ def _set_pressure_solver(case: Path, settings: str) -> None:
         if item.strip():
             key, value = item.split(maxsplit=1)
             entries[key] = _number(value)
-    FoamFile(case / "system" / "fvSolution")["solvers"]["p_rgh"] = entries
+    solution = FoamFile(case / "system" / "fvSolution")
+    if "solvers" in solution and "p_rgh" in solution["solvers"]:  # else the solver will say what is wrong
+        solution["solvers"]["p_rgh"] = entries
 
 
 def _held(case: Path) -> bool:
