@@ -280,6 +280,13 @@ def _held(case: Path) -> bool:
     return (case / "system" / "bodyMotion").exists() and body_is_held(case, latest_time(case))
 
 
+def _finish(case: Path, processes: int, log: Path) -> Path:
+    _set_control(case, stopAt="endTime")
+    if processes > 1:
+        _utility(case, "reconstructPar", "-newTimes")
+    return log
+
+
 def _stage(
     case: Path,
     processes: int,
@@ -288,26 +295,10 @@ def _stage(
     progress: Callable[[float, float], None] | None,
     stop: float,
 ) -> None:
+    """Run the solver from the latest written time to ``stop`` [s] (written), or until the
+    watcher stops it."""
     start = latest_time(case)
     _set_control(case, endTime=stop, stopAt="endTime", writeInterval=write_interval(stop - start))
-    _solve(case, processes, log, watcher, progress, stop)
-
-
-def _finish(case: Path, processes: int, log: Path) -> Path:
-    _set_control(case, stopAt="endTime")
-    if processes > 1:
-        _utility(case, "reconstructPar", "-newTimes")
-    return log
-
-
-def _solve(
-    case: Path,
-    processes: int,
-    log: Path,
-    watcher: LaunchWatcher,
-    progress: Callable[[float, float], None] | None,
-    stop: float,
-) -> None:
     command: list[str] = [SOLVER]
     if processes > 1:
         command = [
