@@ -213,8 +213,7 @@ def test_the_tail_seal_closes_the_gap(config, tmp_path):
     g = info.geometry
     assert seal_box[0][0] < g.x_tail < seal_box[1][0]
     assert g.r_robot * 0.999 < seal_box[0][1] < seal_box[1][1] < g.r_ami  # the column's half only
-    # from the breech (a blocked cell with two open neighbours would pass gas) to the muzzle
-    assert slot_box[0][0] < g.x_breech and slot_box[1][0] == pytest.approx(g.x_muzzle)
+    assert slot_box[0][0] == pytest.approx(g.x_tail) and slot_box[1][0] == pytest.approx(g.x_muzzle)
     assert slot_box[0][1] > g.r_ami * 0.99 and slot_box[1][1] == pytest.approx(g.r_bore)
     baffles = FoamFile(case / "system" / "createBafflesDict")["baffles"]["seal"]
     assert baffles["zoneName"] == "sealFaces" and baffles["patches"]["master"]["name"] == "seal"

@@ -555,13 +555,9 @@ def body_motion(config: LaunchConfig, geometry: WedgeGeometry) -> str:
     )
 
 
-# The tube's half of the gap from the breech to the muzzle (cell zone ``slot``) when the tail is
+# The tube's half of the gap beside and ahead of the robot (cell zone ``slot``) when the tail is
 # sealed: a fixed-coefficient porosity S = -rho_ref alpha U [N/m^3] whose alpha [1/s] far
-# exceeds 1/dt, so these cells stay at rest (1.4 mm/s measured). A face between a blocked and
-# an open cell still carries flux (its coefficient is the mean of the two cells'), so the zone
-# must not start at the tail: a slot cell with an open neighbour on two sides passed the
-# chamber's gas round the seal (measured: gas along 0.19 m of the gap at breakaway). Starting at
-# the breech, every slot cell has one open face at most, the AMI face: a dead end.
+# exceeds 1/dt, so these cells stay at rest (1.4 mm/s measured) and carry no flow round the seal.
 SLOT_BLOCKING = 1.0e7
 
 
@@ -576,7 +572,7 @@ def _write_seal(case: Path, config: LaunchConfig, g: WedgeGeometry) -> None:
           f"    {{ name sealFaces; type faceSet; action new; source boxToFace; box ({g.x_tail - 1e-4:.6g} "
           f"{g.r_robot * c + eps:.9g} -1) ({g.x_tail + 1e-4:.6g} {g.r_ami * c - eps:.9g} 1); }}\n"
           "    { name sealFaces; type faceZoneSet; action new; source setToFaceZone; faceSet sealFaces; }\n"
-          f"    {{ name slotCells; type cellSet; action new; source boxToCell; box ({g.x_breech - 1:.6g} "
+          f"    {{ name slotCells; type cellSet; action new; source boxToCell; box ({g.x_tail:.6g} "
           f"{g.r_ami * c:.9g} -1) ({g.x_muzzle:.6g} {g.r_bore:.9g} 1); }}\n"
           "    { name slot; type cellZoneSet; action new; source setToCellZone; set slotCells; }\n);\n")  # fmt: skip
     _file(case, "system/createBafflesDict", "dictionary",
