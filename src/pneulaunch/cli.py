@@ -437,10 +437,6 @@ def cfd_setup(
     past: Annotated[
         str, typer.Option(help="the run stops when the robot's tail is this far past the muzzle")
     ] = "10 cm",
-    seal: Annotated[
-        bool,
-        typer.Option(help="tail seal ring closing the gap (the paper's robot); --no-seal: open 1 mm gap"),
-    ] = True,
 ) -> None:
     """Write a complete OpenFOAM case for a design (run it with `pneulaunch cfd run` or ./Allrun)."""
     from pneulaunch.cfd.case import write_case
@@ -454,15 +450,13 @@ def cfd_setup(
             turbulence=turbulence,
             motion=motion,
             past=_length("--past", past),
-            seal=seal,
         )
     except ValueError as error:
         _fail(str(error))
     valve = "choked throughout" if info.choked_until is None else f"unchokes at {info.choked_until:.4f} s"
-    gap = "sealed" if seal else "open"
     typer.echo(
-        f"wrote {info.path} ({resolution}, {turbulence}, {motion} motion, {gap} gap, "
-        f"end {info.end_time:.4g} s; lumped valve {valve})"
+        f"wrote {info.path} ({resolution}, {turbulence}, {motion} motion, end {info.end_time:.4g} s; "
+        f"lumped valve {valve})"
     )
 
 

@@ -81,9 +81,9 @@ def test_write_case_writes_a_complete_case(config, tmp_path):
 
     from pneulaunch.cfd.case import write_case
 
-    info = write_case(config, tmp_path / "case", turbulence="realizableKE")
+    lumped = pneulaunch.simulate(config)
+    info = write_case(config, tmp_path / "case", turbulence="realizableKE", lumped=lumped)
     case = info.path
-    lumped = lumped_of(info)  # the sealed launcher's: no gap leakage
     for name in (
         "alpha.water",
         "p_rgh",
@@ -143,8 +143,8 @@ def test_coupled_motion_holds_then_frees_the_wedge_mass_with_friction(config, tm
     from pneulaunch.cfd.case import FRICTION_ANCHOR, write_case
     from pneulaunch.model import LaunchParameters
 
-    info = write_case(config, tmp_path / "coupled", motion="coupled")
-    lumped = lumped_of(info)
+    lumped = pneulaunch.simulate(config)
+    info = write_case(config, tmp_path / "coupled", motion="coupled", lumped=lumped)
     # first stage: held (OpenFOAM's 6-DOF body has no static friction) until breakaway
     held = FoamFile(info.path / "0" / "pointDisplacement")["boundaryField"]["body"]
     assert held["type"] == "uniformFixedValue"
@@ -178,7 +178,7 @@ def test_prescribed_motion_runs_on_past_the_muzzle(config, tmp_path):
     from pneulaunch.cfd.case import write_case
 
     lumped = pneulaunch.simulate(config)
-    info = write_case(config, tmp_path / "prescribed", lumped=lumped, past=0.2, seal=False)
+    info = write_case(config, tmp_path / "prescribed", lumped=lumped, past=0.2)
     body = FoamFile(info.path / "0" / "pointDisplacement")["boundaryField"]["body"]
     rows = body["uniformValue"][1]
     t = np.array([r[0] for r in rows])
@@ -189,47 +189,6 @@ def test_prescribed_motion_runs_on_past_the_muzzle(config, tmp_path):
     )
     assert np.interp(info.end_time, t, x) == pytest.approx(config.tube.length + 0.2, rel=1e-4)
     assert np.all(np.diff(x) >= 0)
-
-
-def lumped_of(info):
-    """The lumped model of the launcher a case was written for (its saved config)."""
-    return pneulaunch.simulate(pneulaunch.load_config(info.path / "pneulaunch-config.toml"))
-
-
-def test_the_tail_seal_closes_the_gap(config, tmp_path):
-    pytest.importorskip("foamlib")
-    from foamlib import FoamFile
-
-    from pneulaunch.cfd.case import SLOT_BLOCKING, write_case
-
-    info = write_case(config, tmp_path / "sealed", motion="coupled")
-    case = info.path
-    # the lumped model it is built from and compared with leaks nothing through the gap
-    saved = pneulaunch.load_config(case / "pneulaunch-config.toml")
-    assert saved.leakage.gap_flow_coefficient == 0.0 and config.leakage.gap_flow_coefficient > 0
-    # a baffle across the moving half of the gap at the tail, the static half blocked
-    actions = FoamFile(case / "system" / "topoSetDict.seal")["actions"]
-    seal_box, slot_box = actions[0]["box"], actions[2]["box"]
-    g = info.geometry
-    assert seal_box[0][0] < g.x_tail < seal_box[1][0]
-    assert g.r_robot * 0.999 < seal_box[0][1] < seal_box[1][1] < g.r_ami  # the column's half only
-    assert slot_box[0][0] == pytest.approx(g.x_tail) and slot_box[1][0] == pytest.approx(g.x_muzzle)
-    assert slot_box[0][1] > g.r_ami * 0.99 and slot_box[1][1] == pytest.approx(g.r_bore)
-    baffles = FoamFile(case / "system" / "createBafflesDict")["baffles"]["seal"]
-    assert baffles["zoneName"] == "sealFaces" and baffles["patches"]["master"]["name"] == "seal"
-    porosity = FoamFile(case / "constant" / "fvOptions")["slotBlocking"]["explicitPorositySourceCoeffs"]
-    assert porosity["cellZone"] == "slot" and porosity["alpha"][0] == SLOT_BLOCKING
-    # the seal is a wall that moves with the robot
-    assert FoamFile(case / "0" / "U")["boundaryField"]["seal"]["type"] == "movingWallVelocity"
-    points = FoamFile(case / "0" / "pointDisplacement")["boundaryField"]["seal"]
-    assert points["type"] == "calculated"
-    assert "createBaffles -overwrite" in (case / "Allrun").read_text()
-    # without the seal: an open gap, the config as given
-    open_case = write_case(config, tmp_path / "open", seal=False).path
-    assert not (open_case / "system" / "createBafflesDict").exists()
-    assert "seal" not in FoamFile(open_case / "0" / "U")["boundaryField"]
-    kept = pneulaunch.load_config(open_case / "pneulaunch-config.toml")
-    assert kept.leakage.gap_flow_coefficient == config.leakage.gap_flow_coefficient
 
 
 def test_write_interval_divides_the_run():

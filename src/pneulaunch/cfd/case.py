@@ -18,7 +18,6 @@ Geometry comes from the same :class:`~pneulaunch.config.LaunchConfig` as the lum
 
 from __future__ import annotations
 
-import functools
 import math
 from dataclasses import dataclass
 from pathlib import Path
@@ -261,26 +260,17 @@ def _file(case: Path, relative: str, cls: str, body: str) -> None:
     )
 
 
-def _field(
-    case: Path,
-    name: str,
-    cls: str,
-    dims: str,
-    internal: str,
-    bcs: dict[str, str],
-    patches: tuple[str, ...] = PATCHES,
-) -> None:
+def _field(case: Path, name: str, cls: str, dims: str, internal: str, bcs: dict[str, str]) -> None:
     """Write ``0/name``: wedge and AMI patches automatically, the others from ``bcs``
-    (by patch name, or ``"wall"`` for the walls not named; the tail ``seal`` by default like
-    the ``body`` it moves with)."""
+    (by patch name, or ``"wall"`` for the walls not named)."""
     entries = []
-    for patch in patches:
+    for patch in PATCHES:
         if patch in ("front", "back"):
             bc = "type wedge;"
         elif patch.startswith("ami"):
             bc = f"type cyclicAMI; value {internal};"
         else:
-            bc = bcs.get(patch) or (patch == "seal" and bcs.get("body")) or bcs["wall"]
+            bc = bcs.get(patch) or bcs["wall"]
         entries.append(f"    {patch}\n    {{\n        {bc}\n    }}")
     body = (
         f"dimensions {dims};\ninternalField {internal};\nboundaryField\n{{\n" + "\n".join(entries) + "\n}\n"
@@ -326,7 +316,6 @@ def write_case(
     far_lengths: float = 3.0,
     far_radii: float = 10.0,
     past: float = DEFAULT_PAST,
-    seal: bool = True,
 ) -> CaseInfo:
     """Write a complete OpenFOAM case for ``config`` into ``case`` (run it with ``./Allrun``).
 
@@ -341,14 +330,6 @@ def write_case(
     flow and cylinder temperature: while the valve is choked (tube below 0.528 of the cylinder
     pressure for air) that flow depends on the cylinder state alone, which the lumped model
     computes exactly, so it is the same inflow the CFD would get from a coupled valve.
-
-    ``seal`` (default) gives the robot the tail seal ring of the paper (its Section 3.2): a
-    baffle across the moving half of the gap at the tail (``createBaffles``; patch ``seal``)
-    and the static half of the gap beside the tube blocked (cell zone ``slot``, a porosity
-    source, :data:`SLOT_BLOCKING`). Gas then cannot pass the robot; the lumped model the case
-    is built from and compared with has no gap leakage either (``leakage.gap_flow_coefficient
-    = 0``, saved in ``pneulaunch-config.toml``). Without it the 1 mm gap is open, and the CFD
-    shows the gas driving the water out of it and blowing by (docs/cfd.md).
 
     Coupled motion has two stages, because OpenFOAM's 6-DOF body has no static friction: the
     robot is held (zero displacement) until the lumped model's breakaway time, then the
@@ -368,10 +349,6 @@ def write_case(
     from pneulaunch.solvers.reference import simulate
 
     case = Path(case)
-    if seal and config.leakage.gap_flow_coefficient != 0.0:
-        leakage = config.leakage.model_copy(update={"gap_flow_coefficient": 0.0})
-        config = config.model_copy(update={"leakage": leakage})
-        lumped = None  # the sealed launcher's lumped model leaks nothing
     result = lumped if lumped is not None else simulate(config)
     geometry = write_mesh_dictionaries(config, case, resolution, far_lengths=far_lengths, far_radii=far_radii)
     share = WEDGE_ANGLE_DEG / 360.0
@@ -389,14 +366,10 @@ def write_case(
     motion_start = float(start) if start and start < end_time else 0.0
     hold_until = motion_start if motion == "coupled" else 0.0
 
-    _write_fields(
-        case, config, result, p_h, t0, share, turbulence, motion, geometry, end_time, hold_until, seal
-    )
+    _write_fields(case, config, result, p_h, t0, share, turbulence, motion, geometry, end_time, hold_until)
     _write_constant(case, config, turbulence)
     _write_system(case, geometry, end_time, resolution, motion_start)
-    if seal:
-        _write_seal(case, config, geometry)
-    _write_allrun(case, end_time, motion_start, coupled=motion == "coupled", seal=seal)
+    _write_allrun(case, end_time, motion_start, coupled=motion == "coupled")
     import json
 
     (case / "pneulaunch.json").write_text(
@@ -416,7 +389,6 @@ def write_case(
                 "stop_displacement": stop_displacement,
                 "friction_force": LaunchParameters.from_config(config).friction,
                 "wedge_share": share,
-                "seal": seal,
                 "lumped_exit_time_s": result.summary["exit_time_s"],
                 "lumped_exit_velocity_m_s": result.summary["exit_velocity_m_s"],
             },
@@ -453,22 +425,20 @@ def _write_fields(
     geometry: WedgeGeometry,
     end_time: float,
     hold_until: float,
-    seal: bool,
 ) -> None:
-    field = functools.partial(_field, patches=(*PATCHES, "seal") if seal else PATCHES)
     time = result["time"]
     inflow = _table(time, result["valve_mass_flow"] * share)  # the wedge's share of the flow
     inflow_temperature = _table(time, result["cylinder_temperature"])
-    field(case, "alpha.water", "volScalarField", "[0 0 0 0 0 0 0]", "uniform 1", {
+    _field(case, "alpha.water", "volScalarField", "[0 0 0 0 0 0 0]", "uniform 1", {
         "wall": "type zeroGradient;",
         "breech": "type fixedValue; value uniform 0;",
         "outlet": "type inletOutlet; inletValue uniform 1; value uniform 1;",
     })  # fmt: skip
-    field(case, "p_rgh", "volScalarField", "[1 -1 -2 0 0 0 0]", f"uniform {p_h:.10g}", {
+    _field(case, "p_rgh", "volScalarField", "[1 -1 -2 0 0 0 0]", f"uniform {p_h:.10g}", {
         "wall": f"type fixedFluxPressure; value uniform {p_h:.10g};",
         "outlet": f"type fixedValue; value uniform {p_h:.10g};",
     })  # fmt: skip
-    field(case, "p", "volScalarField", "[1 -1 -2 0 0 0 0]", f"uniform {p_h:.10g}", {
+    _field(case, "p", "volScalarField", "[1 -1 -2 0 0 0 0]", f"uniform {p_h:.10g}", {
         "wall": f"type calculated; value uniform {p_h:.10g};",
     })  # fmt: skip
     outlet_t = f"type inletOutlet; inletValue uniform {t0}; value uniform {t0};"
@@ -476,8 +446,8 @@ def _write_fields(
         bcs = {"wall": "type zeroGradient;", "outlet": outlet_t}
         if name == "T":
             bcs["breech"] = f"type uniformFixedValue; uniformValue {inflow_temperature}; value uniform {t0};"
-        field(case, name, "volScalarField", "[0 0 0 1 0 0 0]", f"uniform {t0}", bcs)
-    field(case, "U", "volVectorField", "[0 1 -1 0 0 0 0]", "uniform (0 0 0)", {
+        _field(case, name, "volScalarField", "[0 0 0 1 0 0 0]", f"uniform {t0}", bcs)
+    _field(case, "U", "volVectorField", "[0 1 -1 0 0 0 0]", "uniform (0 0 0)", {
         "wall": "type noSlip;",
         "body": "type movingWallVelocity; value uniform (0 0 0);",
         "breech": f"type flowRateInletVelocity; massFlowRate {inflow}; rhoInlet 1; value uniform (0 0 0);",
@@ -495,29 +465,28 @@ def _write_fields(
             # held until breakaway; `pneulaunch cfd run` (or Allrun) then sets system/bodyMotion
             (case / "system" / "bodyMotion").write_text(body + " value uniform (0 0 0);\n", "utf-8")
             body = "type uniformFixedValue; uniformValue constant (0 0 0);"
-    field(case, "pointDisplacement", "pointVectorField", "[0 1 0 0 0 0 0]", "uniform (0 0 0)", {
+    _field(case, "pointDisplacement", "pointVectorField", "[0 1 0 0 0 0 0]", "uniform (0 0 0)", {
         "wall": "type fixedValue; value uniform (0 0 0);",
         "outlet": "type fixedValue; value uniform (0 0 0);",
         "body": body + " value uniform (0 0 0);",
-        "seal": "type calculated; value uniform (0 0 0);",  # moves with the column it bounds
     })  # fmt: skip
     if turbulence == "realizableKE":
         k0, eps0 = 1e-6, 1e-6  # quiescent start
         wall_k = f"type kqRWallFunction; value uniform {k0};"
-        field(case, "k", "volScalarField", "[0 2 -2 0 0 0 0]", f"uniform {k0}", {
+        _field(case, "k", "volScalarField", "[0 2 -2 0 0 0 0]", f"uniform {k0}", {
             "wall": wall_k, "breech": f"type fixedValue; value uniform {k0};",
             "outlet": f"type inletOutlet; inletValue uniform {k0}; value uniform {k0};",
         })  # fmt: skip
-        field(case, "epsilon", "volScalarField", "[0 2 -3 0 0 0 0]", f"uniform {eps0}", {
+        _field(case, "epsilon", "volScalarField", "[0 2 -3 0 0 0 0]", f"uniform {eps0}", {
             "wall": f"type epsilonWallFunction; value uniform {eps0};",
             "breech": f"type fixedValue; value uniform {eps0};",
             "outlet": f"type inletOutlet; inletValue uniform {eps0}; value uniform {eps0};",
         })  # fmt: skip
-        field(case, "nut", "volScalarField", "[0 2 -1 0 0 0 0]", "uniform 0", {
+        _field(case, "nut", "volScalarField", "[0 2 -1 0 0 0 0]", "uniform 0", {
             "wall": "type nutkWallFunction; value uniform 0;", "breech": "type calculated; value uniform 0;",
             "outlet": "type calculated; value uniform 0;",
         })  # fmt: skip
-        field(case, "alphat", "volScalarField", "[1 -1 -1 0 0 0 0]", "uniform 0", {
+        _field(case, "alphat", "volScalarField", "[1 -1 -1 0 0 0 0]", "uniform 0", {
             "wall": "type compressible::alphatWallFunction; Prt 0.85; value uniform 0;",
             "breech": "type calculated; value uniform 0;", "outlet": "type calculated; value uniform 0;",
         })  # fmt: skip
@@ -553,38 +522,6 @@ def body_motion(config: LaunchConfig, geometry: WedgeGeometry) -> str:
         f"stiffness {stiffness:.9g}; damping 0; restLength 0; }} }} "
         "solver { type Newmark; }"
     )
-
-
-# The tube's half of the gap beside and ahead of the robot (cell zone ``slot``) when the tail is
-# sealed: a fixed-coefficient porosity S = -rho_ref alpha U [N/m^3] whose alpha [1/s] far
-# exceeds 1/dt, so these cells stay at rest (1.4 mm/s measured) and carry no flow round the seal.
-SLOT_BLOCKING = 1.0e7
-
-
-def _write_seal(case: Path, config: LaunchConfig, g: WedgeGeometry) -> None:
-    """The tail seal: topoSet selections, createBafflesDict and the porosity (fvOptions).
-
-    Boxes in the wedge's (x, y) plane: face and cell centres sit at r cos(half angle)."""
-    c = math.cos(math.radians(0.5 * WEDGE_ANGLE_DEG))
-    eps = 0.1 * (g.r_ami - g.r_robot)
-    _file(case, "system/topoSetDict.seal", "dictionary",
-          "actions\n(\n"
-          f"    {{ name sealFaces; type faceSet; action new; source boxToFace; box ({g.x_tail - 1e-4:.6g} "
-          f"{g.r_robot * c + eps:.9g} -1) ({g.x_tail + 1e-4:.6g} {g.r_ami * c - eps:.9g} 1); }}\n"
-          "    { name sealFaces; type faceZoneSet; action new; source setToFaceZone; faceSet sealFaces; }\n"
-          f"    {{ name slotCells; type cellSet; action new; source boxToCell; box ({g.x_tail:.6g} "
-          f"{g.r_ami * c:.9g} -1) ({g.x_muzzle:.6g} {g.r_bore:.9g} 1); }}\n"
-          "    { name slot; type cellZoneSet; action new; source setToCellZone; set slotCells; }\n);\n")  # fmt: skip
-    _file(case, "system/createBafflesDict", "dictionary",
-          "internalFacesOnly true;\nbaffles\n{\n    seal\n    {\n        type faceZone;\n        zoneName sealFaces;\n"
-          "        patches\n        {\n            master { name seal; type wall; }\n"
-          "            slave { name seal; type wall; }\n        }\n    }\n}\n")  # fmt: skip
-    _file(case, "constant/fvOptions", "dictionary",
-          "slotBlocking\n{\n    type explicitPorositySource;\n    explicitPorositySourceCoeffs\n    {\n"
-          "        selectionMode cellZone;\n        cellZone slot;\n        type fixedCoeff;\n        active yes;\n"
-          f"        alpha ({SLOT_BLOCKING:g} {SLOT_BLOCKING:g} {SLOT_BLOCKING:g});\n        beta (0 0 0);\n"
-          f"        rhoRef {config.environment.medium_density:.6g};\n"
-          "        coordinateSystem { origin (0 0 0); rotation { type none; } }\n    }\n}\n")  # fmt: skip
 
 
 def _write_constant(case: Path, config: LaunchConfig, turbulence: str) -> None:
@@ -681,7 +618,7 @@ def _write_system(
           "numberOfSubdomains 2;\nmethod hierarchical;\nhierarchicalCoeffs { n (2 1 1); order xyz; }\n")  # fmt: skip
 
 
-def _write_allrun(case: Path, end_time: float, motion_start: float, coupled: bool, seal: bool) -> None:
+def _write_allrun(case: Path, end_time: float, motion_start: float, coupled: bool) -> None:
     lines = [
         "#!/bin/sh",
         "# Run this case by hand with Debian's OpenFOAM v1912 (pneulaunch cfd run does the same,",
@@ -691,15 +628,9 @@ def _write_allrun(case: Path, end_time: float, motion_start: float, coupled: boo
         "blockMesh > log.blockMesh 2>&1 || exit 1",
         "topoSet > log.topoSet 2>&1 || exit 1",
         "cp system/meshModifiers constant/polyMesh/meshModifiers  # blockMesh does not write it",
+        "setFields > log.setFields 2>&1 || exit 1",
+        f"{SOLVER} > log.{SOLVER} 2>&1 || exit 1",
     ]
-    if seal:  # the tail seal: a baffle, and the slot zone (createBaffles rewrites 0/: restore it)
-        lines += [
-            "topoSet -dict system/topoSetDict.seal > log.topoSet.seal 2>&1 || exit 1",
-            "rm -rf 0.orig && cp -r 0 0.orig",
-            "createBaffles -overwrite > log.createBaffles 2>&1 || exit 1",
-            "rm -rf 0 && cp -r 0.orig 0",
-        ]
-    lines += ["setFields > log.setFields 2>&1 || exit 1", f"{SOLVER} > log.{SOLVER} 2>&1 || exit 1"]
     if motion_start > 0.0:
         dictionary = "foamDictionary"
         lines += [f"# the robot starts to move at {motion_start:.10g} s (lumped model)", "latest=$(foamListTimes -latestTime 2>/dev/null | tail -1)"]  # fmt: skip

@@ -58,20 +58,12 @@ def _utility(case: Path, *command: str) -> None:
 
 
 def mesh(case: Path) -> None:
-    """blockMesh, topoSet (face zones for the layers), meshModifiers, the tail seal (topoSet,
-    createBaffles), setFields: once per case."""
+    """blockMesh, topoSet (face zones for the layers), meshModifiers, setFields: once per case."""
     if (case / "constant" / "polyMesh" / "meshModifiers").exists():
         return
     _utility(case, "blockMesh")
     _utility(case, "topoSet")
     shutil.copy(case / "system" / "meshModifiers", case / "constant" / "polyMesh" / "meshModifiers")
-    if (case / "system" / "createBafflesDict").exists():  # the tail seal (see write_case)
-        _utility(case, "topoSet", "-dict", "system/topoSetDict.seal")
-        shutil.rmtree(case / "0.orig", ignore_errors=True)
-        shutil.copytree(case / "0", case / "0.orig")
-        _utility(case, "createBaffles", "-overwrite")
-        shutil.rmtree(case / "0")  # createBaffles gave the new patch placeholder values
-        shutil.copytree(case / "0.orig", case / "0")
     _utility(case, "setFields")
 
 
