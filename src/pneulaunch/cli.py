@@ -489,7 +489,7 @@ def cfd_run(
                 processes=np_,
                 until=until,
                 past=past_m,
-                progress=lambda t, end: bar.update(task, completed=t, status=f"t = {t:.5f} s"),
+                progress=lambda t, end: bar.update(task, completed=t, total=end, status=f"t = {t:.5f} s"),
             )
         except CFDError as error:
             typer.echo(f"error: {error}", err=True)

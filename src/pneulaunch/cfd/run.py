@@ -67,13 +67,6 @@ def mesh(case: Path) -> None:
     _utility(case, "setFields")
 
 
-def set_end_time(case: Path, end_time: float) -> None:
-    """Change ``endTime`` in the case's controlDict (the solver reads it at run time)."""
-    from foamlib import FoamFile
-
-    FoamFile(case / "system" / "controlDict")["endTime"] = float(end_time)
-
-
 def end_time(case: Path) -> float:
     from foamlib import FoamFile
 
