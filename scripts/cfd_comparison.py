@@ -81,7 +81,7 @@ def main(out: str, *cases: str) -> None:
             "cells": _cells(folder),
             "motion": launch.motion,
             **launch.summary(),
-            **read_timing(folder),
+            **read_timing(folder, launch.start_time()),
         }
         times = sorted((p.name for p in folder.iterdir() if is_time_folder(p.name)), key=float)
         start = launch.start_time() or 0.0

@@ -541,7 +541,7 @@ def cfd_post(
             typer.echo(f"wrote {', '.join(str(p) for p in paths.values())}")
     from pneulaunch.cfd.post import read_timing
 
-    summary = launch.summary() | read_timing(case)
+    summary = launch.summary() | read_timing(case, launch.start_time())
     if as_json:
         typer.echo(json.dumps(summary, allow_nan=False))
         return

@@ -220,10 +220,11 @@ def _log_steps(log: Path, centre: float) -> dict[float, dict[str, float]]:
 EXECUTION_LINE = re.compile(r"^ExecutionTime = ([0-9.eE+-]+) s\s+ClockTime = ([0-9.eE+-]+) s")
 
 
-def read_timing(case: str | Path) -> dict[str, float | None]:
+def read_timing(case: str | Path, start: float | None = None) -> dict[str, float | None]:
     """Cost of a case's solver runs from its log: CPU and wall-clock time in all [s], and CPU
-    seconds per simulated millisecond before and after the robot starts to move (restarts are
-    added up). CPU time is the fairer figure when other work shares the machine."""
+    seconds per simulated millisecond before and after the robot starts to move at ``start``
+    [s] (default: read from the case; restarts are added up). CPU time is the fairer figure
+    when other work shares the machine."""
     log = Path(case) / f"log.{SOLVER}"
     samples: list[tuple[float, float, float]] = []  # simulated time, cumulative CPU, wall
     offset, last = np.zeros(2), np.zeros(2)
@@ -248,7 +249,8 @@ def read_timing(case: str | Path) -> dict[str, float | None]:
     if len(samples) < 2:
         return timing
     t, cpu = np.array([a for a, _, _ in samples]), np.array([b for _, b, _ in samples])
-    start = read_launch(case).start_time()
+    if start is None:
+        start = read_launch(case).start_time()
     split = start if start is not None and t[0] < start < t[-1] else t[-1]
     cpu_split = float(np.interp(split, t, cpu))
     if split - t[0] > 1e-6:

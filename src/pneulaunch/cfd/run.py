@@ -73,26 +73,24 @@ def end_time(case: Path) -> float:
     return float(FoamFile(case / "system" / "controlDict")["endTime"])
 
 
-def latest_time(case: Path) -> float:
-    """The latest written time of a case [s] (serial or decomposed), 0 if none."""
-    from pneulaunch.cfd.images import is_time_folder
-
-    folders = [p for p in (case.glob("processor0/*") if (case / "processor0").exists() else case.iterdir())]
-    times = [float(p.name) for p in folders if p.is_dir() and is_time_folder(p.name)]
-    return max(times, default=0.0)
-
-
-def _time_folders(case: Path, time: float) -> list[Path]:
-    """The folders of written time ``time`` (one per processor if decomposed)."""
+def _written_times(case: Path) -> list[tuple[float, Path]]:
+    """(time, folder) of every written time (one folder per processor if decomposed)."""
     from pneulaunch.cfd.images import is_time_folder
 
     roots = sorted(case.glob("processor*")) or [case]
     return [
-        p
-        for root in roots
-        for p in root.iterdir()
-        if is_time_folder(p.name) and abs(float(p.name) - time) < 1e-12
+        (float(p.name), p) for root in roots for p in root.iterdir() if p.is_dir() and is_time_folder(p.name)
     ]
+
+
+def latest_time(case: Path) -> float:
+    """The latest written time of a case [s] (serial or decomposed), 0 if none."""
+    return max((t for t, _ in _written_times(case)), default=0.0)
+
+
+def _time_folders(case: Path, time: float) -> list[Path]:
+    """The folders of written time ``time`` (one per processor if decomposed)."""
+    return [folder for t, folder in _written_times(case) if abs(t - time) < 1e-12]
 
 
 def release_body(case: Path, time: float) -> None:
