@@ -198,7 +198,7 @@ designs = st.fixed_dictionaries(
 )
 
 
-@settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@settings(max_examples=40, deadline=None, derandomize=True, suppress_health_check=[HealthCheck.too_slow])
 @given(design=designs)
 def test_mass_and_energy_are_conserved_over_random_designs(design):
     config = {
