@@ -54,11 +54,22 @@ def main(out: str, *cases: str) -> None:
         {k: lumped[k] for k in ("time", "displacement", "velocity", "acceleration", "tube_pressure")},
         units,
     )
-    results, labels, figures = [lumped], ["lumped model"], {"runs": {}}
+    # the CFD robot's tail seal closes the gap: the lumped model without gap leakage is the
+    # like-for-like reference; the configured one (eq. 16 leakage) is shown as well
+    sealed_config = config.model_copy(
+        update={"leakage": config.leakage.model_copy(update={"gap_flow_coefficient": 0.0})}
+    )
+    sealed = pneulaunch.simulate(sealed_config)
+    _save_series(
+        out_path / "lumped-no-leak.csv",
+        {k: sealed[k] for k in ("time", "displacement", "velocity", "acceleration", "tube_pressure")},
+        units,
+    )
+    results, labels, figures = [sealed, lumped], ["lumped, no gap leak", "lumped model"], {"runs": {}}
     for folder in folders:
         launch = read_launch(folder)
         name = launch.info["resolution"]
-        result = launch.to_result(config, lumped)
+        result = launch.to_result(config, sealed)
         results.append(result)
         labels.append(f"CFD {name}")
         _save_series(
@@ -100,7 +111,9 @@ def main(out: str, *cases: str) -> None:
             dpi=110,
         )
     report = compare(results, labels)
-    figures["lumped"] = {k: lumped.summary[k] for k in ("exit_time_s", "exit_velocity_m_s", "start_time_s")}
+    keys = ("exit_time_s", "exit_velocity_m_s", "start_time_s", "peak_tube_pressure_pa")
+    figures["lumped"] = {k: lumped.summary[k] for k in keys}
+    figures["lumped_no_leak"] = {k: sealed.summary[k] for k in keys}
     figures["comparison"] = report
     (out_path / "figures.json").write_text(json.dumps(figures, indent=2) + "\n")
     save_figure(plot_comparison(results, labels, panels=COMPARE_PANELS), out_path / "compare.png", dpi=110)

@@ -37,7 +37,7 @@ def test_block_mesh_dict_is_consistent(config, resolution):
     text = block_mesh_dict(WedgeGeometry.from_config(config), resolution)
     vertices = re.search(r"vertices\n\((.*?)\n\);", text, re.S).group(1).strip().splitlines()
     hexes = re.findall(r"hex \(([\d ]+)\) (\w+) \((\d+) (\d+) (\d+)\)", text)
-    assert len(hexes) == 12  # 7 column blocks (no core beside the robot), 5 outer
+    assert len(hexes) == 8  # 7 column blocks (no core beside the robot), the open water
     assert {zone for *_, zone, _, _, _ in [(h[0], h[1], h[2], h[3], h[4]) for h in hexes]} <= {
         "column",
         "outer",
@@ -47,16 +47,17 @@ def test_block_mesh_dict_is_consistent(config, resolution):
     for name in (
         "breech",
         "body",
-        "amiColumn",
-        "amiOuter",
-        "tubeWall",
+        "couple1",
+        "couple2",
         "muzzleWall",
         "outlet",
         "front",
         "back",
     ):
         assert f"    {name}\n" in text
-    assert "neighbourPatch amiOuter" in text and "neighbourPatch amiColumn" in text
+    # the column's outer faces (couple1, the whole length) and the open water's inner faces
+    # beyond the muzzle (couple2) become a cyclicACMI pair in createBaffles
+    assert "tubeWall" not in text
     # the wedge: every off-axis vertex sits at +-2.5 degrees
     for line in vertices:
         _x, y, z = map(float, line.strip("() ").split())

@@ -146,7 +146,7 @@ def block_mesh_dict(geometry: WedgeGeometry, resolution: str = "coarse") -> str:
     v = _Vertices()
     blocks: list[str] = []
     faces: dict[str, list[list[int]]] = {
-        name: [] for name in ("breech", "body", "amiColumn", "amiOuter", "tubeWall", "muzzleWall", "outlet")
+        name: [] for name in ("breech", "body", "couple1", "couple2", "muzzleWall", "outlet")
     }
     faces["front"], faces["back"] = [], []
     segments = [
@@ -156,7 +156,7 @@ def block_mesh_dict(geometry: WedgeGeometry, resolution: str = "coarse") -> str:
         (g.x_muzzle, g.x_far),
     ]
     n_far_radial = max(4, round(n_radial * 1.5))
-    far_grading = (g.r_far - g.r_bore) / (g.r_bore - g.r_ami) / n_far_radial  # first cell ~ gap
+    far_grading = (g.r_far - g.r_bore) / (g.r_bore - g.r_robot) / n_far_radial  # first cell ~ gap
 
     def add_block(
         xa: float, xb: float, ra: float, rb: float, region: str, nr: int, grading: str, zone: str
@@ -179,23 +179,14 @@ def block_mesh_dict(geometry: WedgeGeometry, resolution: str = "coarse") -> str:
                 faces["body"].append([core[0], core[4], core[7], core[3]])  # the robot's head
             if k == 3:
                 faces["outlet"].append([core[1], core[2], core[6], core[5]])
-        strip = add_block(xa, xb, g.r_robot, g.r_ami, "col", 1, "simpleGrading (1 1 1)", "column")
-        faces["amiColumn"].append([strip[3], strip[7], strip[6], strip[2]])
+        strip = add_block(xa, xb, g.r_robot, g.r_bore, "col", 1, "simpleGrading (1 1 1)", "column")
+        faces["couple1"].append([strip[3], strip[7], strip[6], strip[2]])
         if k == 0:
             faces["breech"].append([strip[0], strip[4], strip[7], strip[3]])
         if k == 1:
             faces["body"].append([strip[0], strip[1], strip[5], strip[4]])  # the robot's side
         if k == 3:
             faces["outlet"].append([strip[1], strip[2], strip[6], strip[5]])
-        # outer: the other half of the gap, then (beyond the muzzle) the open water
-        gap = add_block(xa, xb, g.r_ami, g.r_bore, "out", 1, "simpleGrading (1 1 1)", "outer")
-        faces["amiOuter"].append([gap[0], gap[1], gap[5], gap[4]])
-        if k == 0:
-            faces["breech"].append([gap[0], gap[4], gap[7], gap[3]])
-        if k < 3:
-            faces["tubeWall"].append([gap[3], gap[7], gap[6], gap[2]])
-        else:
-            faces["outlet"].append([gap[1], gap[2], gap[6], gap[5]])
             water = add_block(
                 xa,
                 xb,
@@ -206,6 +197,7 @@ def block_mesh_dict(geometry: WedgeGeometry, resolution: str = "coarse") -> str:
                 f"simpleGrading (1 {far_grading:.6g} 1)",
                 "outer",
             )
+            faces["couple2"].append([water[0], water[1], water[5], water[4]])
             faces["muzzleWall"].append([water[0], water[4], water[7], water[3]])
             faces["outlet"].append([water[1], water[2], water[6], water[5]])
             faces["outlet"].append([water[3], water[7], water[6], water[2]])
@@ -213,7 +205,8 @@ def block_mesh_dict(geometry: WedgeGeometry, resolution: str = "coarse") -> str:
     types = {
         "breech": "wall",
         "body": "wall",
-        "tubeWall": "wall",
+        "couple1": "patch",
+        "couple2": "patch",
         "muzzleWall": "wall",
         "outlet": "patch",
         "front": "wedge",
@@ -222,12 +215,7 @@ def block_mesh_dict(geometry: WedgeGeometry, resolution: str = "coarse") -> str:
     boundary = []
     for name, face_list in faces.items():
         body = "\n".join(f"            ({' '.join(map(str, f))})" for f in face_list)
-        if name == "amiColumn":
-            kind = "cyclicAMI;\n        neighbourPatch amiOuter;\n        transform noOrdering"
-        elif name == "amiOuter":
-            kind = "cyclicAMI;\n        neighbourPatch amiColumn;\n        transform noOrdering"
-        else:
-            kind = types[name]
+        kind = types[name]
         boundary.append(
             f"    {name}\n    {{\n        type {kind};\n        faces\n        (\n{body}\n        );\n    }}"
         )
@@ -244,8 +232,11 @@ def block_mesh_dict(geometry: WedgeGeometry, resolution: str = "coarse") -> str:
     )
 
 
-PATCHES = ("breech", "body", "amiColumn", "amiOuter", "tubeWall", "muzzleWall", "outlet", "front", "back")
-WALLS = ("breech", "body", "tubeWall", "muzzleWall")
+PATCHES = (
+    "breech", "body", "ACMI1_couple", "ACMI1_blockage", "ACMI2_couple", "ACMI2_blockage",
+    "muzzleWall", "outlet", "front", "back", "seal",
+)  # fmt: skip
+WALLS = ("breech", "body", "ACMI1_blockage", "ACMI2_blockage", "muzzleWall", "seal")
 TABLE_POINTS = 400  # rows of the time tables taken from the lumped model
 DEFAULT_PAST = 0.1  # the run stops when the robot's tail is this far past the muzzle [m]
 COUPLED_END_MARGIN = 1.5  # endTime of a coupled run: the lumped estimate times this
@@ -267,10 +258,10 @@ def _field(case: Path, name: str, cls: str, dims: str, internal: str, bcs: dict[
     for patch in PATCHES:
         if patch in ("front", "back"):
             bc = "type wedge;"
-        elif patch.startswith("ami"):
-            bc = f"type cyclicAMI; value {internal};"
+        elif patch.endswith("_couple"):
+            bc = f"type cyclicACMI; value {internal};"
         else:
-            bc = bcs.get(patch) or bcs["wall"]
+            bc = bcs.get(patch) or (patch == "seal" and bcs.get("body")) or bcs["wall"]
         entries.append(f"    {patch}\n    {{\n        {bc}\n    }}")
     body = (
         f"dimensions {dims};\ninternalField {internal};\nboundaryField\n{{\n" + "\n".join(entries) + "\n}\n"
@@ -469,6 +460,8 @@ def _write_fields(
         "wall": "type fixedValue; value uniform (0 0 0);",
         "outlet": "type fixedValue; value uniform (0 0 0);",
         "body": body + " value uniform (0 0 0);",
+        "seal": "type calculated; value uniform (0 0 0);",
+        "ACMI1_blockage": "type calculated; value uniform (0 0 0);",
     })  # fmt: skip
     if turbulence == "realizableKE":
         k0, eps0 = 1e-6, 1e-6  # quiescent start
@@ -593,7 +586,23 @@ def _write_system(
           "    { name farFaces; type faceSet; action new; source patchToFace; patch outlet; }\n"
           "    { name farFaces; type faceSet; action subset; source cellToFace; set columnCells; option all; }\n"
           "    { name farFaces; type faceZoneSet; action new; source setAndNormalToFaceZone; "
-          "faceSet farFaces; normal (-1 0 0); }\n);\n")  # fmt: skip
+          "faceSet farFaces; normal (-1 0 0); }\n"
+          "    { name c1; type faceSet; action new; source patchToFace; patch couple1; }\n"
+          "    { name couple1Faces; type faceZoneSet; action new; source setToFaceZone; faceSet c1; }\n"
+          "    { name c2; type faceSet; action new; source patchToFace; patch couple2; }\n"
+          "    { name couple2Faces; type faceZoneSet; action new; source setToFaceZone; faceSet c2; }\n"
+          f"    {{ name sealFaces; type faceSet; action new; source boxToFace; box (-1e-4 {geometry.r_robot * 0.99905 + 5e-5:.9g} -1) (1e-4 {geometry.r_bore * 0.99905 - 5e-5:.9g} 1); }}\n"
+          "    { name sealFaces; type faceZoneSet; action new; source setToFaceZone; faceSet sealFaces; }\n"
+          ");\n")  # fmt: skip
+    acmi = lambda n, o: (  # noqa: E731
+        f"    ACMI{n} {{ type faceZone; zoneName couple{n}Faces; patches {{ "
+        f"master {{ name ACMI{n}_couple; type cyclicACMI; matchTolerance 0.0001; neighbourPatch ACMI{o}_couple; "
+        f"nonOverlapPatch ACMI{n}_blockage; transform noOrdering; }} slave {{ name ACMI{n}_couple; type patch; }} "
+        f"master2 {{ name ACMI{n}_blockage; type wall; }} slave2 {{ name ACMI{n}_blockage; type wall; }} }} }}\n"
+    )
+    _file(case, "system/createBafflesDict", "dictionary",
+          "internalFacesOnly false;\nbaffles\n{\n" + acmi(1, 2) + acmi(2, 1)
+          + "    seal { type faceZone; zoneName sealFaces; patches { master { name seal; type wall; } slave { name seal; type wall; } } }\n}\n")  # fmt: skip
     _file(case, "system/setFieldsDict", "dictionary",
           "defaultFieldValues ( volScalarFieldValue alpha.water 1 );\n"
           f"regions ( boxToCell {{ box ({geometry.x_breech - 1:.6g} -1 -1) (0 {geometry.r_bore:.6g} 1); "
@@ -628,6 +637,7 @@ def _write_allrun(case: Path, end_time: float, motion_start: float, coupled: boo
         "blockMesh > log.blockMesh 2>&1 || exit 1",
         "topoSet > log.topoSet 2>&1 || exit 1",
         "cp system/meshModifiers constant/polyMesh/meshModifiers  # blockMesh does not write it",
+        "rm -rf 0.orig && cp -r 0 0.orig && createBaffles -overwrite > log.createBaffles 2>&1 && rm -rf 0 && cp -r 0.orig 0",
         "setFields > log.setFields 2>&1 || exit 1",
         f"{SOLVER} > log.{SOLVER} 2>&1 || exit 1",
     ]

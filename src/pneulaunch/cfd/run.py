@@ -64,6 +64,11 @@ def mesh(case: Path) -> None:
     _utility(case, "blockMesh")
     _utility(case, "topoSet")
     shutil.copy(case / "system" / "meshModifiers", case / "constant" / "polyMesh" / "meshModifiers")
+    shutil.rmtree(case / "0.orig", ignore_errors=True)
+    shutil.move(case / "0", case / "0.orig")  # createBaffles would read (and fail on) the fields
+    _utility(case, "createBaffles", "-overwrite")
+    shutil.rmtree(case / "0", ignore_errors=True)
+    shutil.copytree(case / "0.orig", case / "0")
     _utility(case, "setFields")
 
 
