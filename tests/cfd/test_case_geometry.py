@@ -8,7 +8,16 @@ import numpy as np
 import pytest
 
 import pneulaunch
-from pneulaunch.cfd.case import WEDGE_ANGLE_DEG, WedgeGeometry, block_mesh_dict, wedge_mass
+from pneulaunch.cfd.case import (
+    DYNAMIC_MESH,
+    MOTION_ZONES,
+    RESOLUTIONS,
+    WEDGE_ANGLE_DEG,
+    WedgeGeometry,
+    block_mesh_dict,
+    motion_zones,
+    wedge_mass,
+)
 
 
 @pytest.fixture(scope="module")
@@ -23,7 +32,7 @@ def test_geometry_matches_the_config(config):
     assert g.x_muzzle - g.x_tail == pytest.approx(config.tube.length)
     assert g.x_head - g.x_tail == pytest.approx(config.robot.length)
     assert 2 * (g.r_bore - g.r_robot) == pytest.approx(config.tube.diameter - config.robot.diameter)
-    assert g.r_robot < g.r_ami < g.r_bore < g.r_far
+    assert g.r_robot < g.r_bore < g.r_far
     assert g.x_far - g.x_muzzle >= config.tube.length  # room to leave the tube by a tube length
 
 
@@ -38,10 +47,8 @@ def test_block_mesh_dict_is_consistent(config, resolution):
     vertices = re.search(r"vertices\n\((.*?)\n\);", text, re.S).group(1).strip().splitlines()
     hexes = re.findall(r"hex \(([\d ]+)\) (\w+) \((\d+) (\d+) (\d+)\)", text)
     assert len(hexes) == 8  # 7 column blocks (no core beside the robot), the open water
-    assert {zone for *_, zone, _, _, _ in [(h[0], h[1], h[2], h[3], h[4]) for h in hexes]} <= {
-        "column",
-        "outer",
-    }
+    # the moving column's three motion regions (see DYNAMIC_MESH) and the static open water
+    assert {h[1] for h in hexes} == {"rear", "beside", "front", "outer"}
     indices = {int(i) for h in hexes for i in h[0].split()}
     assert indices == set(range(len(vertices)))  # every vertex used, none missing
     for name in (
@@ -63,6 +70,32 @@ def test_block_mesh_dict_is_consistent(config, resolution):
         _x, y, z = map(float, line.strip("() ").split())
         if y > 0:
             assert abs(math.degrees(math.atan2(abs(z), y)) - 2.5) < 1e-6
+
+
+def test_motion_regions_are_bounded_by_the_four_cross_sections(config):
+    """Each motion region (cellZone) names two of the face zones topoSet makes, and each face
+    zone's box is a thin slab at its station that stops at the bore radius."""
+    foamlib = pytest.importorskip("foamlib")
+    regions = foamlib.FoamFile.loads(DYNAMIC_MESH)["displacementLayeredMotionCoeffs"]["regions"]
+    assert set(regions) == {"rear", "beside", "front"}
+    bounds = {name: list(region["boundaryField"]) for name, region in regions.items()}
+    assert bounds == {
+        "rear": ["breechFaces", "tailFaces"],  # the breech stays, the tail follows the robot
+        "beside": ["tailFaces", "headFaces"],
+        "front": ["headFaces", "farFaces"],
+    }
+    assert regions["rear"]["boundaryField"]["breechFaces"]["type"] == "fixedValue"
+    assert regions["front"]["boundaryField"]["farFaces"]["type"] == "fixedValue"
+    assert regions["beside"]["interpolationScheme"] == "oneSided"  # rigid with the robot
+    g = WedgeGeometry.from_config(config)
+    boxes = re.findall(r"name (\w+); type faceSet; action new; source boxToFace; box \(([^)]*)\) \(([^)]*)\)",
+                       motion_zones(g))  # fmt: skip
+    assert [name for name, *_ in boxes] == list(MOTION_ZONES)
+    for (name, low, high), x in zip(boxes, (g.x_breech, g.x_tail, g.x_head, g.x_far), strict=True):
+        (x0, _, _), (x1, y1, _) = map(float, low.split()), map(float, high.split())
+        assert x0 < x < x1 and x1 - x0 < 0.1 * min(dx for dx, _ in RESOLUTIONS.values()), name
+        strip_centre = 0.5 * (g.r_robot + g.r_bore) * math.cos(math.radians(2.5))
+        assert strip_centre < y1 < g.r_bore  # the gap's face is in, the open water's is not
 
 
 def test_finer_means_more_cells(config):
@@ -107,7 +140,8 @@ def test_write_case_writes_a_complete_case(config, tmp_path):
         "topoSetDict",
         "setFieldsDict",
         "blockMeshDict",
-        "meshModifiers",
+        "topoSetDict.motion",
+        "createBafflesDict",
     ):
         assert (case / "system" / name).exists(), name
     assert (case / "Allrun").stat().st_mode & 0o111

@@ -74,6 +74,36 @@ def test_acceleration_is_consistent_with_the_pressure_behind_it(launch, coupled_
     assert launch.velocity[-1] == pytest.approx(predicted, rel=0.5)
 
 
+def test_mesh_moves_without_topology_changes(coupled_case, launch):
+    """The column's motion regions: the gap strip beside the robot moves with it, the gas
+    behind stretches linearly from the fixed breech, the water ahead is squeezed towards the
+    fixed far end, and the open water beyond the muzzle stays put."""
+    from foamlib import FoamFile
+
+    from pneulaunch.cfd.case import WedgeGeometry
+
+    config = pneulaunch.load_config(coupled_case / "pneulaunch-config.toml")
+    g = WedgeGeometry.from_config(config)
+    start = FoamFile(coupled_case / "constant" / "polyMesh" / "points")[None]
+    end = FoamFile(coupled_case / f"{UNTIL:g}" / "polyMesh" / "points")[None]
+    assert start.shape == end.shape  # no cells added or removed
+    shift = end - start
+    x, r = start[:, 0], np.hypot(start[:, 1], start[:, 2])
+    moved = launch.displacement[-1]
+    assert moved > 0
+    assert np.abs(shift[:, 1:]).max() < 1e-9  # along the axis only
+    # at the bore radius beyond the muzzle the column's points and the open water's coincide
+    column = (r < g.r_bore * (1 - 1e-6)) | ((r < g.r_bore * (1 + 1e-6)) & (x < g.x_muzzle))
+    outer = r > g.r_bore * (1 + 1e-6)
+    beside = column & (x >= g.x_tail) & (x <= g.x_head)
+    assert shift[beside, 0] == pytest.approx(moved, rel=1e-6)
+    rear = column & (x < g.x_tail)
+    assert shift[rear, 0] == pytest.approx(moved * (x[rear] - g.x_breech) / (g.x_tail - g.x_breech), abs=1e-9)
+    front = column & (x > g.x_head)
+    assert shift[front, 0] == pytest.approx(moved * (g.x_far - x[front]) / (g.x_far - g.x_head), abs=1e-9)
+    assert np.abs(shift[outer]).max() < 1e-9
+
+
 def test_post_json_result_and_phase_image(coupled_case, tmp_path):
     result = runner.invoke(app, ["cfd", "post", str(coupled_case), "--json", "--images", "0"])
     assert result.exit_code == 0

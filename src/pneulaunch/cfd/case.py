@@ -1,17 +1,20 @@
 """OpenFOAM case generation for the launch: a 2D axisymmetric wedge, gas-water VOF.
 
-Work in progress towards issue 4: :func:`write_case` writes a complete case (mesh, topology,
-fields, thermophysics, numerics, an ``Allrun`` script), following the topology recorded in
-``shared/notes/openfoam-v1912.md`` for Debian's OpenFOAM v1912:
+:func:`write_case` writes a complete case (mesh, zones, fields, thermophysics, numerics, an
+``Allrun`` script) for Debian's OpenFOAM v1912 (``shared/notes/openfoam-v1912.md``):
 
 - a 5 degree wedge about the tube axis (x), y radial, z across the wedge;
-- a moving **column** (cellZone ``column``) from the axis to the middle of the annular gap over
-  the whole domain length: gas behind the robot (the breech chamber holds the dead volume),
-  a strip in the gap beside the robot, water ahead; the robot is a hole in it (patch ``body``);
-- a static **outer** region: the other half of the gap along the tube (its outer face is the
-  tube wall) and the open water beyond the muzzle, which sits in a flat wall;
-- the two regions are disconnected blocks joined by a ``cyclicAMI`` pair along the gap;
-- layers are added at the breech end of the column and removed at its far end as it moves.
+- a moving **column** from the axis to the bore radius over the whole domain length, in three
+  cellZones: ``rear`` (the gas chamber behind the robot, which holds the dead volume), ``beside``
+  (the 1 mm gap beside the robot) and ``front`` (the water ahead, in the tube and beyond the
+  muzzle); the robot is a hole in it (patch ``body``), and a ``seal`` baffle closes the gap at
+  its tail (the robot's tail seal ring);
+- a static **outer** region: the open water beyond the muzzle, which sits in a flat wall;
+- the two regions are disconnected blocks joined by a ``cyclicACMI`` pair at the bore radius:
+  where the column's outer face is not covered by the open water (inside the tube) it is a
+  wall (``ACMI1_blockage``, the tube wall);
+- the column moves without topology changes (``displacementLayeredMotion``): ``rear`` stretches,
+  ``beside`` moves with the robot, ``front`` is squeezed towards the fixed far end.
 
 Geometry comes from the same :class:`~pneulaunch.config.LaunchConfig` as the lumped model.
 """
@@ -69,7 +72,6 @@ class WedgeGeometry:
     x_muzzle: float
     x_far: float
     r_robot: float
-    r_ami: float
     r_bore: float
     r_far: float
 
@@ -91,7 +93,6 @@ class WedgeGeometry:
             x_muzzle=length,
             x_far=length + far_lengths * length,
             r_robot=r_robot,
-            r_ami=0.5 * (r_robot + r_bore),
             r_bore=r_bore,
             r_far=far_radii * config.robot.diameter,
         )
@@ -168,10 +169,11 @@ def block_mesh_dict(geometry: WedgeGeometry, resolution: str = "coarse") -> str:
         faces["front"].append([h[4], h[5], h[6], h[7]])
         return h
 
+    zones = ("rear", "beside", "front", "front")  # the moving column's three motion regions
     for k, (xa, xb) in enumerate(segments):
         # column: core under the robot radius (absent beside the robot: the robot is there)
         if k != 1:
-            core = add_block(xa, xb, 0.0, g.r_robot, "col", n_radial, "simpleGrading (1 1 1)", "column")
+            core = add_block(xa, xb, 0.0, g.r_robot, "col", n_radial, "simpleGrading (1 1 1)", zones[k])
             if k == 0:
                 faces["breech"].append([core[0], core[4], core[7], core[3]])
                 faces["body"].append([core[1], core[2], core[6], core[5]])  # the robot's tail
@@ -179,7 +181,7 @@ def block_mesh_dict(geometry: WedgeGeometry, resolution: str = "coarse") -> str:
                 faces["body"].append([core[0], core[4], core[7], core[3]])  # the robot's head
             if k == 3:
                 faces["outlet"].append([core[1], core[2], core[6], core[5]])
-        strip = add_block(xa, xb, g.r_robot, g.r_bore, "col", 1, "simpleGrading (1 1 1)", "column")
+        strip = add_block(xa, xb, g.r_robot, g.r_bore, "col", 1, "simpleGrading (1 1 1)", zones[k])
         faces["couple1"].append([strip[3], strip[7], strip[6], strip[2]])
         if k == 0:
             faces["breech"].append([strip[0], strip[4], strip[7], strip[3]])
@@ -359,7 +361,7 @@ def write_case(
 
     _write_fields(case, config, result, p_h, t0, share, turbulence, motion, geometry, end_time, hold_until)
     _write_constant(case, config, turbulence)
-    _write_system(case, geometry, end_time, resolution, motion_start)
+    _write_system(case, geometry, end_time, motion_start)
     _write_allrun(case, end_time, motion_start, coupled=motion == "coupled")
     import json
 
@@ -545,12 +547,53 @@ def _write_constant(case: Path, config: LaunchConfig, turbulence: str) -> None:
           "equationOfState rhoConst; specie specie; energy sensibleInternalEnergy; }\n"
           f"mixture {{ specie {{ molWeight 18.0; }} equationOfState {{ rho {config.environment.medium_density:.6g}; }} "
           "thermodynamics { Cp 4184; Hf 0; } transport { mu 1.0e-3; Pr 7.0; } }\n")  # fmt: skip
-    _file(case, "constant/dynamicMeshDict", "dictionary",
-          "dynamicFvMesh dynamicMotionSolverTopoFvMesh;\nmotionSolverLibs (fvMotionSolvers);\n"
-          "solver displacementLayeredMotion;\ndisplacementLayeredMotionCoeffs\n{\n    regions\n    {\n"
-          "        column\n        {\n            interpolationScheme oneSided;\n            boundaryField\n"
-          "            {\n                breechFaces { type uniformFollow; patch body; }\n"
-          "                farFaces { type slip; }\n            }\n        }\n    }\n}\n")  # fmt: skip
+    _file(case, "constant/dynamicMeshDict", "dictionary", DYNAMIC_MESH)
+
+
+# The column moves without topology changes: the gas behind the robot stretches (the breech
+# end stays put), the strip beside the robot moves with it and the water ahead is squeezed
+# towards the fixed far end; the column slides past the open water on the cyclicACMI pair.
+# For the minirobot the chamber (1.53 m) grows by 0.9 m and the 2.8 m ahead shrinks by as much
+# (cells 1.6 x longer and 0.68 x shorter at the end). Layer addition and removal
+# (layerAdditionRemoval) is not used: a new layer adds a face to the ACMI patch but not to its
+# blockage twin, and the first layer change blew the run up (6-DOF velocity 13 km/s at 79.8 ms).
+DYNAMIC_MESH = """dynamicFvMesh dynamicMotionSolverFvMesh;
+motionSolverLibs (fvMotionSolvers);
+solver displacementLayeredMotion;
+displacementLayeredMotionCoeffs
+{
+    regions
+    {
+        rear
+        {
+            interpolationScheme linear;
+            boundaryField
+            {
+                breechFaces { type fixedValue; value uniform (0 0 0); }
+                tailFaces { type uniformFollow; patch body; }
+            }
+        }
+        beside
+        {
+            interpolationScheme oneSided;
+            boundaryField
+            {
+                tailFaces { type uniformFollow; patch body; }
+                headFaces { type uniformFollow; patch body; }
+            }
+        }
+        front
+        {
+            interpolationScheme linear;
+            boundaryField
+            {
+                headFaces { type uniformFollow; patch body; }
+                farFaces { type fixedValue; value uniform (0 0 0); }
+            }
+        }
+    }
+}
+"""
 
 
 WRITE_INTERVAL = 0.005  # [s] of simulated time between written times
@@ -563,30 +606,11 @@ def write_interval(duration: float) -> float:
     return duration / max(1, math.ceil(duration / WRITE_INTERVAL))
 
 
-def _write_system(
-    case: Path, geometry: WedgeGeometry, end_time: float, resolution: str, motion_start: float
-) -> None:
-    dx, _ = RESOLUTIONS[resolution]
+def _write_system(case: Path, geometry: WedgeGeometry, end_time: float, motion_start: float) -> None:
     stage_end = motion_start if motion_start > 0.0 else end_time  # the first stage: at rest
     interval = write_interval(stage_end)
-    layer_min, layer_max = 0.4 * dx, 1.6 * dx
-    _file(case, "system/meshModifiers", "polyTopoChanger",
-          "2\n(\n"
-          f"breechLayers {{ type layerAdditionRemoval; faceZoneName breechFaces; minLayerThickness {layer_min:.4g}; "
-          f"maxLayerThickness {layer_max:.4g}; thicknessFromVolume false; active true; }}\n"
-          f"farLayers {{ type layerAdditionRemoval; faceZoneName farFaces; minLayerThickness {layer_min:.4g}; "
-          f"maxLayerThickness {layer_max:.4g}; thicknessFromVolume false; active true; }}\n)\n")  # fmt: skip
     _file(case, "system/topoSetDict", "dictionary",
           "actions\n(\n"
-          "    { name columnCells; type cellSet; action new; source zoneToCell; zone column; }\n"
-          "    { name breechFaces; type faceSet; action new; source patchToFace; patch breech; }\n"
-          "    { name breechFaces; type faceSet; action subset; source cellToFace; set columnCells; option all; }\n"
-          "    { name breechFaces; type faceZoneSet; action new; source setAndNormalToFaceZone; "
-          "faceSet breechFaces; normal (1 0 0); }\n"
-          "    { name farFaces; type faceSet; action new; source patchToFace; patch outlet; }\n"
-          "    { name farFaces; type faceSet; action subset; source cellToFace; set columnCells; option all; }\n"
-          "    { name farFaces; type faceZoneSet; action new; source setAndNormalToFaceZone; "
-          "faceSet farFaces; normal (-1 0 0); }\n"
           "    { name c1; type faceSet; action new; source patchToFace; patch couple1; }\n"
           "    { name couple1Faces; type faceZoneSet; action new; source setToFaceZone; faceSet c1; }\n"
           "    { name c2; type faceSet; action new; source patchToFace; patch couple2; }\n"
@@ -594,6 +618,7 @@ def _write_system(
           f"    {{ name sealFaces; type faceSet; action new; source boxToFace; box (-1e-4 {geometry.r_robot * 0.99905 + 5e-5:.9g} -1) (1e-4 {geometry.r_bore * 0.99905 - 5e-5:.9g} 1); }}\n"
           "    { name sealFaces; type faceZoneSet; action new; source setToFaceZone; faceSet sealFaces; }\n"
           ");\n")  # fmt: skip
+    _file(case, "system/topoSetDict.motion", "dictionary", motion_zones(geometry))
     acmi = lambda n, o: (  # noqa: E731
         f"    ACMI{n} {{ type faceZone; zoneName couple{n}Faces; patches {{ "
         f"master {{ name ACMI{n}_couple; type cyclicACMI; matchTolerance 0.0001; neighbourPatch ACMI{o}_couple; "
@@ -612,7 +637,7 @@ def _write_system(
           f"endTime {stage_end:.10g};\ndeltaT 1e-5;\nwriteControl adjustable;\nwriteInterval {interval:.10g};\n"
           "purgeWrite 0;\nwriteFormat ascii;\nwritePrecision 10;\nwriteCompression off;\ntimeFormat general;\n"
           "timePrecision 8;\nrunTimeModifiable true;\nadjustTimeStep yes;\nmaxCo 0.5;\nmaxAlphaCo 0.5;\n"
-          "maxDeltaT 2e-4;\nlibs (sixDoFRigidBodyMotion topoChangerFvMesh);\n"
+          "maxDeltaT 2e-4;\nlibs (sixDoFRigidBodyMotion);\n"
           "// see edits to this file (stopAt writeNow) at once, not 10 s later\n"
           "OptimisationSwitches { fileModificationSkew 0; }\n"
           "functions\n{\n    bodyForces\n    {\n        type forces;\n        libs (forces);\n"
@@ -627,6 +652,31 @@ def _write_system(
           "numberOfSubdomains 2;\nmethod hierarchical;\nhierarchicalCoeffs { n (2 1 1); order xyz; }\n")  # fmt: skip
 
 
+MOTION_ZONES = ("breechFaces", "tailFaces", "headFaces", "farFaces")  # at x_breech, x_tail, x_head, x_far
+
+
+def motion_zones(geometry: WedgeGeometry) -> str:
+    """The ``actions`` of ``system/topoSetDict.motion``: the four face zones that bound the
+    motion regions (:data:`DYNAMIC_MESH`), each every face of the column in one cross-section.
+
+    A thin box around each station picks the faces whose centres lie in it, under the bore
+    radius (a wedge face's centre sits at its mean radius x cos(2.5 deg)), so the open water
+    beyond the muzzle is left out. It runs after ``createBaffles``, so ``tailFaces`` holds both
+    sides of the seal baffle.
+    """
+    g = geometry
+    tol = 1e-5  # [m]; the mesh points are written to 9 digits, the cells are >= 2.5 mm long
+    top = g.r_bore * math.cos(math.radians(0.5 * WEDGE_ANGLE_DEG))
+    actions = []
+    for name, x in zip(MOTION_ZONES, (g.x_breech, g.x_tail, g.x_head, g.x_far), strict=True):
+        actions.append(
+            f"    {{ name {name}; type faceSet; action new; source boxToFace; "
+            f"box ({x - tol:.9g} -1 -1) ({x + tol:.9g} {top:.9g} 1); }}\n"
+            f"    {{ name {name}; type faceZoneSet; action new; source setToFaceZone; faceSet {name}; }}\n"
+        )
+    return "actions\n(\n" + "".join(actions) + ");\n"
+
+
 def _write_allrun(case: Path, end_time: float, motion_start: float, coupled: bool) -> None:
     lines = [
         "#!/bin/sh",
@@ -636,8 +686,10 @@ def _write_allrun(case: Path, end_time: float, motion_start: float, coupled: boo
         "export WM_PROJECT_DIR=${WM_PROJECT_DIR:-/usr/share/openfoam}",
         "blockMesh > log.blockMesh 2>&1 || exit 1",
         "topoSet > log.topoSet 2>&1 || exit 1",
-        "cp system/meshModifiers constant/polyMesh/meshModifiers  # blockMesh does not write it",
-        "rm -rf 0.orig && cp -r 0 0.orig && createBaffles -overwrite > log.createBaffles 2>&1 && rm -rf 0 && cp -r 0.orig 0",
+        "# createBaffles fails on fields that lack the new patches: keep them aside meanwhile",
+        "rm -rf 0.orig && mv 0 0.orig && createBaffles -overwrite > log.createBaffles 2>&1 || exit 1",
+        "cp -r 0.orig 0",
+        "topoSet -dict system/topoSetDict.motion > log.topoSet.motion 2>&1 || exit 1",
         "setFields > log.setFields 2>&1 || exit 1",
         f"{SOLVER} > log.{SOLVER} 2>&1 || exit 1",
     ]

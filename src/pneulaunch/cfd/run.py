@@ -2,8 +2,7 @@
 
 Debian's OpenFOAM v1912 needs only ``WM_PROJECT_DIR=/usr/share/openfoam`` in the environment;
 ``mpirun`` as root needs ``--allow-run-as-root``; ``scotch`` is a stub, so decomposition is
-``hierarchical``; decomposePar does not copy ``meshModifiers`` into the processor folders, so
-this module does (all from ``shared/notes/openfoam-v1912.md``).
+``hierarchical`` (all from ``shared/notes/openfoam-v1912.md``).
 """
 
 from __future__ import annotations
@@ -49,27 +48,35 @@ def _tail(path: Path, lines: int = 25) -> str:
     return "\n".join(text[-lines:])
 
 
-def _utility(case: Path, *command: str) -> None:
-    log = case / f"log.{command[0]}"
+def _utility(case: Path, *command: str, log_name: str | None = None) -> None:
+    log = case / f"log.{log_name or command[0]}"
     with log.open("w") as out:
         done = subprocess.run(command, cwd=case, stdout=out, stderr=subprocess.STDOUT, env=environment())
     if done.returncode != 0:
         raise CFDError(f"{command[0]} failed (exit {done.returncode}); end of {log}:\n{_tail(log)}")
 
 
+MESHED = "log.setFields"  # the last step of meshing; a case with it is meshed
+
+
 def mesh(case: Path) -> None:
-    """blockMesh, topoSet (face zones for the layers), meshModifiers, setFields: once per case."""
-    if (case / "constant" / "polyMesh" / "meshModifiers").exists():
+    """Once per case: blockMesh; topoSet (the face zones of the ACMI pair and the seal);
+    createBaffles (the pair and the seal); topoSet again (the face zones of the motion regions,
+    which must hold both sides of the seal); setFields (gas in the chamber)."""
+    if (case / MESHED).exists():
         return
     _utility(case, "blockMesh")
     _utility(case, "topoSet")
-    shutil.copy(case / "system" / "meshModifiers", case / "constant" / "polyMesh" / "meshModifiers")
     shutil.rmtree(case / "0.orig", ignore_errors=True)
     shutil.move(case / "0", case / "0.orig")  # createBaffles would read (and fail on) the fields
     _utility(case, "createBaffles", "-overwrite")
-    shutil.rmtree(case / "0", ignore_errors=True)
     shutil.copytree(case / "0.orig", case / "0")
-    _utility(case, "setFields")
+    _utility(case, "topoSet", "-dict", "system/topoSetDict.motion", log_name="topoSet.motion")
+    try:
+        _utility(case, "setFields")
+    except CFDError:
+        (case / MESHED).unlink(missing_ok=True)
+        raise
 
 
 def end_time(case: Path) -> float:
@@ -322,5 +329,3 @@ def _decompose(case: Path, processes: int) -> None:
     decompose["hierarchicalCoeffs"] = {"n": [processes, 1, 1], "order": "xyz"}
     if not (case / "processor0").exists():
         _utility(case, "decomposePar", "-force")
-        for processor in sorted(case.glob("processor*")):
-            shutil.copy(case / "constant" / "polyMesh" / "meshModifiers", processor / "constant" / "polyMesh")
