@@ -20,6 +20,7 @@ from pathlib import Path
 import numpy as np
 
 import pneulaunch
+from pneulaunch.cfd.case import sealed as sealed_config
 from pneulaunch.cfd.images import is_time_folder, phase_figure
 from pneulaunch.cfd.post import read_launch, read_timing
 from pneulaunch.cli import COMPARE_PANELS
@@ -56,10 +57,7 @@ def main(out: str, *cases: str) -> None:
     )
     # the CFD robot's tail seal closes the gap: the lumped model without gap leakage is the
     # like-for-like reference; the configured one (eq. 16 leakage) is shown as well
-    sealed_config = config.model_copy(
-        update={"leakage": config.leakage.model_copy(update={"gap_flow_coefficient": 0.0})}
-    )
-    sealed = pneulaunch.simulate(sealed_config)
+    sealed = pneulaunch.simulate(sealed_config(config))
     _save_series(
         out_path / "lumped-no-leak.csv",
         {k: sealed[k] for k in ("time", "displacement", "velocity", "acceleration", "tube_pressure")},
@@ -103,8 +101,8 @@ def main(out: str, *cases: str) -> None:
             out_path / f"phase-{name}.png",
             dpi=110,
         )
-        # the gap beside the robot, where the gas drives the water out (radii stretched)
-        gap = (-0.05, config.robot.length + 0.15)
+        # the tube and the gap beside the robot along its travel (radii stretched)
+        gap = (-0.05, config.robot.length + launch.info["stop_displacement"])
         save_figure(
             phase_figure(folder, picks, x_range=gap, r_max=0.6 * config.tube.diameter),
             out_path / f"phase-{name}-gap.png",

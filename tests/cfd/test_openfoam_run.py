@@ -142,6 +142,27 @@ def test_a_run_resumes_from_its_last_written_time(coupled_case):
     assert latest_time(coupled_case) == pytest.approx(UNTIL + 0.0004)
 
 
+def test_friction_is_dropped_when_the_tail_leaves_the_tube(coupled_case, tmp_path):
+    """What `cfd run` does once the tail (and its seal) is past the muzzle: the 6-DOF body's
+    friction restraint goes, its state (velocity, position) stays."""
+    import shutil
+
+    from foamlib import FoamFile
+
+    from pneulaunch.cfd.run import _has_friction, free_of_friction, latest_time
+
+    case = tmp_path / "copy"
+    shutil.copytree(coupled_case, case, ignore=shutil.ignore_patterns("0", "0.orig", "postProcessing"))
+    time = latest_time(case)
+    before = FoamFile(case / f"{time:g}" / "pointDisplacement")["boundaryField"]["body"]
+    assert _has_friction(case, time) and before["restraints"]["friction"]["stiffness"] > 0
+    free_of_friction(case, time)
+    after = FoamFile(case / f"{time:g}" / "pointDisplacement")["boundaryField"]["body"]
+    assert not _has_friction(case, time)
+    assert after["velocity"] == pytest.approx(before["velocity"])
+    assert after["centreOfRotation"] == pytest.approx(before["centreOfRotation"])
+
+
 def test_failure_reports_the_log_tail(tmp_path):
     case = tmp_path / "broken"
     assert runner.invoke(app, ["cfd", "setup", "--case", str(case)]).exit_code == 0

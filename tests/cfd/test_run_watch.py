@@ -70,3 +70,21 @@ def test_the_pressure_solver_switches_to_gamg_when_the_robot_moves(tmp_path):
     assert solvers["p_rgh"]["solver"] == "GAMG" and solvers["p_rgh"]["nPostSweeps"] == 2
     assert solvers["p_rgh"]["cacheAgglomeration"] is True
     assert solvers["p_rghFinal"]["relTol"] == 0  # still derived from p_rgh
+
+
+def test_a_resumed_log_replaces_the_steps_it_redoes(tmp_path):
+    """A run resumed from a written time logs the steps after it again, with other time
+    steps: the earlier run's steps from there on are dropped, not mixed in."""
+    from pneulaunch.cfd.post import _log_steps
+
+    def step(time, centre, velocity):
+        return f"Time = {time}\n    Centre of mass: ({centre} 0 0)\n    Linear velocity: ({velocity} 0 0)\n"
+
+    first = step(0.1, 0.2, 0.0) + step(0.2, 0.3, 1.0) + step(0.3, 0.5, 2.0) + step(0.4, 0.8, 3.0)
+    resumed = step(0.25, 0.4, 1.5) + step(0.35, 0.6, 2.5)
+    log = tmp_path / "log"
+    log.write_text(first + resumed)
+    steps = _log_steps(log, centre=0.2)
+    assert sorted(steps) == [0.1, 0.2, 0.25, 0.35]
+    assert [steps[t]["v"] for t in sorted(steps)] == [0.0, 1.0, 1.5, 2.5]
+    assert steps[0.35]["x"] == pytest.approx(0.4)

@@ -298,6 +298,14 @@ class CaseInfo:
     stop_displacement: float  # the run stops when the tail is this far from its start [m]
 
 
+def sealed(config: LaunchConfig) -> LaunchConfig:
+    """``config`` without the water leak through the gap (eq. 16): the CFD's robot has a tail
+    seal (the ``seal`` baffle), so this is the lumped model that drives and is compared with the
+    CFD (its valve flow, breakaway time and prescribed motion)."""
+    leakage = config.leakage.model_copy(update={"gap_flow_coefficient": 0.0})
+    return config.model_copy(update={"leakage": leakage})
+
+
 def write_case(
     config: LaunchConfig,
     case: str | Path,
@@ -319,15 +327,18 @@ def write_case(
     ``far_lengths`` and ``far_radii`` size the water domain beyond the muzzle (tube lengths,
     robot diameters). ``turbulence``: ``laminar`` or ``realizableKE`` (the paper's). ``motion``: ``prescribed``
     (the robot follows the lumped model's displacement) or ``coupled`` (6-DOF along the axis,
-    mass scaled to the wedge). The gas enters at the breech with the lumped model's valve mass
-    flow and cylinder temperature: while the valve is choked (tube below 0.528 of the cylinder
-    pressure for air) that flow depends on the cylinder state alone, which the lumped model
-    computes exactly, so it is the same inflow the CFD would get from a coupled valve.
+    mass scaled to the wedge). The lumped run behind the case (``lumped``, else simulated here)
+    is the :func:`sealed` one: the robot's tail seal closes the gap. The gas enters at the
+    breech with the lumped model's valve mass flow and cylinder temperature: while the valve is
+    choked (tube below 0.528 of the cylinder pressure for air) that flow depends on the
+    cylinder state alone, which the lumped model computes exactly, so it is the same inflow the
+    CFD would get from a coupled valve.
 
-    Coupled motion has two stages, because OpenFOAM's 6-DOF body has no static friction: the
-    robot is held (zero displacement) until the lumped model's breakaway time, then the
-    ``body`` patch switches to ``sixDoFRigidBodyDisplacement`` (``system/bodyMotion``), with the
-    running friction (Coulomb plus seal, wedge share) applied as a constant backward force.
+    Coupled motion has stages, because OpenFOAM's 6-DOF body has no static friction: the robot
+    is held (zero displacement) until the flow's force beats the friction (``pneulaunch cfd
+    run``; ``Allrun``: the lumped breakaway time), then the ``body`` patch switches to
+    ``sixDoFRigidBodyDisplacement`` (``system/bodyMotion``), with the running friction (Coulomb
+    plus seal, wedge share) as a constant backward force until the tail leaves the tube.
     """
     if resolution not in RESOLUTIONS:
         raise ValueError(f"resolution: must be one of {', '.join(RESOLUTIONS)}, got {resolution!r}")
@@ -342,7 +353,7 @@ def write_case(
     from pneulaunch.solvers.reference import simulate
 
     case = Path(case)
-    result = lumped if lumped is not None else simulate(config)
+    result = lumped if lumped is not None else simulate(sealed(config))
     geometry = write_mesh_dictionaries(config, case, resolution, far_lengths=far_lengths, far_radii=far_radii)
     share = WEDGE_ANGLE_DEG / 360.0
     p_h = config.environment.muzzle_pressure
@@ -499,7 +510,8 @@ def body_motion(config: LaunchConfig, geometry: WedgeGeometry) -> str:
     coded one can be compiled here, so it is a ``linearSpring`` of zero rest length anchored
     ``FRICTION_ANCHOR`` behind the robot: its pull, stiffness x length, is the friction force
     and changes by displacement / length (1e-4 over a 1 m launch). It acts while the robot moves
-    forward, which is all this stage sees (the robot is held until breakaway).
+    forward, which is all this stage sees (the robot is held until breakaway), and ends when the
+    tail leaves the tube (``pneulaunch cfd run`` then empties ``restraints``).
     """
     mass = wedge_mass(config.robot.mass)
     centre = 0.5 * (geometry.x_tail + geometry.x_head)

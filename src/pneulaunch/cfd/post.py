@@ -102,10 +102,11 @@ class CFDLaunch:
         breech-chamber gas), ``flow_force`` and ``cylinder_pressure``, which is the lumped
         model's (``lumped``, or simulated here): the CFD takes its inflow from it.
         """
+        from pneulaunch.cfd.case import sealed
         from pneulaunch.result import Event, Outcome, Result
         from pneulaunch.solvers.reference import simulate
 
-        lumped = lumped if lumped is not None else simulate(config)
+        lumped = lumped if lumped is not None else simulate(sealed(config))
         exit_ = self.exit()
         keep = self.time <= exit_[0] if exit_ is not None else np.ones_like(self.time, dtype=bool)
         t = self.time[keep]
@@ -164,8 +165,8 @@ class CFDLaunch:
 def read_launch(case: str | Path) -> CFDLaunch:
     """The robot's motion, the flow force and the chamber pressure of a (possibly running) case.
 
-    A resumed run repeats the steps after its last written time in the log; the later
-    record of a time wins.
+    A resumed run repeats the steps after its last written time in the log: the steps the
+    earlier run logged from there on are dropped.
     """
     case = Path(case)
     info = json.loads((case / "pneulaunch.json").read_text())  # written by write_case
@@ -198,11 +199,18 @@ def _log_steps(log: Path, centre: float) -> dict[float, dict[str, float]]:
     current: dict[str, float] | None = None
     in_forces = False
     last = {"x": 0.0, "v": 0.0, "force": 0.0}
+    latest = -np.inf
     with log.open(encoding="utf-8", errors="replace") as lines:
         for line in lines:
             if m := TIME_LINE.match(line):
+                time = float(m.group(1))
+                if steps and time <= latest:  # a resumed run: it redoes the steps from here
+                    for old in [k for k in steps if k >= time]:
+                        del steps[old]
+                    last = dict(steps[max(steps)]) if steps else {"x": 0.0, "v": 0.0, "force": 0.0}
+                latest = time
                 current = dict(last)
-                steps[float(m.group(1))] = current
+                steps[time] = current
             elif current is None:
                 continue
             elif m := CENTRE_LINE.match(line):

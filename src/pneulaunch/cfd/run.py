@@ -113,13 +113,29 @@ def release_body(case: Path, time: float) -> None:
                  str((folder / "pointDisplacement").resolve()))  # fmt: skip
 
 
-def body_is_held(case: Path, time: float) -> bool:
+def free_of_friction(case: Path, time: float) -> None:
+    """Drop the friction restraint of the 6-DOF robot in written time ``time``: its tail, where
+    the seal is, has left the tube (the lumped model's friction also ends at the exit)."""
+    for folder in _time_folders(case, time):
+        _utility(case, "foamDictionary", "-entry", "boundaryField/body/restraints", "-set", "{}",
+                 str((folder / "pointDisplacement").resolve()))  # fmt: skip
+
+
+def _has_friction(case: Path, time: float) -> bool:
+    from foamlib import FoamFile
+
+    body = FoamFile(_time_folders(case, time)[0] / "pointDisplacement")["boundaryField"]["body"]
+    return bool(body.get("restraints"))
+
+
+def body_is_six_dof(case: Path, time: float) -> bool:
+    """Whether the robot moves by 6-DOF (not held, not prescribed) in written time ``time``."""
     from foamlib import FoamFile
 
     folder = _time_folders(case, time)[0]
     return (
         FoamFile(folder / "pointDisplacement")["boundaryField"]["body"]["type"]
-        != "sixDoFRigidBodyDisplacement"
+        == "sixDoFRigidBodyDisplacement"
     )
 
 
@@ -197,11 +213,12 @@ def run(
     """Mesh (first time), then solve from the latest written time until the robot's tail is
     ``past`` [m] beyond the muzzle (default: as set up), or to ``until`` [s], or to endTime.
 
-    A coupled case is run in two stages: the robot is held until the axial force of the flow
+    A coupled case is run in three stages: the robot is held until the axial force of the flow
     on it exceeds the running friction (its breakaway, decided by the CFD itself; a run by hand
-    with ``Allrun`` frees it at the lumped model's breakaway time instead), then it moves by
-    6-DOF (see :func:`pneulaunch.cfd.case.write_case`). A resumed run picks up the stage it
-    was in.
+    with ``Allrun`` frees it at the lumped model's breakaway time instead); it moves by 6-DOF
+    against the friction (see :func:`pneulaunch.cfd.case.write_case`) until its tail, with the
+    seal, leaves the tube; then it moves on without friction (``Allrun`` keeps the friction to
+    the end). A resumed run picks up the stage it was in.
     ``processes`` > 1 decomposes the case and runs ``mpirun``. ``progress(time, end)`` is
     called for every time step. Returns the solver log; raises :class:`CFDError` with the log's
     tail if a step fails.
@@ -238,10 +255,23 @@ def run(
     elif latest_time(case) < start * (1 - TIME_TOLERANCE):  # prescribed, first stage: at rest
         _set_pressure_solver(case, P_RGH_AT_REST)
         _stage(case, processes, log, LaunchWatcher(case, None, centre), progress, min(start, stop))
-    watcher = LaunchWatcher(case, stop_displacement, centre, stop_on_reversal=True)
     if latest_time(case) < stop * (1 - TIME_TOLERANCE):
         _set_pressure_solver(case, P_RGH_MOVING)
-        _stage(case, processes, log, watcher, progress, stop)
+        if (
+            body_is_six_dof(case, latest_time(case))
+            and _has_friction(case, latest_time(case))
+            and "tube_length" in info
+        ):
+            # second stage: in the tube, against the seal's friction, until the tail is out
+            muzzle = float(info["tube_length"])
+            watcher = LaunchWatcher(case, muzzle, centre, stop_on_reversal=True)
+            _stage(case, processes, log, watcher, progress, stop)
+            if watcher.reversed or not watcher.stopping:
+                return _finish(case, processes, log)  # stopped in the tube, or at --until
+            free_of_friction(case, latest_time(case))
+        watcher = LaunchWatcher(case, stop_displacement, centre, stop_on_reversal=True)
+        if latest_time(case) < stop * (1 - TIME_TOLERANCE):
+            _stage(case, processes, log, watcher, progress, stop)
     return _finish(case, processes, log)
 
 
@@ -272,7 +302,7 @@ def _set_pressure_solver(case: Path, settings: str) -> None:
 
 def _held(case: Path) -> bool:
     """Whether the robot of a coupled case is still held at the latest written time."""
-    return (case / "system" / "bodyMotion").exists() and body_is_held(case, latest_time(case))
+    return (case / "system" / "bodyMotion").exists() and not body_is_six_dof(case, latest_time(case))
 
 
 def _finish(case: Path, processes: int, log: Path) -> Path:
