@@ -432,8 +432,8 @@ def cfd_setup(
     resolution: Annotated[str, typer.Option(help="coarse | medium | fine")] = "coarse",
     turbulence: Annotated[str, typer.Option(help="laminar | realizableKE (the paper's)")] = "laminar",
     motion: Annotated[
-        str, typer.Option(help="prescribed (lumped displacement) | coupled (6-DOF)")
-    ] = "prescribed",
+        str, typer.Option(help="coupled (6-DOF, the CFD's own motion) | prescribed (lumped displacement)")
+    ] = "coupled",
     past: Annotated[
         str, typer.Option(help="the run stops when the robot's tail is this far past the muzzle")
     ] = "10 cm",

@@ -16,6 +16,7 @@ from pneulaunch.cfd.case import (
     WedgeGeometry,
     block_mesh_dict,
     motion_zones,
+    read_table,
     wedge_mass,
 )
 
@@ -116,7 +117,9 @@ def test_write_case_writes_a_complete_case(config, tmp_path):
     from pneulaunch.cfd.case import write_case
 
     lumped = pneulaunch.simulate(config)
-    info = write_case(config, tmp_path / "case", turbulence="realizableKE", lumped=lumped)
+    info = write_case(
+        config, tmp_path / "case", turbulence="realizableKE", motion="prescribed", lumped=lumped
+    )
     case = info.path
     for name in (
         "alpha.water",
@@ -161,13 +164,11 @@ def test_write_case_writes_a_complete_case(config, tmp_path):
     assert p_rgh["internalField"] == pytest.approx(config.environment.muzzle_pressure)
     assert p_rgh["boundaryField"]["outlet"]["value"] == pytest.approx(config.environment.muzzle_pressure)
     # the breech inflow is the lumped valve flow times the wedge share
-    u = FoamFile(case / "0" / "U")
-    flow = u["boundaryField"]["breech"]["massFlowRate"]
-    table = flow[1] if isinstance(flow, tuple | list) and flow[0] == "table" else flow
-    times = [row[0] for row in table]
-    assert all(b > a for a, b in itertools.pairwise(times))  # monotonic table
-    peak = max(row[1] for row in table)
-    assert peak == pytest.approx(max(lumped["valve_mass_flow"]) * 5 / 360, rel=1e-3)
+    table = read_table(case / "0" / "U", "breech")
+    assert len(table) > 300
+    assert all(b > a for a, b in itertools.pairwise(table[:, 0]))  # monotonic table
+    assert table[:, 1].max() == pytest.approx(max(lumped["valve_mass_flow"]) * 5 / 360, rel=1e-3)
+    assert read_table(case / "0" / "T", "breech")[0, 1] == pytest.approx(config.cylinder.temperature)
     assert info.choked_until is None  # the minirobot's valve stays choked
 
 
@@ -207,23 +208,40 @@ def test_coupled_motion_holds_then_frees_the_wedge_mass_with_friction(config, tm
 
 
 def test_prescribed_motion_runs_on_past_the_muzzle(config, tmp_path):
-    pytest.importorskip("foamlib")
-    from foamlib import FoamFile
-
     from pneulaunch.cfd.case import write_case
 
     lumped = pneulaunch.simulate(config)
-    info = write_case(config, tmp_path / "prescribed", lumped=lumped, past=0.2)
-    body = FoamFile(info.path / "0" / "pointDisplacement")["boundaryField"]["body"]
-    rows = body["uniformValue"][1]
-    t = np.array([r[0] for r in rows])
-    x = np.array([r[1][0] for r in rows])
+    info = write_case(config, tmp_path / "prescribed", motion="prescribed", lumped=lumped, past=0.2)
+    t, x = read_table(info.path / "0" / "pointDisplacement", "body").T
     # at the exit velocity until the tail is 0.2 m past the muzzle, where the run ends
     assert info.end_time == pytest.approx(
         lumped.summary["exit_time_s"] + 0.2 / lumped.summary["exit_velocity_m_s"], rel=1e-6
     )
     assert np.interp(info.end_time, t, x) == pytest.approx(config.tube.length + 0.2, rel=1e-4)
     assert np.all(np.diff(x) >= 0)
+
+
+@pytest.mark.parametrize("motion", ["prescribed", "coupled"])
+def test_every_dictionary_parses(config, tmp_path, monkeypatch, motion):
+    """foamlib reads every file of the case whole (tables cut to 20 rows: foamlib takes about
+    a minute for 400 rows of a vector table, which OpenFOAM reads at once)."""
+    foamlib = pytest.importorskip("foamlib")
+    import pneulaunch.cfd.case as case_module
+
+    monkeypatch.setattr(case_module, "TABLE_POINTS", 20)
+    info = case_module.write_case(config, tmp_path / motion, turbulence="realizableKE", motion=motion)
+    files = [f for folder in ("0", "constant", "system") for f in (info.path / folder).iterdir()]
+    assert len(files) > 25
+    for path in files:
+        parsed = foamlib.FoamFile(path).as_dict()
+        assert parsed, path.name
+    # the fast reader gets the rows foamlib gets
+    table = foamlib.FoamFile(info.path / "0" / "U")["boundaryField"]["breech"]["massFlowRate"][1]
+    assert np.allclose(table, read_table(info.path / "0" / "U", "breech")) and len(table) <= 25
+    if motion == "prescribed":
+        body = foamlib.FoamFile(info.path / "0" / "pointDisplacement")["boundaryField"]["body"]
+        rows = [(t, x[0]) for t, x in body["uniformValue"][1]]
+        assert np.allclose(rows, read_table(info.path / "0" / "pointDisplacement", "body"))
 
 
 def test_write_interval_divides_the_run():

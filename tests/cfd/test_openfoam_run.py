@@ -147,20 +147,21 @@ def test_friction_is_dropped_when_the_tail_leaves_the_tube(coupled_case, tmp_pat
     friction restraint goes, its state (velocity, position) stays."""
     import shutil
 
-    from foamlib import FoamFile
-
-    from pneulaunch.cfd.run import _has_friction, free_of_friction, latest_time
+    from pneulaunch.cfd.run import _has_friction, foam_entry, free_of_friction, latest_time
 
     case = tmp_path / "copy"
     shutil.copytree(coupled_case, case, ignore=shutil.ignore_patterns("0", "0.orig", "postProcessing"))
     time = latest_time(case)
-    before = FoamFile(case / f"{time:g}" / "pointDisplacement")["boundaryField"]["body"]
-    assert _has_friction(case, time) and before["restraints"]["friction"]["stiffness"] > 0
+    state = case / f"{time:g}" / "pointDisplacement"
+
+    def body(entry):
+        return foam_entry(state, f"boundaryField/body/{entry}")
+
+    before = {entry: body(entry) for entry in ("velocity", "centreOfRotation", "mass")}
+    assert _has_friction(case, time) and float(body("restraints/friction/stiffness")) > 0
     free_of_friction(case, time)
-    after = FoamFile(case / f"{time:g}" / "pointDisplacement")["boundaryField"]["body"]
     assert not _has_friction(case, time)
-    assert after["velocity"] == pytest.approx(before["velocity"])
-    assert after["centreOfRotation"] == pytest.approx(before["centreOfRotation"])
+    assert {entry: body(entry) for entry in before} == before
 
 
 def test_failure_reports_the_log_tail(tmp_path):

@@ -22,6 +22,7 @@ Geometry comes from the same :class:`~pneulaunch.config.LaunchConfig` as the lum
 from __future__ import annotations
 
 import math
+import re
 from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING
@@ -283,6 +284,19 @@ def _table(times: np.ndarray, values: np.ndarray, vector: bool = False) -> str:
     return "table (" + " ".join(rows) + ")"
 
 
+TABLE_ROW = re.compile(r"\(([-+0-9.eE]+) \(?([-+0-9.eE]+)")
+
+
+def read_table(path: Path, entry: str) -> np.ndarray:
+    """The (time, value) rows [s, SI] of the ``table`` that follows ``entry`` in the file
+    ``path``, as :func:`_table` writes it (for a vector, its x component). Read here rather than
+    by foamlib, which takes about a minute for 400 rows of a vector table."""
+    text = path.read_text(encoding="utf-8")
+    start = text.index("table (", text.index(f"\n    {entry}\n"))
+    end = text.index(");", start)
+    return np.array([(float(t), float(v)) for t, v in TABLE_ROW.findall(text[start + 7 : end])])
+
+
 @dataclass(frozen=True)
 class CaseInfo:
     """What ``write_case`` wrote: the geometry, the options and the inflow's validity."""
@@ -312,7 +326,7 @@ def write_case(
     *,
     resolution: str = "coarse",
     turbulence: str = "laminar",
-    motion: str = "prescribed",
+    motion: str = "coupled",
     lumped: Result | None = None,
     far_lengths: float = 3.0,
     far_radii: float = 10.0,
@@ -325,9 +339,9 @@ def write_case(
     with a margin for a coupled run).
 
     ``far_lengths`` and ``far_radii`` size the water domain beyond the muzzle (tube lengths,
-    robot diameters). ``turbulence``: ``laminar`` or ``realizableKE`` (the paper's). ``motion``: ``prescribed``
-    (the robot follows the lumped model's displacement) or ``coupled`` (6-DOF along the axis,
-    mass scaled to the wedge). The lumped run behind the case (``lumped``, else simulated here)
+    robot diameters). ``turbulence``: ``laminar`` or ``realizableKE`` (the paper's). ``motion``: ``coupled``
+    (6-DOF along the axis, mass scaled to the wedge) or ``prescribed`` (the robot follows the
+    lumped model's displacement). The lumped run behind the case (``lumped``, else simulated here)
     is the :func:`sealed` one: the robot's tail seal closes the gap. The gas enters at the
     breech with the lumped model's valve mass flow and cylinder temperature: while the valve is
     choked (tube below 0.528 of the cylinder pressure for air) that flow depends on the

@@ -178,13 +178,10 @@ def read_launch(case: str | Path) -> CFDLaunch:
         x = np.array([steps[k]["x"] for k in t])
         v = np.array([steps[k]["v"] for k in t])
     else:
-        from foamlib import FoamFile
+        from pneulaunch.cfd.case import read_table
 
-        body = FoamFile(case / "0" / "pointDisplacement")["boundaryField"]["body"]
-        table = body["uniformValue"]
-        rows = table[1] if isinstance(table, tuple | list) and table[0] == "table" else table
-        tt = np.array([r[0] for r in rows])
-        xx = np.array([r[1][0] for r in rows])
+        rows = read_table(case / "0" / "pointDisplacement", "body")
+        tt, xx = rows[:, 0], rows[:, 1]
         x = np.interp(t, tt, xx)
         v = np.interp(t, tt[1:], np.diff(xx) / np.diff(tt)) if len(tt) > 1 else np.zeros_like(t)
     chamber_t, chamber_p = _probe(case)

@@ -105,37 +105,47 @@ def _time_folders(case: Path, time: float) -> list[Path]:
     return [folder for t, folder in _written_times(case) if abs(t - time) < 1e-12]
 
 
+def _set_body(case: Path, time: float, entry: str, value: str) -> None:
+    """Set ``entry`` of the robot's pointDisplacement condition in written time ``time``."""
+    for folder in _time_folders(case, time):
+        _utility(case, "foamDictionary", "-entry", f"boundaryField/{entry}", "-set", value,
+                 str((folder / "pointDisplacement").resolve()))  # fmt: skip
+
+
 def release_body(case: Path, time: float) -> None:
     """Switch the robot from held to 6-DOF (``system/bodyMotion``) in written time ``time``."""
     motion = (case / "system" / "bodyMotion").read_text(encoding="utf-8").strip()
-    for folder in _time_folders(case, time):
-        _utility(case, "foamDictionary", "-entry", "boundaryField/body", "-set", "{ " + motion + " }",
-                 str((folder / "pointDisplacement").resolve()))  # fmt: skip
+    _set_body(case, time, "body", "{ " + motion + " }")
 
 
 def free_of_friction(case: Path, time: float) -> None:
     """Drop the friction restraint of the 6-DOF robot in written time ``time``: its tail, where
     the seal is, has left the tube (the lumped model's friction also ends at the exit)."""
-    for folder in _time_folders(case, time):
-        _utility(case, "foamDictionary", "-entry", "boundaryField/body/restraints", "-set", "{}",
-                 str((folder / "pointDisplacement").resolve()))  # fmt: skip
+    _set_body(case, time, "body/restraints", "{}")
+
+
+def foam_entry(path: Path, entry: str, *flags: str) -> str | None:
+    """One entry of an OpenFOAM file by ``foamDictionary -entry ENTRY -value`` (or ``flags``),
+    None where it is missing. Not foamlib here: it takes over a minute to parse a written
+    ``pointDisplacement`` (its 6-DOF state holds every initial point), foamDictionary 0.05 s."""
+    done = subprocess.run(
+        ["foamDictionary", "-entry", entry, *(flags or ("-value",)), str(path)],
+        capture_output=True, text=True, env=environment(),
+    )  # fmt: skip
+    return done.stdout.strip() if done.returncode == 0 else None
 
 
 def _has_friction(case: Path, time: float) -> bool:
-    from foamlib import FoamFile
-
-    body = FoamFile(_time_folders(case, time)[0] / "pointDisplacement")["boundaryField"]["body"]
-    return bool(body.get("restraints"))
+    """Whether the 6-DOF robot still has its friction restraint in written time ``time``."""
+    folder = _time_folders(case, time)[0]
+    return bool(foam_entry(folder / "pointDisplacement", "boundaryField/body/restraints", "-keywords"))
 
 
 def body_is_six_dof(case: Path, time: float) -> bool:
     """Whether the robot moves by 6-DOF (not held, not prescribed) in written time ``time``."""
-    from foamlib import FoamFile
-
     folder = _time_folders(case, time)[0]
     return (
-        FoamFile(folder / "pointDisplacement")["boundaryField"]["body"]["type"]
-        == "sixDoFRigidBodyDisplacement"
+        foam_entry(folder / "pointDisplacement", "boundaryField/body/type") == "sixDoFRigidBodyDisplacement"
     )
 
 
