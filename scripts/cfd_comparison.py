@@ -7,7 +7,8 @@ between resolutions, cell counts, cost), ``compare.png`` (all runs overlaid) and
 ``phase-<name>.png`` (the water volume fraction at four written times, like the paper's Fig. 9)
 with ``phase-<name>-gap.png``, the same close to the robot and its gap.
 
-Run: python scripts/cfd_comparison.py OUT CASE [CASE ...]   (the first case is the coarsest)
+Run: python scripts/cfd_comparison.py OUT CASE[=NAME] [CASE[=NAME] ...]   (NAME defaults to
+the case's resolution; the first case is the coarsest)
 """
 
 from __future__ import annotations
@@ -46,7 +47,8 @@ def _save_series(path: Path, columns: dict[str, np.ndarray], units: dict[str, st
 def main(out: str, *cases: str) -> None:
     out_path = Path(out)
     out_path.mkdir(parents=True, exist_ok=True)
-    folders = [Path(c) for c in cases]
+    names = [c.partition("=")[2] or None for c in cases]
+    folders = [Path(c.partition("=")[0]) for c in cases]
     config = pneulaunch.load_config(folders[0] / "pneulaunch-config.toml")
     lumped = pneulaunch.simulate(config)
     units = lumped.units | {"flow_force": "N", "chamber_pressure": "Pa"}
@@ -64,9 +66,9 @@ def main(out: str, *cases: str) -> None:
         units,
     )
     results, labels, figures = [sealed, lumped], ["lumped, no gap leak", "lumped model"], {"runs": {}}
-    for folder in folders:
+    for folder, given in zip(folders, names, strict=True):
         launch = read_launch(folder)
-        name = launch.info["resolution"]
+        name = given or launch.info["resolution"]
         result = launch.to_result(config, sealed)
         results.append(result)
         labels.append(f"CFD {name}")

@@ -164,6 +164,27 @@ def test_friction_is_dropped_when_the_tail_leaves_the_tube(coupled_case, tmp_pat
     assert {entry: body(entry) for entry in before} == before
 
 
+def test_a_parallel_run_matches_the_serial_one(launch, tmp_path):
+    """--np 2: decomposePar (hierarchical), mpirun, reconstructPar; the same breakaway and
+    the same motion as the serial run (the ACMI pair and the layered motion across the
+    processor boundary)."""
+    from pneulaunch.cfd.post import read_launch
+    from pneulaunch.cfd.run import latest_time
+
+    case = tmp_path / "parallel"
+    overrides = ["--set", "valve.opening_law=instant", "--set", "tube.dead_volume=1 L"]
+    assert runner.invoke(app, ["cfd", "setup", "--case", str(case), *overrides]).exit_code == 0
+    until = 0.006
+    result = runner.invoke(app, ["cfd", "run", str(case), "--np", "2", "--until", str(until)])
+    assert result.exit_code == 0, result.output
+    assert (case / "processor1").is_dir() and latest_time(case) == pytest.approx(until)
+    parallel = read_launch(case)
+    assert parallel.start_time() == pytest.approx(launch.start_time())
+    serial_velocity = np.interp(until, launch.time, launch.velocity)
+    assert serial_velocity > 0
+    assert parallel.velocity[-1] == pytest.approx(serial_velocity, rel=1e-3)
+
+
 def test_failure_reports_the_log_tail(tmp_path):
     case = tmp_path / "broken"
     assert runner.invoke(app, ["cfd", "setup", "--case", str(case)]).exit_code == 0
