@@ -437,6 +437,10 @@ def cfd_setup(
     past: Annotated[
         str, typer.Option(help="the run stops when the robot's tail is this far past the muzzle")
     ] = "10 cm",
+    far_lengths: Annotated[
+        float, typer.Option(help="length of the water domain beyond the muzzle, in tube lengths")
+    ] = 3.0,
+    far_radii: Annotated[float, typer.Option(help="radius of the water domain, in robot diameters")] = 10.0,
 ) -> None:
     """Write a complete OpenFOAM case for a design (run it with `pneulaunch cfd run` or ./Allrun)."""
     from pneulaunch.cfd.case import write_case
@@ -450,6 +454,8 @@ def cfd_setup(
             turbulence=turbulence,
             motion=motion,
             past=_length("--past", past),
+            far_lengths=far_lengths,
+            far_radii=far_radii,
         )
     except ValueError as error:
         _fail(str(error))

@@ -267,3 +267,20 @@ def test_bad_options(config, tmp_path, kwargs, message):
 
     with pytest.raises(ValueError, match=message):
         write_case(config, tmp_path / "x", **kwargs)
+
+
+def test_the_water_domain_must_leave_room_for_the_travel(config, tmp_path):
+    """The water ahead is squeezed as the robot travels: a far field too short for the robot
+    to go `past` beyond the muzzle is refused with a one-line error (exit code 2)."""
+    from typer.testing import CliRunner
+
+    from pneulaunch.cfd.case import write_case
+    from pneulaunch.cli import app
+
+    with pytest.raises(ValueError, match=r"far_lengths: .* must be > 1.11 tube lengths"):
+        write_case(config, tmp_path / "short", far_lengths=1.0)
+    info = write_case(config, tmp_path / "ok", far_lengths=1.5, far_radii=6.0)
+    assert info.geometry.x_far == pytest.approx(2.5 * config.tube.length)
+    assert info.geometry.r_far == pytest.approx(6.0 * config.robot.diameter)
+    result = CliRunner().invoke(app, ["cfd", "setup", "--case", str(tmp_path / "cli"), "--far-radii", "1"])
+    assert result.exit_code == 2 and "far_radii" in result.output and "Traceback" not in result.output

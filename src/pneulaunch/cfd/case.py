@@ -242,6 +242,7 @@ PATCHES = (
 WALLS = ("breech", "body", "ACMI1_blockage", "ACMI2_blockage", "muzzleWall", "seal")
 TABLE_POINTS = 400  # rows of the time tables taken from the lumped model
 DEFAULT_PAST = 0.1  # the run stops when the robot's tail is this far past the muzzle [m]
+MIN_SQUEEZE = 0.3  # the water ahead keeps at least this share of its length at the stop
 COUPLED_END_MARGIN = 1.5  # endTime of a coupled run: the lumped estimate times this
 
 
@@ -362,6 +363,20 @@ def write_case(
         raise ValueError(f"motion: must be 'prescribed' or 'coupled', got {motion!r}")
     if not past >= 0.0:
         raise ValueError(f"past: must be a distance >= 0 m beyond the muzzle, got {past!r}")
+    if not far_radii >= 2.0:
+        raise ValueError(
+            f"far_radii: the water domain's radius must be >= 2 robot diameters, got {far_radii!r}"
+        )
+    # the water ahead of the robot is squeezed as it travels: keep 30 % of it at the stop
+    ahead = config.tube.length * (1.0 + far_lengths) - config.robot.length
+    if not ahead * (1.0 - MIN_SQUEEZE) >= config.tube.length + past:
+        shortest = (
+            (config.tube.length + past) / (1.0 - MIN_SQUEEZE) + config.robot.length
+        ) / config.tube.length - 1
+        raise ValueError(
+            f"far_lengths: the water domain beyond the muzzle must be > {shortest:.3g} tube lengths "
+            f"for the robot to travel {past:g} m past the muzzle, got {far_lengths!r}"
+        )
     if config.environment.medium != "water":
         raise ValueError("environment.medium: the CFD case is a gas-water launch; 'air' is not supported")
     from pneulaunch.solvers.reference import simulate
