@@ -65,6 +65,8 @@ def mesh(case: Path) -> None:
     which must hold both sides of the seal); setFields (gas in the chamber)."""
     if (case / MESHED).exists():
         return
+    if not (case / "0").exists() and (case / "0.orig").exists():  # an earlier try failed in createBaffles
+        shutil.copytree(case / "0.orig", case / "0")
     _utility(case, "blockMesh")
     _utility(case, "topoSet")
     shutil.rmtree(case / "0.orig", ignore_errors=True)
