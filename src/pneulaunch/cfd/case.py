@@ -723,7 +723,7 @@ def _write_allrun(case: Path, end_time: float, motion_start: float, coupled: boo
         "#!/bin/sh",
         "# Run this case by hand with Debian's OpenFOAM v1912 (pneulaunch cfd run does the same,",
         "# and also stops the run once the robot's tail is past the muzzle by the chosen distance).",
-        'cd "${0%/*}" || exit 1',
+        'cd "$(dirname "$0")" || exit 1',
         "export WM_PROJECT_DIR=${WM_PROJECT_DIR:-/usr/share/openfoam}",
         "blockMesh > log.blockMesh 2>&1 || exit 1",
         "topoSet > log.topoSet 2>&1 || exit 1",
