@@ -36,6 +36,7 @@ if TYPE_CHECKING:
     from pneulaunch.result import Result
 
 WEDGE_ANGLE_DEG = 5.0
+HALF_WEDGE = math.radians(0.5 * WEDGE_ANGLE_DEG)  # a wedge face's centre sits at radius x cos of it
 SOLVER = "compressibleInterDyMFoam"
 HEADER = """/*--------------------------------*- C++ -*----------------------------------*\\
   Written by pneulaunch (https://www.gnu.org/licenses/gpl-3.0): {note}
@@ -111,8 +112,7 @@ class _Vertices:
     def __init__(self) -> None:
         self.points: list[tuple[float, float, float]] = []
         self.index: dict[tuple, int] = {}
-        half = math.radians(0.5 * WEDGE_ANGLE_DEG)
-        self.cos, self.sin = math.cos(half), math.sin(half)
+        self.cos, self.sin = math.cos(HALF_WEDGE), math.sin(HALF_WEDGE)
 
     def get(self, x: float, r: float, side: int, region: str) -> int:
         key = (round(x, 12), round(r, 12), 0 if r == 0.0 else side, region)
@@ -368,11 +368,10 @@ def write_case(
             f"far_radii: the water domain's radius must be >= 2 robot diameters, got {far_radii!r}"
         )
     # the water ahead of the robot is squeezed as it travels: keep 30 % of it at the stop
-    ahead = config.tube.length * (1.0 + far_lengths) - config.robot.length
-    if not ahead * (1.0 - MIN_SQUEEZE) >= config.tube.length + past:
-        shortest = (
-            (config.tube.length + past) / (1.0 - MIN_SQUEEZE) + config.robot.length
-        ) / config.tube.length - 1
+    shortest = (
+        (config.tube.length + past) / (1.0 - MIN_SQUEEZE) + config.robot.length
+    ) / config.tube.length - 1
+    if not far_lengths >= shortest:
         raise ValueError(
             f"far_lengths: the water domain beyond the muzzle must be > {shortest:.3g} tube lengths "
             f"for the robot to travel {past:g} m past the muzzle, got {far_lengths!r}"
@@ -656,7 +655,7 @@ def _write_system(case: Path, geometry: WedgeGeometry, end_time: float, motion_s
           "    { name couple1Faces; type faceZoneSet; action new; source setToFaceZone; faceSet c1; }\n"
           "    { name c2; type faceSet; action new; source patchToFace; patch couple2; }\n"
           "    { name couple2Faces; type faceZoneSet; action new; source setToFaceZone; faceSet c2; }\n"
-          f"    {{ name sealFaces; type faceSet; action new; source boxToFace; box (-1e-4 {geometry.r_robot * 0.99905 + 5e-5:.9g} -1) (1e-4 {geometry.r_bore * 0.99905 - 5e-5:.9g} 1); }}\n"
+          f"    {{ name sealFaces; type faceSet; action new; source boxToFace; box (-1e-4 {geometry.r_robot * math.cos(HALF_WEDGE) + 5e-5:.9g} -1) (1e-4 {geometry.r_bore * math.cos(HALF_WEDGE) - 5e-5:.9g} 1); }}\n"
           "    { name sealFaces; type faceZoneSet; action new; source setToFaceZone; faceSet sealFaces; }\n"
           ");\n")  # fmt: skip
     _file(case, "system/topoSetDict.motion", "dictionary", motion_zones(geometry))
@@ -707,7 +706,7 @@ def motion_zones(geometry: WedgeGeometry) -> str:
     """
     g = geometry
     tol = 1e-5  # [m]; the mesh points are written to 9 digits, the cells are >= 2.5 mm long
-    top = g.r_bore * math.cos(math.radians(0.5 * WEDGE_ANGLE_DEG))
+    top = g.r_bore * math.cos(HALF_WEDGE)
     actions = []
     for name, x in zip(MOTION_ZONES, (g.x_breech, g.x_tail, g.x_head, g.x_far), strict=True):
         actions.append(
