@@ -22,10 +22,10 @@ import numpy as np
 
 import pneulaunch
 from pneulaunch.cfd.case import sealed as sealed_config
-from pneulaunch.cfd.images import is_time_folder, phase_figure
+from pneulaunch.cfd.images import phase_figure
+from pneulaunch.cfd.metadata import is_time_folder
 from pneulaunch.cfd.post import read_launch, read_timing
-from pneulaunch.cli import COMPARE_PANELS
-from pneulaunch.compare import compare
+from pneulaunch.compare import COMPARE_PANELS, compare
 from pneulaunch.plotting import plot_comparison, save_figure
 
 ROWS = 1500  # rows kept of each time series
@@ -68,7 +68,7 @@ def main(out: str, *cases: str) -> None:
     results, labels, figures = [sealed, lumped], ["lumped, no gap leak", "lumped model"], {"runs": {}}
     for folder, given in zip(folders, names, strict=True):
         launch = read_launch(folder)
-        name = given or launch.info["resolution"]
+        name = given or launch.info.resolution
         result = launch.to_result(config, sealed)
         results.append(result)
         labels.append(f"CFD {name}")
@@ -92,7 +92,7 @@ def main(out: str, *cases: str) -> None:
             "cells": _cells(folder),
             "motion": launch.motion,
             **launch.summary(),
-            **read_timing(folder, launch.start_time()),
+            **read_timing(folder, launch),
         }
         times = sorted((p.name for p in folder.iterdir() if is_time_folder(p.name)), key=float)
         start = launch.start_time() or 0.0
@@ -104,7 +104,7 @@ def main(out: str, *cases: str) -> None:
             dpi=110,
         )
         # the tube and the gap beside the robot along its travel (radii stretched)
-        gap = (-0.05, config.robot.length + launch.info["stop_displacement"])
+        gap = (-0.05, config.robot.length + launch.info.stop_displacement)
         save_figure(
             phase_figure(folder, picks, x_range=gap, r_max=0.6 * config.tube.diameter),
             out_path / f"phase-{name}-gap.png",

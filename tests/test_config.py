@@ -4,6 +4,7 @@ import pytest
 
 import pneulaunch
 from pneulaunch.config import apply_overrides, parse_config, parse_override
+from pneulaunch.parameters import ambient_pressure
 
 
 def test_units_are_converted_to_si(minirobot_data):
@@ -27,7 +28,7 @@ def test_other_units(minirobot_data):
 
 def test_ambient_pressure_from_depth(minirobot_data):
     config = parse_config(minirobot_data)
-    assert config.environment.muzzle_pressure == pytest.approx(101325 + 1025 * 9.80665 * 14.2)
+    assert ambient_pressure(config) == pytest.approx(244060.79)  # 1 atm + 1025 kg/m^3 x g x 14.2 m
 
 
 @pytest.mark.parametrize(

@@ -31,10 +31,9 @@ def load_run(path: str | Path) -> Result:
     if (folder / "summary.json").exists():
         return Result.load(folder)
     if (folder / "pneulaunch.json").exists():
-        from pneulaunch.cfd.post import read_launch
-        from pneulaunch.config import load_config
+        from pneulaunch.cfd.post import case_result
 
-        return read_launch(folder).to_result(load_config(folder / "pneulaunch-config.toml"))
+        return case_result(folder)
     raise ValueError(f"{folder}: neither a result folder (summary.json) nor a CFD case (pneulaunch.json)")
 
 
@@ -75,3 +74,27 @@ def compare(results: list[Result], labels: list[str]) -> dict[str, Any]:
             }
         )
     return {"reference": labels[0], "runs": runs}
+
+
+# The panels of a comparison figure: (history, scale from SI, axis label).
+COMPARE_PANELS = (
+    ("tube_pressure", 1e-6, "pressure behind the robot [MPa]"),
+    ("velocity", 1.0, "robot velocity [m/s]"),
+    ("displacement", 1.0, "robot displacement [m]"),
+    ("acceleration", 1.0, "robot acceleration [m/s^2]"),
+)
+
+
+def save_comparison(
+    report: dict[str, Any], results: list[Result], labels: list[str], out: Path
+) -> list[Path]:
+    """Write ``compare.json`` (the report) and ``compare.png`` (the histories overlaid) to ``out``."""
+    import json
+
+    from pneulaunch.plotting import plot_comparison, save_figure
+
+    out.mkdir(parents=True, exist_ok=True)
+    path = out / "compare.json"
+    path.write_text(json.dumps(report, indent=2) + "\n", encoding="utf-8")
+    figure = plot_comparison([r.histories for r in results], labels, panels=COMPARE_PANELS)
+    return [path, save_figure(figure, out / "compare.png")]

@@ -16,19 +16,14 @@ from typing import Annotated, Any, Literal
 
 from pydantic import BaseModel, BeforeValidator, ConfigDict, Field, ValidationError, model_validator
 
+from pneulaunch.errors import ConfigError
 from pneulaunch.physics.environment import (
-    AIR_DENSITY,
-    SEAWATER_DENSITY,
     STANDARD_ATMOSPHERE,
     STANDARD_GRAVITY,
-    hydrostatic_pressure,
+    muzzle_pressure,
 )
 from pneulaunch.physics.gas import GASES, STANDARD_TEMPERATURE
 from pneulaunch.units import UnitError, to_si
-
-
-class ConfigError(ValueError):
-    """Invalid launch configuration; the message is one line: ``key: what is allowed``."""
 
 
 def _bound_text(unit: str, gt: float | None, ge: float | None, le: float | None) -> str:
@@ -186,24 +181,6 @@ class EnvironmentConfig(BaseModel):
             raise ValueError("depth: not allowed for medium 'air' (give ambient_pressure)")
         return self
 
-    @property
-    def medium_density(self) -> float:
-        """Density of the medium [kg/m^3]."""
-        if self.density is not None:
-            return self.density
-        return SEAWATER_DENSITY if self.medium == "water" else AIR_DENSITY
-
-    @property
-    def muzzle_pressure(self) -> float:
-        """Absolute ambient pressure P_h at the muzzle [Pa]."""
-        if self.ambient_pressure is not None:
-            return self.ambient_pressure
-        if self.medium == "air":
-            return self.surface_pressure
-        return hydrostatic_pressure(
-            self.surface_pressure, self.medium_density, self.depth or 0.0, self.gravity
-        )
-
 
 class LeakageConfig(BaseModel):
     """``[leakage]``: water expelled through the annular gap between robot and tube (eq. 16)."""
@@ -311,7 +288,10 @@ class LaunchConfig(BaseModel):
                 f"robot.diameter: must be smaller than tube.diameter ({self.tube.diameter:g} m), "
                 f"got {self.robot.diameter:g} m"
             )
-        ambient = self.environment.muzzle_pressure
+        env = self.environment
+        ambient = muzzle_pressure(
+            env.medium, env.surface_pressure, env.density, env.gravity, env.depth, env.ambient_pressure
+        )
         if self.cylinder.pressure <= ambient:
             raise ValueError(
                 f"cylinder.pressure: must exceed the ambient pressure at the muzzle ({ambient:g} Pa), "
@@ -320,13 +300,6 @@ class LaunchConfig(BaseModel):
         if self.environment.medium == "air" and self.leakage.gap_flow_coefficient > 0:
             raise ValueError("leakage.gap_flow_coefficient: must be 0 for medium 'air' (no water in the gap)")
         return self
-
-    @property
-    def drag_coefficient(self) -> float:
-        """C_D used by the model: the configured one, else 0.8 in water and 0 in air."""
-        if self.robot.drag_coefficient is not None:
-            return self.robot.drag_coefficient
-        return 0.8 if self.environment.medium == "water" else 0.0
 
     def to_dict(self) -> dict[str, Any]:
         """The fully resolved config in SI units, as plain TOML-ready data (no None values)."""

@@ -22,7 +22,6 @@ from typing import NamedTuple
 
 import numpy as np
 
-from pneulaunch.config import LaunchConfig
 from pneulaunch.physics import cylinder, gas, robot, tube, valve
 
 STATE_NAMES = (
@@ -60,7 +59,8 @@ STATE_NAMES = (
 
 
 class LaunchParameters(NamedTuple):
-    """Every model input in SI units, resolved from a :class:`~pneulaunch.config.LaunchConfig`.
+    """Every model input in SI units (made from a config by
+    :func:`pneulaunch.parameters.parameters_from_config`).
 
     A NamedTuple of floats (and the two valve-table arrays, last) so that the compiled batch
     solver can take it as it is; :func:`parameters_from_row` rebuilds one from a float row.
@@ -94,53 +94,6 @@ class LaunchParameters(NamedTuple):
     gap_flow_coefficient: float  # [-]
     table_time: np.ndarray  # [s]
     table_fraction: np.ndarray  # [-]
-
-    @classmethod
-    def from_config(cls, config: LaunchConfig) -> LaunchParameters:
-        """Resolve a validated config into model parameters."""
-        species = gas.get_gas(config.cylinder.gas)
-        env = config.environment
-        robot_area = robot.circle_area(config.robot.diameter)
-        density = env.medium_density
-        buoyancy = robot.buoyancy_force(density, robot_area * config.robot.length, env.gravity)
-        friction = robot.friction_force(
-            config.robot.friction_coefficient,
-            config.robot.mass,
-            env.gravity,
-            buoyancy,
-            config.robot.seal_friction,
-        )
-        table = np.asarray(config.valve.table or [(0.0, 1.0), (1.0, 1.0)], dtype=float)
-        return cls(
-            kappa=species.kappa,
-            R=species.R,
-            cv=species.cv,
-            cp=species.cp,
-            critical_ratio=gas.critical_pressure_ratio(species.kappa),
-            choked_factor=valve.choked_flow_function(species.kappa, species.R),
-            cylinder_volume=config.cylinder.volume,
-            cylinder_pressure=config.cylinder.pressure,
-            initial_temperature=config.cylinder.temperature,
-            valve_area=config.valve.area,
-            discharge_coefficient=config.valve.discharge_coefficient,
-            opening_law=valve.OPENING_LAWS[config.valve.opening_law],
-            opening_time=config.valve.opening_time,
-            closing_time=math.inf if config.valve.closing_time is None else config.valve.closing_time,
-            bore_area=robot.circle_area(config.tube.diameter),
-            robot_area=robot_area,
-            gap_area=tube.annulus_area(config.tube.diameter, config.robot.diameter),
-            tube_length=config.tube.length,
-            robot_length=config.robot.length,
-            dead_volume=config.tube.dead_volume,
-            robot_mass=config.robot.mass,
-            drag_coefficient=config.drag_coefficient,
-            friction=friction,
-            medium_density=density,
-            ambient_pressure=env.muzzle_pressure,
-            gap_flow_coefficient=config.leakage.gap_flow_coefficient,
-            table_time=np.ascontiguousarray(table[:, 0]),
-            table_fraction=np.ascontiguousarray(table[:, 1]),
-        )
 
 
 class Quantities(NamedTuple):
@@ -333,3 +286,59 @@ def kinetic_energy(y: np.ndarray, p: LaunchParameters) -> float:
     water_length = p.tube_length - p.robot_length - y[X]
     mass = robot.moving_mass(p.robot_mass, p.medium_density, p.bore_area, water_length)
     return 0.5 * mass * y[V] ** 2
+
+
+def budgets(y0: np.ndarray, y: np.ndarray, p: LaunchParameters) -> dict[str, float]:
+    """Mass and energy budgets of a run between its initial state y0 and a later state y.
+
+    Mass: m_B + m_E is conserved (no gas leaves the system); error relative to the total.
+    Energy, three budgets checked separately and relative to the enthalpy carried through the
+    valve H (the energy the launch moves):
+
+    - cylinder: U_B0 - U_B = H (eqs. 1-3);
+    - tube gas: U_E - U_E0 = H - W_robot - W_gap (eq. 11);
+    - robot and water: W_robot = KE + KE_out + drag + friction + back-pressure work (eq. 18 x v).
+
+    ``energy_balance_error`` is the largest of the three. Values in kg and J (see
+    ``docs/physics.md``, "Mass and energy balances").
+    """
+    mass0 = y0[M_B] + y0[M_E]
+    mass = y[M_B] + y[M_E]
+    u_b0 = y0[M_B] * p.cv * y0[T_B]
+    u_b = y[M_B] * p.cv * y[T_B]
+    enthalpy = y[H_IN]
+    kinetic = kinetic_energy(y, p)
+    scale = max(abs(enthalpy), 1e-300)
+    cylinder_residual = (u_b0 - u_b) - enthalpy
+    tube_residual = (y[U_E] - y0[U_E]) - (enthalpy - y[W_ROBOT] - y[W_GAP])
+    mechanical_residual = y[W_ROBOT] - (kinetic + y[KE_OUT] + y[E_DRAG] + y[E_FRICTION] + y[W_BACK])
+    errors = [float(abs(r) / scale) for r in (cylinder_residual, tube_residual, mechanical_residual)]
+    return {
+        "initial_gas_mass_kg": float(mass0),
+        "final_gas_mass_kg": float(mass),
+        "mass_balance_error": float(abs(mass - mass0) / mass0),
+        "enthalpy_through_valve_j": float(enthalpy),
+        "cylinder_internal_energy_change_j": float(u_b - u_b0),
+        "tube_internal_energy_change_j": float(y[U_E] - y0[U_E]),
+        "work_on_robot_j": float(y[W_ROBOT]),
+        "work_on_gap_water_j": float(y[W_GAP]),
+        "kinetic_energy_j": float(kinetic),
+        "water_kinetic_energy_out_j": float(y[KE_OUT]),
+        "drag_loss_j": float(y[E_DRAG]),
+        "friction_loss_j": float(y[E_FRICTION]),
+        "back_pressure_work_j": float(y[W_BACK]),
+        "cylinder_energy_error": errors[0],
+        "tube_energy_error": errors[1],
+        "mechanical_energy_error": errors[2],
+        "energy_balance_error": max(errors) if enthalpy > 0 else 0.0,
+    }
+
+
+def cylinder_pressure(y: np.ndarray, p: LaunchParameters) -> float:
+    """Pressure of the cylinder gas [Pa] from the state (eq. 13 for the cylinder)."""
+    return gas.pressure(y[M_B], y[T_B], p.cylinder_volume, p.R)
+
+
+def tube_temperature(y: np.ndarray, p: LaunchParameters) -> float:
+    """Temperature of the tube gas [K] from the state (eq. 12)."""
+    return gas.temperature_from_internal_energy(y[U_E], y[M_E], p.cv)

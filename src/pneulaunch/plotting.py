@@ -1,16 +1,23 @@
-"""Figures from results. matplotlib is imported only when a figure is asked for."""
+"""Figures from data: histories (name -> array, SI), events, convergence histories, fronts.
+
+The functions take plain data, not the result classes of the layers above, so that any of them
+(a simulated launch, a CFD run, a measurement, an optimization) can be drawn; the result
+classes call them. matplotlib is imported only when a figure is asked for.
+"""
 
 from __future__ import annotations
 
+from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING
 
 if TYPE_CHECKING:
+    import numpy as np
     from matplotlib.figure import Figure
 
-    from pneulaunch.optimize import OptimizationResult
-    from pneulaunch.optimize.pareto import ParetoResult
-    from pneulaunch.result import Result
+    from pneulaunch.events import Event
+
+Histories = Mapping[str, "np.ndarray"]
 
 
 def _figure(rows: int, cols: int, size: tuple[float, float]) -> tuple[Figure, object]:
@@ -31,13 +38,23 @@ def save_figure(figure: Figure, path: str | Path, dpi: int = 120) -> Path:
     return Path(path)
 
 
-def plot_launch(result: Result) -> Figure:
+def plot_launch(
+    histories: Histories,
+    events: Sequence[Event] = (),
+    *,
+    title: str = "",
+    ambient_pressure: float | None = None,
+    tube_length: float | None = None,
+) -> Figure:
     """Cylinder pressure, tube pressure, velocity and displacement against time (paper Fig. 8).
 
-    Pressures are absolute, in MPa; the exit and the start of motion are marked.
+    ``histories`` by name in SI units (``time`` [s], ``cylinder_pressure`` and ``tube_pressure``
+    [Pa], ``velocity`` [m/s], ``displacement`` [m]); pressures are drawn absolute in MPa. The
+    exit and the start of motion among ``events`` are marked, and the ``ambient_pressure`` [Pa]
+    and ``tube_length`` [m] where given.
     """
     fig, axes = _figure(2, 2, (10, 7))
-    h = result.histories
+    h = histories
     t = h["time"]
     panels = [
         ("cylinder_pressure", 1e-6, "cylinder pressure [MPa]"),
@@ -46,32 +63,36 @@ def plot_launch(result: Result) -> Figure:
         ("displacement", 1.0, "robot displacement [m]"),
     ]
     for ax, (name, scale, label) in zip(axes.flat, panels, strict=True):
-        ax.plot(t, h[name] * scale, color="C0")
+        if name in h:
+            ax.plot(t, h[name] * scale, color="C0")
         ax.set_ylabel(label)
         ax.grid(alpha=0.3)
-        for event in result.events:
+        for event in events:
             if event.name in ("exit", "start"):
                 ax.axvline(event.time, color="0.5", ls="--", lw=0.8)
-    axes[0, 1].axhline(result.summary["ambient_pressure_pa"] * 1e-6, color="C3", lw=0.8, ls=":")
-    axes[1, 1].axhline(result.config.tube.length, color="0.5", lw=0.8, ls=":")
+    if ambient_pressure is not None:
+        axes[0, 1].axhline(ambient_pressure * 1e-6, color="C3", lw=0.8, ls=":")
+    if tube_length is not None:
+        axes[1, 1].axhline(tube_length, color="0.5", lw=0.8, ls=":")
     for ax in axes[1]:
         ax.set_xlabel("time [s]")
-    title = f"{result.config.name}: {result.outcome}"
-    if result.exited:
-        s = result.summary
-        title += f" at {s['exit_time_s']:.3f} s, {s['exit_velocity_m_s']:.2f} m/s"
     fig.suptitle(title)
     return fig
 
 
-def plot_convergence(result: OptimizationResult) -> Figure:
-    """Best and mean objective per generation of an optimization run (and the feasible share)."""
+def plot_convergence(history: Mapping[str, Sequence[float]], objective_label: str, title: str = "") -> Figure:
+    """Best and mean objective per generation of an optimization run (and the feasible share).
+
+    ``history``: ``generation``, ``best_objective``, optionally ``mean_objective``, and
+    ``feasible_fraction`` or ``best_violation``, one entry per generation;
+    ``objective_label`` like ``"gas used [kg]"``.
+    """
     import numpy as np
 
     fig, axes = _figure(2, 1, (8, 6))
-    h = result.history
+    h = history
     gen = np.asarray(h["generation"])
-    label = result.problem.objective_label
+    label = objective_label
     axes[0].plot(gen, h["best_objective"], label="best", color="C0")
     if "mean_objective" in h:
         axes[0].plot(gen, h["mean_objective"], label="swarm mean (feasible)", color="C1", alpha=0.7)
@@ -87,7 +108,7 @@ def plot_convergence(result: OptimizationResult) -> Figure:
         axes[1].set_ylabel("best violation [-]")
     axes[1].grid(alpha=0.3)
     axes[1].set_xlabel("generation [-]")
-    fig.suptitle(f"{result.algorithm.upper()} convergence, {result.evaluations} evaluations")
+    fig.suptitle(title)
     return fig
 
 
@@ -99,8 +120,8 @@ COMPARISON_PANELS = (
 
 
 def plot_comparison(
-    results: list[Result],
-    labels: list[str],
+    runs: Sequence[Histories],
+    labels: Sequence[str],
     panels: tuple[tuple[str, float, str], ...] = COMPARISON_PANELS,
 ) -> Figure:
     """Histories of several launches overlaid, one panel per (name, scale, axis label);
@@ -112,8 +133,7 @@ def plot_comparison(
     columns = len(panels) if rows == 1 else int(np.ceil(len(panels) / 2))
     fig, grid = _figure(rows, columns, (4.7 * columns, 4.2 * rows))
     axes = list(np.atleast_1d(grid).flat)
-    for index, (result, label) in enumerate(zip(results, labels, strict=True)):
-        h = result.histories
+    for index, (h, label) in enumerate(zip(runs, labels, strict=True)):
         for ax, (name, scale, _) in zip(axes, panels, strict=False):
             if name in h:
                 ax.plot(h["time"], h[name] * scale, color=f"C{index}", label=label)
@@ -125,13 +145,15 @@ def plot_comparison(
     return fig
 
 
-def plot_pareto(result: ParetoResult) -> Figure:
-    """The front: exit velocity against peak acceleration, coloured by gas used; the reference
-    design (the paper's optimum) marked."""
-    import matplotlib.pyplot as plt
-
+def plot_pareto(
+    objectives: Mapping[str, np.ndarray], reference: Mapping[str, float] | None = None, title: str = ""
+) -> Figure:
+    """The front: exit velocity against peak acceleration, coloured by gas used, and exit
+    velocity against gas used; ``objectives`` by name (``exit_velocity_m_s``,
+    ``peak_acceleration_m_s2``, ``gas_used_kg``), the ``reference`` design (the paper's
+    optimum) marked."""
     fig, axes = _figure(1, 2, (13, 5))
-    o = result.objectives
+    o = objectives
     scatter = axes[0].scatter(
         o["exit_velocity_m_s"], o["peak_acceleration_m_s2"], c=o["gas_used_kg"] * 1e3, s=18
     )
@@ -141,8 +163,8 @@ def plot_pareto(result: ParetoResult) -> Figure:
     axes[1].scatter(o["exit_velocity_m_s"], o["gas_used_kg"] * 1e3, c=o["peak_acceleration_m_s2"], s=18)
     axes[1].set_xlabel("exit velocity [m/s]")
     axes[1].set_ylabel("gas used [g]")
-    if result.reference is not None:
-        r = result.reference
+    if reference is not None:
+        r = reference
         for ax, y in ((axes[0], r["peak_acceleration_m_s2"]), (axes[1], r["gas_used_kg"] * 1e3)):
             ax.plot(
                 r["exit_velocity_m_s"], y, marker="*", ms=16, color="C3", ls="none", label="paper's optimum"
@@ -150,6 +172,5 @@ def plot_pareto(result: ParetoResult) -> Figure:
             ax.legend()
     for ax in axes:
         ax.grid(alpha=0.3)
-    fig.suptitle(f"NSGA-II front: {len(o['exit_velocity_m_s'])} designs, {result.evaluations} evaluations")
-    del plt
+    fig.suptitle(title)
     return fig

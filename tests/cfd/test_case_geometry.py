@@ -8,17 +8,10 @@ import numpy as np
 import pytest
 
 import pneulaunch
-from pneulaunch.cfd.case import (
-    DYNAMIC_MESH,
-    MOTION_ZONES,
-    RESOLUTIONS,
-    WEDGE_ANGLE_DEG,
-    WedgeGeometry,
-    block_mesh_dict,
-    motion_zones,
-    read_table,
-    wedge_mass,
-)
+from pneulaunch.cfd.dictionaries import DYNAMIC_MESH, MOTION_ZONES, block_mesh_dict, motion_zones
+from pneulaunch.cfd.fields import read_table
+from pneulaunch.cfd.geometry import RESOLUTIONS, WEDGE_ANGLE_DEG, WedgeGeometry, wedge_mass
+from pneulaunch.parameters import ambient_pressure, friction
 
 
 @pytest.fixture(scope="module")
@@ -161,8 +154,8 @@ def test_write_case_writes_a_complete_case(config, tmp_path):
     turbulence = FoamFile(case / "constant" / "turbulenceProperties")
     assert turbulence["RAS"]["RASModel"] == "realizableKE"
     p_rgh = FoamFile(case / "0" / "p_rgh")
-    assert p_rgh["internalField"] == pytest.approx(config.environment.muzzle_pressure)
-    assert p_rgh["boundaryField"]["outlet"]["value"] == pytest.approx(config.environment.muzzle_pressure)
+    assert p_rgh["internalField"] == pytest.approx(ambient_pressure(config))
+    assert p_rgh["boundaryField"]["outlet"]["value"] == pytest.approx(ambient_pressure(config))
     # the breech inflow is the lumped valve flow times the wedge share
     table = read_table(case / "0" / "U", "breech")
     assert len(table) > 300
@@ -176,8 +169,8 @@ def test_coupled_motion_holds_then_frees_the_wedge_mass_with_friction(config, tm
     pytest.importorskip("foamlib")
     from foamlib import FoamFile
 
-    from pneulaunch.cfd.case import FRICTION_ANCHOR, write_case
-    from pneulaunch.model import LaunchParameters
+    from pneulaunch.cfd.case import write_case
+    from pneulaunch.cfd.dictionaries import FRICTION_ANCHOR
 
     lumped = pneulaunch.simulate(config)
     info = write_case(config, tmp_path / "coupled", motion="coupled", lumped=lumped)
@@ -196,8 +189,8 @@ def test_coupled_motion_holds_then_frees_the_wedge_mass_with_friction(config, tm
     spring = body["restraints"]["friction"]
     length = spring["refAttachmentPt"][0] - spring["anchor"][0]
     assert length == pytest.approx(FRICTION_ANCHOR)
-    friction = LaunchParameters.from_config(config).friction
-    assert spring["stiffness"] * length == pytest.approx(wedge_mass(friction), rel=1e-6)
+    pull = friction(config)
+    assert spring["stiffness"] * length == pytest.approx(wedge_mass(pull), rel=1e-6)
     # over a 1 m launch the pull changes by at most 0.01 %
     assert 1.0 / length <= 1e-4
     # the run stops when the tail is `past` beyond the muzzle; endTime leaves a margin
@@ -226,10 +219,11 @@ def test_every_dictionary_parses(config, tmp_path, monkeypatch, motion):
     """foamlib reads every file of the case whole (tables cut to 20 rows: foamlib takes about
     a minute for 400 rows of a vector table, which OpenFOAM reads at once)."""
     foamlib = pytest.importorskip("foamlib")
-    import pneulaunch.cfd.case as case_module
+    import pneulaunch.cfd.fields as fields_module
+    from pneulaunch.cfd.case import write_case
 
-    monkeypatch.setattr(case_module, "TABLE_POINTS", 20)
-    info = case_module.write_case(config, tmp_path / motion, turbulence="realizableKE", motion=motion)
+    monkeypatch.setattr(fields_module, "TABLE_POINTS", 20)
+    info = write_case(config, tmp_path / motion, turbulence="realizableKE", motion=motion)
     files = [f for folder in ("0", "constant", "system") for f in (info.path / folder).iterdir()]
     assert len(files) > 25
     for path in files:
@@ -245,7 +239,7 @@ def test_every_dictionary_parses(config, tmp_path, monkeypatch, motion):
 
 
 def test_write_interval_divides_the_run():
-    from pneulaunch.cfd.case import WRITE_INTERVAL, write_interval
+    from pneulaunch.cfd.dictionaries import WRITE_INTERVAL, write_interval
 
     for duration in (0.0041800179, 0.2, 0.31235638, 1e-4):
         interval = write_interval(duration)

@@ -9,6 +9,7 @@ from typer.testing import CliRunner
 import pneulaunch
 from pneulaunch.cfd.run import openfoam_available
 from pneulaunch.cli import app
+from pneulaunch.parameters import ambient_pressure, medium_density
 
 pytestmark = pytest.mark.skipif(not openfoam_available(), reason="OpenFOAM is not installed")
 runner = CliRunner()
@@ -36,7 +37,7 @@ def launch(coupled_case):
 
 
 def test_robot_is_held_until_the_flow_beats_the_friction(launch):
-    friction = launch.info["friction_force"]
+    friction = launch.info.friction_force
     start = int(np.argmax(launch.displacement > 0)) - 1  # the last step at rest
     assert 0 < start < len(launch.time) - 5  # it broke away, and moved for some steps
     assert np.all(launch.displacement[:start] == 0) and np.all(launch.velocity[:start] == 0)
@@ -48,7 +49,7 @@ def test_robot_is_held_until_the_flow_beats_the_friction(launch):
 
 def test_robot_moves_as_the_flow_force_minus_friction_says(launch):
     """The 6-DOF body obeys Newton with the flow's force less the friction spring's pull."""
-    friction = launch.info["friction_force"]
+    friction = launch.info.friction_force
     mass = pneulaunch.load_config(preset="minirobot").robot.mass
     start = int(np.argmax(launch.displacement > 0))
     t, v, f = launch.time[start:], launch.velocity[start:], launch.force[start:]
@@ -61,14 +62,14 @@ def test_robot_moves_as_the_flow_force_minus_friction_says(launch):
 def test_acceleration_is_consistent_with_the_pressure_behind_it(launch, coupled_case):
     # Newton for the robot and the water column ahead, pushed by the chamber over ambient
     config = pneulaunch.load_config(coupled_case / "pneulaunch-config.toml")
-    ambient = config.environment.muzzle_pressure
+    ambient = ambient_pressure(config)
     area = np.pi / 4 * config.robot.diameter**2
     bore = np.pi / 4 * config.tube.diameter**2
-    column = config.environment.medium_density * bore * (config.tube.length - config.robot.length)
+    column = medium_density(config) * bore * (config.tube.length - config.robot.length)
     start = launch.start_time()
     moving = launch.time >= start
     pressure = np.interp(launch.time[moving], launch.chamber_time, launch.chamber_pressure)
-    drive = (pressure - ambient) * area - launch.info["friction_force"]
+    drive = (pressure - ambient) * area - launch.info.friction_force
     predicted = np.trapezoid(drive, launch.time[moving]) / (config.robot.mass + column)
     assert launch.velocity[-1] > 0
     assert launch.velocity[-1] == pytest.approx(predicted, rel=0.5)
@@ -80,7 +81,7 @@ def test_mesh_moves_without_topology_changes(coupled_case, launch):
     fixed far end, and the open water beyond the muzzle stays put."""
     from foamlib import FoamFile
 
-    from pneulaunch.cfd.case import WedgeGeometry
+    from pneulaunch.cfd.geometry import WedgeGeometry
 
     config = pneulaunch.load_config(coupled_case / "pneulaunch-config.toml")
     g = WedgeGeometry.from_config(config)

@@ -61,7 +61,8 @@ def test_stops_when_a_free_robot_turns_back(case):
 
 def test_the_pressure_solver_switches_to_gamg_when_the_robot_moves(tmp_path):
     from pneulaunch.cfd.case import write_case
-    from pneulaunch.cfd.run import P_RGH_MOVING, _set_pressure_solver
+    from pneulaunch.cfd.dictionaries import P_RGH_MOVING
+    from pneulaunch.cfd.run import _set_pressure_solver
     from pneulaunch.config import load_config
 
     info = write_case(load_config(preset="minirobot"), tmp_path / "case")
@@ -75,7 +76,7 @@ def test_the_pressure_solver_switches_to_gamg_when_the_robot_moves(tmp_path):
 def test_a_resumed_log_replaces_the_steps_it_redoes(tmp_path):
     """A run resumed from a written time logs the steps after it again, with other time
     steps: the earlier run's steps from there on are dropped, not mixed in."""
-    from pneulaunch.cfd.post import _log_steps
+    from pneulaunch.cfd.log import read_log
 
     def step(time, centre, velocity):
         return f"Time = {time}\n    Centre of mass: ({centre} 0 0)\n    Linear velocity: ({velocity} 0 0)\n"
@@ -84,7 +85,7 @@ def test_a_resumed_log_replaces_the_steps_it_redoes(tmp_path):
     resumed = step(0.25, 0.4, 1.5) + step(0.35, 0.6, 2.5)
     log = tmp_path / "log"
     log.write_text(first + resumed)
-    steps = _log_steps(log, centre=0.2)
-    assert sorted(steps) == [0.1, 0.2, 0.25, 0.35]
-    assert [steps[t]["v"] for t in sorted(steps)] == [0.0, 1.0, 1.5, 2.5]
-    assert steps[0.35]["x"] == pytest.approx(0.4)
+    steps = read_log(log, centre_of_mass=0.2)
+    assert [s.time for s in steps] == [0.1, 0.2, 0.25, 0.35]
+    assert [s.velocity for s in steps] == [0.0, 1.0, 1.5, 2.5]
+    assert steps[-1].displacement == pytest.approx(0.4)

@@ -8,7 +8,8 @@ import pytest
 import pneulaunch
 from pneulaunch.optimize import optimize
 from pneulaunch.optimize.problem import DesignProblem, best_index
-from pneulaunch.optimize.pso import PSOSettings, SwarmState, initial_state, run_pso, step
+from pneulaunch.config import OptimizeConfig
+from pneulaunch.optimize.pso import SwarmState, initial_state, run_pso, step
 
 COARSE = {"cylinder.pressure": ("1.5 MPa", "3 MPa"), "valve.area": ("1.96625e-5 m^2", "1.76625e-4 m^2")}
 
@@ -31,7 +32,7 @@ def test_same_seed_same_result_bit_for_bit(coarse_config):
 
 def test_resume_ends_where_an_uninterrupted_run_ends(coarse_config, tmp_path):
     problem = DesignProblem(coarse_config)
-    settings = PSOSettings(particles=12, generations=30, seed=3, checkpoint_every=5)
+    settings = OptimizeConfig(particles=12, generations=30, seed=3, checkpoint_every=5)
     uninterrupted = run_pso(problem, settings)
 
     checkpoint = tmp_path / "checkpoint.json"
@@ -56,7 +57,7 @@ def test_resume_ends_where_an_uninterrupted_run_ends(coarse_config, tmp_path):
 
 def test_positions_stay_in_bounds_and_velocities_limited(coarse_config):
     problem = DesignProblem(coarse_config)
-    settings = PSOSettings(particles=15, generations=1, seed=1, inertia=3.0, cognitive=4.0, social=4.0)
+    settings = OptimizeConfig(particles=15, generations=1, seed=1, inertia=3.0, cognitive=4.0, social=4.0)
     state = initial_state(problem, settings)
     v_max = settings.velocity_limit * (problem.upper - problem.lower)
     for _ in range(10):
@@ -67,7 +68,7 @@ def test_positions_stay_in_bounds_and_velocities_limited(coarse_config):
 
 def test_checkpoint_round_trip_is_exact(coarse_config):
     problem = DesignProblem(coarse_config)
-    state = initial_state(problem, PSOSettings(particles=6, seed=2))
+    state = initial_state(problem, OptimizeConfig(particles=6, seed=2))
     again = SwarmState.from_json(state.to_json())
     assert np.array_equal(again.x, state.x) and again.rng_state == state.rng_state
 

@@ -92,11 +92,52 @@ def test_dataframe(minirobot):
 
 def test_uncompiled_kernel_equals_compiled(minirobot):
     """The kernel is plain Python over the model: run it uncompiled as a check of the twins."""
-    from pneulaunch.model import LaunchParameters
+    from pneulaunch.parameters import parameters_from_config
     from pneulaunch.solvers import _kernel
 
-    p = LaunchParameters.from_config(minirobot)
+    p = parameters_from_config(minirobot)
     out = np.empty(_kernel.N_COLUMNS)
     _kernel.integrate(p, 1e-7, 1e-7, 2.0, out)
     compiled = simulate_batch(minirobot)
-    assert out[_kernel.EXIT_VELOCITY] == pytest.approx(compiled.exit_velocity_m_s[0], rel=1e-12)
+    used = _kernel.EVENT_LOG + 3 * int(out[_kernel.N_EVENTS])
+    assert np.array_equal(out[:used], compiled.raw[0, :used])  # record, evaluations, event log
+
+
+@pytest.mark.parametrize(("law", "n"), [("linear", 300), ("cosine", 100), ("instant", 100)])
+def test_both_solvers_find_the_same_events_in_the_same_order(law, n):
+    """Event sequences, not only exit figures: names in order and their times, design by design
+    (stick-slip designs with several stops and starts among them)."""
+    from pneulaunch.config import apply_overrides, parse_config
+    from pneulaunch.solvers.reference import simulate
+
+    designs = random_designs(n, seed=12345)
+    base = pneulaunch.load_config(preset="minirobot", overrides=[f"valve.opening_law='{law}'"])
+    batch = simulate_batch(base, designs)
+    data = base.to_dict()
+    data["solver"]["output_interval"] = base.solver.max_time
+    compared, restarts = 0, 0
+    for i in range(n):
+        overrides = [f"{key}={float(values[i])!r}" for key, values in designs.items()]
+        reference = simulate(parse_config(apply_overrides(data, overrides))).events
+        fast = batch.events(i)
+        assert [e.name for e in fast] == [e.name for e in reference], i
+        for a, b in zip(fast, reference, strict=True):
+            assert a.time == pytest.approx(b.time, abs=1e-4, rel=1e-3), (i, a.name)
+            assert a.description == b.description or a.name == "stop", (i, a.name)
+        compared += 1
+        restarts += sum(e.name == "start" for e in reference) > 1
+    assert compared == n
+    if law == "linear":
+        assert restarts > 0  # the sample holds robots that stop and start again
+
+
+def test_peaks_agree_with_the_reference_dense_output(minirobot):
+    """The reference reads peaks from its dense output; the kernel by parabolas through its
+    steps (the same running rule, pneulaunch.summary.track_peak)."""
+    batch = simulate_batch(minirobot)
+    reference = pneulaunch.simulate(minirobot).summary
+    # a 2 us sampling of the reference's histories: 139.78876 m/s^2 and 0.4804220 MPa
+    assert reference["peak_acceleration_m_s2"] == pytest.approx(139.78876, rel=1e-7)
+    assert reference["peak_tube_pressure_pa"] == pytest.approx(480422.03, rel=1e-7)
+    assert batch.peak_acceleration_m_s2[0] == pytest.approx(reference["peak_acceleration_m_s2"], rel=3e-4)
+    assert batch.peak_tube_pressure_pa[0] == pytest.approx(reference["peak_tube_pressure_pa"], rel=3e-4)

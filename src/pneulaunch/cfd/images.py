@@ -1,8 +1,10 @@
 """Images of the gas-water phase field like the paper's Figure 9, from a case's written times.
 
-Cell centres are computed here from the mesh files (the mean of each cell's face centres, exact
-enough for a picture) because ``postProcess -func writeCellCentres`` is unreliable on time
-directories written after a topology change in Debian's v1912 (see the v1912 notes).
+Each cell is drawn as its polygon on the wedge's front patch, read from the mesh files of the
+written time with foamlib; the mesh moves without topology changes (``displacementLayeredMotion``),
+so a written time's ``points`` with the initial faces describe it. Drawing the polygons, rather
+than sampling with ``postProcess``, shows the robot (a hole in the mesh) and the tube wall as
+they are, with no interpolation.
 """
 
 from __future__ import annotations
@@ -11,6 +13,8 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 import numpy as np
+
+from pneulaunch.cfd.metadata import is_time_folder
 
 if TYPE_CHECKING:
     from matplotlib.figure import Figure
@@ -28,15 +32,6 @@ def _latest_topology(case: Path, time: str, name: str) -> Path:
         if float(folder.name) <= float(time) and (folder / "polyMesh" / name).exists():
             candidates.append(folder / "polyMesh" / name)
     return candidates[-1]
-
-
-def is_time_folder(name: str) -> bool:
-    """Whether a case sub-folder name is a written time ("0", "0.05", ...)."""
-    try:
-        float(name)
-    except ValueError:
-        return False
-    return True
 
 
 def cell_polygons(case: str | Path, time: str) -> tuple[list[np.ndarray], np.ndarray]:
@@ -91,3 +86,16 @@ def phase_figure(case: str | Path, times: list[str], x_range: tuple[float, float
     axes[-1, 0].set_xlabel("x [m] (robot tail at 0 at t = 0, muzzle at the tube length)")
     fig.colorbar(collection, ax=axes[:, 0].tolist(), label="water volume fraction [-]", shrink=0.8)
     return fig
+
+
+def write_phase_image(case: str | Path, times: list[str]) -> Path:
+    """Draw the phase field at each written time of ``times`` into ``case/phase.png``.
+
+    Raises ``ValueError`` naming the times the case has not written."""
+    from pneulaunch.plotting import save_figure
+
+    case = Path(case)
+    missing = [t for t in times if not (case / t / "alpha.water").exists()]
+    if missing:
+        raise ValueError(f"no written time {', '.join(missing)} in {case}")
+    return save_figure(phase_figure(case, times), case / "phase.png")

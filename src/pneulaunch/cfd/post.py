@@ -1,24 +1,28 @@
 """Reading a launch case back: the robot's motion, the pressure behind it, exit time and speed.
 
-Sources, all plain OpenFOAM output: the solver log (``Time =`` lines; with coupled 6-DOF motion
-the ``Centre of mass`` and ``Linear velocity`` reports of every step; the ``bodyForces``
-report, the axial force of the flow on the robot), the ``chamberPressure`` probe (gas pressure
-in the breech chamber behind the robot) and, for a prescribed motion, the displacement table
-the body follows. :meth:`CFDLaunch.to_result` turns a run into the lumped model's
-:class:`~pneulaunch.result.Result`, so that ``compare``, ``save`` and the plots work on it.
+Sources, all plain OpenFOAM output: the solver log (:mod:`pneulaunch.cfd.log`: ``Time =``
+lines; with coupled 6-DOF motion the ``Centre of mass`` and ``Linear velocity`` reports of every
+step; the ``bodyForces`` report, the axial force of the flow on the robot), the
+``chamberPressure`` probe (gas pressure in the breech chamber behind the robot) and, for a
+prescribed motion, the displacement table the body follows. :meth:`CFDLaunch.to_result` turns a
+run into the lumped model's :class:`~pneulaunch.result.Result`, with the summary of
+:func:`pneulaunch.summary.run_summary`, so that ``compare``, ``save`` and the plots work on it
+and its figures mean what the lumped model's mean.
 """
 
 from __future__ import annotations
 
-import json
-import re
-from dataclasses import dataclass
+import math
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from pneulaunch.cfd.run import CENTRE_LINE, SOLVER, TIME_LINE, TOTAL_LINE, VELOCITY_LINE
+from pneulaunch.cfd.dictionaries import SOLVER
+from pneulaunch.cfd.log import Step, read_log
+from pneulaunch.cfd.metadata import CONFIG_FILE, CaseMetadata
+from pneulaunch.summary import EXITED, OUTCOME_NAMES, STALLED, RunRecord, peak_of_steps, run_summary
 
 if TYPE_CHECKING:
     from pneulaunch.config import LaunchConfig
@@ -42,14 +46,17 @@ class CFDLaunch:
     chamber_pressure: np.ndarray
     tube_length: float
     motion: str
-    info: dict[str, Any]
+    info: CaseMetadata
+    steps: list[Step] = field(default_factory=list, repr=False)  # the log's, with the clocks
 
     @property
     def acceleration(self) -> np.ndarray:
-        """dv/dt [m/s^2] by finite differences of the velocity."""
-        if len(self.time) < 3:
+        """dv/dt [m/s^2] of each step from the step before (the 6-DOF's own explicit update;
+        0 at the first step)."""
+        if len(self.time) < 2:
             return np.zeros_like(self.time)
-        return np.gradient(self.velocity, self.time)
+        rate = np.diff(self.velocity) / np.diff(self.time)
+        return np.concatenate(([0.0], rate))
 
     @property
     def exited(self) -> bool:
@@ -73,26 +80,55 @@ class CFDLaunch:
         moving = np.nonzero(self.displacement > 1e-9)[0]
         return float(self.time[max(moving[0] - 1, 0)]) if len(moving) else None
 
-    def summary(self) -> dict[str, Any]:
-        """The JSON of ``cfd post --json``."""
+    def record(self) -> RunRecord:
+        """The run's raw figures for :func:`pneulaunch.summary.summarize`, up to the exit: the
+        peaks by the same rule as the lumped solvers' (:func:`pneulaunch.summary.peak_of_steps`)
+        over the solver's time steps. The CFD has no cylinder: its figures are NaN."""
+        exit_ = self.exit()
+        keep = self.time <= exit_[0] if exit_ is not None else np.ones_like(self.time, dtype=bool)
+        t, a = self.time[keep], self.acceleration[keep]
+        in_run = self.chamber_time <= (exit_[0] if exit_ is not None else math.inf)
+        peak_a, peak_a_time = peak_of_steps(t, a)
+        peak_p, peak_p_time = peak_of_steps(self.chamber_time[in_run], self.chamber_pressure[in_run])
         has = len(self.time) > 0
-        out: dict[str, Any] = {
+        start = self.start_time()
+        return RunRecord(
+            outcome=EXITED if exit_ is not None else STALLED,
+            final_time=exit_[0] if exit_ is not None else (float(self.time[-1]) if has else 0.0),
+            start_time=math.nan if start is None else start,
+            peak_acceleration=peak_a,
+            peak_acceleration_time=peak_a_time,
+            peak_tube_pressure=peak_p,
+            peak_tube_pressure_time=peak_p_time,
+            peak_tube_temperature=math.nan,
+            final_displacement=min(float(self.displacement[-1]), self.tube_length)
+            if exit_
+            else (float(self.displacement[-1]) if has else 0.0),
+            final_velocity=exit_[1] if exit_ is not None else (float(self.velocity[-1]) if has else 0.0),
+            final_cylinder_pressure=math.nan,
+            gas_used=math.nan,
+            enthalpy_through_valve=math.nan,
+        )
+
+    def summary(self) -> dict[str, Any]:
+        """The JSON of ``cfd post --json``: the state at the last step, and the figures of
+        :meth:`record` (exit, breakaway, peaks) as the lumped summary defines them."""
+        has = len(self.time) > 0
+        figures = run_summary(
+            "", "", self.record(), self.info.robot_mass or math.nan, self.info.ambient_pressure
+        )
+        return {
             "motion": self.motion,
             "simulated_time_s": float(self.time[-1]) if has else 0.0,
             "displacement_m": float(self.displacement[-1]) if has else 0.0,
             "velocity_m_s": float(self.velocity[-1]) if has else 0.0,
             "exited": self.exited,
-            "exit_time_s": None,
-            "exit_velocity_m_s": None,
-            "start_time_s": self.start_time(),
-            "peak_chamber_pressure_pa": float(np.max(self.chamber_pressure))
-            if len(self.chamber_pressure)
-            else None,
-            "peak_acceleration_m_s2": float(np.max(self.acceleration)) if has else None,
+            "exit_time_s": figures["exit_time_s"],
+            "exit_velocity_m_s": figures["exit_velocity_m_s"],
+            "start_time_s": figures["start_time_s"],
+            "peak_chamber_pressure_pa": figures["peak_tube_pressure_pa"],
+            "peak_acceleration_m_s2": figures["peak_acceleration_m_s2"],
         }
-        if (exit_ := self.exit()) is not None:
-            out["exit_time_s"], out["exit_velocity_m_s"] = exit_
-        return out
 
     def to_result(self, config: LaunchConfig, lumped: Result | None = None) -> Result:
         """This run as a :class:`~pneulaunch.result.Result` (outcome, histories, summary,
@@ -103,7 +139,8 @@ class CFDLaunch:
         model's (``lumped``, or simulated here): the CFD takes its inflow from it.
         """
         from pneulaunch.cfd.case import sealed
-        from pneulaunch.result import Event, Outcome, Result
+        from pneulaunch.events import Event
+        from pneulaunch.result import Outcome, Result
         from pneulaunch.solvers.reference import simulate
 
         lumped = lumped if lumped is not None else simulate(sealed(config))
@@ -132,31 +169,17 @@ class CFDLaunch:
             events.append(Event("start", start, "the robot starts to move"))
         if exit_ is not None:
             events.append(Event("exit", exit_[0], "the robot's tail passes the muzzle"))
-            outcome, reason = Outcome.EXITED, "the robot's tail passed the muzzle"
+            reason = "the robot's tail passed the muzzle"
         else:
-            outcome = Outcome.STALLED
             reason = f"CFD run ended at {t[-1]:.4g} s with the robot in the tube" if len(t) else "no steps"
-        pressure = histories["tube_pressure"]
-        peak = int(np.nanargmax(pressure)) if len(t) and np.isfinite(pressure).any() else None
-        summary: dict[str, Any] = {
-            "outcome": outcome.value,
-            "exited": exit_ is not None,
-            "reason": reason,
-            "exit_time_s": exit_[0] if exit_ else None,
-            "exit_velocity_m_s": exit_[1] if exit_ else None,
-            "peak_acceleration_m_s2": float(np.max(histories["acceleration"])) if len(t) else None,
-            "peak_tube_pressure_pa": float(pressure[peak]) if peak is not None else None,
-            "peak_tube_pressure_time_s": float(t[peak]) if peak is not None else None,
-            "start_time_s": start,
-            "final_time_s": float(t[-1]) if len(t) else 0.0,
-            "final_displacement_m": float(histories["displacement"][-1]) if len(t) else 0.0,
-            "ambient_pressure_pa": float(self.info.get("ambient_pressure", np.nan)),
-        }
+        record = self.record()
+        outcome = Outcome(OUTCOME_NAMES[record.outcome])
+        summary = run_summary(outcome.value, reason, record, config.robot.mass, self.info.ambient_pressure)
         solver = {
             "solver": f"OpenFOAM {SOLVER}",
             "motion": self.motion,
-            "resolution": self.info.get("resolution"),
-            "turbulence": self.info.get("turbulence"),
+            "resolution": self.info.resolution,
+            "turbulence": self.info.turbulence,
             "steps": len(self.time),
         }
         return Result(config, outcome, reason, histories, summary, events, {}, solver)
@@ -166,96 +189,60 @@ def read_launch(case: str | Path) -> CFDLaunch:
     """The robot's motion, the flow force and the chamber pressure of a (possibly running) case.
 
     A resumed run repeats the steps after its last written time in the log: the steps the
-    earlier run logged from there on are dropped.
+    earlier run logged from there on are dropped (:class:`pneulaunch.cfd.log.LogReader`).
     """
     case = Path(case)
-    info = json.loads((case / "pneulaunch.json").read_text())  # written by write_case
-    share = float(info.get("wedge_share", 5.0 / 360.0))
-    steps = _log_steps(case / f"log.{SOLVER}", float(info["centre_of_mass"]))
-    t = np.array(sorted(steps))
-    force = np.array([steps[k]["force"] for k in t]) / share
-    if info["motion"] == "coupled":
-        x = np.array([steps[k]["x"] for k in t])
-        v = np.array([steps[k]["v"] for k in t])
+    info = CaseMetadata.read(case)
+    steps = read_log(case / f"log.{SOLVER}", info.centre_of_mass)
+    t = np.array([s.time for s in steps])
+    force = np.array([s.force for s in steps]) / info.wedge_share
+    if info.motion == "coupled":
+        x = np.array([s.displacement for s in steps])
+        v = np.array([s.velocity for s in steps])
     else:
-        from pneulaunch.cfd.case import read_table
+        from pneulaunch.cfd.fields import read_table
 
         rows = read_table(case / "0" / "pointDisplacement", "body")
         tt, xx = rows[:, 0], rows[:, 1]
         x = np.interp(t, tt, xx)
         v = np.interp(t, tt[1:], np.diff(xx) / np.diff(tt)) if len(tt) > 1 else np.zeros_like(t)
     chamber_t, chamber_p = _probe(case)
-    return CFDLaunch(t, x, v, force, chamber_t, chamber_p, info["tube_length"], info["motion"], info)
+    return CFDLaunch(t, x, v, force, chamber_t, chamber_p, info.tube_length, info.motion, info, steps)
 
 
-def _log_steps(log: Path, centre: float) -> dict[float, dict[str, float]]:
-    """Per time step: displacement, velocity (6-DOF reports; 0 while held) and flow force."""
-    steps: dict[float, dict[str, float]] = {}
-    if not log.exists():
-        return steps
-    current: dict[str, float] | None = None
-    in_forces = False
-    last = {"x": 0.0, "v": 0.0, "force": 0.0}
-    latest = -np.inf
-    with log.open(encoding="utf-8", errors="replace") as lines:
-        for line in lines:
-            if m := TIME_LINE.match(line):
-                time = float(m.group(1))
-                if steps and time <= latest:  # a resumed run: it redoes the steps from here
-                    for old in [k for k in steps if k >= time]:
-                        del steps[old]
-                    last = dict(steps[max(steps)]) if steps else {"x": 0.0, "v": 0.0, "force": 0.0}
-                latest = time
-                current = dict(last)
-                steps[time] = current
-            elif current is None:
-                continue
-            elif m := CENTRE_LINE.match(line):
-                current["x"] = last["x"] = float(m.group(1)) - centre
-            elif m := VELOCITY_LINE.match(line):
-                current["v"] = last["v"] = float(m.group(1))
-            elif line.strip() == "Sum of forces":
-                in_forces = True
-            elif in_forces and (m := TOTAL_LINE.match(line)):
-                in_forces = False
-                current["force"] = last["force"] = float(m.group(1))
-    return steps
+def case_result(case: str | Path, launch: CFDLaunch | None = None) -> Result:
+    """A case's run as a :class:`~pneulaunch.result.Result`, with the config it was set up from."""
+    from pneulaunch.config import load_config
+
+    case = Path(case)
+    launch = launch if launch is not None else read_launch(case)
+    return launch.to_result(load_config(case / CONFIG_FILE))
 
 
-EXECUTION_LINE = re.compile(r"^ExecutionTime = ([0-9.eE+-]+) s\s+ClockTime = ([0-9.eE+-]+) s")
+def post_summary(case: str | Path, launch: CFDLaunch | None = None) -> dict[str, Any]:
+    """What ``cfd post --json`` prints: :meth:`CFDLaunch.summary` and :func:`read_timing`."""
+    launch = launch if launch is not None else read_launch(case)
+    return launch.summary() | read_timing(case, launch)
 
 
-def read_timing(case: str | Path, start: float | None = None) -> dict[str, float | None]:
+def read_timing(case: str | Path, launch: CFDLaunch | None = None) -> dict[str, float | None]:
     """Cost of a case's solver runs from its log: CPU and wall-clock time in all [s], and CPU
-    seconds per simulated millisecond before and after the robot starts to move at ``start``
-    [s] (default: read from the case; restarts are added up). CPU time is the fairer figure
-    when other work shares the machine."""
-    log = Path(case) / f"log.{SOLVER}"
-    samples: list[tuple[float, float, float]] = []  # simulated time, cumulative CPU, wall
-    offset, last = np.zeros(2), np.zeros(2)
-    time = None
-    if log.exists():
-        with log.open(encoding="utf-8", errors="replace") as lines:
-            for line in lines:
-                if m := TIME_LINE.match(line):
-                    time = float(m.group(1))
-                elif (m := EXECUTION_LINE.match(line)) and time is not None:
-                    clocks = np.array([float(m.group(1)), float(m.group(2))])
-                    if clocks[0] < last[0]:  # a new solver process: its clocks start again
-                        offset = offset + last
-                    last = clocks
-                    samples.append((time, *(offset + clocks)))
+    seconds per simulated millisecond before and after the robot starts to move (restarts are
+    added up). CPU time is the fairer figure when other work shares the machine."""
+    case = Path(case)
+    launch = launch if launch is not None else read_launch(case)
+    steps = [s for s in launch.steps if s.cpu is not None]
     timing: dict[str, float | None] = {
-        "cpu_time_s": float(samples[-1][1]) if samples else None,
-        "wall_time_s": float(samples[-1][2]) if samples else None,
+        "cpu_time_s": steps[-1].cpu if steps else None,
+        "wall_time_s": steps[-1].wall if steps else None,
         "held_cpu_s_per_ms": None,
         "moving_cpu_s_per_ms": None,
     }
-    if len(samples) < 2:
+    if len(steps) < 2:
         return timing
-    t, cpu = np.array([a for a, _, _ in samples]), np.array([b for _, b, _ in samples])
-    if start is None:
-        start = read_launch(case).start_time()
+    t = np.array([s.time for s in steps])
+    cpu = np.array([s.cpu for s in steps], dtype=float)
+    start = launch.start_time()
     split = start if start is not None and t[0] < start < t[-1] else t[-1]
     cpu_split = float(np.interp(split, t, cpu))
     if split - t[0] > 1e-6:

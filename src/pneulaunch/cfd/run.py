@@ -2,26 +2,23 @@
 
 Debian's OpenFOAM v1912 needs only ``WM_PROJECT_DIR=/usr/share/openfoam`` in the environment;
 ``mpirun`` as root needs ``--allow-run-as-root``; ``scotch`` is a stub, so decomposition is
-``hierarchical`` (all from ``shared/notes/openfoam-v1912.md``).
+``hierarchical`` (all in ``docs/openfoam-v1912.md``).
 """
 
 from __future__ import annotations
 
 import os
-import re
 import shutil
 import subprocess
 from collections.abc import Callable
 from pathlib import Path
 
-from pneulaunch.cfd.case import P_RGH_AT_REST, P_RGH_MOVING, SOLVER, write_interval
+from pneulaunch.cfd.dictionaries import P_RGH_AT_REST, P_RGH_MOVING, SOLVER, write_interval
+from pneulaunch.cfd.log import LogReader
+from pneulaunch.cfd.metadata import METADATA_FILE, CaseMetadata, is_time_folder
 
 DEFAULT_PROJECT_DIR = "/usr/share/openfoam"
-TIME_LINE = re.compile(r"^Time = ([0-9.eE+-]+)\s*$")
-TOTAL_LINE = re.compile(r"^\s*Total\s*: \(([-0-9.eE+]+) ")
 TIME_TOLERANCE = 1e-6  # relative: written time names carry 8 significant digits
-VELOCITY_LINE = re.compile(r"^\s*Linear velocity: \(([-0-9.eE+]+) [-0-9.eE+]+ [-0-9.eE+]+\)")
-CENTRE_LINE = re.compile(r"^\s*Centre of mass: \(([-0-9.eE+]+) [-0-9.eE+]+ [-0-9.eE+]+\)")
 
 
 class CFDError(RuntimeError):
@@ -89,8 +86,6 @@ def end_time(case: Path) -> float:
 
 def _written_times(case: Path) -> list[tuple[float, Path]]:
     """(time, folder) of every written time (one folder per processor if decomposed)."""
-    from pneulaunch.cfd.images import is_time_folder
-
     roots = sorted(case.glob("processor*")) or [case]
     return [
         (float(p.name), p) for root in roots for p in root.iterdir() if p.is_dir() and is_time_folder(p.name)
@@ -152,12 +147,13 @@ def body_is_six_dof(case: Path, time: float) -> bool:
 
 
 class LaunchWatcher:
-    """Follows the solver log: simulated time, the tail's displacement (6-DOF reports) and the
-    axial force on the robot (``bodyForces``). Asks the solver to write and stop
-    (``stopAt writeNow``) once the tail is ``stop_displacement`` [m] out; while the robot is
-    held, once the force exceeds ``release_force`` [N] (breakaway); with ``stop_on_reversal``,
-    once a 6-DOF robot moves backwards (the friction spring can pull, stiction cannot be
-    modelled: the robot has in fact stopped in the tube)."""
+    """Follows the solver log (:class:`pneulaunch.cfd.log.LogReader`): simulated time, the
+    tail's displacement (6-DOF reports) and the axial force on the robot (``bodyForces``).
+    Asks the solver to write and stop (``stopAt writeNow``) once the tail is
+    ``stop_displacement`` [m] out; while the robot is held, once the force exceeds
+    ``release_force`` [N] (breakaway); with ``stop_on_reversal``, once a 6-DOF robot moves
+    backwards (the friction spring can pull, stiction cannot be modelled: the robot has in fact
+    stopped in the tube)."""
 
     def __init__(
         self,
@@ -168,37 +164,49 @@ class LaunchWatcher:
         stop_on_reversal: bool = False,
     ) -> None:
         self.case = case
+        self.reader = LogReader(centre_of_mass)
         self.stop_on_reversal = stop_on_reversal
         self.reversed = False
         self.stop_displacement = stop_displacement
         self.release_force = release_force
-        self.centre = centre_of_mass
-        self.time = 0.0
-        self.displacement = 0.0
-        self.force = 0.0
         self.stopping = False
         self.released = False
-        self._in_forces = False
+
+    @property
+    def time(self) -> float:
+        """The simulated time of the latest step [s]."""
+        step = self.reader.current
+        return step.time if step else 0.0
+
+    @property
+    def displacement(self) -> float:
+        """The tail's displacement at the latest step [m]."""
+        step = self.reader.current
+        return step.displacement if step else 0.0
+
+    @property
+    def force(self) -> float:
+        """The axial flow force on the (wedge's) robot at the latest step [N]."""
+        step = self.reader.current
+        return step.force if step else 0.0
 
     def feed(self, line: str) -> None:
-        if match := TIME_LINE.match(line):
-            self.time = float(match.group(1))
-        elif match := CENTRE_LINE.match(line):
-            self.displacement = float(match.group(1)) - self.centre
-            if self.stop_displacement is not None and self.displacement >= self.stop_displacement:
-                self._stop()
-        elif (match := VELOCITY_LINE.match(line)) and self.stop_on_reversal:
-            if float(match.group(1)) < 0.0:  # friction cannot push the robot back: it stopped
-                self.reversed = True
-                self._stop()
-        elif line.strip() == "Sum of forces":
-            self._in_forces = True
-        elif self._in_forces and (match := TOTAL_LINE.match(line)):
-            self._in_forces = False
-            self.force = float(match.group(1))
-            if self.release_force is not None and self.force > self.release_force:
-                self.released = True
-                self._stop()
+        kind = self.reader.feed(line)
+        step = self.reader.current
+        if kind is None or step is None:
+            return
+        if (
+            kind == "centre"
+            and self.stop_displacement is not None
+            and step.displacement >= self.stop_displacement
+        ):
+            self._stop()
+        elif kind == "velocity" and self.stop_on_reversal and step.velocity < 0.0:
+            self.reversed = True  # friction cannot push the robot back: it stopped
+            self._stop()
+        elif kind == "force" and self.release_force is not None and step.force > self.release_force:
+            self.released = True
+            self._stop()
 
     def _stop(self) -> None:
         if not self.stopping:
@@ -235,8 +243,6 @@ def run(
     called for every time step. Returns the solver log; raises :class:`CFDError` with the log's
     tail if a step fails.
     """
-    import json
-
     case = Path(case)
     if not (case / "system" / "controlDict").exists():
         raise CFDError(
@@ -244,21 +250,20 @@ def run(
         )
     if not openfoam_available():
         raise CFDError("OpenFOAM not found: install it with `apt-get install openfoam` (Debian)")
-    info = json.loads((case / "pneulaunch.json").read_text()) if (case / "pneulaunch.json").exists() else {}
-    final = float(info.get("end_time", end_time(case)))
-    stop = min(final, until) if until is not None else final
-    stop_displacement = info.get("stop_displacement")
-    if past is not None:
-        stop_displacement = info["tube_length"] + past
+    if not (case / METADATA_FILE).exists():
+        raise CFDError(f"{case}: no {METADATA_FILE}; write the case with `pneulaunch cfd setup`")
+    info = CaseMetadata.read(case)
+    stop = min(info.end_time, until) if until is not None else info.end_time
+    stop_displacement = info.tube_length + past if past is not None else info.stop_displacement
     mesh(case)
     if processes > 1:
         _decompose(case, processes)
     log = case / f"log.{SOLVER}"
-    centre = info.get("centre_of_mass", 0.0)
-    start = float(info.get("motion_start", 0.0))
+    centre = info.centre_of_mass
+    start = info.motion_start
     if _held(case):  # coupled, first stage: held until the flow's force beats the friction
         _set_pressure_solver(case, P_RGH_AT_REST)
-        release = float(info["friction_force"]) * float(info["wedge_share"])
+        release = info.friction_force * info.wedge_share
         watcher = LaunchWatcher(case, None, centre, release_force=release)
         _stage(case, processes, log, watcher, progress, stop)
         if not watcher.released:
@@ -269,14 +274,9 @@ def run(
         _stage(case, processes, log, LaunchWatcher(case, None, centre), progress, min(start, stop))
     if latest_time(case) < stop * (1 - TIME_TOLERANCE):
         _set_pressure_solver(case, P_RGH_MOVING)
-        if (
-            body_is_six_dof(case, latest_time(case))
-            and _has_friction(case, latest_time(case))
-            and "tube_length" in info
-        ):
+        if body_is_six_dof(case, latest_time(case)) and _has_friction(case, latest_time(case)):
             # second stage: in the tube, against the seal's friction, until the tail is out
-            muzzle = float(info["tube_length"])
-            watcher = LaunchWatcher(case, muzzle, centre, stop_on_reversal=True)
+            watcher = LaunchWatcher(case, info.tube_length, centre, stop_on_reversal=True)
             _stage(case, processes, log, watcher, progress, stop)
             if watcher.reversed or not watcher.stopping:
                 return _finish(case, processes, log)  # stopped in the tube, or at --until
@@ -356,7 +356,7 @@ def _stage(
         for line in process.stdout:
             out.write(line)
             watcher.feed(line)
-            if progress is not None and TIME_LINE.match(line):
+            if progress is not None and line.startswith("Time = "):
                 progress(watcher.time, stop)
         code = process.wait()
     if code != 0:

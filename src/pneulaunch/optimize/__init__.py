@@ -7,46 +7,39 @@
 
 from __future__ import annotations
 
-import json
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 import numpy as np
 
 from pneulaunch.config import LaunchConfig
 from pneulaunch.optimize.problem import DesignProblem, best_index, better, ranking_value
-from pneulaunch.optimize.pso import PSOSettings, SwarmState, run_pso
+from pneulaunch.optimize.pso import SwarmState, run_pso
+from pneulaunch.optimize.result import RunResult
+from pneulaunch.result import Result
 
-if TYPE_CHECKING:
-    from pneulaunch.result import Result
-
-__all__ = ["DesignProblem", "OptimizationResult", "PSOSettings", "optimize"]
+__all__ = ["DesignProblem", "OptimizationResult", "RunResult", "optimize"]
 
 
 @dataclass
-class OptimizationResult:
-    """The outcome of an optimization run.
+class OptimizationResult(RunResult):
+    """The outcome of an optimization run (and the fields of :class:`RunResult`).
 
     ``best`` maps each design variable (config key) to its optimal value in SI units;
     ``summary`` is the reference integrator's summary of the best design (the keys of
     ``simulate --json``); ``history`` has one entry per generation.
     """
 
-    algorithm: str
-    problem: DesignProblem
-    best: dict[str, float]
-    objective: float | None
-    violation: float
-    evaluations: int
-    generations: int
-    wall_time_s: float
-    seed: int
-    history: dict[str, list[float]]
-    best_result: Result
-    start_result: Result
+    algorithm: str = "pso"
+    best: dict[str, float] = field(default_factory=dict)
+    objective: float | None = None
+    violation: float = 0.0
+    history: dict[str, list[float]] = field(default_factory=dict)
+    best_result: Result | None = None
+    start_result: Result | None = None
     extra: dict[str, Any] = field(default_factory=dict)
 
     @property
@@ -55,6 +48,7 @@ class OptimizationResult:
 
     @property
     def summary(self) -> dict[str, Any]:
+        assert self.best_result is not None
         return self.best_result.summary
 
     def to_dict(self) -> dict[str, Any]:
@@ -73,11 +67,8 @@ class OptimizationResult:
                 )
             },
             "summary": self.summary,
-            "start_summary": self.start_result.summary,
-            "evaluations": self.evaluations,
-            "generations": self.generations,
-            "wall_time_s": self.wall_time_s,
-            "seed": self.seed,
+            "start_summary": self.start_result.summary if self.start_result else None,
+            **self.run_info(),
             **self.extra,
         }
 
@@ -91,8 +82,8 @@ class OptimizationResult:
         """Write summary (JSON), convergence (CSV, PNG), best vs start (PNG) and the best config."""
         from pneulaunch.plotting import plot_comparison, plot_convergence, save_figure
 
-        out = Path(directory)
-        out.mkdir(parents=True, exist_ok=True)
+        assert self.best_result is not None and self.start_result is not None
+        out = self._folder(directory)
         paths = {
             "summary": out / "summary.json",
             "convergence_csv": out / "convergence.csv",
@@ -100,7 +91,7 @@ class OptimizationResult:
             "comparison_plot": out / "comparison.png",
             "best_config": out / "best_config.toml",
         }
-        paths["summary"].write_text(json.dumps(self.to_dict(), indent=2, allow_nan=False) + "\n")
+        self._write_summary(paths["summary"])
         frame = self.history_frame()
         unit = "[" + self.problem.objective_label.rsplit("[", 1)[-1]
         frame = frame.rename(
@@ -114,9 +105,13 @@ class OptimizationResult:
             }
         )
         frame.to_csv(paths["convergence_csv"], index=False, float_format="%.10g")
-        save_figure(plot_convergence(self), paths["convergence_plot"])
+        title = f"{self.algorithm.upper()} convergence, {self.evaluations} evaluations"
+        save_figure(
+            plot_convergence(self.history, self.problem.objective_label, title), paths["convergence_plot"]
+        )
         labels = ["starting design", f"{self.algorithm.upper()} optimum"]
-        save_figure(plot_comparison([self.start_result, self.best_result], labels), paths["comparison_plot"])
+        runs = [self.start_result.histories, self.best_result.histories]
+        save_figure(plot_comparison(runs, labels), paths["comparison_plot"])
         paths["best_config"].write_text(self.best_result.config.to_toml(), encoding="utf-8")
         return paths
 
@@ -196,16 +191,6 @@ def optimize(
     started = time.perf_counter()
     if settings.algorithm == "de":
         return _run_de(problem, started, progress)
-    pso_settings = PSOSettings(
-        particles=settings.particles,
-        generations=settings.generations,
-        inertia=settings.inertia,
-        cognitive=settings.cognitive,
-        social=settings.social,
-        velocity_limit=settings.velocity_limit,
-        seed=settings.seed,
-        checkpoint_every=settings.checkpoint_every,
-    )
 
     def report(state: SwarmState) -> None:
         if progress is not None:
@@ -213,7 +198,7 @@ def optimize(
             best = float(state.best_f[k]) if state.best_g[k] <= 0 else None
             progress(state.generation, best, float(state.best_g[k]))
 
-    state = run_pso(problem, pso_settings, checkpoint=checkpoint, resume=resume, progress=report)
+    state = run_pso(problem, settings, checkpoint=checkpoint, resume=resume, progress=report)
     k = best_index(state.best_f, state.best_g)
     return _finish(
         "pso",

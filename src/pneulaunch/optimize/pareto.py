@@ -10,13 +10,14 @@ from __future__ import annotations
 
 import time
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
 from pneulaunch.optimize.problem import DesignProblem
+from pneulaunch.optimize.result import RunResult
 
 OBJECTIVES = (
     ("exit_velocity_m_s", "exit velocity [m/s]", -1.0),  # maximised: pymoo minimises -v
@@ -27,18 +28,14 @@ INFEASIBLE_OBJECTIVE = 1e9  # objectives of designs that do not exit (dominated 
 
 
 @dataclass
-class ParetoResult:
-    """The non-dominated feasible designs, sorted by exit velocity."""
+class ParetoResult(RunResult):
+    """The non-dominated feasible designs, sorted by exit velocity (and the fields of
+    :class:`~pneulaunch.optimize.result.RunResult`)."""
 
-    problem: DesignProblem
-    designs: np.ndarray  # (n, variables), SI
-    objectives: dict[str, np.ndarray]  # by OBJECTIVES key, natural signs
-    reference: dict[str, float] | None  # the objectives of the reference design (the paper's)
-    reference_design: dict[str, float] | None
-    evaluations: int
-    generations: int
-    wall_time_s: float
-    seed: int
+    designs: np.ndarray = field(default_factory=lambda: np.empty((0, 0)))  # (n, variables), SI
+    objectives: dict[str, np.ndarray] = field(default_factory=dict)  # by OBJECTIVES key, natural signs
+    reference: dict[str, float] | None = None  # the objectives of the reference design (the paper's)
+    reference_design: dict[str, float] | None = None
 
     def to_dataframe(self) -> Any:
         """One row per front member: the design variables then the objectives (SI units)."""
@@ -53,21 +50,15 @@ class ParetoResult:
             "front": self.to_dataframe().to_dict(orient="records"),
             "reference": self.reference,
             "reference_design": self.reference_design,
-            "evaluations": self.evaluations,
-            "generations": self.generations,
-            "wall_time_s": self.wall_time_s,
-            "seed": self.seed,
+            **self.run_info(),
         }
 
     def save(self, directory: str | Path) -> dict[str, Path]:
         """Write the front (CSV with units), a summary (JSON) and the plot (PNG)."""
-        import json
-
         from pneulaunch.config import unit_of
         from pneulaunch.plotting import plot_pareto, save_figure
 
-        out = Path(directory)
-        out.mkdir(parents=True, exist_ok=True)
+        out = self._folder(directory)
         paths = {"front": out / "pareto.csv", "summary": out / "pareto.json", "plot": out / "pareto.png"}
         frame = self.to_dataframe()
         units = {
@@ -76,9 +67,21 @@ class ParetoResult:
         }
         frame.columns = [f"{c} [{units.get(c, '-')}]" for c in frame.columns]
         frame.to_csv(paths["front"], index=False, float_format="%.10g")
-        paths["summary"].write_text(json.dumps(self.to_dict(), indent=2, allow_nan=False) + "\n")
-        save_figure(plot_pareto(self), paths["plot"])
+        self._write_summary(paths["summary"])
+        title = f"NSGA-II front: {len(frame)} designs, {self.evaluations} evaluations"
+        save_figure(plot_pareto(self.objectives, self.reference, title), paths["plot"])
         return paths
+
+
+def paper_reference(problem: DesignProblem) -> dict[str, float] | None:
+    """The paper's optimum (Table 2, the ``minirobot`` preset) as a design of ``problem``, when
+    the problem's variables are those of Table 1; else None."""
+    from pneulaunch.config import TABLE_1_VARIABLES, load_config
+
+    if set(problem.names) != set(TABLE_1_VARIABLES):
+        return None
+    paper = DesignProblem(load_config(preset="minirobot"), dict(TABLE_1_VARIABLES))
+    return dict(zip(paper.names, paper.variables_of(paper.config).tolist(), strict=True))
 
 
 def pareto_front(

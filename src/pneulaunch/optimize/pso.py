@@ -13,7 +13,9 @@ algorithm exactly, with its corrections, and to make it bit-reproducible and res
 - initial positions uniform in the bounds, initial velocities uniform in [-v_max, v_max].
 
 All random numbers come from one ``numpy.random.Generator`` (PCG64) seeded with ``seed``, in a
-fixed order, so a seed gives the same result bit for bit. The state is checkpointed as JSON
+fixed order, so a seed gives the same result bit for bit. The settings are the ``[optimize]``
+table itself (:class:`~pneulaunch.config.OptimizeConfig`: N = 50, w = 0.8, c1 = c2 = 2,
+v_max = 0.2, G = 500 by default, Section 3.1). The state is checkpointed as JSON
 (floats written with ``repr``, exact) together with the generator's state; resuming continues
 the same sequence and ends exactly where an uninterrupted run ends.
 """
@@ -28,23 +30,10 @@ from typing import Any
 
 import numpy as np
 
+from pneulaunch.config import OptimizeConfig
 from pneulaunch.optimize.problem import DesignProblem, best_index, better
 
 CHECKPOINT_VERSION = 1
-
-
-@dataclass
-class PSOSettings:
-    """Section 3.1 of the paper: N = 50, w = 0.8, c1 = c2 = 2, v_max = 0.2, G = 500."""
-
-    particles: int = 50
-    generations: int = 500
-    inertia: float = 0.8
-    cognitive: float = 2.0
-    social: float = 2.0
-    velocity_limit: float = 0.2
-    seed: int = 0
-    checkpoint_every: int = 25
 
 
 @dataclass
@@ -118,7 +107,7 @@ def _record(state: SwarmState) -> None:
     h.setdefault("evaluations", []).append(state.evaluations)
 
 
-def initial_state(problem: DesignProblem, settings: PSOSettings) -> SwarmState:
+def initial_state(problem: DesignProblem, settings: OptimizeConfig) -> SwarmState:
     """Generation 0: random positions and velocities, evaluated."""
     rng = np.random.default_rng(settings.seed)
     lower, upper = problem.lower, problem.upper
@@ -143,7 +132,7 @@ def initial_state(problem: DesignProblem, settings: PSOSettings) -> SwarmState:
     return state
 
 
-def step(problem: DesignProblem, settings: PSOSettings, state: SwarmState) -> SwarmState:
+def step(problem: DesignProblem, settings: OptimizeConfig, state: SwarmState) -> SwarmState:
     """One generation: eqs. (23)-(24), bounds, evaluation, best updates."""
     rng = np.random.default_rng()
     rng.bit_generator.state = state.rng_state
@@ -185,7 +174,7 @@ def step(problem: DesignProblem, settings: PSOSettings, state: SwarmState) -> Sw
 
 def run_pso(
     problem: DesignProblem,
-    settings: PSOSettings,
+    settings: OptimizeConfig,
     *,
     checkpoint: Path | None = None,
     resume: bool = False,

@@ -10,6 +10,8 @@ import tomllib
 from importlib import resources
 from typing import Any
 
+from pneulaunch.errors import ConfigError
+
 DEFAULT_PRESET = "minirobot"
 
 
@@ -25,8 +27,6 @@ def list_presets() -> dict[str, str]:
 
 def preset_text(name: str) -> str:
     """The TOML text, comments included, of the preset called ``name``."""
-    from pneulaunch.config import ConfigError
-
     entry = resources.files(__name__) / f"{name}.toml"
     if not entry.is_file():
         raise ConfigError(f"unknown preset {name!r} (available: {', '.join(list_presets())})")
@@ -36,3 +36,8 @@ def preset_text(name: str) -> str:
 def preset_data(name: str) -> dict[str, Any]:
     """The preset called ``name`` as a config mapping."""
     return tomllib.loads(preset_text(name))
+
+
+def template_text() -> str:
+    """The commented template config that ``pneulaunch init`` writes (the minirobot design)."""
+    return (resources.files("pneulaunch") / "templates" / "launcher.toml").read_text(encoding="utf-8")

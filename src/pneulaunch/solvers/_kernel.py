@@ -23,26 +23,17 @@ import math
 import numpy as np
 from numba import prange
 
-from pneulaunch import model
+from pneulaunch import events, model, summary
 from pneulaunch.physics import valve
 
-EXITED = 0
-STALLED = 1
-FAILED = 2
-
-# Columns of a batch summary row.
-OUTCOME = 0
-EXIT_TIME = 1
-EXIT_VELOCITY = 2
-PEAK_ACCELERATION = 3
-PEAK_TUBE_PRESSURE = 4
-CYLINDER_PRESSURE_END = 5
-GAS_USED = 6
-START_TIME = 7
-FINAL_TIME = 8
-FINAL_DISPLACEMENT = 9
-RHS_EVALUATIONS = 10
-N_COLUMNS = 11
+# A summary row: the run's record (the fields of summary.RunRecord), then the right-hand-side
+# evaluations, the number of located events and the first MAX_LOGGED of them as
+# (code, time [s], displacement [m]) triples.
+RHS_EVALUATIONS = summary.N_RECORD
+N_EVENTS = summary.N_RECORD + 1
+EVENT_LOG = summary.N_RECORD + 2
+MAX_LOGGED = 24
+N_COLUMNS = EVENT_LOG + 3 * MAX_LOGGED
 
 MAX_STEPS = 200_000
 
@@ -112,23 +103,6 @@ def hermite(y0, f0, y1, f1, h, s):
     return h00 * y0 + h10 * h * f0 + h01 * y1 + h11 * h * f1
 
 
-def event_value(kind: int, t: float, y: np.ndarray, p: model.LaunchParameters) -> float:
-    """The event functions: 0 exit, 1 stop, 2 head at muzzle, 3 breakaway (rising through 0),
-    4 and 5: tube pressure entering the band around ambient where the gap law is steep,
-    from above / from below."""
-    if kind == 0:
-        return model.exit_margin(t, y, p)
-    if kind == 1:
-        return -model.stop_margin(t, y, p)  # rising through zero as the velocity falls to it
-    if kind == 2:
-        return model.head_margin(t, y, p)
-    if kind == 4:
-        return model.gap_band_entry_from_above(t, y, p)
-    if kind == 5:
-        return model.gap_band_entry_from_below(t, y, p)
-    return model.breakaway_margin(t, y, p)
-
-
 def locate(kind, t, y, f0, y1, f1, h, p, s_hi):
     """Fraction s in (0, s_hi] of the step at which event ``kind`` crosses zero.
 
@@ -136,15 +110,15 @@ def locate(kind, t, y, f0, y1, f1, h, p, s_hi):
     at s_hi.
     """
     lo, hi = 0.0, s_hi
-    g_lo = event_value(kind, t, y, p)
-    g_hi = event_value(kind, t + s_hi * h, hermite(y, f0, y1, f1, h, s_hi), p)
+    g_lo = events.value(kind, t, y, p)
+    g_hi = events.value(kind, t + s_hi * h, hermite(y, f0, y1, f1, h, s_hi), p)
     side = 0
     s = 1.0
     for _ in range(100):
         if g_hi == g_lo:
             break
         s = (lo * g_hi - hi * g_lo) / (g_hi - g_lo)
-        g = event_value(kind, t + s * h, hermite(y, f0, y1, f1, h, s), p)
+        g = events.value(kind, t + s * h, hermite(y, f0, y1, f1, h, s), p)
         if g > 0.0:
             hi, g_hi = s, g
             if side == 1:
@@ -166,14 +140,14 @@ def refine_event(kind, t, y, h, s, K, p, moving, work, y_new, error):  # noqa: N
     Returns (step size, right-hand-side evaluations used); leaves the state there in y_new.
     The interpolant alone can miss the root by more than the tolerance on a long step.
     """
-    g_start = event_value(kind, t, y, p)
+    g_start = events.value(kind, t, y, p)
     a, g_a = 0.0, g_start
     step = s * h
     used = 0
     for _ in range(4):
         dp_step(t, y, step, K, p, moving, work, y_new, error)
         used += 6
-        g = event_value(kind, t + step, y_new, p)
+        g = events.value(kind, t + step, y_new, p)
         if g == g_a or abs(g) <= 1e-12 * (1.0 + abs(g_start)):
             break
         a, g_a, step = step, g, step - g * (step - a) / (g - g_a)
@@ -225,15 +199,14 @@ def error_norm(error, y, y_new, rtol, atol):
     return math.sqrt(total / y.size)
 
 
-def peak_of_three(t0, v0, t1, v1, t2, v2):
-    """Vertex value of the parabola through three points with a maximum at the middle one."""
-    d1 = (v1 - v0) / (t1 - t0)
-    d2 = (v2 - v1) / (t2 - t1)
-    curvature = (d2 - d1) / (t2 - t0)
-    if curvature >= 0.0:
-        return v1
-    slope = d1 + curvature * (t1 - t0)  # at t1 for the parabola v0 + d1 (t - t0) + c (t - t0)(t - t1)
-    return v1 - slope * slope / (4.0 * curvature)
+def log_event(out, kind, t, x):
+    """Append event ``kind`` at time t [s] and displacement x [m] to the row's event log."""
+    count = int(out[N_EVENTS])
+    if count < MAX_LOGGED:
+        out[EVENT_LOG + 3 * count] = kind
+        out[EVENT_LOG + 3 * count + 1] = t
+        out[EVENT_LOG + 3 * count + 2] = x
+    out[N_EVENTS] = count + 1
 
 
 def integrate(p, rtol, atol_fraction, max_time, out):
@@ -242,12 +215,14 @@ def integrate(p, rtol, atol_fraction, max_time, out):
     atol = atol_fraction * model.state_scales(p)
     y0_cylinder_mass = y[model.M_B]
     kinks = valve.law_breakpoints(p.opening_law, p.opening_time, p.closing_time, p.table_time)
+    gap_open = p.gap_flow_coefficient > 0.0
     t = 0.0
     moving = False
     head_out = p.robot_length >= p.tube_length
     started = -1.0
-    outcome = STALLED
+    outcome = summary.STALLED
     evaluations = 0
+    out[N_EVENTS] = 0.0
     h = 1e-4
     h_max = 0.02 * max_time  # long steps would make event location on the interpolant coarse
     n = y.size
@@ -257,12 +232,13 @@ def integrate(p, rtol, atol_fraction, max_time, out):
     error = np.empty(n)
     q = model.evaluate_into(t, y, p, moving, K[0])
     evaluations += 1
-    peak_pressure = q.tube_pressure
-    peak_accel = q.acceleration
-    # the last three accepted points, for parabolic refinement of the peaks
-    tp = np.array([-2.0, -1.0, 0.0])
-    pp = np.full(3, q.tube_pressure)
-    ap = np.full(3, q.acceleration)
+    # the running peaks of the summary, over the accepted steps
+    peak_acceleration = np.empty(summary.PEAK_BUFFER)
+    peak_pressure = np.empty(summary.PEAK_BUFFER)
+    peak_temperature = np.empty(summary.PEAK_BUFFER)
+    summary.start_peak(peak_acceleration, t, q.acceleration)
+    summary.start_peak(peak_pressure, t, q.tube_pressure)
+    summary.start_peak(peak_temperature, t, q.tube_temperature)
     steps = 0
     k = 0
     last_kind = -1  # the event of the last accepted step, if any
@@ -270,8 +246,9 @@ def integrate(p, rtol, atol_fraction, max_time, out):
         while k < kinks.size and kinks[k] <= t:
             k += 1
         segment_end = kinks[k] if k < kinks.size and kinks[k] < max_time else max_time
-        if not moving and model.breakaway_margin(t, y, p) >= 0.0:
+        if not moving and events.moves_at_segment_start(moving, model.breakaway_margin(t, y, p)):
             moving = True
+            log_event(out, events.START, t, y[model.X])
             if started < 0.0:
                 started = t
             rates(t, y, p, moving, K[0])
@@ -288,50 +265,39 @@ def integrate(p, rtol, atol_fraction, max_time, out):
                 factor = 0.2 if not math.isfinite(norm) else max(0.2, 0.9 * norm**-0.2)
                 h = step * factor
                 if h < 1e-14 * max(1.0, t):
-                    outcome = FAILED
+                    outcome = summary.FAILED
                     steps = MAX_STEPS
                 continue
-            # which events cross zero in this step, and the earliest of them
+            # which watched events cross zero in this step, and the earliest of them
             kind = -1
             s_event = 2.0
-            if moving:
-                for candidate in range(3):
-                    if candidate == 2 and head_out:
-                        continue
-                    g_old = event_value(candidate, t, y, p)
-                    g_new = event_value(candidate, t + step, y_new, p)
-                    s_hi = 1.0
-                    if candidate == 1:
-                        # the velocity starts at zero, so a stop right after a start is g_old == 0
-                        crossed = g_old <= 0.0 < g_new
-                        if not crossed:  # or it touches zero inside the step
-                            s_hi = velocity_dip(
-                                y[model.V], K[0, model.V], y_new[model.V], K[6, model.V], step
-                            )
-                            crossed = s_hi > 0.0
-                    else:
-                        crossed = g_old < 0.0 <= g_new
-                    if crossed:
-                        s = locate(candidate, t, y, K[0], y_new, K[6], step, p, s_hi)
-                        if s < s_event:
-                            kind, s_event = candidate, s
-            if p.gap_flow_coefficient > 0.0:
-                # the gap flow law has a root singularity where the tube pressure crosses the
-                # ambient one: end the step there, as the reference solver does
-                for candidate in range(4, 6):
-                    if candidate == last_kind:
-                        continue  # just fired: the state sits on it
-                    g_old = event_value(candidate, t, y, p)
-                    g_new = event_value(candidate, t + step, y_new, p)
-                    if g_old < 0.0 <= g_new:
-                        s = locate(candidate, t, y, K[0], y_new, K[6], step, p, 1.0)
-                        if s < s_event:
-                            kind, s_event = candidate, s
-            if not moving:
-                g_old = event_value(3, t, y, p)
-                g_new = event_value(3, t + step, y_new, p)
+            for candidate in range(events.N_LOCATED):
+                if candidate == events.START or not events.watched(candidate, moving, head_out, gap_open):
+                    continue
+                if candidate == last_kind and candidate >= events.GAP_BAND_ABOVE:
+                    continue  # a gap band just fired: the state sits on it
+                g_old = events.value(candidate, t, y, p)
+                g_new = events.value(candidate, t + step, y_new, p)
+                s_hi = 1.0
+                if candidate == events.STOP:
+                    # the velocity starts at zero, so a stop right after a start is g_old == 0
+                    crossed = g_old <= 0.0 < g_new
+                    if not crossed:  # or it touches zero inside the step
+                        s_hi = velocity_dip(y[model.V], K[0, model.V], y_new[model.V], K[6, model.V], step)
+                        crossed = s_hi > 0.0
+                else:
+                    crossed = g_old < 0.0 <= g_new
+                if crossed:
+                    s = locate(candidate, t, y, K[0], y_new, K[6], step, p, s_hi)
+                    if s < s_event:
+                        kind, s_event = candidate, s
+            if events.watched(events.START, moving, head_out, gap_open):
+                # at rest the breakaway decides the step: it ends it wherever it falls
+                g_old = events.value(events.START, t, y, p)
+                g_new = events.value(events.START, t + step, y_new, p)
                 if g_old < 0.0 < g_new:
-                    kind, s_event = 3, locate(3, t, y, K[0], y_new, K[6], step, p, 1.0)
+                    kind = events.START
+                    s_event = locate(kind, t, y, K[0], y_new, K[6], step, p, 1.0)
             if kind >= 0:
                 step, used = refine_event(kind, t, y, step, s_event, K, p, moving, work, y_new, error)
                 evaluations += used
@@ -341,56 +307,54 @@ def integrate(p, rtol, atol_fraction, max_time, out):
             y[:] = y_new
             K[0] = K[6]
             # K[0] is the slope at the new point: its velocity rate is the acceleration
-            tube_pressure = model.tube_pressure(y, p)
-            acceleration = K[0, model.V]
-            # running peaks with a parabola through the last three points
-            tp[0], tp[1], tp[2] = tp[1], tp[2], t
-            pp[0], pp[1], pp[2] = pp[1], pp[2], tube_pressure
-            ap[0], ap[1], ap[2] = ap[1], ap[2], acceleration
-            peak_pressure = max(peak_pressure, tube_pressure)
-            peak_accel = max(peak_accel, acceleration)
-            if pp[1] > pp[0] and pp[1] >= pp[2] and tp[0] < tp[1] < tp[2]:
-                peak_pressure = max(peak_pressure, peak_of_three(tp[0], pp[0], tp[1], pp[1], tp[2], pp[2]))
-            if ap[1] > ap[0] and ap[1] >= ap[2] and tp[0] < tp[1] < tp[2]:
-                peak_accel = max(peak_accel, peak_of_three(tp[0], ap[0], tp[1], ap[1], tp[2], ap[2]))
-            if kind == 0:
-                outcome = EXITED
+            summary.track_peak(peak_acceleration, t, K[0, model.V])
+            summary.track_peak(peak_pressure, t, model.tube_pressure(y, p))
+            summary.track_peak(peak_temperature, t, model.tube_temperature(y, p))
+            if kind == events.EXIT:
+                log_event(out, kind, t, y[model.X])
+                outcome = summary.EXITED
                 steps = MAX_STEPS + 1
                 break
             last_kind = kind
-            if kind >= 4:
+            if kind == events.GAP_BAND_ABOVE or kind == events.GAP_BAND_BELOW:
                 h = 1e-3 * h  # restart small: the gap flow law is steep just ahead
-            elif kind == 2:
-                head_out = True
-            elif kind == 1:
-                y[model.V] = 0.0
-                if model.breakaway_margin(t, y, p) <= 0.0:
-                    moving = False
-                rates(t, y, p, moving, K[0])
-                evaluations += 1
-            elif kind == 3:
-                moving = True
-                if started < 0.0:
+            elif kind >= 0:
+                if kind == events.HEAD_OUT:
+                    head_out = True
+                if kind == events.STOP:
+                    y[model.V] = 0.0
+                was_moving = moving
+                moving = events.next_mode(kind, moving, model.breakaway_margin(t, y, p))
+                if kind != events.STOP or was_moving != moving:
+                    log_event(out, kind, t, y[model.X])
+                if kind == events.START and started < 0.0:
                     started = t
-                rates(t, y, p, moving, K[0])
-                evaluations += 1
+                if kind == events.STOP or kind == events.START:
+                    rates(t, y, p, moving, K[0])
+                    evaluations += 1
+                if was_moving != moving:  # the acceleration jumps here
+                    summary.restart_peak(peak_acceleration, t, K[0, model.V])
             if last:
                 t = segment_end
                 reached_end = True
-        if outcome != STALLED:
+        if outcome != summary.STALLED:
             break
-    if outcome == STALLED and steps >= MAX_STEPS and t < max_time:
-        outcome = FAILED
-    out[OUTCOME] = outcome
-    out[EXIT_TIME] = t if outcome == EXITED else math.nan
-    out[EXIT_VELOCITY] = y[model.V] if outcome == EXITED else math.nan
-    out[PEAK_ACCELERATION] = peak_accel
-    out[PEAK_TUBE_PRESSURE] = peak_pressure
-    out[CYLINDER_PRESSURE_END] = y[model.M_B] * p.R * y[model.T_B] / p.cylinder_volume
-    out[GAS_USED] = y0_cylinder_mass - y[model.M_B]
-    out[START_TIME] = started if started >= 0.0 else math.nan
-    out[FINAL_TIME] = t
-    out[FINAL_DISPLACEMENT] = y[model.X]
+    if outcome == summary.STALLED and steps >= MAX_STEPS and t < max_time:
+        outcome = summary.FAILED
+    # the record: the fields of summary.RunRecord, in order
+    out[0] = outcome
+    out[1] = t
+    out[2] = started if started >= 0.0 else math.nan
+    out[3] = peak_acceleration[6]
+    out[4] = peak_acceleration[7]
+    out[5] = peak_pressure[6]
+    out[6] = peak_pressure[7]
+    out[7] = peak_temperature[6]
+    out[8] = y[model.X]
+    out[9] = y[model.V]
+    out[10] = model.cylinder_pressure(y, p)
+    out[11] = y0_cylinder_mass - y[model.M_B]
+    out[12] = y[model.H_IN]
     out[RHS_EVALUATIONS] = evaluations
 
 

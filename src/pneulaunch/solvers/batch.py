@@ -4,12 +4,15 @@
 design per row on top of a base config and returns their summaries. It integrates exactly the
 model the reference solver integrates (the same functions, compiled: see
 :mod:`pneulaunch.solvers.compiled`), with its own event-locating Dormand-Prince integrator
-(:mod:`pneulaunch.solvers._kernel`) running designs in parallel. Agreement with the reference
-is tested over 1,000 random designs (``tests/solvers/test_batch.py``).
+(:mod:`pneulaunch.solvers._kernel`) running designs in parallel, and the same event table
+(:mod:`pneulaunch.events`) and summary (:func:`pneulaunch.summary.summarize`). Agreement with
+the reference over 3 x 1,000 random designs: outcomes and event sequences identical, exit
+velocity within 1.9e-4 relative, exit time within 7e-6, medians 5e-8 (``docs/physics.md``;
+``tests/solvers/test_batch.py`` checks 1e-3).
 
 Any numeric config key can be varied. Keys that map one to one onto a model parameter
 (:data:`DIRECT_KEYS`) are written straight into the parameter rows; the others rebuild and
-validate a config per design (about 0.3 ms each), and designs that fail validation come back
+validate a config per design (about 0.15 ms each), and designs that fail validation come back
 with the outcome ``invalid`` and their error message.
 """
 
@@ -21,8 +24,13 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from pneulaunch.config import ConfigError, LaunchConfig, apply_overrides, parse_config
-from pneulaunch.model import LaunchParameters, parameters_to_row
+from pneulaunch import events
+from pneulaunch.config import LaunchConfig, apply_overrides, parse_config
+from pneulaunch.errors import ConfigError
+from pneulaunch.events import Event
+from pneulaunch.model import LaunchParameters, parameters_from_row, parameters_to_row
+from pneulaunch.parameters import parameters_from_config
+from pneulaunch.summary import OUTCOME_NAMES, RunRecord, summarize
 
 if TYPE_CHECKING:
     import pandas as pd
@@ -40,8 +48,8 @@ DIRECT_KEYS: dict[str, str] = {
     "tube.dead_volume": "dead_volume",
     "robot.drag_coefficient": "drag_coefficient",
 }
-OUTCOMES = ("exited", "stalled", "failed", "invalid")
-INVALID = 3
+OUTCOMES = (*OUTCOME_NAMES, "invalid")
+INVALID = len(OUTCOME_NAMES)
 
 # The envelope over which the batch solver is checked against the reference (SI): wide
 # around the minirobot launcher, through every regime (stalls, stick-slip, deep launches).
@@ -75,8 +83,10 @@ DEFAULT_ATOL = 1e-7
 class BatchResult:
     """Summaries of a batch of designs; arrays in design order, SI units.
 
-    ``exit_time_s`` and ``exit_velocity_m_s`` are NaN where the robot did not exit (see
-    ``outcome``); ``errors`` holds the validation message of each ``invalid`` design.
+    The figures are those of :func:`pneulaunch.summary.summarize`, the same as a single run's
+    summary: ``exit_time_s`` and ``exit_velocity_m_s`` are NaN where the robot did not exit (see
+    ``outcome``); ``errors`` holds the validation message of each ``invalid`` design;
+    :meth:`events` gives a design's event sequence.
     """
 
     designs: dict[str, np.ndarray]
@@ -93,6 +103,10 @@ class BatchResult:
     final_displacement_m: np.ndarray
     rhs_evaluations: np.ndarray
     errors: dict[int, str] = field(default_factory=dict)
+    peak_tube_temperature_k: np.ndarray | None = None
+    raw: np.ndarray | None = field(default=None, repr=False)  # the kernel's rows (events)
+    parameters: np.ndarray | None = field(default=None, repr=False)  # the designs' parameter rows
+    tables: tuple[np.ndarray, np.ndarray] | None = field(default=None, repr=False)
 
     @property
     def exited(self) -> np.ndarray:
@@ -101,6 +115,22 @@ class BatchResult:
 
     def __len__(self) -> int:
         return len(self.outcome)
+
+    def events(self, index: int) -> list[Event]:
+        """The events of design ``index`` in time order, as the reference solver reports them
+        (the first :data:`~pneulaunch.solvers._kernel.MAX_LOGGED` located ones)."""
+        from pneulaunch.solvers._kernel import EVENT_LOG, N_EVENTS
+
+        if self.raw is None or self.parameters is None or self.tables is None:
+            return []
+        row = self.raw[index]
+        if not np.isfinite(row[N_EVENTS]):
+            return []
+        count = min(int(row[N_EVENTS]), (row.size - EVENT_LOG) // 3)
+        log = row[EVENT_LOG : EVENT_LOG + 3 * count].reshape(count, 3)
+        located = [(int(kind), float(time), float(x)) for kind, time, x in log]
+        p = parameters_from_row(self.parameters[index], *self.tables)
+        return events.sequence(located, p, float(self.final_time_s[index]))
 
     def to_dataframe(self) -> pd.DataFrame:
         """One row per design: the design variables, then the summary columns."""
@@ -134,14 +164,13 @@ def _kernel() -> Any:
     return compiled_modules()["pneulaunch.solvers._kernel"]
 
 
-def warm_up() -> float:
-    """Load (or compile, the first time) the compiled kernel; returns the wall time [s]."""
+def warm_up(config: LaunchConfig) -> float:
+    """Load (or compile, the first time) the compiled kernel by running ``config``; returns the
+    wall time [s]."""
     import time
 
-    from pneulaunch.config import load_config
-
     start = time.perf_counter()
-    simulate_batch(load_config(preset="minirobot"), {"valve.area": [9.683e-5]})
+    simulate_batch(config)
     return time.perf_counter() - start
 
 
@@ -164,7 +193,7 @@ def parameter_rows(
     ``check_ranges=False`` skips that check (for a caller, such as an optimizer, that keeps
     every value inside bounds it has validated).
     """
-    base = LaunchParameters.from_config(config)
+    base = parameters_from_config(config)
     columns = {key: np.atleast_1d(np.asarray(values, dtype=float)) for key, values in designs.items()}
     sizes = {len(v) for v in columns.values()}
     if len(sizes) > 1:
@@ -192,7 +221,7 @@ def parameter_rows(
                 valid[i] = False
                 errors[i] = str(error)
                 continue
-            rows[i] = parameters_to_row(LaunchParameters.from_config(design))
+            rows[i] = parameters_to_row(parameters_from_config(design))
     return rows, valid, base, errors
 
 
@@ -224,34 +253,44 @@ def simulate_batch(
     defaults give exit velocity and time within 1e-6 of the reference); ``max_time``
     defaults to the config's ``solver.max_time``.
     """
+    from pneulaunch.solvers._kernel import N_COLUMNS, RHS_EVALUATIONS
+
     designs = designs or {}
     rows, valid, base, errors = parameter_rows(config, designs, check_ranges=check_ranges)
     horizon = config.solver.max_time if max_time is None else max_time
-    summary = np.full((len(rows), 11), np.nan)
+    raw = np.full((len(rows), N_COLUMNS), np.nan)
     if valid.any():
         kernel = _kernel()
-        summary[valid] = kernel.integrate_rows(
+        raw[valid] = kernel.integrate_rows(
             np.ascontiguousarray(rows[valid]), base.table_time, base.table_fraction, rtol, atol, horizon
         )
-    codes = np.where(valid, np.nan_to_num(summary[:, 0], nan=INVALID), INVALID).astype(int)
-    outcome = np.array(OUTCOMES, dtype=object)[codes]
+    codes = np.where(valid, np.nan_to_num(raw[:, 0], nan=INVALID), INVALID).astype(int)
+    record = RunRecord(*(raw[:, i] for i in range(len(RunRecord._fields))))
+    fields = LaunchParameters._fields
+    figures = summarize(
+        record, rows[:, fields.index("robot_mass")], rows[:, fields.index("ambient_pressure")]
+    )
     n = len(rows)
     designs_out = {k: np.broadcast_to(np.asarray(v, dtype=float), (n,)).copy() for k, v in designs.items()}
     return BatchResult(
         designs=designs_out,
-        outcome=outcome,
-        exit_time_s=summary[:, 1],
-        exit_velocity_m_s=summary[:, 2],
-        peak_acceleration_m_s2=summary[:, 3],
-        peak_tube_pressure_pa=summary[:, 4],
-        cylinder_pressure_at_exit_pa=np.where(codes == 0, summary[:, 5], np.nan),
-        final_cylinder_pressure_pa=summary[:, 5],
-        gas_used_kg=summary[:, 6],
-        start_time_s=summary[:, 7],
-        final_time_s=summary[:, 8],
-        final_displacement_m=summary[:, 9],
-        rhs_evaluations=summary[:, 10],
+        outcome=np.array(OUTCOMES, dtype=object)[codes],
+        exit_time_s=figures["exit_time_s"],
+        exit_velocity_m_s=figures["exit_velocity_m_s"],
+        peak_acceleration_m_s2=figures["peak_acceleration_m_s2"],
+        peak_tube_pressure_pa=figures["peak_tube_pressure_pa"],
+        cylinder_pressure_at_exit_pa=figures["cylinder_pressure_at_exit_pa"],
+        final_cylinder_pressure_pa=figures["final_cylinder_pressure_pa"],
+        gas_used_kg=figures["gas_used_kg"],
+        start_time_s=figures["start_time_s"],
+        final_time_s=figures["final_time_s"],
+        final_displacement_m=figures["final_displacement_m"],
+        rhs_evaluations=raw[:, RHS_EVALUATIONS],
         errors=errors,
+        peak_tube_temperature_k=figures["peak_tube_temperature_k"],
+        raw=raw,
+        parameters=rows,
+        tables=(base.table_time, base.table_fraction),
     )
 
 
@@ -264,7 +303,7 @@ def compare_with_reference(config: LaunchConfig, designs: Mapping[str, np.ndarra
     """
     import time
 
-    import pneulaunch
+    from pneulaunch.solvers.reference import simulate
 
     n = len(next(iter(designs.values())))
     start = time.perf_counter()
@@ -279,7 +318,7 @@ def compare_with_reference(config: LaunchConfig, designs: Mapping[str, np.ndarra
     for i in range(n):
         overrides = [f"{key}={float(values[i])!r}" for key, values in designs.items()]
         try:
-            result = pneulaunch.simulate(parse_config(apply_overrides(data, overrides)))
+            result = simulate(parse_config(apply_overrides(data, overrides)))
         except ConfigError:
             outcomes[i] = "invalid"
             continue

@@ -1,9 +1,11 @@
-"""Compiled (numba) mirrors of the physics and model modules, built from the same source.
+"""Compiled (numba) mirrors of the physics, model, events and summary modules, from the same source.
 
-One place per law: the batch solver does not re-implement the physics. Each function of
-``pneulaunch.physics.*`` and ``pneulaunch.model`` is copied with a namespace in which every
+One place per law: the batch solver does not re-implement the physics, the events or the
+summary's peak rule. Each function of ``pneulaunch.physics.*``, ``pneulaunch.model``,
+``pneulaunch.events`` and ``pneulaunch.summary`` is copied with a namespace in which every
 reference to another of these functions (or modules) points at its compiled twin, and
-compiled with ``numba.njit``. Compilation is lazy (first call) and cached on disk, in a folder
+compiled with ``numba.njit``; only what the kernel calls is ever compiled (functions that build
+dictionaries or records stay Python). Compilation is lazy (first call) and cached on disk, in a folder
 named after a hash of the sources, so that an edit to any physics module invalidates every
 cached function that inlines it (numba's own cache only watches the caller's file).
 
@@ -20,10 +22,10 @@ from functools import lru_cache
 from pathlib import Path
 from typing import Any
 
-from pneulaunch import model
+from pneulaunch import events, model, summary
 from pneulaunch.physics import cylinder, environment, gas, robot, tube, valve
 
-SOURCE_MODULES = (gas, valve, cylinder, tube, robot, environment, model)
+SOURCE_MODULES = (gas, valve, cylinder, tube, robot, environment, model, events, summary)
 KERNEL_MODULE = "pneulaunch.solvers._kernel"
 
 

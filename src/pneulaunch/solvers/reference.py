@@ -2,14 +2,18 @@
 
 The run is split into segments at every kink of the valve law (full opening, start and end of
 closing, table points), so that the adaptive high-order method never steps across a
-discontinuous derivative. Within a segment, terminal events end it early:
-
-- at rest: the pressure force reaches the static friction ("robot starts moving");
-- moving: the tail passes the muzzle ("robot exits") or the velocity falls to zero ("robot stops").
+discontinuous derivative. Within a segment the events of :mod:`pneulaunch.events` that are
+watched in the robot's present mode end it early, and :func:`pneulaunch.events.next_mode` says
+what each does to the robot: at rest, the pressure force reaching the static friction starts
+it; moving, the tail passing the muzzle ends the run, the velocity falling to zero stops it
+(unless the pressure still beats friction), the head reaching the muzzle marks the end of the
+water column ahead. The compiled batch kernel (:mod:`pneulaunch.solvers._kernel`) follows the
+same table; ``tests/solvers/test_batch.py`` compares the two solvers' event sequences.
 
 The default tolerances (rtol = atol = 1e-9 on scaled states, LSODA, which switches to a
-stiff method where cylinder and tube pressures equalise) converge the exit
-velocity to better than 1e-6 relative; ``tests/test_solver.py`` checks this.
+stiff method where cylinder and tube pressures equalise) converge the exit velocity of the
+``minirobot`` preset to 5e-10 relative (``tests/test_model.py``,
+``test_exit_velocity_converges_to_1e6``).
 """
 
 from __future__ import annotations
@@ -20,54 +24,104 @@ from typing import Any
 
 import numpy as np
 
+from pneulaunch import events
 from pneulaunch.config import LaunchConfig
 from pneulaunch.model import (
+    H_IN,
+    M_B,
     STATE_NAMES,
     LaunchParameters,
     V,
     X,
     breakaway_margin,
+    budgets,
+    cylinder_pressure,
     derivative,
     evaluate,
-    exit_margin,
-    gap_band_entry_from_above,
-    gap_band_entry_from_below,
-    head_margin,
     initial_state,
     state_scales,
-    stop_margin,
 )
+from pneulaunch.parameters import parameters_from_config
 from pneulaunch.physics import valve
-from pneulaunch.result import Event, Outcome, Result, build_result
+from pneulaunch.result import Outcome, Result
+from pneulaunch.summary import (
+    OUTCOME_NAMES,
+    PEAK_BUFFER,
+    RunRecord,
+    restart_peak,
+    run_summary,
+    start_peak,
+    track_peak,
+)
 
 MAX_SEGMENTS = 2_000  # a robot that sticks and slips more often than this is reported stalled
 
 
-def _terminal(function: Any, params: LaunchParameters, direction: float) -> Any:
+def _terminal(kind: int, params: LaunchParameters) -> Any:
     def event(t: float, y: np.ndarray, *args: Any) -> float:
-        return function(t, y, params)
+        return events.value(kind, t, y, params)
 
     event.terminal = True  # type: ignore[attr-defined]
-    event.direction = direction  # type: ignore[attr-defined]
+    event.direction = 1.0  # type: ignore[attr-defined]  # every event function rises through zero
     return event
 
 
-def _valve_events(params: LaunchParameters, horizon: float) -> list[Event]:
-    """The valve's scheduled events that fall inside the simulated time."""
-    events = []
-    if params.opening_law == valve.TABLE:
-        top = float(np.max(params.table_fraction))
-        first_full = float(params.table_time[np.argmax(params.table_fraction >= top)])
-        events.append(Event("valve_fully_open", first_full, "valve reaches its largest opening"))
-    elif params.opening_law == valve.INSTANT:
-        events.append(Event("valve_fully_open", 0.0, "valve opens instantly"))
-    else:
-        events.append(Event("valve_fully_open", params.opening_time, "valve fully open"))
-    if math.isfinite(params.closing_time):
-        events.append(Event("valve_closing", params.closing_time, "valve starts to close"))
-        shut = params.closing_time + (0.0 if params.opening_law == valve.INSTANT else params.opening_time)
-        events.append(Event("valve_closed", shut, "valve closed"))
-    return [e for e in events if e.time <= horizon]
+class _Peaks:
+    """The summary's peaks (acceleration, tube pressure, tube temperature) of a run.
+
+    The running peak over the accepted steps (:func:`pneulaunch.summary.track_peak`, the rule the
+    batch kernel uses) says where each peak is; :meth:`refine` then reads it from the dense
+    output, maximising the quantity on the interpolant between the neighbouring steps.
+    """
+
+    QUANTITIES = ("acceleration", "tube_pressure", "tube_temperature")
+
+    def __init__(self, y: np.ndarray, params: LaunchParameters) -> None:
+        self.params = params
+        self.buffers = {name: np.empty(PEAK_BUFFER) for name in self.QUANTITIES}
+        self.segments: list[tuple[np.ndarray, Any, bool]] = []  # step times, dense output, moving
+        q = evaluate(0.0, y, params, False)
+        for name, buffer in self.buffers.items():
+            start_peak(buffer, 0.0, getattr(q, name))
+
+    def restart(self, t: float, y: np.ndarray, moving: bool) -> None:
+        """The robot changed mode at t: its acceleration jumps (no parabola across it)."""
+        restart_peak(self.buffers["acceleration"], t, evaluate(t, y, self.params, moving).acceleration)
+
+    def steps(self, times: np.ndarray, states: np.ndarray, dense: Any, moving: bool) -> None:
+        """Take the accepted steps of a segment (without its first point, the last one's end)."""
+        self.segments.append((times, dense, moving))
+        for k in range(1, len(times)):
+            q = evaluate(float(times[k]), states[:, k], self.params, moving)
+            for name, buffer in self.buffers.items():
+                track_peak(buffer, float(times[k]), getattr(q, name))
+
+    def refine(self) -> dict[str, tuple[float, float]]:
+        """(peak, time [s]) of each quantity, from the dense output around the steps' peak."""
+        from scipy.optimize import minimize_scalar
+
+        peaks = {}
+        for name, buffer in self.buffers.items():
+            value, when = float(buffer[6]), float(buffer[7])
+            segment = next(((t, d, m) for t, d, m in self.segments if t[0] <= when <= t[-1]), None)
+            if segment is None or len(segment[0]) < 2:
+                peaks[name] = (value, when)
+                continue
+            times, dense, moving = segment
+            k = int(np.searchsorted(times, when))
+            lo, hi = float(times[max(k - 1, 0)]), float(times[min(k + 1, len(times) - 1)])
+
+            def along(t: float, dense: Any = dense, moving: bool = moving, name: str = name) -> float:
+                return getattr(evaluate(t, dense(t), self.params, moving), name)
+
+            best = max((along(t), t) for t in (lo, hi, float(times[min(k, len(times) - 1)])))
+            if hi > lo:
+                found = minimize_scalar(
+                    lambda t: -along(t), bounds=(lo, hi), method="bounded", options={"xatol": 1e-12 * hi}
+                )
+                best = max(best, (-float(found.fun), float(found.x)))
+            peaks[name] = best
+        return peaks
 
 
 def simulate(config: LaunchConfig) -> Result:
@@ -79,52 +133,40 @@ def simulate(config: LaunchConfig) -> Result:
     from scipy.integrate import solve_ivp
 
     started = wallclock.perf_counter()
-    params = LaunchParameters.from_config(config)
+    params = parameters_from_config(config)
     settings = config.solver
-    y = initial_state(params)
+    y0 = initial_state(params)
+    y = y0.copy()
     atol = settings.atol * state_scales(params)
     horizon = settings.max_time
     kinks = valve.law_breakpoints(
         params.opening_law, params.opening_time, params.closing_time, params.table_time
     )
     breakpoints = [float(b) for b in kinks if 0.0 < b < horizon] + [horizon]
+    gap_open = params.gap_flow_coefficient > 0.0
 
     t = 0.0
     moving = False
     head_out = params.robot_length >= params.tube_length
-    events: list[Event] = []
+    located: list[tuple[int, float, float]] = []  # (event, time, displacement)
     pieces: list[tuple[Any, float, float, bool]] = []  # (dense solution, t0, t1, moving)
     outcome, reason = Outcome.STALLED, ""
+    peaks = _Peaks(y, params)
     peak_breakaway = -math.inf
     evaluations = 0
-    just_fired = ""
+    just_fired = -1  # the state sits on the event that ended the last segment: not watched now
 
     for _ in range(MAX_SEGMENTS):
         segment_end = next(b for b in breakpoints if b > t)
-        if not moving and breakaway_margin(t, y, params) >= 0.0:
-            # nothing holds the robot (e.g. no friction at all): it moves from here on
-            events.append(Event("start", t, "robot starts moving"))
+        if not moving and events.moves_at_segment_start(moving, breakaway_margin(t, y, params)):
+            located.append((events.START, t, float(y[X])))  # nothing holds the robot
             moving = True
-        if moving:
-            handlers = [
-                ("exit", _terminal(exit_margin, params, 1.0)),
-                ("stop", _terminal(stop_margin, params, -1.0)),
-            ]
-            if not head_out:
-                # the water column ahead runs out here: a kink in the moving mass
-                handlers.append(("head_out", _terminal(head_margin, params, 1.0)))
-        else:
-            handlers = [("start", _terminal(breakaway_margin, params, 1.0))]
-        if params.gap_flow_coefficient > 0.0:
-            # the gap flow law is steep within a few Pa of ambient: end the segment where the
-            # tube pressure enters that band, so the next one restarts with small steps
-            for name, function in (
-                ("band_above", gap_band_entry_from_above),
-                ("band_below", gap_band_entry_from_below),
-            ):
-                if name != just_fired:  # the state sits on the event that ended the last segment
-                    handlers.append((name, _terminal(function, params, 1.0)))
-        just_fired = ""
+        watched = [
+            kind
+            for kind in range(events.N_LOCATED)
+            if events.watched(kind, moving, head_out, gap_open) and kind != just_fired
+        ]
+        just_fired = -1
         solution = solve_ivp(
             derivative,
             (t, segment_end),
@@ -132,7 +174,7 @@ def simulate(config: LaunchConfig) -> Result:
             method=settings.method,
             rtol=settings.rtol,
             atol=atol,
-            events=[h for _, h in handlers],
+            events=[_terminal(kind, params) for kind in watched],
             dense_output=True,
             args=(params, moving),
         )
@@ -140,65 +182,62 @@ def simulate(config: LaunchConfig) -> Result:
         if solution.status < 0:
             outcome, reason = Outcome.FAILED, f"integrator failed at t = {t:.6g} s: {solution.message}"
             break
+        peaks.steps(solution.t, solution.y, solution.sol, moving)
         if not moving:
             margins = [breakaway_margin(0.0, state, params) for state in solution.y.T]
             peak_breakaway = max(peak_breakaway, *margins)
         fired = [(i, te[0]) for i, te in enumerate(solution.t_events) if len(te)]
-        if fired:
-            index, t_event = min(fired, key=lambda item: item[1])
-            y_event = solution.y_events[index][0].copy()
-            pieces.append((solution.sol, t, t_event, moving))
-            name = handlers[index][0]
-            t, y = t_event, y_event
-            if name == "exit":
-                events.append(Event("exit", float(t), "robot's tail passes the muzzle"))
-                outcome, reason = Outcome.EXITED, "robot left the tube"
+        if not fired:
+            pieces.append((solution.sol, t, segment_end, moving))
+            t, y = segment_end, solution.y[:, -1].copy()
+            if t >= horizon:
                 break
-            if name.startswith("band_"):
-                just_fired = name
-                continue  # only a segment boundary
-            if name == "head_out":
-                events.append(Event("head_out", float(t), "robot's head reaches the muzzle"))
-                head_out = True
-                continue
-            if name == "start":
-                first = not any(e.name == "start" for e in events)
-                label = "robot starts moving" if first else "robot moves again"
-                events.append(Event("start", float(t), label))
-                moving = True
-            else:
-                y[V] = 0.0
-                if breakaway_margin(t, y, params) > 0.0:
-                    # v touched zero while the pressure still beats friction: it goes on
-                    continue
-                events.append(Event("stop", float(t), f"robot stops in the tube at x = {y[X]:.4g} m"))
-                moving = False
             continue
-        pieces.append((solution.sol, t, segment_end, moving))
-        t, y = segment_end, solution.y[:, -1].copy()
-        if t >= horizon:
+        index, t_event = min(fired, key=lambda item: item[1])
+        kind = watched[index]
+        pieces.append((solution.sol, t, t_event, moving))
+        t, y = t_event, solution.y_events[index][0].copy()
+        if kind == events.EXIT:
+            located.append((kind, float(t), float(y[X])))
+            outcome, reason = Outcome.EXITED, "robot left the tube"
             break
+        if kind in events.BOUNDARY_ONLY:
+            just_fired = kind
+            continue
+        if kind == events.HEAD_OUT:
+            head_out = True
+        if kind == events.STOP:
+            y[V] = 0.0
+        was_moving = moving
+        moving = events.next_mode(kind, moving, breakaway_margin(t, y, params))
+        if kind != events.STOP or was_moving != moving:  # a stop the pressure overrides is no event
+            located.append((kind, float(t), float(y[X])))
+        if was_moving != moving:
+            peaks.restart(t, y, moving)
     else:
         outcome = Outcome.STALLED
         reason = f"robot stuck and slipped more than {MAX_SEGMENTS} times"
 
     if outcome is Outcome.STALLED and not reason:
-        reason = _stall_reason(events, y, params, horizon, peak_breakaway)
-    events.extend(_valve_events(params, t))
-    events.sort(key=lambda e: e.time)
+        reason = _stall_reason(located, y, params, horizon, peak_breakaway)
+    run_events = events.sequence(located, params, t)
     if not pieces:  # failed before the first segment: the histories hold the last good state
         last = y.copy()
         pieces.append((lambda times: last[:, None], t, t, moving))
     histories = _sample(pieces, params, settings.output_interval)
-    return build_result(
+    record = _record(outcome, t, y, y0, located, peaks, params)
+    balances = budgets(y0, y, params)
+    return Result(
         config=config,
-        params=params,
         outcome=outcome,
         reason=reason,
         histories=histories,
-        events=events,
-        final_state=y,
-        solver_info={
+        summary=run_summary(
+            outcome.value, reason, record, params.robot_mass, params.ambient_pressure, balances
+        ),
+        events=run_events,
+        balances=balances,
+        solver={
             "method": settings.method,
             "rtol": settings.rtol,
             "atol": settings.atol,
@@ -209,41 +248,77 @@ def simulate(config: LaunchConfig) -> Result:
     )
 
 
+def _record(
+    outcome: Outcome,
+    t: float,
+    y: np.ndarray,
+    y0: np.ndarray,
+    located: list[tuple[int, float, float]],
+    peaks: _Peaks,
+    params: LaunchParameters,
+) -> RunRecord:
+    """The run's raw figures for :func:`pneulaunch.summary.summarize`."""
+    start = next((time for kind, time, _ in located if kind == events.START), math.nan)
+    code = OUTCOME_NAMES.index(outcome.value)
+    found = peaks.refine()
+    return RunRecord(
+        outcome=code,
+        final_time=t,
+        start_time=start,
+        peak_acceleration=found["acceleration"][0],
+        peak_acceleration_time=found["acceleration"][1],
+        peak_tube_pressure=found["tube_pressure"][0],
+        peak_tube_pressure_time=found["tube_pressure"][1],
+        peak_tube_temperature=found["tube_temperature"][0],
+        final_displacement=y[X],
+        final_velocity=y[V],
+        final_cylinder_pressure=cylinder_pressure(y, params),
+        gas_used=y0[M_B] - y[M_B],
+        enthalpy_through_valve=y[H_IN],
+    )
+
+
 def _stall_reason(
-    events: list[Event], y: np.ndarray, params: LaunchParameters, horizon: float, peak_margin: float
+    located: list[tuple[int, float, float]],
+    y: np.ndarray,
+    params: LaunchParameters,
+    horizon: float,
+    peak_margin: float,
 ) -> str:
-    if not any(e.name == "start" for e in events):
+    if not any(kind == events.START for kind, _, _ in located):
         peak_force = peak_margin + params.friction
         return (
             f"the pressure force never exceeded the static resistance in {horizon:g} s "
             f"(peak {peak_force:.4g} N against {params.friction:.4g} N)"
         )
-    if events and events[-1].name == "stop":
+    if located and located[-1][0] == events.STOP:
         return f"robot stopped in the tube at x = {y[X]:.4g} m of {params.tube_length:g} m"
     return f"robot still in the tube at x = {y[X]:.4g} m after max_time = {horizon:g} s"
+
+
+HISTORY_NAMES = (
+    "time",
+    *STATE_NAMES,
+    "cylinder_pressure",
+    "tube_pressure",
+    "tube_temperature",
+    "valve_open_fraction",
+    "valve_area",
+    "valve_mass_flow",
+    "valve_choked",
+    "gap_volume_flow",
+    "moving_mass",
+    "pressure_force",
+    "drag_force",
+    "friction_force",
+    "acceleration",
+)
 
 
 def _sample(
     pieces: list[tuple[Any, float, float, bool]], params: LaunchParameters, interval: float
 ) -> dict[str, np.ndarray]:
     """Histories on a uniform grid plus the ends of every segment, from the dense output."""
-    names = (
-        "time",
-        *STATE_NAMES,
-        "cylinder_pressure",
-        "tube_pressure",
-        "tube_temperature",
-        "valve_open_fraction",
-        "valve_area",
-        "valve_mass_flow",
-        "valve_choked",
-        "gap_volume_flow",
-        "moving_mass",
-        "pressure_force",
-        "drag_force",
-        "friction_force",
-        "acceleration",
-    )
     rows: list[np.ndarray] = []
     for dense, t0, t1, moving in pieces:
         grid = np.arange(math.ceil(t0 / interval), math.floor(t1 / interval) + 1) * interval
@@ -252,34 +327,27 @@ def _sample(
         for k, tk in enumerate(times):
             state = states[:, k]
             q = evaluate(float(tk), state, params, moving)
-            rows.append(
-                np.concatenate(
-                    (
-                        [tk],
-                        state,
-                        [
-                            q.cylinder_pressure,
-                            q.tube_pressure,
-                            q.tube_temperature,
-                            q.open_fraction,
-                            q.open_fraction * params.valve_area,
-                            q.valve_mass_flow,
-                            float(q.valve_choked),
-                            q.gap_volume_flow,
-                            q.moving_mass,
-                            q.pressure_force,
-                            q.drag_force,
-                            q.friction_force,
-                            q.acceleration,
-                        ],
-                    )
-                )
+            derived = (
+                q.cylinder_pressure,
+                q.tube_pressure,
+                q.tube_temperature,
+                q.open_fraction,
+                q.open_fraction * params.valve_area,
+                q.valve_mass_flow,
+                float(q.valve_choked),
+                q.gap_volume_flow,
+                q.moving_mass,
+                q.pressure_force,
+                q.drag_force,
+                q.friction_force,
+                q.acceleration,
             )
+            rows.append(np.concatenate(([tk], state, derived)))
     table = np.array(rows)
     # segment ends appear twice (end of one, start of the next): keep the later row
     keep = np.append(np.diff(table[:, 0]) > 0, True)
     table = table[keep]
-    return {name: table[:, i] for i, name in enumerate(names)}
+    return {name: table[:, i] for i, name in enumerate(HISTORY_NAMES)}
 
 
 __all__ = ["simulate"]

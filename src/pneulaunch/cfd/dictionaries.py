@@ -1,0 +1,479 @@
+"""OpenFOAM dictionary text for the launch case (Debian's OpenFOAM v1912, ``docs/openfoam-v1912.md``).
+
+The mesh (``blockMeshDict``: a moving column from the axis to the bore radius in three
+cellZones, ``rear``, ``beside`` and ``front``, the robot a hole in it, a static outer region of
+open water beyond the muzzle, the two joined by a ``cyclicACMI`` pair at the bore radius), the
+face zones of ``topoSet``, the baffles of ``createBaffles`` (the ACMI pair and the tail seal),
+the motion (``dynamicMeshDict``), the 6-DOF body, the thermophysics, the numerics and the
+``Allrun`` script; each as a function of the geometry and the config, or a template constant.
+Field files are in :mod:`pneulaunch.cfd.fields`.
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+from pneulaunch.cfd.geometry import HALF_WEDGE, RESOLUTIONS, WedgeGeometry, wedge_mass
+from pneulaunch.config import LaunchConfig
+from pneulaunch.parameters import friction, medium_density
+from pneulaunch.physics.gas import get_gas
+
+SOLVER = "compressibleInterDyMFoam"
+HEADER = """/*--------------------------------*- C++ -*----------------------------------*\\
+  Written by pneulaunch (https://www.gnu.org/licenses/gpl-3.0): {note}
+\\*---------------------------------------------------------------------------*/
+FoamFile
+{{
+    version     2.0;
+    format      ascii;
+    class       {cls};
+    location    "{location}";
+    object      {obj};
+}}
+"""
+
+
+def write_dictionary(case: Path, relative: str, cls: str, body: str) -> None:
+    path = case / relative
+    path.parent.mkdir(parents=True, exist_ok=True)
+    location = str(Path(relative).parent)
+    path.write_text(
+        HEADER.format(note="launch case", cls=cls, location=location, obj=path.name) + body, "utf-8"
+    )
+
+
+class _Vertices:
+    """blockMesh vertices of a wedge: two per (x, r) station and region, one on the axis."""
+
+    def __init__(self) -> None:
+        self.points: list[tuple[float, float, float]] = []
+        self.index: dict[tuple, int] = {}
+        self.cos, self.sin = math.cos(HALF_WEDGE), math.sin(HALF_WEDGE)
+
+    def get(self, x: float, r: float, side: int, region: str) -> int:
+        key = (round(x, 12), round(r, 12), 0 if r == 0.0 else side, region)
+        if key not in self.index:
+            z = side * r * self.sin
+            self.index[key] = len(self.points)
+            self.points.append((x, r * self.cos, z))
+        return self.index[key]
+
+    def hex(self, xa: float, xb: float, ra: float, rb: float, region: str) -> list[int]:
+        """The eight vertices of a block in blockMesh order (back face, then front face)."""
+        return [
+            self.get(xa, ra, -1, region),
+            self.get(xb, ra, -1, region),
+            self.get(xb, rb, -1, region),
+            self.get(xa, rb, -1, region),
+            self.get(xa, ra, 1, region),
+            self.get(xb, ra, 1, region),
+            self.get(xb, rb, 1, region),
+            self.get(xa, rb, 1, region),
+        ]
+
+
+def _cells(length: float, size: float) -> int:
+    return max(1, round(length / size))
+
+
+def block_mesh_dict(geometry: WedgeGeometry, resolution: str = "coarse") -> str:
+    """The text of ``system/blockMeshDict`` for the launch wedge (the 1 mm gap open from the
+    breech to the muzzle)."""
+    dx, n_radial = RESOLUTIONS[resolution]
+    g = geometry
+    v = _Vertices()
+    blocks: list[str] = []
+    faces: dict[str, list[list[int]]] = {
+        name: [] for name in ("breech", "body", "couple1", "couple2", "muzzleWall", "outlet")
+    }
+    faces["front"], faces["back"] = [], []
+    segments = [
+        (g.x_breech, g.x_tail),
+        (g.x_tail, g.x_head),
+        (g.x_head, g.x_muzzle),
+        (g.x_muzzle, g.x_far),
+    ]
+    n_far_radial = max(4, round(n_radial * 1.5))
+    far_grading = (g.r_far - g.r_bore) / (g.r_bore - g.r_robot) / n_far_radial  # first cell ~ gap
+
+    def add_block(
+        xa: float, xb: float, ra: float, rb: float, region: str, nr: int, grading: str, zone: str
+    ) -> list[int]:
+        h = v.hex(xa, xb, ra, rb, region)
+        nx = _cells(xb - xa, dx)
+        blocks.append(f"    hex ({' '.join(map(str, h))}) {zone} ({nx} {nr} 1) {grading}")
+        faces["back"].append([h[0], h[3], h[2], h[1]])
+        faces["front"].append([h[4], h[5], h[6], h[7]])
+        return h
+
+    zones = ("rear", "beside", "front", "front")  # the moving column's three motion regions
+    for k, (xa, xb) in enumerate(segments):
+        # column: core under the robot radius (absent beside the robot: the robot is there)
+        if k != 1:
+            core = add_block(xa, xb, 0.0, g.r_robot, "col", n_radial, "simpleGrading (1 1 1)", zones[k])
+            if k == 0:
+                faces["breech"].append([core[0], core[4], core[7], core[3]])
+                faces["body"].append([core[1], core[2], core[6], core[5]])  # the robot's tail
+            if k == 2:
+                faces["body"].append([core[0], core[4], core[7], core[3]])  # the robot's head
+            if k == 3:
+                faces["outlet"].append([core[1], core[2], core[6], core[5]])
+        strip = add_block(xa, xb, g.r_robot, g.r_bore, "col", 1, "simpleGrading (1 1 1)", zones[k])
+        faces["couple1"].append([strip[3], strip[7], strip[6], strip[2]])
+        if k == 0:
+            faces["breech"].append([strip[0], strip[4], strip[7], strip[3]])
+        if k == 1:
+            faces["body"].append([strip[0], strip[1], strip[5], strip[4]])  # the robot's side
+        if k == 3:
+            faces["outlet"].append([strip[1], strip[2], strip[6], strip[5]])
+            water = add_block(
+                xa,
+                xb,
+                g.r_bore,
+                g.r_far,
+                "out",
+                n_far_radial,
+                f"simpleGrading (1 {far_grading:.6g} 1)",
+                "outer",
+            )
+            faces["couple2"].append([water[0], water[1], water[5], water[4]])
+            faces["muzzleWall"].append([water[0], water[4], water[7], water[3]])
+            faces["outlet"].append([water[1], water[2], water[6], water[5]])
+            faces["outlet"].append([water[3], water[7], water[6], water[2]])
+
+    types = {
+        "breech": "wall",
+        "body": "wall",
+        "couple1": "patch",
+        "couple2": "patch",
+        "muzzleWall": "wall",
+        "outlet": "patch",
+        "front": "wedge",
+        "back": "wedge",
+    }
+    boundary = []
+    for name, face_list in faces.items():
+        body = "\n".join(f"            ({' '.join(map(str, f))})" for f in face_list)
+        kind = types[name]
+        boundary.append(
+            f"    {name}\n    {{\n        type {kind};\n        faces\n        (\n{body}\n        );\n    }}"
+        )
+    points = "\n".join(f"    ({x:.9g} {y:.9g} {z:.9g})" for x, y, z in v.points)
+    return (
+        HEADER.format(note="launch wedge", cls="dictionary", location="system", obj="blockMeshDict")
+        + "\nscale 1;\n\nvertices\n(\n"
+        + points
+        + "\n);\n\nblocks\n(\n"
+        + "\n".join(blocks)
+        + "\n);\n\nedges\n(\n);\n\nboundary\n(\n"
+        + "\n".join(boundary)
+        + "\n);\n\nmergePatchPairs\n(\n);\n"
+    )
+
+
+FRICTION_ANCHOR = 1.0e4  # [m] behind the robot: the friction spring's length (see body_motion)
+
+
+def body_motion(config: LaunchConfig, geometry: WedgeGeometry) -> str:
+    """The ``body`` patch's ``sixDoFRigidBodyDisplacement`` entry (without ``value``).
+
+    The body is the wedge's share of the robot (mass, inertia), free along the axis only. The
+    running friction of the lumped model (Coulomb on the net weight plus the seal,
+    :func:`pneulaunch.physics.robot.friction_force`) has no built-in restraint in v1912 and no
+    coded one can be compiled here, so it is a ``linearSpring`` of zero rest length anchored
+    ``FRICTION_ANCHOR`` behind the robot: its pull, stiffness x length, is the friction force
+    and changes by displacement / length (1e-4 over a 1 m launch). It acts while the robot moves
+    forward, which is all this stage sees (the robot is held until breakaway), and ends when the
+    tail leaves the tube (``pneulaunch cfd run`` then empties ``restraints``).
+    """
+    mass = wedge_mass(config.robot.mass)
+    centre = 0.5 * (geometry.x_tail + geometry.x_head)
+    inertia = mass * (geometry.r_robot**2) / 2.0
+    pull = wedge_mass(friction(config))  # the wedge's share [N]
+    stiffness = pull / FRICTION_ANCHOR
+    return (
+        f"type sixDoFRigidBodyDisplacement; centreOfMass ({centre:.9g} 0 0); "
+        f"momentOfInertia ({inertia:.6g} {inertia:.6g} {inertia:.6g}); mass {mass:.8g}; "
+        "velocity (0 0 0); report on; accelerationRelaxation 1; accelerationDamping 1; "
+        f"constraints {{ axis {{ sixDoFRigidBodyMotionConstraint line; centreOfRotation ({centre:.9g} 0 0); "
+        "direction (1 0 0); } fixedOrientation { sixDoFRigidBodyMotionConstraint orientation; } } "
+        f"restraints {{ friction {{ sixDoFRigidBodyMotionRestraint linearSpring; "
+        f"anchor ({centre - FRICTION_ANCHOR:.9g} 0 0); refAttachmentPt ({centre:.9g} 0 0); "
+        f"stiffness {stiffness:.9g}; damping 0; restLength 0; }} }} "
+        "solver { type Newmark; }"
+    )
+
+
+def write_constant(case: Path, config: LaunchConfig, turbulence: str) -> None:
+    species = get_gas(config.cylinder.gas)
+    write_dictionary(
+        case, "constant/g", "uniformDimensionedVectorField", "dimensions [0 1 -2 0 0 0 0];\nvalue (0 0 0);\n"
+    )
+    if turbulence == "laminar":
+        write_dictionary(case, "constant/turbulenceProperties", "dictionary", "simulationType laminar;\n")
+    else:
+        write_dictionary(case, "constant/turbulenceProperties", "dictionary",
+              "simulationType RAS;\nRAS { RASModel realizableKE; turbulence on; printCoeffs on; }\n")  # fmt: skip
+    write_dictionary(
+        case,
+        "constant/thermophysicalProperties",
+        "dictionary",
+        "phases (water air);\npMin 1000;\nsigma 0.07;\n",
+    )
+    write_dictionary(case, "constant/thermophysicalProperties.air", "dictionary",
+          "thermoType { type heRhoThermo; mixture pureMixture; transport const; thermo hConst; "
+          "equationOfState perfectGas; specie specie; energy sensibleInternalEnergy; }\n"
+          f"mixture {{ specie {{ molWeight {species.molar_mass * 1e3:.6g}; }} "
+          f"thermodynamics {{ Cp {species.cp:.6g}; Hf 0; }} transport {{ mu 1.81e-05; Pr 0.71; }} }}\n")  # fmt: skip
+    write_dictionary(case, "constant/thermophysicalProperties.water", "dictionary",
+          "thermoType { type heRhoThermo; mixture pureMixture; transport const; thermo hConst; "
+          "equationOfState rhoConst; specie specie; energy sensibleInternalEnergy; }\n"
+          f"mixture {{ specie {{ molWeight 18.0; }} equationOfState {{ rho {medium_density(config):.6g}; }} "
+          "thermodynamics { Cp 4184; Hf 0; } transport { mu 1.0e-3; Pr 7.0; } }\n")  # fmt: skip
+    write_dictionary(case, "constant/dynamicMeshDict", "dictionary", DYNAMIC_MESH)
+
+
+# The column moves without topology changes: the gas behind the robot stretches (the breech
+# end stays put), the strip beside the robot moves with it and the water ahead is squeezed
+# towards the fixed far end; the column slides past the open water on the cyclicACMI pair.
+# For the minirobot the chamber (1.53 m) grows by 0.9 m and the 2.8 m ahead shrinks by as much
+# (cells 1.6 x longer and 0.68 x shorter at the end). Layer addition and removal
+# (layerAdditionRemoval) is not used: a new layer adds a face to the ACMI patch but not to its
+# blockage twin, and the first layer change blew the run up (6-DOF velocity 13 km/s at 79.8 ms).
+DYNAMIC_MESH = """dynamicFvMesh dynamicMotionSolverFvMesh;
+motionSolverLibs (fvMotionSolvers);
+solver displacementLayeredMotion;
+displacementLayeredMotionCoeffs
+{
+    regions
+    {
+        rear
+        {
+            interpolationScheme linear;
+            boundaryField
+            {
+                breechFaces { type fixedValue; value uniform (0 0 0); }
+                tailFaces { type uniformFollow; patch body; }
+            }
+        }
+        beside
+        {
+            interpolationScheme oneSided;
+            boundaryField
+            {
+                tailFaces { type uniformFollow; patch body; }
+                headFaces { type uniformFollow; patch body; }
+            }
+        }
+        front
+        {
+            interpolationScheme linear;
+            boundaryField
+            {
+                headFaces { type uniformFollow; patch body; }
+                farFaces { type fixedValue; value uniform (0 0 0); }
+            }
+        }
+    }
+}
+"""
+
+
+WRITE_INTERVAL = 0.005  # [s] of simulated time between written times
+
+
+def write_interval(duration: float) -> float:
+    """A write interval near WRITE_INTERVAL that ``duration`` [s] is a multiple of, so that a
+    run (or stage) of that length writes its last time: adjustable writeControl hits the
+    multiples of the interval counted from the run's start time."""
+    return duration / max(1, math.ceil(duration / WRITE_INTERVAL))
+
+
+def write_system(case: Path, geometry: WedgeGeometry, end_time: float, motion_start: float) -> None:
+    stage_end = motion_start if motion_start > 0.0 else end_time  # the first stage: at rest
+    interval = write_interval(stage_end)
+    write_dictionary(case, "system/topoSetDict", "dictionary",
+          "actions\n(\n"
+          "    { name c1; type faceSet; action new; source patchToFace; patch couple1; }\n"
+          "    { name couple1Faces; type faceZoneSet; action new; source setToFaceZone; faceSet c1; }\n"
+          "    { name c2; type faceSet; action new; source patchToFace; patch couple2; }\n"
+          "    { name couple2Faces; type faceZoneSet; action new; source setToFaceZone; faceSet c2; }\n"
+          f"    {{ name sealFaces; type faceSet; action new; source boxToFace; box (-1e-4 {geometry.r_robot * math.cos(HALF_WEDGE) + 5e-5:.9g} -1) (1e-4 {geometry.r_bore * math.cos(HALF_WEDGE) - 5e-5:.9g} 1); }}\n"
+          "    { name sealFaces; type faceZoneSet; action new; source setToFaceZone; faceSet sealFaces; }\n"
+          ");\n")  # fmt: skip
+    write_dictionary(case, "system/topoSetDict.motion", "dictionary", motion_zones(geometry))
+    acmi = lambda n, o: (  # noqa: E731
+        f"    ACMI{n} {{ type faceZone; zoneName couple{n}Faces; patches {{ "
+        f"master {{ name ACMI{n}_couple; type cyclicACMI; matchTolerance 0.0001; neighbourPatch ACMI{o}_couple; "
+        f"nonOverlapPatch ACMI{n}_blockage; transform noOrdering; }} slave {{ name ACMI{n}_couple; type patch; }} "
+        f"master2 {{ name ACMI{n}_blockage; type wall; }} slave2 {{ name ACMI{n}_blockage; type wall; }} }} }}\n"
+    )
+    write_dictionary(case, "system/createBafflesDict", "dictionary",
+          "internalFacesOnly false;\nbaffles\n{\n" + acmi(1, 2) + acmi(2, 1)
+          + "    seal { type faceZone; zoneName sealFaces; patches { master { name seal; type wall; } slave { name seal; type wall; } } }\n}\n")  # fmt: skip
+    write_dictionary(case, "system/setFieldsDict", "dictionary",
+          "defaultFieldValues ( volScalarFieldValue alpha.water 1 );\n"
+          f"regions ( boxToCell {{ box ({geometry.x_breech - 1:.6g} -1 -1) (0 {geometry.r_bore:.6g} 1); "
+          "fieldValues ( volScalarFieldValue alpha.water 0 ); } );\n")  # fmt: skip
+    write_dictionary(case, "system/controlDict", "dictionary",
+          f"application compressibleInterDyMFoam;\nstartFrom latestTime;\nstartTime 0;\nstopAt endTime;\n"
+          f"endTime {stage_end:.10g};\ndeltaT 1e-5;\nwriteControl adjustable;\nwriteInterval {interval:.10g};\n"
+          "purgeWrite 0;\nwriteFormat ascii;\nwritePrecision 10;\nwriteCompression off;\ntimeFormat general;\n"
+          "timePrecision 8;\nrunTimeModifiable true;\nadjustTimeStep yes;\nmaxCo 0.5;\nmaxAlphaCo 0.5;\n"
+          "maxDeltaT 2e-4;\nlibs (sixDoFRigidBodyMotion);\n"
+          "// see edits to this file (stopAt writeNow) at once, not 10 s later\n"
+          "OptimisationSwitches { fileModificationSkew 0; }\n"
+          "functions\n{\n    bodyForces\n    {\n        type forces;\n        libs (forces);\n"
+          "        patches (body);\n        rho rhoInf;\n        rhoInf 1;\n        CofR (0 0 0);\n"
+          "        writeControl timeStep;\n        writeInterval 1;\n    }\n"
+          "    chamberPressure\n    {\n        type probes;\n        libs (sampling);\n"
+          "        writeControl timeStep;\n        writeInterval 1;\n        fields (p);\n"
+          f"        probeLocations (({0.5 * geometry.x_breech:.6g} {0.5 * geometry.r_robot:.6g} 0));\n    }}\n}}\n")  # fmt: skip
+    write_dictionary(case, "system/fvSchemes", "dictionary", FV_SCHEMES)
+    write_dictionary(case, "system/fvSolution", "dictionary", FV_SOLUTION % {"p_rgh": P_RGH_AT_REST})
+    write_dictionary(case, "system/decomposeParDict", "dictionary",
+          "numberOfSubdomains 2;\nmethod hierarchical;\nhierarchicalCoeffs { n (2 1 1); order xyz; }\n")  # fmt: skip
+
+
+MOTION_ZONES = ("breechFaces", "tailFaces", "headFaces", "farFaces")  # at x_breech, x_tail, x_head, x_far
+
+
+def motion_zones(geometry: WedgeGeometry) -> str:
+    """The ``actions`` of ``system/topoSetDict.motion``: the four face zones that bound the
+    motion regions (:data:`DYNAMIC_MESH`), each every face of the column in one cross-section.
+
+    A thin box around each station picks the faces whose centres lie in it, under the bore
+    radius (a wedge face's centre sits at its mean radius x cos(2.5 deg)), so the open water
+    beyond the muzzle is left out. It runs after ``createBaffles``, so ``tailFaces`` holds both
+    sides of the seal baffle.
+    """
+    g = geometry
+    tol = 1e-5  # [m]; the mesh points are written to 9 digits, the cells are >= 2.5 mm long
+    top = g.r_bore * math.cos(HALF_WEDGE)
+    actions = []
+    for name, x in zip(MOTION_ZONES, (g.x_breech, g.x_tail, g.x_head, g.x_far), strict=True):
+        actions.append(
+            f"    {{ name {name}; type faceSet; action new; source boxToFace; "
+            f"box ({x - tol:.9g} -1 -1) ({x + tol:.9g} {top:.9g} 1); }}\n"
+            f"    {{ name {name}; type faceZoneSet; action new; source setToFaceZone; faceSet {name}; }}\n"
+        )
+    return "actions\n(\n" + "".join(actions) + ");\n"
+
+
+def write_allrun(case: Path, end_time: float, motion_start: float, coupled: bool) -> None:
+    lines = [
+        "#!/bin/sh",
+        "# Run this case by hand with Debian's OpenFOAM v1912 (pneulaunch cfd run does the same,",
+        "# and also stops the run once the robot's tail is past the muzzle by the chosen distance).",
+        'cd "$(dirname "$0")" || exit 1',
+        "export WM_PROJECT_DIR=${WM_PROJECT_DIR:-/usr/share/openfoam}",
+        "blockMesh > log.blockMesh 2>&1 || exit 1",
+        "topoSet > log.topoSet 2>&1 || exit 1",
+        "# createBaffles fails on fields that lack the new patches: keep them aside meanwhile",
+        "rm -rf 0.orig && mv 0 0.orig && createBaffles -overwrite > log.createBaffles 2>&1 || exit 1",
+        "cp -r 0.orig 0",
+        "topoSet -dict system/topoSetDict.motion > log.topoSet.motion 2>&1 || exit 1",
+        "setFields > log.setFields 2>&1 || exit 1",
+        f"{SOLVER} > log.{SOLVER} 2>&1 || exit 1",
+    ]
+    if motion_start > 0.0:
+        dictionary = "foamDictionary"
+        lines += [f"# the robot starts to move at {motion_start:.10g} s (lumped model)", "latest=$(foamListTimes -latestTime 2>/dev/null | tail -1)"]  # fmt: skip
+        if coupled:
+            lines.append(
+                f'{dictionary} -entry boundaryField/body -set "{{ $(cat system/bodyMotion) }}" '
+                f'"$latest/pointDisplacement" > log.{dictionary} 2>&1 || exit 1'
+            )
+        lines += [
+            f'{dictionary} -entry solvers/p_rgh -set "{{ {P_RGH_MOVING} }}" system/fvSolution >> log.{dictionary} 2>&1',
+            f"{dictionary} -entry endTime -set {end_time:.10g} system/controlDict >> log.{dictionary} 2>&1",
+            f"{dictionary} -entry writeInterval -set {write_interval(end_time - motion_start):.10g} "
+            f"system/controlDict >> log.{dictionary} 2>&1",
+            f"{SOLVER} >> log.{SOLVER} 2>&1 || exit 1",
+        ]
+    script = case / "Allrun"
+    script.write_text("\n".join(lines) + "\n", encoding="utf-8")
+    script.chmod(0o755)
+
+
+# The pressure solver. At rest PCG takes 3.6 CPU s per simulated ms on the coarse mesh where
+# GAMG takes 40 (GAMG needed 350-1000 iterations a step); once the robot moves and gas enters
+# the gap, PCG stalls short of the tolerance (1000 iterations, then a crash at 79 ms) while
+# GAMG converges. So the run starts with PCG and switches to GAMG when the robot starts to move
+# (fvSolution is re-read at run time). Moving, GAMG still takes 800-1000 iterations to reach
+# 1e-7 (PIMPLE in v1912 uses the Final solver at the last corrector of every outer iteration);
+# at 1e-6 the run is 2.1 x faster (14 against 29 CPU s per simulated ms at 65 ms) and the
+# chamber pressure and the flow force change by 0.015 % and 0.5 %.
+P_RGH_AT_REST = "solver PCG; preconditioner DIC; tolerance 1e-7; relTol 0.05;"
+P_RGH_MOVING = (
+    "solver GAMG; tolerance 1e-6; relTol 0.05; smoother DICGaussSeidel; nPreSweeps 0; nPostSweeps 2; "
+    "cacheAgglomeration on; agglomerator faceAreaPair; nCellsInCoarsestLevel 10; mergeLevels 1;"
+)
+
+
+FV_SCHEMES = """ddtSchemes { default Euler; }
+gradSchemes { default Gauss linear; grad(U) cellLimited Gauss linear 1; }
+divSchemes
+{
+    default none;
+    div(rhoPhi,U) Gauss linearUpwind grad(U);
+    div(phi,alpha) Gauss vanLeer;
+    div(phirb,alpha) Gauss linear;
+    div(rhoPhi,K) Gauss upwind;
+    div(rhoPhi,T) Gauss upwind;
+    div(phi,thermo:rho.water) Gauss linear;
+    div(phi,thermo:rho.air) Gauss linear;
+    div(((rho*nuEff)*dev2(T(grad(U))))) Gauss linear;
+    div((phi+meshPhi),p) Gauss upwind;
+    div(phi,p) Gauss upwind;
+    div((muEff*dev2(T(grad(U))))) Gauss linear;
+    div(rhoPhi,k) Gauss upwind;
+    div(rhoPhi,epsilon) Gauss upwind;
+}
+laplacianSchemes { default Gauss linear corrected; }
+interpolationSchemes { default linear; }
+snGradSchemes { default corrected; }
+wallDist { method meshWave; }
+"""
+
+FV_SOLUTION = """solvers
+{
+    "alpha.water.*" { nAlphaCorr 1; nAlphaSubCycles 1; cAlpha 1; }
+    "rho.*" { solver PCG; preconditioner DIC; tolerance 1e-8; relTol 0; }
+    p_rgh { %(p_rgh)s }
+    p_rghFinal { $p_rgh; relTol 0; }
+    "pcorr.*" { solver PCG; preconditioner DIC; tolerance 1e-5; relTol 0; }
+    "(U|k|epsilon|T)" { solver smoothSolver; smoother symGaussSeidel; tolerance 1e-8; relTol 0.1; }
+    "(U|k|epsilon|T)Final" { $U; tolerance 1e-8; relTol 0; }
+}
+PIMPLE
+{
+    momentumPredictor no;
+    nOuterCorrectors 2;
+    nCorrectors 2;
+    nNonOrthogonalCorrectors 0;
+    correctPhi yes;
+    checkMeshCourantNo no;
+    moveMeshOuterCorrectors no;
+    transonic false;
+}
+"""
+
+
+def write_mesh_dictionaries(
+    config: LaunchConfig,
+    case: Path,
+    resolution: str = "coarse",
+    *,
+    far_lengths: float = 3.0,
+    far_radii: float = 10.0,
+) -> WedgeGeometry:
+    """Write ``system/blockMeshDict`` (and the folders of a case) for ``config``; the water
+    domain reaches ``far_lengths`` tube lengths past the muzzle and ``far_radii`` robot
+    diameters out (see :meth:`WedgeGeometry.from_config`)."""
+    geometry = WedgeGeometry.from_config(config, far_lengths=far_lengths, far_radii=far_radii)
+    (case / "system").mkdir(parents=True, exist_ok=True)
+    (case / "constant").mkdir(parents=True, exist_ok=True)
+    (case / "system" / "blockMeshDict").write_text(block_mesh_dict(geometry, resolution), encoding="utf-8")
+    return geometry

@@ -1,0 +1,164 @@
+"""The field files of the launch case (``0/``): initial values and boundary conditions.
+
+The inflow at the breech is the lumped model's valve mass flow (the wedge's share) and
+cylinder temperature as time tables; the robot's ``pointDisplacement`` is held, 6-DOF or
+prescribed (the lumped displacement) as :class:`FieldSpec` says.
+"""
+
+from __future__ import annotations
+
+import re
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from pneulaunch.cfd.dictionaries import body_motion, write_dictionary
+from pneulaunch.cfd.geometry import WedgeGeometry
+from pneulaunch.config import LaunchConfig
+from pneulaunch.result import Result
+
+PATCHES = (
+    "breech", "body", "ACMI1_couple", "ACMI1_blockage", "ACMI2_couple", "ACMI2_blockage",
+    "muzzleWall", "outlet", "front", "back", "seal",
+)  # fmt: skip
+WALLS = ("breech", "body", "ACMI1_blockage", "ACMI2_blockage", "muzzleWall", "seal")
+TABLE_POINTS = 400  # rows of the time tables taken from the lumped model
+
+
+def _field(case: Path, name: str, cls: str, dims: str, internal: str, bcs: dict[str, str]) -> None:
+    """Write ``0/name``: wedge and AMI patches automatically, the others from ``bcs``
+    (by patch name, or ``"wall"`` for the walls not named)."""
+    entries = []
+    for patch in PATCHES:
+        if patch in ("front", "back"):
+            bc = "type wedge;"
+        elif patch.endswith("_couple"):
+            bc = f"type cyclicACMI; value {internal};"
+        else:
+            bc = bcs.get(patch) or (patch == "seal" and bcs.get("body")) or bcs["wall"]
+        entries.append(f"    {patch}\n    {{\n        {bc}\n    }}")
+    body = (
+        f"dimensions {dims};\ninternalField {internal};\nboundaryField\n{{\n" + "\n".join(entries) + "\n}\n"
+    )
+    write_dictionary(case, f"0/{name}", cls, body)
+
+
+def _table(times: np.ndarray, values: np.ndarray, vector: bool = False) -> str:
+    """An OpenFOAM ``table`` of (time value) rows, held constant after the last one."""
+    step = max(1, len(times) // TABLE_POINTS)
+    index = list(range(0, len(times), step))
+    if index[-1] != len(times) - 1:
+        index.append(len(times) - 1)
+    pairs = [(times[i], values[i]) for i in index]
+    pairs.append((max(1e3, 10 * times[-1]), values[-1]))
+    rows = [f"({t:.8g} ({v:.10g} 0 0))" if vector else f"({t:.8g} {v:.10g})" for t, v in pairs]
+    return "table (" + " ".join(rows) + ")"
+
+
+TABLE_ROW = re.compile(r"\(([-+0-9.eE]+) \(?([-+0-9.eE]+)")
+
+
+def read_table(path: Path, entry: str) -> np.ndarray:
+    """The (time, value) rows [s, SI] of the ``table`` that follows ``entry`` in the file
+    ``path``, as :func:`_table` writes it (for a vector, its x component). Read here rather than
+    by foamlib, which takes about a minute for 400 rows of a vector table."""
+    text = path.read_text(encoding="utf-8")
+    start = text.index("table (", text.index(f"\n    {entry}\n"))
+    end = text.index(");", start)
+    return np.array([(float(t), float(v)) for t, v in TABLE_ROW.findall(text[start + 7 : end])])
+
+
+@dataclass(frozen=True)
+class FieldSpec:
+    """What the field files depend on besides the lumped run: SI units.
+
+    ``ambient_pressure`` [Pa] fills the domain; ``temperature`` [K] is the initial one;
+    ``wedge_share`` is the wedge's fraction of the full circle; ``end_time`` [s] the run's end
+    (a prescribed motion goes on at the exit velocity until then); ``hold_until`` [s] > 0 holds
+    a coupled robot at rest until released by ``pneulaunch cfd run``.
+    """
+
+    ambient_pressure: float
+    temperature: float
+    wedge_share: float
+    turbulence: str
+    motion: str
+    end_time: float
+    hold_until: float
+
+
+def write_fields(
+    case: Path, config: LaunchConfig, geometry: WedgeGeometry, lumped: Result, spec: FieldSpec
+) -> None:
+    """Write every field file of ``0/`` for the lumped run ``lumped`` (its valve flow, cylinder
+    temperature and, for a prescribed motion, displacement)."""
+    result = lumped
+    p_h, t0, share = spec.ambient_pressure, spec.temperature, spec.wedge_share
+    turbulence, motion, end_time, hold_until = spec.turbulence, spec.motion, spec.end_time, spec.hold_until
+    time = result["time"]
+    inflow = _table(time, result["valve_mass_flow"] * share)  # the wedge's share of the flow
+    inflow_temperature = _table(time, result["cylinder_temperature"])
+    _field(case, "alpha.water", "volScalarField", "[0 0 0 0 0 0 0]", "uniform 1", {
+        "wall": "type zeroGradient;",
+        "breech": "type fixedValue; value uniform 0;",
+        "outlet": "type inletOutlet; inletValue uniform 1; value uniform 1;",
+    })  # fmt: skip
+    _field(case, "p_rgh", "volScalarField", "[1 -1 -2 0 0 0 0]", f"uniform {p_h:.10g}", {
+        "wall": f"type fixedFluxPressure; value uniform {p_h:.10g};",
+        "outlet": f"type fixedValue; value uniform {p_h:.10g};",
+    })  # fmt: skip
+    _field(case, "p", "volScalarField", "[1 -1 -2 0 0 0 0]", f"uniform {p_h:.10g}", {
+        "wall": f"type calculated; value uniform {p_h:.10g};",
+    })  # fmt: skip
+    outlet_t = f"type inletOutlet; inletValue uniform {t0}; value uniform {t0};"
+    for name in ("T", "T.air", "T.water"):
+        bcs = {"wall": "type zeroGradient;", "outlet": outlet_t}
+        if name == "T":
+            bcs["breech"] = f"type uniformFixedValue; uniformValue {inflow_temperature}; value uniform {t0};"
+        _field(case, name, "volScalarField", "[0 0 0 1 0 0 0]", f"uniform {t0}", bcs)
+    _field(case, "U", "volVectorField", "[0 1 -1 0 0 0 0]", "uniform (0 0 0)", {
+        "wall": "type noSlip;",
+        "body": "type movingWallVelocity; value uniform (0 0 0);",
+        "breech": f"type flowRateInletVelocity; massFlowRate {inflow}; rhoInlet 1; value uniform (0 0 0);",
+        "outlet": "type pressureInletOutletVelocity; value uniform (0 0 0);",
+    })  # fmt: skip
+    if motion == "prescribed":
+        t, x = time, result["displacement"]
+        if result.exited and end_time > t[-1]:  # on at the exit velocity past the muzzle
+            t = np.append(t, end_time)
+            x = np.append(x, x[-1] + result["velocity"][-1] * (end_time - time[-1]))
+        body = f"type uniformFixedValue; uniformValue {_table(t, x, vector=True)};"
+    else:
+        body = body_motion(config, geometry)
+        if hold_until > 0.0:
+            # held until breakaway; `pneulaunch cfd run` (or Allrun) then sets system/bodyMotion
+            (case / "system" / "bodyMotion").write_text(body + " value uniform (0 0 0);\n", "utf-8")
+            body = "type uniformFixedValue; uniformValue constant (0 0 0);"
+    _field(case, "pointDisplacement", "pointVectorField", "[0 1 0 0 0 0 0]", "uniform (0 0 0)", {
+        "wall": "type fixedValue; value uniform (0 0 0);",
+        "outlet": "type fixedValue; value uniform (0 0 0);",
+        "body": body + " value uniform (0 0 0);",
+        "seal": "type calculated; value uniform (0 0 0);",
+        "ACMI1_blockage": "type calculated; value uniform (0 0 0);",
+    })  # fmt: skip
+    if turbulence == "realizableKE":
+        k0, eps0 = 1e-6, 1e-6  # quiescent start
+        wall_k = f"type kqRWallFunction; value uniform {k0};"
+        _field(case, "k", "volScalarField", "[0 2 -2 0 0 0 0]", f"uniform {k0}", {
+            "wall": wall_k, "breech": f"type fixedValue; value uniform {k0};",
+            "outlet": f"type inletOutlet; inletValue uniform {k0}; value uniform {k0};",
+        })  # fmt: skip
+        _field(case, "epsilon", "volScalarField", "[0 2 -3 0 0 0 0]", f"uniform {eps0}", {
+            "wall": f"type epsilonWallFunction; value uniform {eps0};",
+            "breech": f"type fixedValue; value uniform {eps0};",
+            "outlet": f"type inletOutlet; inletValue uniform {eps0}; value uniform {eps0};",
+        })  # fmt: skip
+        _field(case, "nut", "volScalarField", "[0 2 -1 0 0 0 0]", "uniform 0", {
+            "wall": "type nutkWallFunction; value uniform 0;", "breech": "type calculated; value uniform 0;",
+            "outlet": "type calculated; value uniform 0;",
+        })  # fmt: skip
+        _field(case, "alphat", "volScalarField", "[1 -1 -1 0 0 0 0]", "uniform 0", {
+            "wall": "type compressible::alphatWallFunction; Prt 0.85; value uniform 0;",
+            "breech": "type calculated; value uniform 0;", "outlet": "type calculated; value uniform 0;",
+        })  # fmt: skip

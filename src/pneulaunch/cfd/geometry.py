@@ -1,0 +1,70 @@
+"""The geometry of the launch wedge: stations along the axis and radii, from the config.
+
+A 5 degree wedge about the tube axis (x), y radial, z across the wedge; the robot's tail at
+x = 0 at t = 0, the breech chamber (which holds the dead volume) behind it, the muzzle at the
+tube length and the water domain beyond it. The mesh text made from it is in
+:mod:`pneulaunch.cfd.dictionaries`.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+from pneulaunch.config import LaunchConfig
+
+WEDGE_ANGLE_DEG = 5.0
+HALF_WEDGE = math.radians(0.5 * WEDGE_ANGLE_DEG)  # a wedge face's centre sits at radius x cos of it
+# Target axial cell size and radial cells under the robot radius, by resolution.
+RESOLUTIONS: dict[str, tuple[float, int]] = {
+    "coarse": (5e-3, 10),
+    "medium": (3.5e-3, 14),
+    "fine": (2.5e-3, 20),
+}
+
+
+@dataclass(frozen=True)
+class WedgeGeometry:
+    """The stations of the mesh [m], from the config (x along the axis, r radial).
+
+    x: breech (start of the chamber that holds the dead volume), robot tail at t = 0 (0), robot
+    head, muzzle, far end of the water domain. r: robot radius, middle of the gap (the AMI),
+    bore radius, far-field radius.
+    """
+
+    x_breech: float
+    x_tail: float
+    x_head: float
+    x_muzzle: float
+    x_far: float
+    r_robot: float
+    r_bore: float
+    r_far: float
+
+    @classmethod
+    def from_config(
+        cls, config: LaunchConfig, far_lengths: float = 3.0, far_radii: float = 10.0
+    ) -> WedgeGeometry:
+        """Chamber length = dead volume / bore area; water domain ``far_lengths`` tube
+        lengths beyond the muzzle and ``far_radii`` robot diameters in radius (so the robot can
+        leave the tube by a tube length and the far boundary stays away from the jet)."""
+        r_bore = 0.5 * config.tube.diameter
+        r_robot = 0.5 * config.robot.diameter
+        chamber = config.tube.dead_volume / (math.pi * r_bore**2)
+        length = config.tube.length
+        return cls(
+            x_breech=-chamber,
+            x_tail=0.0,
+            x_head=config.robot.length,
+            x_muzzle=length,
+            x_far=length + far_lengths * length,
+            r_robot=r_robot,
+            r_bore=r_bore,
+            r_far=far_radii * config.robot.diameter,
+        )
+
+
+def wedge_mass(mass: float, angle_deg: float = WEDGE_ANGLE_DEG) -> float:
+    """Mass of the robot's share of a wedge of ``angle_deg`` degrees [kg]: forces are
+    integrated over the wedge only, so the 6-DOF body carries mass x angle / 360."""
+    return mass * angle_deg / 360.0

@@ -1,0 +1,90 @@
+"""What ``cfd setup`` tells ``cfd run`` and ``cfd post`` about a case: one typed, versioned record.
+
+Written as ``pneulaunch.json`` in the case folder. A field added later gets a default and the
+version goes up; a file of a newer version than this code knows is refused with a clear error.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+METADATA_FILE = "pneulaunch.json"
+CONFIG_FILE = "pneulaunch-config.toml"
+VERSION = 2  # 1: the untyped dictionary of the first CFD releases (no version, no robot_mass)
+
+
+@dataclass(frozen=True)
+class CaseMetadata:
+    """A launch case as set up, SI units.
+
+    Geometry: ``tube_length`` and ``robot_length`` [m], the robot's ``centre_of_mass`` at t = 0
+    on the axis [m] (the 6-DOF reports its position), ``wedge_share`` of the full circle.
+    Physics: ``ambient_pressure`` [Pa] at the muzzle, ``friction_force`` [N] (whole robot),
+    ``robot_mass`` [kg]. Options: ``resolution``, ``turbulence``, ``motion`` (``coupled`` or
+    ``prescribed``). Stages: the run ends at ``end_time`` [s] or when the tail is
+    ``stop_displacement`` [m] from its start; a coupled robot is held until ``hold_until`` [s]
+    (the lumped breakaway; ``cfd run`` releases it at the CFD's own), ``motion_start`` [s] is the
+    first stage's end. The lumped run behind it: ``choked_until`` [s] (None: choked throughout),
+    ``lumped_exit_time_s`` and ``lumped_exit_velocity_m_s``.
+    """
+
+    tube_length: float
+    robot_length: float
+    centre_of_mass: float
+    ambient_pressure: float
+    resolution: str
+    turbulence: str
+    motion: str
+    end_time: float
+    hold_until: float
+    motion_start: float
+    stop_displacement: float
+    friction_force: float
+    wedge_share: float
+    choked_until: float | None = None
+    lumped_exit_time_s: float | None = None
+    lumped_exit_velocity_m_s: float | None = None
+    robot_mass: float | None = None
+    version: int = VERSION
+
+    def write(self, case: str | Path) -> Path:
+        """Write ``pneulaunch.json`` into the case folder; returns its path."""
+        path = Path(case) / METADATA_FILE
+        path.write_text(json.dumps(dataclasses.asdict(self), indent=2) + "\n", encoding="utf-8")
+        return path
+
+    @classmethod
+    def read(cls, case: str | Path) -> CaseMetadata:
+        """The metadata of a case folder. Raises ``FileNotFoundError`` where there is none and
+        ``ValueError`` for a file this version cannot read."""
+        path = Path(case) / METADATA_FILE
+        try:
+            data: dict[str, Any] = json.loads(path.read_text(encoding="utf-8"))
+        except json.JSONDecodeError as error:
+            raise ValueError(f"{path}: not valid JSON ({error.msg})") from None
+        version = int(data.get("version", 1))
+        if version > VERSION:
+            raise ValueError(
+                f"{path}: written by a newer pneulaunch (version {version}; this reads <= {VERSION})"
+            )
+        known = {f.name for f in dataclasses.fields(cls)}
+        missing = {f.name for f in dataclasses.fields(cls) if f.default is dataclasses.MISSING} - set(data)
+        if missing:
+            raise ValueError(f"{path}: missing {', '.join(sorted(missing))}")
+        return cls(**{k: v for k, v in data.items() if k in known} | {"version": VERSION})
+
+
+def is_time_folder(name: str) -> bool:
+    """Whether a case sub-folder name is a written time ("0", "0.05", ...)."""
+    try:
+        float(name)
+    except ValueError:
+        return False
+    return True
+
+
+__all__ = ["CONFIG_FILE", "METADATA_FILE", "VERSION", "CaseMetadata", "is_time_folder"]

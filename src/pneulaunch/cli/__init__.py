@@ -1,0 +1,49 @@
+"""The ``pneulaunch`` command line: a thin face of the Python API, one module per command group.
+
+- :mod:`.launch`: ``simulate``, ``compare``, ``presets``, ``init``;
+- :mod:`.optimize`: ``optimize``, ``pareto``;
+- :mod:`.cfd`: ``cfd setup``, ``cfd run``, ``cfd post``;
+- :mod:`.options` and :mod:`.common`: the shared option aliases, loading, errors and output.
+
+Exit codes: 0 for a completed simulation whatever its outcome (exited or stalled), 2 for invalid
+input, 1 if the integrator failed (outcome ``failed``: a numerical failure, reported with its
+reason in the summary). A new command group (experiment, studies) is a module here with its
+functions registered below; its work belongs in the library.
+"""
+
+from __future__ import annotations
+
+import sys
+
+import typer
+
+from pneulaunch.cli import cfd, launch, optimize
+from pneulaunch.cli.common import INVALID_INPUT, SOLVER_FAILED
+from pneulaunch.errors import ConfigError
+
+app = typer.Typer(
+    name="pneulaunch",
+    help="Interior ballistics of pneumatic launchers: simulate a launch from a config file.",
+    no_args_is_help=True,
+    add_completion=False,
+    pretty_exceptions_enable=False,
+)
+app.command()(launch.simulate)
+app.command("compare")(launch.compare)
+app.command()(optimize.optimize)
+app.command()(optimize.pareto)
+app.add_typer(cfd.app, name="cfd")
+app.command()(launch.presets)
+app.command()(launch.init)
+
+
+def main() -> None:
+    """Console entry point."""
+    try:
+        app()
+    except ConfigError as error:  # raised outside the loaders, e.g. by a preset file
+        typer.echo(f"error: {error}", err=True)
+        sys.exit(INVALID_INPUT)
+
+
+__all__ = ["INVALID_INPUT", "SOLVER_FAILED", "app", "main"]

@@ -1,0 +1,137 @@
+"""The ``cfd`` command group: ``setup``, ``run`` and ``post`` of an OpenFOAM launch case."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+from typing import Annotated
+
+import typer
+
+from pneulaunch.cli.common import fail, length, load, progress_bar, save
+from pneulaunch.cli.options import ConfigArg, JsonOpt, PresetOpt, SetOpt, out_option
+
+app = typer.Typer(
+    help="CFD of the launch with OpenFOAM (2D axisymmetric gas-water VOF).", no_args_is_help=True
+)
+
+
+@app.command("setup")
+def setup(
+    config: ConfigArg = None,
+    case: Annotated[Path, typer.Option("--case", help="folder to write the OpenFOAM case into")] = Path(
+        "case"
+    ),
+    preset: PresetOpt = None,
+    set_: SetOpt = None,
+    resolution: Annotated[str, typer.Option(help="coarse | medium | fine")] = "coarse",
+    turbulence: Annotated[str, typer.Option(help="laminar | realizableKE (the paper's)")] = "laminar",
+    motion: Annotated[
+        str, typer.Option(help="coupled (6-DOF, the CFD's own motion) | prescribed (lumped displacement)")
+    ] = "coupled",
+    past: Annotated[
+        str, typer.Option(help="the run stops when the robot's tail is this far past the muzzle")
+    ] = ("10 cm"),
+    far_lengths: Annotated[
+        float, typer.Option(help="length of the water domain beyond the muzzle, in tube lengths")
+    ] = 3.0,
+    far_radii: Annotated[float, typer.Option(help="radius of the water domain, in robot diameters")] = 10.0,
+) -> None:
+    """Write a complete OpenFOAM case for a design (run it with `pneulaunch cfd run` or ./Allrun)."""
+    from pneulaunch.cfd.case import write_case
+
+    launch = load(config, preset, set_)
+    try:
+        info = write_case(
+            launch,
+            case,
+            resolution=resolution,
+            turbulence=turbulence,
+            motion=motion,
+            past=length("--past", past),
+            far_lengths=far_lengths,
+            far_radii=far_radii,
+        )
+    except ValueError as error:
+        fail(str(error))
+    valve = "choked throughout" if info.choked_until is None else f"unchokes at {info.choked_until:.4f} s"
+    typer.echo(
+        f"wrote {case} ({resolution}, {turbulence}, {motion} motion, end {info.end_time:.4g} s; "
+        f"lumped valve {valve})"
+    )
+
+
+@app.command("run")
+def run(
+    case: Annotated[Path, typer.Argument(help="case folder written by `cfd setup`")],
+    np_: Annotated[int, typer.Option("--np", help="MPI processes (1: serial)", min=1)] = 1,
+    until: Annotated[float | None, typer.Option(help="stop at this simulated time [s]")] = None,
+    past: Annotated[
+        str | None,
+        typer.Option(
+            help="stop when the robot's tail is this far past the muzzle, e.g. '10 cm' (default: as set up)"
+        ),
+    ] = None,
+) -> None:
+    """Mesh (first time) and run the case, resuming from its last written time."""
+    from pneulaunch.cfd.run import CFDError, end_time
+    from pneulaunch.cfd.run import run as run_case
+
+    past_m = length("--past", past) if past is not None else None
+    try:
+        total = until if until is not None else end_time(case)
+    except (OSError, KeyError, ValueError):
+        fail(f"{case}: not a case folder (no system/controlDict); write one with `pneulaunch cfd setup`")
+    with progress_bar() as bar:
+        task = bar.add_task("simulated time [s]", total=total, status="")
+        try:
+            log = run_case(
+                case,
+                processes=np_,
+                until=until,
+                past=past_m,
+                progress=lambda t, end: bar.update(task, completed=t, total=end, status=f"t = {t:.5f} s"),
+            )
+        except CFDError as error:
+            typer.echo(f"error: {error}", err=True)
+            raise typer.Exit(1) from None
+    typer.echo(f"done; log in {log}")
+
+
+@app.command("post")
+def post(
+    case: Annotated[Path, typer.Argument(help="case folder")],
+    as_json: JsonOpt = False,
+    images: Annotated[
+        str | None, typer.Option(help="comma-separated written times to draw the phase field of, e.g. 0,0.1")
+    ] = None,
+    out: Annotated[
+        Path | None, out_option("the run as a result (CSV, JSON, TOML, plot) like simulate --out")
+    ] = None,
+) -> None:
+    """The robot's motion and the chamber pressure of a run, exit time and velocity."""
+    from pneulaunch.cfd.post import case_result, post_summary, read_launch
+
+    try:
+        launch = read_launch(case)
+    except (OSError, KeyError, ValueError) as error:
+        fail(f"{case}: cannot read the case ({error})")
+    if images:
+        from pneulaunch.cfd.images import write_phase_image
+
+        try:
+            path = write_phase_image(case, [t.strip() for t in images.split(",") if t.strip()])
+        except ValueError as error:
+            fail(f"--images: {error}")
+        if not as_json:
+            typer.echo(f"wrote {path}")
+    if out is not None:
+        paths = save(case_result(case, launch), out)
+        if not as_json:
+            typer.echo(f"wrote {', '.join(str(p) for p in paths.values())}")
+    summary = post_summary(case, launch)
+    if as_json:
+        typer.echo(json.dumps(summary, allow_nan=False))
+        return
+    for key, value in summary.items():
+        typer.echo(f"{key:28s} {value}")

@@ -1,0 +1,104 @@
+"""What the command modules share: loading configs, errors and exit codes, output, progress."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+from typing import Any, NoReturn
+
+import typer
+
+from pneulaunch.errors import ConfigError
+
+INVALID_INPUT = 2
+SOLVER_FAILED = 1  # the integrator gave up: the run did not complete
+
+
+def fail(message: str) -> NoReturn:
+    """Report invalid input in one line on stderr and exit with :data:`INVALID_INPUT`."""
+    typer.echo(f"error: {message}", err=True)
+    raise typer.Exit(INVALID_INPUT)
+
+
+def length(option: str, text: str) -> float:
+    """A length option ("10 cm", "0.1 m", or a bare number in m) in metres, >= 0."""
+    from pneulaunch.units import UnitError, to_si
+
+    try:
+        value = to_si(text, "m")
+    except UnitError as error:
+        fail(f"{option}: {error}")
+    if value < 0:
+        fail(f"{option}: must be a distance >= 0 m, got {text!r}")
+    return value
+
+
+def load(config: Path | None, preset: str | None, overrides: list[str] | None) -> Any:
+    """The validated config of a command's CONFIG, --preset and --set, or a one-line error."""
+    from pneulaunch.config import load_config
+
+    try:
+        return load_config(config, preset=preset, overrides=overrides or [])
+    except ConfigError as error:
+        fail(str(error))
+
+
+def format_value(value: Any, unit: str) -> tuple[str, str]:
+    """A summary value as (number, unit) for display; pressures in MPa."""
+    if value is None:
+        return "-", ""
+    if isinstance(value, bool):
+        return ("yes" if value else "no"), ""
+    if unit == "Pa":
+        return f"{value / 1e6:.4f}", "MPa"
+    if unit == "-":
+        return (f"{value:.2e}" if abs(value) < 1e-3 else f"{value:.4g}"), "-"
+    return f"{value:.4g}", unit
+
+
+# SI unit -> (display unit, factor) for design variables in tables
+DISPLAY_UNITS = {"Pa": ("MPa", 1e-6), "m^3": ("L", 1e3), "m^2": ("mm^2", 1e6)}
+
+
+def display(key: str) -> tuple[str, float]:
+    """(display unit, factor from SI) of a numeric config key."""
+    from pneulaunch.config import unit_of
+
+    unit = unit_of(key)
+    return DISPLAY_UNITS.get(unit, (unit, 1.0))
+
+
+def save(result: Any, out: Path) -> dict[str, Path]:
+    """``result.save(out)``, or a one-line error where the folder cannot be written."""
+    try:
+        return result.save(out)
+    except OSError as error:
+        fail(f"--out {out}: cannot write ({error.strerror or error})")
+
+
+def emit(result: Any, out: Path | None, as_json: bool, show: Any) -> None:
+    """Save a result to --out (if given), then print it as one JSON object or with ``show``."""
+    if out is not None:
+        paths = save(result, out)
+        if not as_json:
+            typer.echo(f"wrote {', '.join(str(p) for p in paths.values())}")
+    if as_json:
+        typer.echo(json.dumps(result.to_dict(), allow_nan=False))
+    else:
+        show(result)
+
+
+def progress_bar() -> Any:
+    """A rich progress bar on stderr (stdout stays clean for --json)."""
+    from rich.console import Console
+    from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
+
+    return Progress(
+        TextColumn("{task.description}"),
+        BarColumn(),
+        MofNCompleteColumn(),
+        TimeElapsedColumn(),
+        TextColumn("{task.fields[status]}"),
+        console=Console(stderr=True),
+        transient=True,
+    )

@@ -1,0 +1,143 @@
+"""Commands about single launches: ``simulate``, ``compare``, ``presets``, ``init``."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+from typing import Annotated, Any
+
+import typer
+
+from pneulaunch.cli.common import SOLVER_FAILED, emit, fail, format_value, load
+from pneulaunch.cli.options import ConfigArg, JsonOpt, OutOpt, PresetOpt, SetOpt, out_option
+
+
+def simulate(
+    config: ConfigArg = None,
+    preset: PresetOpt = None,
+    set_: SetOpt = None,
+    as_json: JsonOpt = False,
+    out: OutOpt = None,
+) -> None:
+    """Simulate one launch and print its summary."""
+    from pneulaunch import simulate as run
+
+    result = run(load(config, preset, set_))
+    emit(result, out, as_json, print_summary)
+    if result.outcome == "failed":
+        raise typer.Exit(SOLVER_FAILED)
+
+
+def print_summary(result: Any) -> None:
+    """A launch's summary as a table with units, and its events."""
+    from rich.console import Console
+    from rich.table import Table
+
+    from pneulaunch.summary import SUMMARY_FIELDS
+
+    console = Console()
+    s = result.summary
+    colour = "green" if result.exited else "yellow"
+    table = Table(title=f"pneulaunch: {result.config.name}", title_justify="left")
+    table.add_column("quantity")
+    table.add_column("value", justify="right")
+    table.add_column("unit")
+    table.add_row("outcome", f"[{colour}]{result.outcome}[/{colour}]", "")
+    table.add_row("reason", result.reason, "")
+    for key, (label, unit) in SUMMARY_FIELDS.items():
+        table.add_row(label, *format_value(s.get(key), unit))
+    console.print(table)
+    events = ", ".join(f"{e.description} at {e.time:.4f} s" for e in result.events)
+    console.print(f"events: {events}")
+
+
+def compare(
+    runs: Annotated[
+        list[Path],
+        typer.Argument(
+            help="result folders (simulate --out) or CFD case folders; the first is the reference"
+        ),
+    ],
+    label: Annotated[
+        list[str] | None, typer.Option("--label", "-l", help="a name per run (repeatable)")
+    ] = None,
+    as_json: JsonOpt = False,
+    out: Annotated[Path | None, out_option("compare.json and compare.png")] = None,
+) -> None:
+    """Compare launches: exit figures against the first run, histories overlaid."""
+    from pneulaunch.compare import compare as compare_runs
+    from pneulaunch.compare import load_run, save_comparison
+
+    labels = list(label or [])
+    if labels and len(labels) != len(runs):
+        fail(f"--label: give one per run ({len(runs)}), got {len(labels)}")
+    labels = labels or [p.name for p in runs]
+    results = []
+    for path in runs:
+        try:
+            results.append(load_run(path))
+        except (OSError, ValueError, KeyError) as error:
+            fail(f"{path}: cannot read ({error})")
+    report = compare_runs(results, labels)
+    if out is not None:
+        try:
+            written = save_comparison(report, results, labels, out)
+        except OSError as error:
+            fail(f"--out {out}: cannot write ({error.strerror or error})")
+    if as_json:
+        typer.echo(json.dumps(report, allow_nan=False))
+        return
+    print_comparison(report)
+    if out is not None:
+        typer.echo(f"wrote {', '.join(str(p) for p in written)}")
+
+
+def print_comparison(report: dict[str, Any]) -> None:
+    """The figures of several runs side by side, with their differences from the first."""
+    from rich.console import Console
+    from rich.table import Table
+
+    from pneulaunch.compare import COMPARED
+    from pneulaunch.summary import SUMMARY_FIELDS
+
+    table = Table(title=f"compared with {report['reference']}", title_justify="left")
+    table.add_column("quantity")
+    table.add_column("unit")
+    for run in report["runs"]:
+        table.add_column(run["label"], justify="right")
+    table.add_row("solver", "", *[run["solver"] for run in report["runs"]])
+    table.add_row("outcome", "", *[run["outcome"] for run in report["runs"]])
+    for key in COMPARED:
+        name, unit = SUMMARY_FIELDS[key]
+        cells = []
+        for run in report["runs"]:
+            number, _ = format_value(run[key], unit)
+            difference = run["relative_difference"][key]
+            first = run is report["runs"][0]
+            cells.append(number if difference is None or first else f"{number} ({difference:+.1%})")
+        table.add_row(name, "MPa" if unit == "Pa" else unit, *cells)
+    Console().print(table)
+
+
+def presets() -> None:
+    """List the shipped presets."""
+    from pneulaunch.presets import list_presets
+
+    for name, description in list_presets().items():
+        typer.echo(f"{name:20s} {description}")
+
+
+def init(
+    file: Annotated[Path, typer.Argument(help="where to write the template config")],
+    force: Annotated[bool, typer.Option("--force", help="overwrite an existing file")] = False,
+) -> None:
+    """Write a commented template config (the minirobot design) to FILE."""
+    from pneulaunch.presets import template_text
+
+    if file.exists() and not force:
+        fail(f"{file} exists (use --force to overwrite)")
+    try:
+        file.write_text(template_text(), encoding="utf-8")
+    except OSError as error:
+        fail(f"cannot write {file}: {error.strerror}")
+    typer.echo(f"wrote {file}; run it with: pneulaunch simulate {file}")

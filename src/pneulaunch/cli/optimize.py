@@ -1,0 +1,169 @@
+"""Design commands: ``optimize`` (the paper's PSO, or DE) and ``pareto`` (NSGA-II fronts)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Annotated, Any
+
+import typer
+
+from pneulaunch.cli.common import display, emit, fail, format_value, load, progress_bar
+from pneulaunch.cli.options import ConfigArg, JsonOpt, PresetOpt, SetOpt, out_option
+from pneulaunch.errors import ConfigError
+
+
+def optimize(
+    config: ConfigArg = None,
+    preset: PresetOpt = None,
+    set_: SetOpt = None,
+    particles: Annotated[int | None, typer.Option(help="swarm size N (paper: 50)", min=2)] = None,
+    generations: Annotated[int | None, typer.Option(help="generations G (paper: 500)", min=1)] = None,
+    seed: Annotated[int | None, typer.Option(help="random seed", min=0)] = None,
+    algorithm: Annotated[str | None, typer.Option(help="pso (the paper's) or de (scipy)")] = None,
+    objective: Annotated[
+        str | None, typer.Option(help="paper | max_exit_velocity | min_gas_used | min_peak_acceleration")
+    ] = None,
+    as_json: JsonOpt = False,
+    out: Annotated[Path | None, out_option("summary, convergence, plots")] = None,
+    resume: Annotated[bool, typer.Option(help="continue from the checkpoint in --out")] = False,
+) -> None:
+    """Optimize the design variables of [optimize] (default: the paper's Table 1 and PSO)."""
+    from pneulaunch.optimize import optimize as run
+
+    launch = load(config, preset, set_)
+    if resume and out is None:
+        fail("--resume needs --out DIR (the checkpoint is DIR/checkpoint.json)")
+    checkpoint = out / "checkpoint.json" if out is not None else None
+    total = generations or launch.optimize.generations
+    with progress_bar() as bar:
+        task = bar.add_task(f"{algorithm or launch.optimize.algorithm} generations", total=total, status="")
+
+        def report(generation: int, best: float | None, violation: float) -> None:
+            status = (
+                f"best {best:.5g}"
+                if best is not None
+                else f"no feasible design yet (violation {violation:.3g})"
+            )
+            bar.update(task, completed=generation, status=status)
+
+        try:
+            result = run(
+                launch,
+                algorithm=algorithm,
+                particles=particles,
+                generations=generations,
+                seed=seed,
+                objective=objective,
+                checkpoint=checkpoint,
+                resume=resume,
+                progress=report,
+            )
+        except (FileNotFoundError, ValueError) as error:  # ConfigError is a ValueError
+            fail(str(error))
+    emit(result, out, as_json, print_optimum)
+
+
+def print_optimum(result: Any) -> None:
+    """The optimum's variables against the start and the bounds, and both launches."""
+    from rich.console import Console
+    from rich.markup import escape
+    from rich.table import Table
+
+    from pneulaunch.summary import SUMMARY_FIELDS
+
+    console = Console()
+    table = Table(
+        title=f"{result.algorithm.upper()} optimum of {result.problem.config.name}", title_justify="left"
+    )
+    for column in ("design variable", "start", "optimum", "lower", "upper", "unit"):
+        table.add_column(column, justify="left" if column == "design variable" else "right")
+    start = result.problem.variables_of(result.problem.config)
+    for j, name in enumerate(result.problem.names):
+        shown, scale = display(name)
+        values = (start[j], result.best[name], result.problem.lower[j], result.problem.upper[j])
+        table.add_row(name, *(f"{v * scale:.5g}" for v in values), shown)
+    console.print(table)
+    objective = "-" if result.objective is None else f"{result.objective:.6g}"
+    console.print(
+        f"objective ({escape(result.problem.objective_label)}): {objective}; feasible: {result.feasible}; "
+        f"{result.evaluations} evaluations, {result.generations} generations, "
+        f"{result.wall_time_s:.2f} s, seed {result.seed}"
+    )
+    summary = Table(
+        title="launch of the optimum (reference integrator) against the start", title_justify="left"
+    )
+    for column in ("quantity", "start", "optimum", "unit"):
+        summary.add_column(column, justify="left" if column == "quantity" else "right")
+    for key in ("exit_time_s", "exit_velocity_m_s", "peak_acceleration_m_s2", "peak_tube_pressure_pa",
+                "cylinder_pressure_at_exit_pa", "gas_used_kg"):  # fmt: skip
+        label, unit = SUMMARY_FIELDS[key]
+        a, _ = format_value(result.start_result.summary[key], unit)
+        b, shown = format_value(result.summary[key], unit)
+        summary.add_row(label, a, b, shown)
+    console.print(summary)
+
+
+def pareto(
+    config: ConfigArg = None,
+    preset: PresetOpt = None,
+    set_: SetOpt = None,
+    population: Annotated[int, typer.Option(help="NSGA-II population size", min=4)] = 100,
+    generations: Annotated[int, typer.Option(help="generations", min=1)] = 100,
+    seed: Annotated[int, typer.Option(help="random seed", min=0)] = 0,
+    as_json: JsonOpt = False,
+    out: Annotated[Path | None, out_option("the front (CSV, JSON) and plot")] = None,
+) -> None:
+    """Front of exit velocity against peak acceleration and gas used (pymoo NSGA-II)."""
+    from pneulaunch.optimize.pareto import paper_reference, pareto_front
+    from pneulaunch.optimize.problem import DesignProblem
+
+    launch = load(config, preset, set_)
+    try:
+        problem = DesignProblem(launch)
+    except ConfigError as error:
+        fail(str(error))
+    with progress_bar() as bar:
+        task = bar.add_task("NSGA-II generations", total=generations, status="")
+        result = pareto_front(
+            problem,
+            population=population,
+            generations=generations,
+            seed=seed,
+            reference_design=paper_reference(problem),
+            progress=lambda g, size: bar.update(task, completed=g, status=f"front {size}"),
+        )
+    emit(result, out, as_json, print_front)
+
+
+def print_front(result: Any) -> None:
+    """Every n-th member of the front (at most about 15 rows), and the paper's optimum."""
+    from rich.console import Console
+    from rich.markup import escape
+    from rich.table import Table
+
+    problem = result.problem
+    frame = result.to_dataframe()
+    table = Table(
+        title=f"NSGA-II front: {len(frame)} designs ({result.evaluations} evaluations)", title_justify="left"
+    )
+    shown = {name: display(name) for name in problem.names}
+    headers = [f"{n} [{shown[n][0]}]" for n in problem.names]
+    headers += ["exit velocity [m/s]", "peak acceleration [m/s^2]", "gas used [g]"]
+    for header in headers:
+        table.add_column(escape(header), justify="right")
+    step = max(1, len(frame) // 15)
+    for _, row in frame.iloc[::step].iterrows():
+        table.add_row(
+            *(f"{row[name] * shown[name][1]:.4g}" for name in problem.names),
+            f"{row['exit_velocity_m_s']:.3f}",
+            f"{row['peak_acceleration_m_s2']:.1f}",
+            f"{row['gas_used_kg'] * 1e3:.2f}",
+        )
+    console = Console()
+    console.print(table)
+    if result.reference is not None:
+        r = result.reference
+        console.print(
+            f"paper's optimum (Table 2): {r['exit_velocity_m_s']:.3f} m/s, "
+            f"{r['peak_acceleration_m_s2']:.1f} m/s^2, {r['gas_used_kg'] * 1e3:.2f} g"
+        )

@@ -1,0 +1,195 @@
+"""The events of a launch, defined once for every integrator.
+
+An event is where the robot's mode or the model's smoothness changes. Each located event has
+an event function that rises through zero where it happens (:func:`value`), a rule for when it
+is watched (:func:`watched`) and the mode it leaves the robot in (:func:`next_mode`). The
+reference solver (scipy) and the compiled batch kernel both read this module: the kernel
+branches on the integer codes below as numba globals, the reference solver on the same codes,
+and both report the events they found as :class:`Event` records with the names of
+:data:`NAMES`, so that their sequences can be compared event by event.
+
+The valve's scheduled events (fully open, closing, closed) are not located: they follow from
+the opening law (:func:`valve_events`).
+
+The robot has two modes: at rest (``moving`` false) it waits until the pressure force beats
+the static friction; moving, it obeys eq. (18) until it exits (tail past the muzzle) or its
+velocity falls to zero with the pressure force no longer beating friction (it stops and waits
+for a new breakaway).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from enum import IntEnum
+from typing import Any
+
+import numpy as np
+
+from pneulaunch import model
+from pneulaunch.physics import valve
+
+# Located events (integer codes: the compiled kernel branches on them).
+EXIT = 0  # the tail passes the muzzle: the run ends
+STOP = 1  # the velocity falls to zero: the robot stops, unless the pressure still beats friction
+HEAD_OUT = 2  # the head reaches the muzzle: the water column ahead is gone (a kink in the mass)
+START = 3  # the pressure force beats the static friction: the robot starts moving
+GAP_BAND_ABOVE = 4  # the tube pressure falls into the band around ambient where the gap law is steep
+GAP_BAND_BELOW = 5  # ... or climbs into it: both only end a step, so the next one starts small
+N_LOCATED = 6
+# Scheduled events of the valve law.
+VALVE_FULLY_OPEN = 6
+VALVE_CLOSING = 7
+VALVE_CLOSED = 8
+
+NAMES = (
+    "exit",
+    "stop",
+    "head_out",
+    "start",
+    "gap_band_above",
+    "gap_band_below",
+    "valve_fully_open",
+    "valve_closing",
+    "valve_closed",
+)
+DESCRIPTIONS = (
+    "robot's tail passes the muzzle",
+    "robot stops in the tube",
+    "robot's head reaches the muzzle",
+    "robot starts moving",
+    "tube pressure falls to near ambient",
+    "tube pressure rises to near ambient",
+    "valve fully open",
+    "valve starts to close",
+    "valve closed",
+)
+# Events that only end an integration step: not part of a run's reported events.
+BOUNDARY_ONLY = (GAP_BAND_ABOVE, GAP_BAND_BELOW)
+
+
+class EventKind(IntEnum):
+    """The event codes by name (``EventKind.EXIT == EXIT``), for Python callers."""
+
+    EXIT = EXIT
+    STOP = STOP
+    HEAD_OUT = HEAD_OUT
+    START = START
+    GAP_BAND_ABOVE = GAP_BAND_ABOVE
+    GAP_BAND_BELOW = GAP_BAND_BELOW
+    VALVE_FULLY_OPEN = VALVE_FULLY_OPEN
+    VALVE_CLOSING = VALVE_CLOSING
+    VALVE_CLOSED = VALVE_CLOSED
+
+
+@dataclass(frozen=True)
+class Event:
+    """Something that happened during a launch at ``time`` [s]; ``name`` is one of :data:`NAMES`."""
+
+    name: str
+    time: float
+    description: str
+
+    def to_dict(self) -> dict[str, Any]:
+        """As a JSON-ready mapping."""
+        return {"name": self.name, "time_s": self.time, "description": self.description}
+
+
+def value(kind: int, t: float, y: np.ndarray, p: model.LaunchParameters) -> float:
+    """The event function of ``kind``: it rises through zero where the event happens.
+
+    exit: tail position minus tube length [m]; stop: minus the velocity [m/s]; head out: head
+    position minus tube length [m]; start: pressure force minus static friction [N]; gap bands:
+    the distance [Pa] of the tube pressure from the band of width ``tube.GAP_EVENT_BAND`` around
+    ambient, from above or below.
+    """
+    if kind == EXIT:
+        return model.exit_margin(t, y, p)
+    if kind == STOP:
+        return -model.stop_margin(t, y, p)
+    if kind == HEAD_OUT:
+        return model.head_margin(t, y, p)
+    if kind == GAP_BAND_ABOVE:
+        return model.gap_band_entry_from_above(t, y, p)
+    if kind == GAP_BAND_BELOW:
+        return model.gap_band_entry_from_below(t, y, p)
+    return model.breakaway_margin(t, y, p)
+
+
+def watched(kind: int, moving: bool, head_out: bool, gap_open: bool) -> bool:
+    """Whether event ``kind`` is located in the present mode.
+
+    Moving: exit, stop and (until it has happened) head out; at rest: start; with an open gap
+    (``gap_open``: a gap flow coefficient > 0) the two gap bands in either mode.
+    """
+    if kind == EXIT or kind == STOP:  # noqa: SIM109 - compiled by numba, kept scalar
+        return moving
+    if kind == HEAD_OUT:
+        return moving and not head_out
+    if kind == START:
+        return not moving
+    return gap_open
+
+
+def next_mode(kind: int, moving: bool, breakaway_margin: float) -> bool:
+    """The robot's mode (moving or not) after event ``kind``.
+
+    ``breakaway_margin``: pressure force minus static friction at the event [N]. A start sets
+    the robot moving; at a stop (velocity zero) it stays moving only while the pressure still
+    beats friction, else it is held until a new start; the others leave the mode as it is.
+    """
+    if kind == START:
+        return True
+    if kind == STOP:
+        return breakaway_margin > 0.0
+    return moving
+
+
+def moves_at_segment_start(moving: bool, breakaway_margin: float) -> bool:
+    """The mode at the start of an integration segment: a robot at rest that nothing holds
+    (margin >= 0, for example without any friction) moves from there on."""
+    return moving or breakaway_margin >= 0.0
+
+
+def valve_events(p: model.LaunchParameters, horizon: float) -> list[tuple[int, float]]:
+    """The valve's scheduled events up to ``horizon`` [s], as (code, time [s]) pairs."""
+    events: list[tuple[int, float]] = []
+    if p.opening_law == valve.TABLE:
+        top = float(np.max(p.table_fraction))
+        events.append((VALVE_FULLY_OPEN, float(p.table_time[np.argmax(p.table_fraction >= top)])))
+    elif p.opening_law == valve.INSTANT:
+        events.append((VALVE_FULLY_OPEN, 0.0))
+    else:
+        events.append((VALVE_FULLY_OPEN, p.opening_time))
+    if math.isfinite(p.closing_time):
+        events.append((VALVE_CLOSING, p.closing_time))
+        shut = p.closing_time + (0.0 if p.opening_law == valve.INSTANT else p.opening_time)
+        events.append((VALVE_CLOSED, shut))
+    return [(kind, time) for kind, time in events if time <= horizon]
+
+
+def record(kind: int, time: float, displacement: float = 0.0, repeat: bool = False) -> Event:
+    """The :class:`Event` of a run: ``kind`` at ``time`` [s]; a stop names where the robot
+    stopped (``displacement`` [m]); a ``repeat`` start is the robot moving again."""
+    description = DESCRIPTIONS[kind]
+    if kind == STOP:
+        description = f"robot stops in the tube at x = {displacement:.4g} m"
+    elif kind == START and repeat:
+        description = "robot moves again"
+    return Event(NAMES[kind], float(time), description)
+
+
+def sequence(
+    located: list[tuple[int, float, float]], p: model.LaunchParameters, horizon: float
+) -> list[Event]:
+    """A run's events in time order: the located ones, (code, time [s], displacement [m]) in
+    the order found, with the valve's scheduled events up to ``horizon`` [s]."""
+    events = []
+    starts = 0
+    for kind, time, x in located:
+        if kind in BOUNDARY_ONLY:
+            continue
+        events.append(record(kind, time, x, repeat=kind == START and starts > 0))
+        starts += kind == START
+    events.extend(record(kind, time) for kind, time in valve_events(p, horizon))
+    return sorted(events, key=lambda e: e.time)

@@ -1,0 +1,245 @@
+"""The summary figures of a launch, defined once for every solver.
+
+Each solver measures a :class:`RunRecord` (the raw figures of a run: how it ended, when, the
+peaks, the final state) and :func:`summarize` turns records into the summary keys of the JSON
+contract (``simulate --json``), elementwise, so that the same function serves one run (the
+reference solver, CFD post-processing) and a batch of ten thousand (the compiled solver).
+
+**Peaks** are read from the integrator's own steps, not from output samples: the largest value
+at an accepted step, refined by the vertex of the parabola through that step and its two
+neighbours where the middle one is the largest (:func:`track_peak`, :func:`peak_of_three`).
+The compiled kernel runs :func:`track_peak` as it steps (its numba twin), the reference solver
+over the steps of scipy's ``solve_ivp``, CFD post-processing over the solver's time steps; so a
+peak means the same thing everywhere, and does not depend on ``solver.output_interval``.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any, NamedTuple
+
+import numpy as np
+
+# How a run ended (the codes of a record; Result.outcome holds the names).
+EXITED = 0
+STALLED = 1
+FAILED = 2
+OUTCOME_NAMES = ("exited", "stalled", "failed")
+
+# The summary's keys with a label and their unit, in display order (after outcome and reason).
+SUMMARY_FIELDS: dict[str, tuple[str, str]] = {
+    "exit_time_s": ("exit time", "s"),
+    "exit_velocity_m_s": ("exit velocity", "m/s"),
+    "peak_acceleration_m_s2": ("peak acceleration", "m/s^2"),
+    "peak_tube_pressure_pa": ("peak tube pressure (abs.)", "Pa"),
+    "peak_tube_pressure_time_s": ("time of peak tube pressure", "s"),
+    "cylinder_pressure_at_exit_pa": ("cylinder pressure at exit (abs.)", "Pa"),
+    "final_cylinder_pressure_pa": ("cylinder pressure at end (abs.)", "Pa"),
+    "start_time_s": ("robot starts moving", "s"),
+    "final_time_s": ("simulated time", "s"),
+    "final_displacement_m": ("displacement at end", "m"),
+    "gas_used_kg": ("gas used", "kg"),
+    "peak_tube_temperature_k": ("peak tube gas temperature", "K"),
+    "robot_kinetic_energy_j": ("robot kinetic energy at end", "J"),
+    "efficiency": ("robot kinetic energy / enthalpy through valve", "-"),
+    "ambient_pressure_pa": ("ambient pressure at muzzle", "Pa"),
+    "mass_balance_error": ("mass balance error (relative)", "-"),
+    "energy_balance_error": ("energy balance error (relative)", "-"),
+}
+
+
+class RunRecord(NamedTuple):
+    """The raw figures a solver measures, SI; floats for one run or arrays for a batch.
+
+    NaN where a figure does not exist or a solver does not measure it (no start of motion; the
+    CFD has no cylinder).
+    """
+
+    outcome: Any  # EXITED, STALLED or FAILED
+    final_time: Any  # [s], the exit time if it exited
+    start_time: Any  # [s], the first breakaway
+    peak_acceleration: Any  # [m/s^2]
+    peak_acceleration_time: Any  # [s]
+    peak_tube_pressure: Any  # [Pa]
+    peak_tube_pressure_time: Any  # [s]
+    peak_tube_temperature: Any  # [K]
+    final_displacement: Any  # [m]
+    final_velocity: Any  # [m/s]
+    final_cylinder_pressure: Any  # [Pa]
+    gas_used: Any  # [kg]
+    enthalpy_through_valve: Any  # [J]
+
+
+N_RECORD = len(RunRecord._fields)
+PEAK_BUFFER = 8  # t0, t1, t2, v0, v1, v2, peak, time of peak
+
+
+def peak_of_three(t0: float, v0: float, t1: float, v1: float, t2: float, v2: float) -> float:
+    """Vertex value of the parabola through three points whose middle one is the largest.
+
+    Parameters
+    ----------
+    t0, t1, t2 : float
+        Times, increasing [s].
+    v0, v1, v2 : float
+        Values at those times [any unit].
+
+    Returns
+    -------
+    float
+        The parabola's maximum, or ``v1`` where the points are not concave.
+
+    Examples
+    --------
+    Three points of v = 4 - (t - 1.5)^2:
+
+    >>> peak_of_three(0.0, 1.75, 1.0, 3.75, 2.0, 3.75)
+    4.0
+    """
+    d1 = (v1 - v0) / (t1 - t0)
+    d2 = (v2 - v1) / (t2 - t1)
+    curvature = (d2 - d1) / (t2 - t0)
+    if curvature >= 0.0:
+        return v1
+    slope = d1 + curvature * (t1 - t0)  # at t1 for the parabola v0 + d1 (t - t0) + c (t - t0)(t - t1)
+    return v1 - slope * slope / (4.0 * curvature)
+
+
+def _vertex_time(t0: float, v0: float, t1: float, v1: float, t2: float, v2: float) -> float:
+    """Time [s] of the vertex of :func:`peak_of_three`'s parabola (``t1`` if not concave)."""
+    d1 = (v1 - v0) / (t1 - t0)
+    d2 = (v2 - v1) / (t2 - t1)
+    curvature = (d2 - d1) / (t2 - t0)
+    if curvature >= 0.0:
+        return t1
+    slope = d1 + curvature * (t1 - t0)
+    return t1 - slope / (2.0 * curvature)
+
+
+def start_peak(buffer: np.ndarray, t: float, value: float) -> None:
+    """Begin tracking a peak at the first point (t [s], value) in ``buffer`` (length
+    :data:`PEAK_BUFFER`), as if the value had been constant before it."""
+    buffer[0], buffer[1], buffer[2] = t - 2.0, t - 1.0, t
+    buffer[3] = buffer[4] = buffer[5] = value
+    buffer[6], buffer[7] = value, t
+
+
+def restart_peak(buffer: np.ndarray, t: float, value: float) -> None:
+    """Start a new stretch of steps at (t [s], value), keeping the peak found so far: where the
+    quantity jumps (the acceleration when the robot starts or stops), no parabola may span it."""
+    buffer[0], buffer[1], buffer[2] = t - 2.0, t - 1.0, t
+    buffer[3] = buffer[4] = buffer[5] = value
+    if value > buffer[6]:
+        buffer[6], buffer[7] = value, t
+
+
+def track_peak(buffer: np.ndarray, t: float, value: float) -> None:
+    """Take the next accepted step (t [s], value) into the running peak in ``buffer``.
+
+    The peak (``buffer[6]``, at time ``buffer[7]``) is the largest value seen, or the vertex of
+    the parabola through the last three steps where their middle one is the largest (and the
+    vertex lies between them).
+    """
+    buffer[0], buffer[1], buffer[2] = buffer[1], buffer[2], t
+    buffer[3], buffer[4], buffer[5] = buffer[4], buffer[5], value
+    if value > buffer[6]:
+        buffer[6], buffer[7] = value, t
+    if buffer[4] > buffer[3] and buffer[4] >= buffer[5] and buffer[0] < buffer[1] < buffer[2]:
+        vertex = _vertex_time(buffer[0], buffer[3], buffer[1], buffer[4], buffer[2], buffer[5])
+        # the vertex of a concave parabola whose middle point is the largest lies between the
+        # outer points; outside them the three points were too close for the difference
+        # quotients (a step that lands a hair before an event): keep the step's value then
+        if buffer[0] <= vertex <= buffer[2]:
+            top = peak_of_three(buffer[0], buffer[3], buffer[1], buffer[4], buffer[2], buffer[5])
+            if top > buffer[6]:
+                buffer[6], buffer[7] = top, vertex
+
+
+def peak_of_steps(times: np.ndarray, values: np.ndarray) -> tuple[float, float]:
+    """(peak, its time [s]) of a series of accepted steps by :func:`track_peak`; NaN if empty.
+
+    Examples
+    --------
+    >>> t = np.linspace(0.0, 3.0, 7)
+    >>> peak_of_steps(t, 4.0 - (t - 1.4) ** 2)  # doctest: +ELLIPSIS
+    (4.0..., 1.4...)
+    """
+    if len(times) == 0:
+        return math.nan, math.nan
+    buffer = np.empty(PEAK_BUFFER)
+    start_peak(buffer, float(times[0]), float(values[0]))
+    for t, v in zip(times[1:], values[1:], strict=True):
+        track_peak(buffer, float(t), float(v))
+    return float(buffer[6]), float(buffer[7])
+
+
+def summarize(record: RunRecord, robot_mass: Any, ambient_pressure: Any) -> dict[str, Any]:
+    """The summary figures of one run or of many (elementwise), SI; NaN where a figure does not
+    apply (no exit time for a robot still in the tube).
+
+    ``robot_mass`` [kg] and ``ambient_pressure`` [Pa] are the parameters the figures need
+    besides the record. The keys are those of :data:`SUMMARY_FIELDS` before the balances.
+    """
+    exited = np.asarray(record.outcome) == EXITED
+    nan = np.nan
+    kinetic = 0.5 * np.asarray(robot_mass, dtype=float) * np.asarray(record.final_velocity, dtype=float) ** 2
+    enthalpy = np.asarray(record.enthalpy_through_valve, dtype=float)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        efficiency = np.where(enthalpy > 0.0, kinetic / enthalpy, nan)
+    figures = {
+        "exit_time_s": np.where(exited, record.final_time, nan),
+        "exit_velocity_m_s": np.where(exited, record.final_velocity, nan),
+        "peak_acceleration_m_s2": record.peak_acceleration,
+        "peak_tube_pressure_pa": record.peak_tube_pressure,
+        "peak_tube_pressure_time_s": record.peak_tube_pressure_time,
+        "cylinder_pressure_at_exit_pa": np.where(exited, record.final_cylinder_pressure, nan),
+        "final_cylinder_pressure_pa": record.final_cylinder_pressure,
+        "start_time_s": record.start_time,
+        "final_time_s": record.final_time,
+        "final_displacement_m": record.final_displacement,
+        "gas_used_kg": record.gas_used,
+        "peak_tube_temperature_k": record.peak_tube_temperature,
+        "robot_kinetic_energy_j": kinetic,
+        "efficiency": efficiency,
+        "ambient_pressure_pa": ambient_pressure,
+    }
+    return {key: np.asarray(value, dtype=float) for key, value in figures.items()}
+
+
+def json_ready(figures: dict[str, Any]) -> dict[str, float | None]:
+    """One run's figures as JSON values: floats, and None for NaN."""
+    out: dict[str, float | None] = {}
+    for key, value in figures.items():
+        number = float(value)
+        out[key] = number if math.isfinite(number) else None
+    return out
+
+
+def run_summary(
+    outcome: str,
+    reason: str,
+    record: RunRecord,
+    robot_mass: float,
+    ambient_pressure: float,
+    balances: dict[str, float] | None = None,
+) -> dict[str, Any]:
+    """The JSON summary of one run: outcome, whether it exited, the reason, the figures of
+    :func:`summarize` (None where they do not apply) and, given the ``balances`` of
+    :func:`pneulaunch.model.budgets`, their relative errors."""
+    out: dict[str, Any] = {"outcome": outcome, "exited": outcome == OUTCOME_NAMES[EXITED], "reason": reason}
+    out |= json_ready(summarize(record, robot_mass, ambient_pressure))
+    if balances is not None:
+        out["mass_balance_error"] = balances["mass_balance_error"]
+        out["energy_balance_error"] = balances["energy_balance_error"]
+    return out
+
+
+__all__ = [
+    "SUMMARY_FIELDS",
+    "RunRecord",
+    "json_ready",
+    "peak_of_steps",
+    "run_summary",
+    "summarize",
+    "track_peak",
+]
