@@ -6,9 +6,9 @@ import numpy as np
 import pytest
 
 import pneulaunch
+from pneulaunch.config import OptimizeConfig
 from pneulaunch.optimize import optimize
 from pneulaunch.optimize.problem import DesignProblem, best_index
-from pneulaunch.config import OptimizeConfig
 from pneulaunch.optimize.pso import SwarmState, initial_state, run_pso, step
 
 COARSE = {"cylinder.pressure": ("1.5 MPa", "3 MPa"), "valve.area": ("1.96625e-5 m^2", "1.76625e-4 m^2")}
