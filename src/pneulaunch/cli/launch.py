@@ -20,7 +20,7 @@ def simulate(
     out: OutOpt = None,
 ) -> None:
     """Simulate one launch and print its summary."""
-    from pneulaunch import simulate as run
+    from pneulaunch.solvers.reference import simulate as run
 
     result = run(load(config, preset, set_))
     emit(result, out, as_json, print_summary)

@@ -14,14 +14,31 @@ def temperature_rate(
     inflow_temperature: float,
     kappa: float,
 ) -> float:
-    """Rate of change of the cylinder gas temperature dT_B/dt [K/s].
-
-    mass m_B [kg], temperature T_B [K], outflow = -dm_B/dt [kg/s] (negative when gas flows
-    back in from the tube), inflow_temperature [K] of gas entering on back-flow, kappa [-].
+    """Rate of change of the cylinder gas temperature dT_B/dt [K/s], eq. (3).
 
     Outflow (eq. 3 of the paper): dT_B/dt = (kappa - 1) (T_B / m_B) dm_B/dt.
     Back-flow at temperature T_in: dT_B/dt = (dm_B/dt / m_B) (kappa T_in - T_B), from the same
-    energy balance with the enthalpy c_p T_in of the entering gas.
+    energy balance (eqs. 1-2) with the enthalpy c_p T_in of the entering gas.
+
+    Parameters
+    ----------
+    mass : float
+        m_B [kg].
+    temperature : float
+        T_B [K].
+    outflow : float
+        -dm_B/dt [kg/s], negative when gas flows back in from the tube.
+    inflow_temperature : float
+        Temperature of gas entering on back-flow [K].
+    kappa : float
+        Ratio of specific heats [-].
+
+    Examples
+    --------
+    The minirobot's charge (0.713 kg, 20 degC) losing 1 kg/s cools at 0.4 T / m:
+
+    >>> round(temperature_rate(0.713, 293.15, 1.0, 300.0, 1.4), 2)
+    -164.46
     """
     if outflow >= 0.0:
         return -(kappa - 1.0) * temperature * outflow / mass
@@ -31,9 +48,25 @@ def temperature_rate(
 def pressure_rate(mass: float, pressure: float, outflow: float, kappa: float) -> float:
     """Rate of change of the cylinder pressure during discharge dP_B/dt [Pa/s]; eq. (5).
 
-    dP_B/dt = kappa (P_B / m_B) dm_B/dt with dm_B/dt = -outflow. mass [kg], pressure [Pa],
-    outflow [kg/s]. Implied by the state (m_B, T_B) and the equation of state; kept for
-    reference and tests, the solver integrates temperature (eq. 3) instead.
+    dP_B/dt = kappa (P_B / m_B) dm_B/dt with dm_B/dt = -outflow. Implied by the state
+    (m_B, T_B) and the equation of state; kept for reference and tests, the solver integrates
+    temperature (eq. 3) instead.
+
+    Parameters
+    ----------
+    mass : float
+        m_B [kg].
+    pressure : float
+        P_B [Pa].
+    outflow : float
+        -dm_B/dt [kg/s].
+    kappa : float
+        Ratio of specific heats [-].
+
+    Examples
+    --------
+    >>> round(pressure_rate(0.713, 2e6, 1.0, 1.4) / 1e6, 4)  # MPa/s
+    -3.9271
     """
     return -kappa * pressure * outflow / mass
 
@@ -41,6 +74,14 @@ def pressure_rate(mass: float, pressure: float, outflow: float, kappa: float) ->
 def isentropic_pressure(initial_pressure: float, mass_fraction: float, kappa: float) -> float:
     """Pressure [Pa] after adiabatic discharge to mass_fraction = m / m0 [-]: P0 (m/m0)^kappa.
 
-    The closed-form integral of eqs. (3) and (5) for outflow only.
+    The closed-form integral of eqs. (3) and (5) for outflow only (an isentrope); initial
+    pressure P0 [Pa], kappa [-].
+
+    Examples
+    --------
+    Half the air gone from 2 MPa leaves 2 MPa x 0.5^1.4:
+
+    >>> round(isentropic_pressure(2e6, 0.5, 1.4))
+    757858
     """
     return initial_pressure * mass_fraction**kappa

@@ -81,7 +81,7 @@ def muzzle_pressure(
     >>> muzzle_pressure("air", 101325.0, 1.204, 9.80665)
     101325.0
     >>> round(muzzle_pressure("water", 101325.0, None, 9.80665, depth=14.2))
-    244058
+    244061
     """
     if ambient_pressure is not None:
         return ambient_pressure

@@ -56,7 +56,7 @@ class Gas:
 
 # Molar masses from IUPAC standard atomic weights; kappa at 300 K and 1 bar from
 # NIST Chemistry WebBook / Lemmon et al. (air 1.400, N2 1.400, He 5/3, CO2 1.289).
-# Air's molar mass 28.9647 g/mol gives R = 287.05 J/(kg K), the value of the errata.
+# Air's molar mass 28.9647 g/mol gives R = 287.055 J/(kg K) (the errata's 287.05).
 GASES: dict[str, Gas] = {
     "air": Gas("air", 28.9647e-3, 1.400),
     "nitrogen": Gas("nitrogen", 28.0134e-3, 1.400),
@@ -66,37 +66,148 @@ GASES: dict[str, Gas] = {
 
 
 def get_gas(name: str) -> Gas:
-    """Return the gas called ``name`` (see :data:`GASES`); raise ``KeyError`` if unknown."""
+    """Return the gas called ``name`` (see :data:`GASES`); raise ``KeyError`` if unknown.
+
+    Examples
+    --------
+    >>> round(get_gas("air").R, 3), round(get_gas("air").cp, 1)
+    (287.055, 1004.7)
+    """
     return GASES[name]
 
 
 def critical_pressure_ratio(kappa: float) -> float:
-    """Critical pressure ratio beta = (2 / (kappa + 1))^(kappa / (kappa - 1)) [-].
+    """Critical (choking) pressure ratio of an ideal gas, eq. (9).
 
-    Eq. (9) of the paper. The printed value 0.5283 holds for kappa = 1.4 only (0.52828);
-    helium gives 0.48710, carbon dioxide 0.54649.
+    Parameters
+    ----------
+    kappa : float
+        Ratio of specific heats c_p / c_v [-].
+
+    Returns
+    -------
+    float
+        beta = (2 / (kappa + 1)) ** (kappa / (kappa - 1)) [-]: the ratio of downstream to
+        upstream pressure below which an orifice is choked.
+
+    Notes
+    -----
+    The paper prints 0.5283, which holds for kappa = 1.4 only (air, nitrogen); helium
+    (kappa 5/3) gives 0.48714 and carbon dioxide (kappa 1.289) 0.54772.
+
+    References
+    ----------
+    Saad, *Compressible Fluid Flow*, 2nd ed., Sect. 3.5; Anderson, *Modern Compressible Flow*,
+    3rd ed., eq. (5.20) with M = 1.
+
+    Examples
+    --------
+    >>> round(critical_pressure_ratio(1.4), 5)
+    0.52828
+    >>> round(critical_pressure_ratio(5.0 / 3.0), 5), round(critical_pressure_ratio(1.289), 5)
+    (0.48714, 0.54772)
     """
     return (2.0 / (kappa + 1.0)) ** (kappa / (kappa - 1.0))
 
 
 def pressure(mass: float, temperature: float, volume: float, R: float) -> float:  # noqa: N803
-    """Ideal-gas pressure P = m R T / V [Pa]; eq. (13) of the paper.
+    """Ideal-gas pressure, eq. (13).
 
-    mass [kg], temperature [K], volume [m^3], R [J/(kg K)].
+    Parameters
+    ----------
+    mass : float
+        Gas mass m [kg].
+    temperature : float
+        Temperature T [K].
+    volume : float
+        Volume V [m^3].
+    R : float
+        Specific gas constant [J/(kg K)].
+
+    Returns
+    -------
+    float
+        P = m R T / V [Pa].
+
+    Examples
+    --------
+    0.71301 kg of air at 20 degC in 30 L (the minirobot's charge):
+
+    >>> round(pressure(0.71301, 293.15, 0.03, get_gas("air").R) / 1e6, 4)
+    2.0
     """
     return mass * R * temperature / volume
 
 
 def mass_from_state(p: float, temperature: float, volume: float, R: float) -> float:  # noqa: N803
-    """Ideal-gas mass m = P V / (R T) [kg] of a volume [m^3] at p [Pa] and temperature [K]."""
+    """Ideal-gas mass of a volume, m = P V / (R T) [kg].
+
+    Parameters
+    ----------
+    p : float
+        Pressure [Pa].
+    temperature : float
+        Temperature [K].
+    volume : float
+        Volume [m^3].
+    R : float
+        Specific gas constant [J/(kg K)].
+
+    Examples
+    --------
+    2 MPa of air at 20 degC in 30 L:
+
+    >>> round(mass_from_state(2e6, 293.15, 0.03, get_gas("air").R), 5)
+    0.71301
+    """
     return p * volume / (R * temperature)
 
 
 def temperature_from_internal_energy(internal_energy: float, mass: float, cv: float) -> float:
-    """Temperature T = U / (m c_v) [K] of a gas of internal energy U [J]; eq. (12)."""
+    """Temperature of a calorically perfect gas from its internal energy, eq. (12).
+
+    Parameters
+    ----------
+    internal_energy : float
+        U [J], measured from 0 K.
+    mass : float
+        m [kg].
+    cv : float
+        Specific heat at constant volume [J/(kg K)].
+
+    Returns
+    -------
+    float
+        T = U / (m c_v) [K].
+
+    Examples
+    --------
+    >>> temperature_from_internal_energy(2.0 * 717.6 * 300.0, 2.0, 717.6)
+    300.0
+    """
     return internal_energy / (mass * cv)
 
 
 def speed_of_sound(kappa: float, R: float, temperature: float) -> float:  # noqa: N803
-    """Speed of sound a = sqrt(kappa R T) [m/s] of an ideal gas."""
+    """Speed of sound of an ideal gas, a = sqrt(kappa R T) [m/s].
+
+    Parameters
+    ----------
+    kappa : float
+        Ratio of specific heats [-].
+    R : float
+        Specific gas constant [J/(kg K)].
+    temperature : float
+        T [K].
+
+    References
+    ----------
+    Anderson, *Modern Compressible Flow*, 3rd ed., eq. (3.18); the standard atmosphere's
+    340.29 m/s at sea level (15 degC).
+
+    Examples
+    --------
+    >>> round(speed_of_sound(1.4, get_gas("air").R, 288.15), 1)
+    340.3
+    """
     return math.sqrt(kappa * R * temperature)

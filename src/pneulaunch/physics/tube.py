@@ -20,7 +20,15 @@ GAP_EVENT_BAND = 100.0
 
 
 def annulus_area(bore_diameter: float, robot_diameter: float) -> float:
-    """Annular gap area S_h = pi/4 (D_bore^2 - d_robot^2) [m^2]; diameters [m]."""
+    """Annular gap area S_h = pi/4 (D_bore^2 - d_robot^2) [m^2] of eq. (16); diameters [m].
+
+    Examples
+    --------
+    The minirobot's 1 mm radial clearance in a 102 mm bore:
+
+    >>> round(annulus_area(0.102, 0.100) * 1e6, 2)  # mm^2
+    317.3
+    """
     return 0.25 * math.pi * (bore_diameter**2 - robot_diameter**2)
 
 
@@ -33,10 +41,32 @@ def gap_volume_flow(
 ) -> float:
     """Volume flow of water out of the tube through the annular gap [m^3/s]; eq. (16).
 
-    Q = phi_j S_h sqrt(2 (P_E - P_h) / rho_w), signed: negative (water flowing back in)
-    when the tube pressure is below ambient. flow_coefficient phi_j [-] (0 seals the gap),
-    gap_area S_h [m^2], pressures [Pa], water_density [kg/m^3]. Within
-    :data:`GAP_PRESSURE_SMOOTHING` of zero the root is smoothed as dp / (dp^2 + eps^2)^(1/4).
+    Q = phi_j S_h sqrt(2 (P_E - P_h) / rho_w), signed: negative (water flowing back in) when
+    the tube pressure is below ambient. Within :data:`GAP_PRESSURE_SMOOTHING` of zero the root
+    is smoothed as dp / (dp^2 + eps^2)^(1/4).
+
+    Parameters
+    ----------
+    flow_coefficient : float
+        phi_j [-]; 0 seals the gap.
+    gap_area : float
+        S_h [m^2].
+    tube_pressure, ambient_pressure : float
+        P_E behind the robot and P_h at the muzzle [Pa].
+    water_density : float
+        rho_w [kg/m^3].
+
+    References
+    ----------
+    Bernoulli through an orifice: White, *Fluid Mechanics*, 7th ed., eq. (6.104).
+
+    Examples
+    --------
+    The minirobot's gap at its peak tube pressure, 0.48 MPa against 0.244 MPa: the water leaves
+    at sqrt(2 x 236 kPa / 1025 kg/m^3) = 21.5 m/s through 0.6 x 317.3 mm^2:
+
+    >>> round(gap_volume_flow(0.6, 317.3e-6, 0.48e6, 0.244e6, 1025.0) * 1e3, 3)  # L/s
+    4.085
     """
     if flow_coefficient == 0.0:
         return 0.0
@@ -48,7 +78,19 @@ def gap_volume_flow(
 def gas_volume_rate(robot_area: float, robot_velocity: float, gap_flow: float) -> float:
     """Growth rate of the tube gas volume dV_E/dt = Q_gap + S v [m^3/s]; eq. (17).
 
-    robot_area S [m^2] (the area the gas pushes), robot_velocity v [m/s], gap_flow [m^3/s].
+    Parameters
+    ----------
+    robot_area : float
+        S [m^2], the area the gas pushes (see the errata of eqs. 17-20 in ``docs/physics.md``).
+    robot_velocity : float
+        v [m/s].
+    gap_flow : float
+        Q_gap of :func:`gap_volume_flow` [m^3/s].
+
+    Examples
+    --------
+    >>> round(gas_volume_rate(7.853982e-3, 10.0, 0.004), 5)  # a 100 mm robot at 10 m/s
+    0.08254
     """
     return gap_flow + robot_area * robot_velocity
 
@@ -58,8 +100,27 @@ def internal_energy_rate(
 ) -> float:
     """Rate of change of the tube gas internal energy dU_E/dt [W]; eqs. (11), (14).
 
-    inflow mdot [kg/s] (negative on back-flow), inflow_specific_enthalpy h = c_p T [J/kg] of the
-    gas crossing the valve (the cylinder's on forward flow, the tube's on back-flow),
-    pressure P_E [Pa], volume_rate dV_E/dt [m^3/s].
+    dU_E/dt = h_in mdot - P_E dV_E/dt: the first law of an open, adiabatic control volume
+    whose boundary moves.
+
+    Parameters
+    ----------
+    inflow : float
+        mdot through the valve [kg/s], negative on back-flow.
+    inflow_specific_enthalpy : float
+        h = c_p T [J/kg] of the gas crossing the valve (the cylinder's on forward flow, the
+        tube's on back-flow).
+    pressure : float
+        P_E [Pa].
+    volume_rate : float
+        dV_E/dt [m^3/s].
+
+    Examples
+    --------
+    0.28 kg/s of air at 20 degC (h = 1004.7 x 293.15 J/kg) into a tube at 0.48 MPa growing at
+    0.08 m^3/s:
+
+    >>> round(internal_energy_rate(0.28, 1004.7 * 293.15, 0.48e6, 0.08))  # W
+    44068
     """
     return inflow * inflow_specific_enthalpy - pressure * volume_rate

@@ -25,10 +25,31 @@ OPENING_LAWS: dict[str, int] = {"instant": INSTANT, "linear": LINEAR, "cosine": 
 
 
 def choked_flow_function(kappa: float, R: float) -> float:  # noqa: N803
-    """Choked flow factor C* = sqrt(kappa / R (2/(kappa+1))^((kappa+1)/(kappa-1))) [s sqrt(K)/m].
+    """Choked flow factor of the corrected eq. (10).
 
-    The choked mass flux per unit area and unit discharge coefficient is C* P / sqrt(T); for
-    air (kappa 1.4, R 287.05 J/(kg K)) C* = 0.040415, the figure of the corrected eq. (10).
+    Parameters
+    ----------
+    kappa : float
+        Ratio of specific heats [-].
+    R : float
+        Specific gas constant [J/(kg K)].
+
+    Returns
+    -------
+    float
+        C* = sqrt(kappa / R (2/(kappa+1))^((kappa+1)/(kappa-1))) [s sqrt(K)/m]: the choked mass
+        flux per unit area and unit discharge coefficient is C* P / sqrt(T).
+
+    References
+    ----------
+    Saad, *Compressible Fluid Flow*, 2nd ed., eq. (3.59); ISO 6358-1:2013 (choked flow of air).
+
+    Examples
+    --------
+    Air (kappa 1.4, R 287.055 J/(kg K)): the 0.040415 of the errata.
+
+    >>> round(choked_flow_function(1.4, 287.055), 6)
+    0.040415
     """
     return math.sqrt(kappa / R * (2.0 / (kappa + 1.0)) ** ((kappa + 1.0) / (kappa - 1.0)))
 
@@ -44,7 +65,7 @@ def orifice_mass_flow(
     critical_ratio: float,
     choked_factor: float,
 ) -> float:
-    """Mass flow through an orifice from the upstream to the downstream side [kg/s].
+    """Mass flow through an orifice from the upstream to the downstream side, eqs. (8)-(10).
 
     Corrected eqs. (8) and (10), r = P_down / P_up, beta from eq. (9):
 
@@ -53,11 +74,49 @@ def orifice_mass_flow(
     - choked, r <= beta:
       mdot = phi A P_up sqrt(kappa / (R T_up) (2/(kappa+1))^((kappa+1)/(kappa-1)))
 
-    area A [m^2], discharge_coefficient phi [-], pressures [Pa], temperature [K],
-    R [J/(kg K)]. ``critical_ratio`` = :func:`~pneulaunch.physics.gas.critical_pressure_ratio`
-    (kappa) and ``choked_factor`` = :func:`choked_flow_function` (kappa, R) are constants of the
-    gas, passed in precomputed because this function runs millions of times in an
-    optimization. Requires P_down <= P_up (use :func:`valve_mass_flow` for either direction).
+    Above r = :data:`LINEAR_RATIO` the flow falls linearly to zero at r = 1 (the root's slope
+    is infinite there, which would make the equalisation of two volumes infinitely stiff).
+
+    Parameters
+    ----------
+    area : float
+        Open area A [m^2].
+    discharge_coefficient : float
+        phi [-] (the paper's 0.6-0.65).
+    upstream_pressure, downstream_pressure : float
+        Absolute pressures [Pa]; requires downstream <= upstream (:func:`valve_mass_flow`
+        handles either direction).
+    upstream_temperature : float
+        T_up [K].
+    kappa : float
+        Ratio of specific heats [-].
+    R : float
+        Specific gas constant [J/(kg K)].
+    critical_ratio, choked_factor : float
+        :func:`~pneulaunch.physics.gas.critical_pressure_ratio` (kappa) [-] and
+        :func:`choked_flow_function` (kappa, R) [s sqrt(K)/m], constants of the gas passed in
+        precomputed because this function runs millions of times in an optimization.
+
+    Returns
+    -------
+    float
+        Mass flow [kg/s], >= 0.
+
+    References
+    ----------
+    Saad, *Compressible Fluid Flow*, 2nd ed., Sect. 3.5 (Saint-Venant-Wantzel).
+
+    Examples
+    --------
+    The minirobot's valve choked at 2 MPa, 20 degC, and air at r = 0.8 (the flux of the
+    isentropic tables at M = 0.5737, rho u = 1910.5 kg/(m^2 s) from 1 MPa and 300 K, times
+    phi A):
+
+    >>> beta, c_star = 0.528282, choked_flow_function(1.4, 287.055)
+    >>> round(orifice_mass_flow(9.683e-5, 0.62, 2e6, 293.15, 0.3e6, 1.4, 287.055, beta, c_star), 5)
+    0.28342
+    >>> round(orifice_mass_flow(1e-4, 0.6, 1e6, 300.0, 0.8e6, 1.4, 287.055, beta, c_star), 5)
+    0.11463
     """
     if area <= 0.0 or upstream_pressure <= 0.0:
         return 0.0
@@ -90,7 +149,7 @@ def _subsonic_flow(
     kappa: float,
     R: float,  # noqa: N803
 ) -> float:
-    """Corrected eq. (8) at the pressure ratio ``ratio`` [kg/s]."""
+    """Corrected eq. (8) at the pressure ratio ``ratio`` = P_down / P_up [-]: mass flow [kg/s]."""
     flux = (
         2.0
         * kappa
@@ -116,7 +175,16 @@ def valve_mass_flow(
 
     Forward flow takes the cylinder as the upstream side; if the tube pressure ever exceeds
     the cylinder's, gas flows back with the tube as the upstream side (the same law,
-    :func:`orifice_mass_flow`, whose arguments these are).
+    :func:`orifice_mass_flow`, whose arguments these are: pressures [Pa], temperatures [K],
+    area [m^2]).
+
+    Examples
+    --------
+    >>> beta, c_star = 0.528282, choked_flow_function(1.4, 287.055)
+    >>> forward = valve_mass_flow(1e-4, 0.6, 5e5, 300.0, 2e5, 350.0, 1.4, 287.055, beta, c_star)
+    >>> back = valve_mass_flow(1e-4, 0.6, 2e5, 350.0, 5e5, 300.0, 1.4, 287.055, beta, c_star)
+    >>> round(forward, 5), back == -forward
+    (0.07, True)
     """
     if cylinder_pressure >= tube_pressure:
         return orifice_mass_flow(
@@ -165,13 +233,31 @@ def opening_fraction(
 ) -> float:
     """Fraction of the full valve area open at time t [-], in [0, 1].
 
-    t [s]; law one of :data:`OPENING_LAWS`; opening_time t_i [s], the time from the launch
-    command to full opening (the paper's "opens progressively" read as ``linear``);
-    closing_time [s], the time at which the valve starts to close again, ``inf`` for never:
-    it then closes with the mirror image of its opening law, taking opening_time again
-    (``instant`` closes at once). ``table`` interpolates linearly in (table_time [s],
-    table_fraction [-]) and holds the end values outside the table; it carries its own
-    closing, so closing_time is ignored.
+    Parameters
+    ----------
+    t : float
+        Time since the launch command [s].
+    law : int
+        One of :data:`OPENING_LAWS`: ``instant``, ``linear`` (the paper's "opens
+        progressively"), ``cosine`` (an S-curve) or ``table``.
+    opening_time : float
+        t_i, from the launch command to full opening [s].
+    closing_time : float
+        When the valve starts to close again [s], ``inf`` for never: it then closes with the
+        mirror image of its opening law, taking opening_time again (``instant`` closes at once).
+    table_time, table_fraction : numpy.ndarray
+        For ``table``: (time [s], open fraction [-]) pairs, interpolated linearly, end values
+        held; the table carries its own closing, so closing_time is ignored.
+
+    Examples
+    --------
+    >>> none = np.zeros(2)
+    >>> opening_fraction(0.01, LINEAR, 0.02, math.inf, none, none)
+    0.5
+    >>> round(opening_fraction(0.005, COSINE, 0.02, math.inf, none, none), 6)  # (1 - cos(pi/4)) / 2
+    0.146447
+    >>> round(opening_fraction(0.11, LINEAR, 0.02, 0.1, none, none), 12)  # half closed again
+    0.5
     """
     if law == TABLE:
         return float(np.interp(t, table_time, table_fraction))
@@ -188,7 +274,12 @@ def opening_fraction(
 def law_breakpoints(law: int, opening_time: float, closing_time: float, table_time: np.ndarray) -> np.ndarray:
     """Times [s] at which the opening law has a kink or a jump (for the integrator to stop at).
 
-    Sorted; the table's own times for ``table``.
+    Sorted; the table's own times for ``table``. Arguments as :func:`opening_fraction`.
+
+    Examples
+    --------
+    >>> [round(float(t), 12) for t in law_breakpoints(LINEAR, 0.02, 0.1, np.zeros(2))]
+    [0.02, 0.1, 0.12]
     """
     if law == TABLE:
         return np.sort(table_time)

@@ -1,0 +1,49 @@
+"""The layers of the package, read from its imports (pneulaunch._architecture)."""
+
+from pathlib import Path
+
+import pytest
+
+from pneulaunch import _architecture as arch
+
+DOCS = Path(__file__).resolve().parents[1] / "docs"
+
+
+@pytest.fixture(scope="module")
+def edges():
+    return arch.graph()
+
+
+def test_every_import_points_down_and_there_are_no_cycles(edges):
+    assert arch.violations(edges) == []
+
+
+def test_the_graph_sees_lazy_and_type_checking_imports(edges):
+    assert "pneulaunch.plotting" in edges["pneulaunch.result"]  # imported inside Result.save
+    assert "pneulaunch.events" in edges["pneulaunch.plotting"]  # under TYPE_CHECKING
+    assert "pneulaunch.physics.gas" in edges["pneulaunch.model"]  # from pneulaunch.physics import gas
+
+
+def test_the_model_imports_only_physics(edges):
+    assert {arch.group_of(m) for m in edges["pneulaunch.model"]} == {"physics"}
+
+
+def test_an_upward_import_and_a_cycle_are_reported():
+    bad = {"pneulaunch.model": {"pneulaunch.config"}, "pneulaunch.config": {"pneulaunch.units"}}
+    assert any(
+        "pneulaunch.model (model, layer 1) imports pneulaunch.config" in v for v in arch.violations(bad)
+    )
+    looped = {"pneulaunch.cfd.a": {"pneulaunch.cfd.b"}, "pneulaunch.cfd.b": {"pneulaunch.cfd.a"}}
+    assert arch.cycles(looped) == [["pneulaunch.cfd.a", "pneulaunch.cfd.b", "pneulaunch.cfd.a"]]
+
+
+def test_docs_show_the_graph_of_the_code(edges):
+    text = (DOCS / "architecture.md").read_text(encoding="utf-8")
+    assert arch.mermaid(edges) in text, "run: python -m pneulaunch._architecture --write"
+
+
+def test_no_source_file_is_over_500_lines():
+    long = {
+        name: n for name, path in arch.modules().items() if (n := len(path.read_text().splitlines())) > 500
+    }
+    assert long == {}
