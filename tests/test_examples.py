@@ -1,5 +1,7 @@
-"""The examples run as a user runs them."""
+"""The examples run as a user runs them, and print the figures the library computes."""
 
+import itertools
+import re
 import subprocess
 import sys
 from pathlib import Path
@@ -11,16 +13,51 @@ import pneulaunch
 EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
 
 
+def run(script: str, cwd: Path, *args: str) -> str:
+    done = subprocess.run(
+        [sys.executable, str(EXAMPLES / script), *args], cwd=cwd, capture_output=True, text=True, timeout=300
+    )
+    assert done.returncode == 0, done.stderr
+    return done.stdout
+
+
+def rows(text: str) -> dict[str, list[str]]:
+    """Table rows of an example's output by their first cell."""
+    return {cells[0]: cells[1:] for line in text.splitlines() if (cells := line.split()) and len(cells) > 3}
+
+
 def test_air_bench_config_exits():
     result = pneulaunch.simulate(pneulaunch.load_config(EXAMPLES / "air_bench_launcher.toml"))
     assert result.exited
     assert result.summary["ambient_pressure_pa"] == 101325.0
 
 
-@pytest.mark.parametrize("script", ["compare_valve_laws.py", "depth_sweep.py", "optimize_g_limit.py"])
-def test_example_scripts_run(script, tmp_path):
-    done = subprocess.run(
-        [sys.executable, str(EXAMPLES / script)], cwd=tmp_path, capture_output=True, text=True, timeout=300
-    )
-    assert done.returncode == 0, done.stderr
-    assert "m/s" in done.stdout
+def test_compare_valve_laws(tmp_path):
+    table = rows(run("compare_valve_laws.py", tmp_path))
+    start, exit_time, velocity, peak = map(float, table["linear"])
+    # the minirobot preset, the paper's optimum: exit 0.200 s at 12 m/s, 0.48 MPa
+    assert (start, exit_time, velocity, peak) == pytest.approx((0.0632, 0.1999, 11.991, 0.4804), abs=2e-4)
+    assert float(table["instant"][0]) < start  # an instant valve starts the robot earlier
+    assert (tmp_path / "valve_laws.png").read_bytes()[:4] == b"\x89PNG"
+
+
+def test_depth_sweep(tmp_path):
+    table = rows(run("depth_sweep.py", tmp_path))
+    depths = sorted(float(d) for d in table if re.fullmatch(r"[0-9.]+", d))
+    assert depths == [0.0, 5.0, 10.0, 15.0, 20.0, 25.0, 30.0, 35.0, 40.0]
+    ambient = {d: float(table[f"{d:.1f}"][0]) for d in depths}
+    assert ambient[10.0] == pytest.approx(0.2018, abs=1e-4)  # 1 atm + 10 m of seawater
+    velocity = [float(table[f"{d:.1f}"][3]) for d in depths]
+    assert all(a > b for a, b in itertools.pairwise(velocity))  # deeper is slower
+    assert velocity[2] > 11.991 > velocity[3]  # the preset's 14.2 m lies between 10 and 15 m
+
+
+def test_optimize_g_limit(tmp_path):
+    out = run("optimize_g_limit.py", tmp_path, str(tmp_path / "g-limit"))
+    velocity = float(re.search(r"fastest exit within 15 g: ([0-9.]+) m/s", out).group(1))
+    peak = float(re.search(r"peak acceleration ([0-9.]+) m/s\^2", out).group(1))
+    depth = float(re.search(r"environment.depth\s+([0-9.e+-]+) m", out).group(1))
+    assert peak <= 147.1 + 0.1  # the g-limit holds at the printed precision
+    assert velocity >= 10.0  # and the preset's design velocity
+    assert 5.0 <= depth <= 30.0
+    assert (tmp_path / "g-limit" / "comparison.png").exists()

@@ -71,9 +71,7 @@ def test_events_of_the_minirobot_launch(minirobot_data):
     # at breakaway the pressure force equals the static friction
     p_start = np.interp(times["start"], t, result["tube_pressure"])
     force = (p_start - result.summary["ambient_pressure_pa"]) * math.pi / 4 * 0.1**2
-    assert force == pytest.approx(
-        1060.0 + 0.1 * abs(3.3 - 1025 * math.pi / 4 * 0.1**2 * 0.4) * 9.80665, rel=1e-3
-    )
+    assert force == pytest.approx(1060.078, rel=1e-3)  # the 1060 N seal + 0.1 x the 0.78 N net weight
 
 
 def test_valve_is_choked_while_tube_pressure_is_low(minirobot_data):

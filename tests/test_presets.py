@@ -11,6 +11,12 @@ PAPER = {
     "minirobot-preopt": (0.202, 12.33, 0.50e6, 2.36e6),
 }
 KEYS = ("exit_time_s", "exit_velocity_m_s", "peak_tube_pressure_pa", "cylinder_pressure_at_exit_pa")
+# What README.md and docs/physics.md claim: minirobot reproduces each figure within 0.1 %; the
+# starting design, with three unknowns for four figures, within 0.1 %, 1 %, 3.5 % and 0.2 %.
+TOLERANCE = {
+    "minirobot": (1e-3, 1e-3, 1e-3, 1e-3),
+    "minirobot-preopt": (1e-3, 1e-2, 3.5e-2, 2e-3),
+}
 
 
 def test_presets_are_listed_with_descriptions():
@@ -20,11 +26,11 @@ def test_presets_are_listed_with_descriptions():
 
 
 @pytest.mark.parametrize("name", sorted(PAPER))
-def test_preset_reproduces_the_paper_within_5_percent(name):
+def test_preset_reproduces_the_paper_as_documented(name):
     result = pneulaunch.simulate(pneulaunch.load_config(preset=name))
     assert result.exited
-    for key, expected in zip(KEYS, PAPER[name], strict=True):
-        assert result.summary[key] == pytest.approx(expected, rel=0.05), key
+    for key, expected, tolerance in zip(KEYS, PAPER[name], TOLERANCE[name], strict=True):
+        assert result.summary[key] == pytest.approx(expected, rel=tolerance), key
 
 
 def test_minirobot_is_table_2():

@@ -106,6 +106,9 @@ def test_mesh_moves_without_topology_changes(coupled_case, launch):
 
 
 def test_post_json_result_and_phase_image(coupled_case, tmp_path):
+    import shutil
+
+    coupled_case = shutil.copytree(coupled_case, tmp_path / "posted", symlinks=True)  # post writes into it
     result = runner.invoke(app, ["cfd", "post", str(coupled_case), "--json", "--images", "0"])
     assert result.exit_code == 0
     data = json.loads(result.stdout)
@@ -129,9 +132,13 @@ def test_post_json_result_and_phase_image(coupled_case, tmp_path):
     assert [r["solver"] for r in report["runs"]][1].startswith("OpenFOAM")
 
 
-def test_a_run_resumes_from_its_last_written_time(coupled_case):
+def test_a_run_resumes_from_its_last_written_time(coupled_case, tmp_path):
+    """On a copy of the shared case: the other tests see it as the fixture made it."""
+    import shutil
+
     from pneulaunch.cfd.run import latest_time
 
+    coupled_case = shutil.copytree(coupled_case, tmp_path / "resumed", symlinks=True)
     log = coupled_case / "log.compressibleInterDyMFoam"
     before = log.read_text()
     assert latest_time(coupled_case) == pytest.approx(UNTIL)

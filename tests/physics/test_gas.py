@@ -1,7 +1,5 @@
 """Gas properties against textbook values (NIST, Anderson "Modern Compressible Flow" App. A)."""
 
-import math
-
 import pytest
 
 from pneulaunch.physics import gas
@@ -45,4 +43,4 @@ def test_speed_of_sound_air():
 def test_internal_energy_temperature():
     cv = gas.GASES["air"].cv
     assert gas.temperature_from_internal_energy(2.0 * cv * 300.0, 2.0, cv) == pytest.approx(300.0)
-    assert math.isclose(gas.critical_pressure_ratio(1.4), (2 / 2.4) ** 3.5)
+    assert gas.critical_pressure_ratio(1.4) == pytest.approx(0.528282, abs=1e-6)  # Anderson, Table A.1, M = 1

@@ -1,19 +1,19 @@
 """Gap flow (eq. 16), volume growth (eq. 17), robot forces (eqs. 18-19), hydrostatics."""
 
-import math
-
 import pytest
 
 from pneulaunch.physics import environment, robot, tube
 
 
 def test_annulus_of_the_paper():
-    assert tube.annulus_area(0.102, 0.100) == pytest.approx(math.pi / 4 * (0.102**2 - 0.1**2))
+    # 1 mm radial clearance in a 102 mm bore: pi/4 (102^2 - 100^2) mm^2 = 317.30 mm^2
+    assert tube.annulus_area(0.102, 0.100) == pytest.approx(317.30e-6, rel=1e-5)
 
 
 def test_gap_flow_is_bernoulli_far_from_zero():
     q = tube.gap_volume_flow(0.6, 3.17e-4, 3e5, 2e5, 1025.0)
-    assert q == pytest.approx(0.6 * 3.17e-4 * math.sqrt(2 * 1e5 / 1025.0), rel=1e-8)
+    # 1 bar over the gap drives seawater at sqrt(2 x 1e5 / 1025) = 13.968 m/s (Torricelli)
+    assert q / (0.6 * 3.17e-4) == pytest.approx(13.968, rel=1e-4)
 
 
 def test_gap_flow_sign_zero_and_seal():
@@ -24,18 +24,20 @@ def test_gap_flow_sign_zero_and_seal():
 
 def test_volume_rate_and_energy_rate():
     assert tube.gas_volume_rate(0.01, 2.0, 0.001) == pytest.approx(0.021)
-    assert tube.internal_energy_rate(0.1, 3e5, 4e5, 0.02) == pytest.approx(0.1 * 3e5 - 4e5 * 0.02)
+    # 30 kW of enthalpy in, 8 kW of P dV work out
+    assert tube.internal_energy_rate(0.1, 3e5, 4e5, 0.02) == pytest.approx(22_000.0)
 
 
 def test_hydrostatic_pressure_10_m_seawater():
     p = environment.hydrostatic_pressure(101325.0, 1025.0, 10.0)
-    assert p == pytest.approx(101325 + 1025 * 9.80665 * 10)
+    assert p == pytest.approx(201_843.2, abs=0.1)  # about 2 atm: 10 m of seawater is one more
 
 
 def test_friction_on_net_weight_plus_seal():
     b = robot.buoyancy_force(1025.0, 3.1416e-3, 9.80665)
     f = robot.friction_force(0.1, 3.3, 9.80665, b, 50.0)
-    assert f == pytest.approx(0.1 * abs(3.3 * 9.80665 - b) + 50.0)
+    assert b == pytest.approx(31.5788, rel=1e-5)  # 3.22 kg of seawater displaced
+    assert f == pytest.approx(50.0783, rel=1e-6)  # 0.1 x 0.78 N net weight + the 50 N seal
     neutral = robot.friction_force(0.2, 1.0, 9.81, 9.81, 0.0)
     assert neutral == 0.0
 
@@ -50,12 +52,12 @@ def test_breakaway_and_motion():
 
 def test_moving_mass_includes_water_column_ahead():
     s = robot.circle_area(0.102)
-    assert robot.moving_mass(3.3, 1025.0, s, 0.4) == pytest.approx(3.3 + 1025 * s * 0.4)
+    assert robot.moving_mass(3.3, 1025.0, s, 0.4) == pytest.approx(6.65023, rel=1e-6)  # + 3.35 kg of water
     assert robot.moving_mass(3.3, 1025.0, s, -0.1) == 3.3
 
 
 def test_drag_and_pressure_force():
     s = robot.circle_area(0.1)
-    assert robot.drag_force(0.8, 1025.0, s, 10.0) == pytest.approx(0.5 * 0.8 * 1025 * s * 100)
+    assert robot.drag_force(0.8, 1025.0, s, 10.0) == pytest.approx(322.013, rel=1e-6)  # q S C_D at 10 m/s
     assert robot.drag_force(0.8, 1025.0, s, -10.0) < 0
     assert robot.pressure_force(3e5, 3e5, s) == 0.0

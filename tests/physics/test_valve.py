@@ -50,12 +50,10 @@ def test_subsonic_flow_falls_to_zero_at_equal_pressure():
     assert flows[-1] == 0.0
 
 
-def test_subsonic_value_from_saint_venant_wantzel():
-    # r = 0.8, air: flux function sqrt(2k/(k-1) (r^(2/k) - r^((k+1)/k)))
-    r, k = 0.8, 1.4
-    psi = math.sqrt(2 * k / (k - 1) * (r ** (2 / k) - r ** ((k + 1) / k)))
-    expected = 0.6 * 1e-4 * 1e6 * psi / math.sqrt(AIR.R * 300.0)
-    assert orifice(1e-4, 0.6, 1e6, 300.0, 8e5, k, AIR.R) == pytest.approx(expected)
+def test_subsonic_value_from_the_isentropic_tables():
+    """p/p0 = 0.8 is M = 0.5737 (Anderson, Table A.1): T = 0.93823 T0, rho = 0.85270 rho0;
+    from 1 MPa and 300 K the flux rho u is 1910.5 kg/(m^2 s), times phi A = 0.6 x 1 cm^2."""
+    assert orifice(1e-4, 0.6, 1e6, 300.0, 8e5, 1.4, AIR.R) == pytest.approx(0.114633, rel=1e-5)
 
 
 def test_reverse_flow_uses_tube_as_upstream():
