@@ -27,7 +27,7 @@ def main() -> None:
     parser.add_argument("--designs", type=int, default=1000)
     parser.add_argument("--seed", type=int, default=0)
     args = parser.parse_args()
-    print(f"load/compile the kernel: {warm_up():.2f} s")
+    print(f"load/compile the kernel: {warm_up(pneulaunch.load_config(preset="minirobot")):.2f} s")
     # the paper's four variables only: the direct path, which the optimizer uses
     base = pneulaunch.load_config(preset="minirobot")
     rng = np.random.default_rng(args.seed)

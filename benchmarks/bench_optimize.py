@@ -25,8 +25,8 @@ def main() -> None:
     parser.add_argument("--repeat", type=int, default=3)
     args = parser.parse_args()
     started = time.perf_counter()
-    load = warm_up()
     config = pneulaunch.load_config(preset="minirobot")
+    load = warm_up(config)
     runs = []
     for _ in range(args.repeat):
         result = optimize(config)
