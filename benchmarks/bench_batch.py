@@ -27,9 +27,9 @@ def main() -> None:
     parser.add_argument("--designs", type=int, default=1000)
     parser.add_argument("--seed", type=int, default=0)
     args = parser.parse_args()
-    print(f"load/compile the kernel: {warm_up(pneulaunch.load_config(preset="minirobot")):.2f} s")
-    # the paper's four variables only: the direct path, which the optimizer uses
     base = pneulaunch.load_config(preset="minirobot")
+    print(f"load/compile the kernel: {warm_up(base):.2f} s")
+    # the paper's four variables only: the direct path, which the optimizer uses
     rng = np.random.default_rng(args.seed)
     paper = {
         "cylinder.pressure": rng.uniform(1.5e6, 3e6, 10_000),
