@@ -64,7 +64,7 @@ def test_bad_input_is_one_line_exit_2_no_traceback():
     [
         (["simulate", "missing.toml"], "config file not found"),
         (["simulate", "--preset", "nope"], "unknown preset 'nope'"),
-        (["simulate", "--set", "robot.diameter=0.2"], "robot.diameter: must be smaller"),
+        (["simulate", "--set", "robot.diameter=0.2"], "robot.diameter: must be at most"),
         (["simulate", "--set", "valve.area"], "expected KEY=VALUE"),
         (["simulate", "--set", "valve.colour=red"], "valve.colour: unknown key"),
     ],

@@ -19,10 +19,10 @@ PACKAGE = Path(__file__).resolve().parent
 
 # The layers, bottom up: a group may import the groups of lower layers only.
 LAYERS: tuple[tuple[str, ...], ...] = (
-    ("physics", "errors", "units"),
+    ("physics", "errors", "units", "output"),
     ("model",),
     ("events", "summary"),
-    ("presets", "plotting"),
+    ("presets", "plotting", "overrides"),
     ("config",),
     ("parameters",),
     ("result",),

@@ -91,10 +91,13 @@ def save_comparison(
     """Write ``compare.json`` (the report) and ``compare.png`` (the histories overlaid) to ``out``."""
     import json
 
+    from pneulaunch.output import write_text, writing
     from pneulaunch.plotting import plot_comparison, save_figure
+    from pneulaunch.summary import json_safe
 
-    out.mkdir(parents=True, exist_ok=True)
-    path = out / "compare.json"
-    path.write_text(json.dumps(report, indent=2) + "\n", encoding="utf-8")
-    figure = plot_comparison([r.histories for r in results], labels, panels=COMPARE_PANELS)
-    return [path, save_figure(figure, out / "compare.png")]
+    with writing(out):
+        path = write_text(
+            out / "compare.json", json.dumps(json_safe(report), indent=2, allow_nan=False) + "\n"
+        )
+        figure = plot_comparison([r.histories for r in results], labels, panels=COMPARE_PANELS)
+        return [path, save_figure(figure, out / "compare.png")]

@@ -8,6 +8,7 @@ unit (``"2 MPa"``, ``"30 L"``). Every value is validated, and a bad one raises
 
 from __future__ import annotations
 
+import difflib
 import itertools
 import re
 import tomllib
@@ -17,6 +18,7 @@ from typing import Annotated, Any, Literal
 from pydantic import BaseModel, BeforeValidator, ConfigDict, Field, ValidationError, model_validator
 
 from pneulaunch.errors import ConfigError
+from pneulaunch.overrides import apply_overrides, parse_override
 from pneulaunch.physics.environment import (
     STANDARD_ATMOSPHERE,
     STANDARD_GRAVITY,
@@ -96,7 +98,9 @@ class ValveConfig(BaseModel):
 
     model_config = _strict()
     area: Annotated[float, quantity("m^2", gt=0)] = Field(description="full opening area A_i [m^2]")
-    opening_time: Time = Field(0.02, description="time to full opening t_i [s]")
+    opening_time: Annotated[float, quantity("s", ge=0)] = Field(
+        0.02, description="time to full opening t_i [s]; 0 opens at once (the 'instant' law)"
+    )
     discharge_coefficient: Annotated[float, quantity("", gt=0, le=1)] = Field(
         0.6, description="discharge (flow) coefficient phi [-]"
     )
@@ -191,6 +195,9 @@ class LeakageConfig(BaseModel):
     )
 
 
+MAX_SAMPLES = 1_000_000  # stored samples of each history: 1e6 x 28 histories is 220 MB
+
+
 class SolverConfig(BaseModel):
     """``[solver]``: the reference integrator."""
 
@@ -204,6 +211,17 @@ class SolverConfig(BaseModel):
         "LSODA", description="scipy solve_ivp method (LSODA switches to a stiff method when needed)"
     )
     output_interval: Time = Field(2e-4, description="spacing of the stored histories [s]")
+
+    @model_validator(mode="after")
+    def _check_samples(self) -> SolverConfig:
+        samples = self.max_time / self.output_interval
+        if samples > MAX_SAMPLES:
+            raise ValueError(
+                f"output_interval: {self.output_interval:g} s over max_time = {self.max_time:g} s stores "
+                f"{samples:.3g} samples of each history; at most {MAX_SAMPLES:,} (give output_interval >= "
+                f"{self.max_time / MAX_SAMPLES:.3g} s)"
+            )
+        return self
 
 
 # The paper's Table 1: the design variables and their bounds, the default of [optimize.variables].
@@ -283,10 +301,10 @@ class LaunchConfig(BaseModel):
 
     @model_validator(mode="after")
     def _check_consistency(self) -> LaunchConfig:
-        if self.robot.diameter >= self.tube.diameter:
+        if self.robot.diameter > self.tube.diameter * (1.0 + 1e-12):
             raise ValueError(
-                f"robot.diameter: must be smaller than tube.diameter ({self.tube.diameter:g} m), "
-                f"got {self.robot.diameter:g} m"
+                f"robot.diameter: must be at most tube.diameter ({self.tube.diameter:g} m; equal: a fitted "
+                f"projectile, no gap), got {self.robot.diameter:g} m"
             )
         env = self.environment
         ambient = muzzle_pressure(
@@ -337,17 +355,28 @@ def _drop_none(data: Any) -> Any:
 
 
 def _format_error(error: ValidationError) -> str:
-    """The first error of a pydantic ValidationError as one line: ``key: message``."""
-    first = error.errors()[0]
+    """The most telling error of a pydantic ValidationError as one line: ``key: message``.
+
+    An unknown key comes first (a misspelt key also leaves the right one missing), and names the
+    closest allowed key.
+    """
+    errors = error.errors()
+    first = next((e for e in errors if e["type"] == "extra_forbidden"), errors[0])
     location = ".".join(str(part) for part in first["loc"] if not isinstance(part, int))
     message = first["msg"].removeprefix("Value error, ")
     kind = first["type"]
     if kind == "extra_forbidden":
         message = "unknown key"
-        section, _, _key = location.rpartition(".")
+        section, _, key = location.rpartition(".")
         model = _section_model(section)
         if model is not None:
-            message += f" (allowed: {', '.join(model.model_fields)})"
+            allowed = list(model.model_fields)
+            close = difflib.get_close_matches(key, allowed, n=1, cutoff=0.6)
+            if close:
+                message += f" (did you mean {close[0]!r}?"
+                message += f" allowed: {', '.join(allowed)})"
+            else:
+                message += f" (allowed: {', '.join(allowed)})"
     elif kind == "missing":
         message = "required key is missing"
     elif kind == "literal_error":
@@ -382,47 +411,17 @@ def read_toml(path: str | Path) -> dict[str, Any]:
         text = path.read_text(encoding="utf-8")
     except FileNotFoundError:
         raise ConfigError(f"config file not found: {path}") from None
+    except UnicodeDecodeError as error:
+        raise ConfigError(
+            f"{path}: not a UTF-8 text file (byte {error.start} is 0x{error.object[error.start]:02x}); "
+            "save the config as UTF-8"
+        ) from None
     except OSError as error:
         raise ConfigError(f"cannot read config file {path}: {error.strerror}") from None
     try:
         return tomllib.loads(text)
     except tomllib.TOMLDecodeError as error:
         raise ConfigError(f"{path}: not valid TOML ({error})") from None
-
-
-def parse_override(assignment: str) -> tuple[list[str], Any]:
-    """Split ``table.key=value`` into its key path and value.
-
-    The value is read as a TOML value when it is one (``3``, ``"2 MPa"``, ``[[0, 0], [0.02, 1]]``)
-    and taken as a plain string otherwise (``2 MPa`` after the shell removed the quotes).
-    """
-    key, sep, raw = assignment.partition("=")
-    key = key.strip()
-    if not sep or not key:
-        raise ConfigError(f"--set {assignment!r}: expected KEY=VALUE, e.g. valve.area='1e-4 m^2'")
-    raw = raw.strip()
-    try:
-        value = tomllib.loads(f"v = {raw}")["v"]
-    except tomllib.TOMLDecodeError:
-        value = raw
-    return key.split("."), value
-
-
-def apply_overrides(data: dict[str, Any], assignments: list[str]) -> dict[str, Any]:
-    """Return a copy of the config mapping with each ``table.key=value`` override applied."""
-    import copy
-
-    result = copy.deepcopy(data)
-    for assignment in assignments:
-        path, value = parse_override(assignment)
-        node = result
-        for part in path[:-1]:
-            child = node.setdefault(part, {})
-            if not isinstance(child, dict):
-                raise ConfigError(f"--set {assignment!r}: {part} is not a table")
-            node = child
-        node[path[-1]] = value
-    return result
 
 
 def load_config(
@@ -455,6 +454,8 @@ def load_config(
 __all__ = [
     "ConfigError",
     "LaunchConfig",
+    "apply_overrides",
     "load_config",
     "parse_config",
+    "parse_override",
 ]

@@ -41,6 +41,7 @@ N_LOCATED = 6
 VALVE_FULLY_OPEN = 6
 VALVE_CLOSING = 7
 VALVE_CLOSED = 8
+VALVE_LARGEST_OPENING = 9  # a valve that starts to close before it is fully open
 
 NAMES = (
     "exit",
@@ -52,6 +53,7 @@ NAMES = (
     "valve_fully_open",
     "valve_closing",
     "valve_closed",
+    "valve_largest_opening",
 )
 DESCRIPTIONS = (
     "robot's tail passes the muzzle",
@@ -63,6 +65,7 @@ DESCRIPTIONS = (
     "valve fully open",
     "valve starts to close",
     "valve closed",
+    "valve at its largest opening",
 )
 # Events that only end an integration step: not part of a run's reported events.
 BOUNDARY_ONLY = (GAP_BAND_ABOVE, GAP_BAND_BELOW)
@@ -80,6 +83,7 @@ class EventKind(IntEnum):
     VALVE_FULLY_OPEN = VALVE_FULLY_OPEN
     VALVE_CLOSING = VALVE_CLOSING
     VALVE_CLOSED = VALVE_CLOSED
+    VALVE_LARGEST_OPENING = VALVE_LARGEST_OPENING
 
 
 @dataclass(frozen=True)
@@ -152,26 +156,62 @@ def moves_at_segment_start(moving: bool, breakaway_margin: float) -> bool:
 
 
 def valve_events(p: model.LaunchParameters, horizon: float) -> list[tuple[int, float]]:
-    """The valve's scheduled events up to ``horizon`` [s], as (code, time [s]) pairs."""
+    """The valve's scheduled events up to ``horizon`` [s], as (code, time [s]) pairs.
+
+    ``valve_fully_open`` where the open fraction first reaches 1; a valve that starts to close
+    before that (``closing_time`` < ``opening_time``, or a table that never reaches 1) has
+    ``valve_largest_opening`` instead, where its fraction is largest; ``valve_closing`` and
+    ``valve_closed`` where the closing starts and where the fraction is back at 0.
+    """
     events: list[tuple[int, float]] = []
     if p.opening_law == valve.TABLE:
         top = float(np.max(p.table_fraction))
-        events.append((VALVE_FULLY_OPEN, float(p.table_time[np.argmax(p.table_fraction >= top)])))
-    elif p.opening_law == valve.INSTANT:
-        events.append((VALVE_FULLY_OPEN, 0.0))
-    else:
+        first_top = int(np.argmax(p.table_fraction >= top))
+        events.append(
+            (VALVE_FULLY_OPEN if top >= 1.0 else VALVE_LARGEST_OPENING, float(p.table_time[first_top]))
+        )
+        shut = np.flatnonzero(p.table_fraction[first_top:] <= 0.0)
+        if top > 0.0 and shut.size:
+            events.append((VALVE_CLOSED, float(p.table_time[first_top + shut[0]])))
+        return [(kind, time) for kind, time in events if time <= horizon]
+    if p.opening_law == valve.INSTANT:
+        events.append((VALVE_FULLY_OPEN, 0.0) if p.closing_time > 0.0 else (VALVE_CLOSED, 0.0))
+    elif p.closing_time >= p.opening_time:
         events.append((VALVE_FULLY_OPEN, p.opening_time))
-    if math.isfinite(p.closing_time):
+    else:
+        events.append((VALVE_LARGEST_OPENING, _largest_opening_time(p)))
+    if math.isfinite(p.closing_time) and not (p.opening_law == valve.INSTANT and p.closing_time <= 0.0):
         events.append((VALVE_CLOSING, p.closing_time))
         shut = p.closing_time + (0.0 if p.opening_law == valve.INSTANT else p.opening_time)
         events.append((VALVE_CLOSED, shut))
-    return [(kind, time) for kind, time in events if time <= horizon]
+    return sorted(((kind, time) for kind, time in events if time <= horizon), key=lambda e: e[1])
 
 
-def record(kind: int, time: float, displacement: float = 0.0, repeat: bool = False) -> Event:
+def _largest_opening_time(p: model.LaunchParameters) -> float:
+    """When a ramp valve that closes before it is fully open is open the widest [s]."""
+    if p.opening_law == valve.LINEAR:
+        return 0.5 * (p.opening_time + p.closing_time)  # where (t/t_i)(1 - (t - t_c)/t_i) peaks
+    from scipy.optimize import minimize_scalar
+
+    found = minimize_scalar(
+        lambda t: -valve.opening_fraction(t, p.opening_law, p.opening_time, p.closing_time, p.table_time,
+                                          p.table_fraction),
+        bounds=(p.closing_time, p.opening_time),
+        method="bounded",
+        options={"xatol": 1e-12 * p.opening_time},
+    )  # fmt: skip
+    return float(found.x)
+
+
+def record(
+    kind: int, time: float, displacement: float = 0.0, repeat: bool = False, fraction: float | None = None
+) -> Event:
     """The :class:`Event` of a run: ``kind`` at ``time`` [s]; a stop names where the robot
-    stopped (``displacement`` [m]); a ``repeat`` start is the robot moving again."""
+    stopped (``displacement`` [m]); a ``repeat`` start is the robot moving again; the largest
+    opening of a valve names its open ``fraction``."""
     description = DESCRIPTIONS[kind]
+    if kind == VALVE_LARGEST_OPENING and fraction is not None:
+        description = f"valve at its largest opening, {fraction:.1%} of its area"
     if kind == STOP:
         description = f"robot stops in the tube at x = {displacement:.4g} m"
     elif kind == START and repeat:
@@ -191,5 +231,9 @@ def sequence(
             continue
         events.append(record(kind, time, x, repeat=kind == START and starts > 0))
         starts += kind == START
-    events.extend(record(kind, time) for kind, time in valve_events(p, horizon))
+    for kind, time in valve_events(p, horizon):
+        fraction = valve.opening_fraction(
+            time, p.opening_law, p.opening_time, p.closing_time, p.table_time, p.table_fraction
+        )
+        events.append(record(kind, time, fraction=fraction))
     return sorted(events, key=lambda e: e.time)

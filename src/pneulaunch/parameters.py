@@ -52,6 +52,15 @@ def friction(config: LaunchConfig) -> float:
     return robot.friction_force(r.friction_coefficient, r.mass, env.gravity, buoyancy, r.seal_friction)
 
 
+def opening_law(config: LaunchConfig) -> int:
+    """The valve law's code (:data:`pneulaunch.physics.valve.OPENING_LAWS`): a ramp of zero
+    opening time is the ``instant`` law."""
+    law = config.valve.opening_law
+    if law in ("linear", "cosine") and config.valve.opening_time == 0.0:
+        law = "instant"
+    return valve.OPENING_LAWS[law]
+
+
 def parameters_from_config(config: LaunchConfig) -> LaunchParameters:
     """Every model input of ``config`` in SI units."""
     species = gas.get_gas(config.cylinder.gas)
@@ -68,7 +77,7 @@ def parameters_from_config(config: LaunchConfig) -> LaunchParameters:
         initial_temperature=config.cylinder.temperature,
         valve_area=config.valve.area,
         discharge_coefficient=config.valve.discharge_coefficient,
-        opening_law=valve.OPENING_LAWS[config.valve.opening_law],
+        opening_law=opening_law(config),
         opening_time=config.valve.opening_time,
         closing_time=math.inf if config.valve.closing_time is None else config.valve.closing_time,
         bore_area=robot.circle_area(config.tube.diameter),

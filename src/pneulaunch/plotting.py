@@ -30,11 +30,16 @@ def _figure(rows: int, cols: int, size: tuple[float, float]) -> tuple[Figure, ob
 
 
 def save_figure(figure: Figure, path: str | Path, dpi: int = 120) -> Path:
-    """Write a figure to ``path`` (PNG by its suffix) and free its memory; returns the path."""
+    """Write a figure to ``path`` (PNG by its suffix, atomically) and free its memory; returns
+    the path."""
     import matplotlib.pyplot as plt
 
-    figure.savefig(path, dpi=dpi)
-    plt.close(figure)
+    from pneulaunch.output import write_with
+
+    try:
+        write_with(path, lambda temporary: figure.savefig(temporary, dpi=dpi))
+    finally:
+        plt.close(figure)
     return Path(path)
 
 

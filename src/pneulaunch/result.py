@@ -12,7 +12,7 @@ import numpy as np
 
 from pneulaunch.config import LaunchConfig
 from pneulaunch.events import Event
-from pneulaunch.summary import SUMMARY_FIELDS
+from pneulaunch.summary import SUMMARY_FIELDS, json_safe
 
 if TYPE_CHECKING:
     import pandas as pd
@@ -103,13 +103,16 @@ class Result:
         return self.histories[name]
 
     def to_dict(self) -> dict[str, Any]:
-        """Summary, events, balances and solver statistics as one JSON-ready mapping."""
-        return {
-            **self.summary,
-            "events": [e.to_dict() for e in self.events],
-            "balances": self.balances,
-            "solver": self.solver,
-        }
+        """Summary, events, balances and solver statistics as one JSON-ready mapping (a figure
+        that is NaN, as after a numerical failure, is None)."""
+        return json_safe(
+            {
+                **self.summary,
+                "events": [e.to_dict() for e in self.events],
+                "balances": self.balances,
+                "solver": self.solver,
+            }
+        )
 
     def to_dataframe(self, units_in_header: bool = False) -> pd.DataFrame:
         """The histories as a pandas DataFrame, one column per quantity, SI units.
@@ -129,20 +132,21 @@ class Result:
 
         Returns the written paths by kind.
         """
-        out = Path(directory)
-        out.mkdir(parents=True, exist_ok=True)
-        paths = {
-            "histories": out / "histories.csv",
-            "summary": out / "summary.json",
-            "config": out / "config.toml",
-            "plot": out / "launch.png",
-        }
-        self.to_dataframe(units_in_header=True).to_csv(paths["histories"], index=False, float_format="%.10g")
-        paths["summary"].write_text(json.dumps(self.to_dict(), indent=2) + "\n", encoding="utf-8")
-        paths["config"].write_text(self.config.to_toml(), encoding="utf-8")
+        from pneulaunch.output import write_text, write_with, writing
         from pneulaunch.plotting import save_figure
 
-        save_figure(self.plot(), paths["plot"])
+        with writing(directory) as out:
+            paths = {
+                "histories": out / "histories.csv",
+                "summary": out / "summary.json",
+                "config": out / "config.toml",
+                "plot": out / "launch.png",
+            }
+            frame = self.to_dataframe(units_in_header=True)
+            write_with(paths["histories"], lambda t: frame.to_csv(t, index=False, float_format="%.10g"))
+            write_text(paths["summary"], json.dumps(self.to_dict(), indent=2, allow_nan=False) + "\n")
+            write_text(paths["config"], self.config.to_toml())
+            save_figure(self.plot(), paths["plot"])
         return paths
 
     @classmethod

@@ -215,6 +215,20 @@ def json_ready(figures: dict[str, Any]) -> dict[str, float | None]:
     return out
 
 
+def json_safe(data: Any) -> Any:
+    """``data`` with every NaN or infinite float replaced by None (JSON has neither), recursively
+    through mappings and sequences; numpy scalars become Python numbers."""
+    if isinstance(data, dict):
+        return {key: json_safe(value) for key, value in data.items()}
+    if isinstance(data, list | tuple):
+        return [json_safe(value) for value in data]
+    if isinstance(data, np.generic):
+        data = data.item()
+    if isinstance(data, float) and not math.isfinite(data):
+        return None
+    return data
+
+
 def run_summary(
     outcome: str,
     reason: str,

@@ -116,6 +116,11 @@ def write_case(
             f"far_lengths: the water domain beyond the muzzle must be > {shortest:.3g} tube lengths "
             f"for the robot to travel {past:g} m past the muzzle, got {far_lengths!r}"
         )
+    if config.robot.diameter >= config.tube.diameter:
+        raise ValueError(
+            "robot.diameter: the CFD case needs a gap between the robot and the bore (its mesh has the "
+            f"gap strip); got {config.robot.diameter:g} m in a {config.tube.diameter:g} m bore"
+        )
     if config.environment.medium != "water":
         raise ValueError("environment.medium: the CFD case is a gas-water launch; 'air' is not supported")
     from pneulaunch.solvers.reference import simulate

@@ -10,6 +10,7 @@ import typer
 
 from pneulaunch.cli.common import fail, length, load, progress_bar, save
 from pneulaunch.cli.options import ConfigArg, JsonOpt, PresetOpt, SetOpt, out_option
+from pneulaunch.summary import json_safe
 
 app = typer.Typer(
     help="CFD of the launch with OpenFOAM (2D axisymmetric gas-water VOF).", no_args_is_help=True
@@ -131,7 +132,7 @@ def post(
             typer.echo(f"wrote {', '.join(str(p) for p in paths.values())}")
     summary = post_summary(case, launch)
     if as_json:
-        typer.echo(json.dumps(summary, allow_nan=False))
+        typer.echo(json.dumps(json_safe(summary), allow_nan=False))
         return
     for key, value in summary.items():
         typer.echo(f"{key:28s} {value}")

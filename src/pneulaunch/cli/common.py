@@ -2,16 +2,20 @@
 
 from __future__ import annotations
 
+import contextlib
 import json
+from collections.abc import Iterator
 from pathlib import Path
 from typing import Any, NoReturn
 
 import typer
 
 from pneulaunch.errors import ConfigError
+from pneulaunch.summary import json_safe
 
 INVALID_INPUT = 2
 SOLVER_FAILED = 1  # the integrator gave up: the run did not complete
+INTERRUPTED = 130  # Ctrl-C, as a shell reports SIGINT
 
 
 def fail(message: str) -> NoReturn:
@@ -68,10 +72,36 @@ def display(key: str) -> tuple[str, float]:
     return DISPLAY_UNITS.get(unit, (unit, 1.0))
 
 
+@contextlib.contextmanager
+def holding(out: Path | None) -> Iterator[None]:
+    """Hold the --out folder for the whole command (:func:`pneulaunch.output.writing`): a folder
+    that cannot be written, or that another run is writing, is refused before any work."""
+    if out is None:
+        yield
+        return
+    from pneulaunch.output import OutputBusyError, writing
+
+    try:
+        lock = writing(out)
+        lock.__enter__()
+    except OutputBusyError as error:
+        fail(f"--out {error}")
+    except OSError as error:
+        fail(f"--out {out}: cannot write ({error.strerror or error})")
+    try:
+        yield
+    finally:
+        lock.__exit__(None, None, None)
+
+
 def save(result: Any, out: Path) -> dict[str, Path]:
     """``result.save(out)``, or a one-line error where the folder cannot be written."""
+    from pneulaunch.output import OutputBusyError
+
     try:
         return result.save(out)
+    except OutputBusyError as error:
+        fail(f"--out {error}")
     except OSError as error:
         fail(f"--out {out}: cannot write ({error.strerror or error})")
 
@@ -83,7 +113,7 @@ def emit(result: Any, out: Path | None, as_json: bool, show: Any) -> None:
         if not as_json:
             typer.echo(f"wrote {', '.join(str(p) for p in paths.values())}")
     if as_json:
-        typer.echo(json.dumps(result.to_dict(), allow_nan=False))
+        typer.echo(json.dumps(json_safe(result.to_dict()), allow_nan=False))
     else:
         show(result)
 

@@ -10,6 +10,7 @@ import typer
 
 from pneulaunch.cli.common import SOLVER_FAILED, emit, fail, format_value, load
 from pneulaunch.cli.options import ConfigArg, JsonOpt, OutOpt, PresetOpt, SetOpt, out_option
+from pneulaunch.summary import json_safe
 
 
 def simulate(
@@ -85,7 +86,7 @@ def compare(
         except OSError as error:
             fail(f"--out {out}: cannot write ({error.strerror or error})")
     if as_json:
-        typer.echo(json.dumps(report, allow_nan=False))
+        typer.echo(json.dumps(json_safe(report), allow_nan=False))
         return
     print_comparison(report)
     if out is not None:

@@ -7,7 +7,7 @@ from typing import Annotated, Any
 
 import typer
 
-from pneulaunch.cli.common import display, emit, fail, format_value, load, progress_bar
+from pneulaunch.cli.common import INTERRUPTED, display, emit, fail, format_value, holding, load, progress_bar
 from pneulaunch.cli.options import ConfigArg, JsonOpt, PresetOpt, SetOpt, out_option
 from pneulaunch.errors import ConfigError
 
@@ -27,18 +27,22 @@ def optimize(
     out: Annotated[Path | None, out_option("summary, convergence, plots")] = None,
     resume: Annotated[bool, typer.Option(help="continue from the checkpoint in --out")] = False,
 ) -> None:
-    """Optimize the design variables of [optimize] (default: the paper's Table 1 and PSO)."""
+    """Optimize the design variables of the [optimize] table (default: the paper's Table 1 and PSO)."""
     from pneulaunch.optimize import optimize as run
 
     launch = load(config, preset, set_)
     if resume and out is None:
         fail("--resume needs --out DIR (the checkpoint is DIR/checkpoint.json)")
+    if resume and (algorithm or launch.optimize.algorithm) != "pso":
+        fail("--resume: only the PSO keeps checkpoints (--algorithm pso)")
     checkpoint = out / "checkpoint.json" if out is not None else None
     total = generations or launch.optimize.generations
-    with progress_bar() as bar:
+    with holding(out), progress_bar() as bar:
         task = bar.add_task(f"{algorithm or launch.optimize.algorithm} generations", total=total, status="")
+        done = {"generation": 0}
 
         def report(generation: int, best: float | None, violation: float) -> None:
+            done["generation"] = generation
             status = (
                 f"best {best:.5g}"
                 if best is not None
@@ -60,7 +64,20 @@ def optimize(
             )
         except (FileNotFoundError, ValueError) as error:  # ConfigError is a ValueError
             fail(str(error))
-    emit(result, out, as_json, print_optimum)
+        except KeyboardInterrupt:
+            bar.stop()
+            hint = (
+                f"; the checkpoint {checkpoint} holds it: continue with the same command and --resume"
+                if checkpoint is not None
+                else " (with --out DIR a run keeps a checkpoint to --resume from)"
+            )
+            typer.echo(f"interrupted at generation {done['generation']}{hint}", err=True)
+            raise typer.Exit(INTERRUPTED) from None
+        if resume and result.extra.get("resumed_from_generation") == result.generations:
+            typer.echo(
+                f"note: {checkpoint} already holds the {result.generations} generations asked", err=True
+            )
+        emit(result, out, as_json, print_optimum)
 
 
 def print_optimum(result: Any) -> None:
@@ -122,17 +139,18 @@ def pareto(
         problem = DesignProblem(launch)
     except ConfigError as error:
         fail(str(error))
-    with progress_bar() as bar:
-        task = bar.add_task("NSGA-II generations", total=generations, status="")
-        result = pareto_front(
-            problem,
-            population=population,
-            generations=generations,
-            seed=seed,
-            reference_design=paper_reference(problem),
-            progress=lambda g, size: bar.update(task, completed=g, status=f"front {size}"),
-        )
-    emit(result, out, as_json, print_front)
+    with holding(out):  # a folder that cannot be written is refused before the work
+        with progress_bar() as bar:
+            task = bar.add_task("NSGA-II generations", total=generations, status="")
+            result = pareto_front(
+                problem,
+                population=population,
+                generations=generations,
+                seed=seed,
+                reference_design=paper_reference(problem),
+                progress=lambda g, size: bar.update(task, completed=g, status=f"front {size}"),
+            )
+        emit(result, out, as_json, print_front)
 
 
 def print_front(result: Any) -> None:

@@ -80,10 +80,13 @@ class OptimizationResult(RunResult):
 
     def save(self, directory: str | Path) -> dict[str, Path]:
         """Write summary (JSON), convergence (CSV, PNG), best vs start (PNG) and the best config."""
+        return super().save(directory)
+
+    def _save_into(self, out: Path) -> dict[str, Path]:
+        from pneulaunch.output import write_text
         from pneulaunch.plotting import plot_comparison, plot_convergence, save_figure
 
         assert self.best_result is not None and self.start_result is not None
-        out = self._folder(directory)
         paths = {
             "summary": out / "summary.json",
             "convergence_csv": out / "convergence.csv",
@@ -104,7 +107,7 @@ class OptimizationResult(RunResult):
                 "evaluations": "evaluations [-]",
             }
         )
-        frame.to_csv(paths["convergence_csv"], index=False, float_format="%.10g")
+        self._write_csv(frame, paths["convergence_csv"])
         title = f"{self.algorithm.upper()} convergence, {self.evaluations} evaluations"
         save_figure(
             plot_convergence(self.history, self.problem.objective_label, title), paths["convergence_plot"]
@@ -112,7 +115,7 @@ class OptimizationResult(RunResult):
         labels = ["starting design", f"{self.algorithm.upper()} optimum"]
         runs = [self.start_result.histories, self.best_result.histories]
         save_figure(plot_comparison(runs, labels), paths["comparison_plot"])
-        paths["best_config"].write_text(self.best_result.config.to_toml(), encoding="utf-8")
+        write_text(paths["best_config"], self.best_result.config.to_toml())
         return paths
 
 
@@ -192,13 +195,24 @@ def optimize(
     if settings.algorithm == "de":
         return _run_de(problem, started, progress)
 
+    resumed_from = 0
+
     def report(state: SwarmState) -> None:
+        nonlocal resumed_from
+        if resume and not resumed_from:
+            resumed_from = state.generation  # the first report is the checkpoint's state
         if progress is not None:
             k = best_index(state.best_f, state.best_g)
             best = float(state.best_f[k]) if state.best_g[k] <= 0 else None
             progress(state.generation, best, float(state.best_g[k]))
 
-    state = run_pso(problem, settings, checkpoint=checkpoint, resume=resume, progress=report)
+    import contextlib
+
+    from pneulaunch.output import writing
+
+    holding = writing(checkpoint.parent) if checkpoint is not None else contextlib.nullcontext()
+    with holding:  # one run at a time into a checkpoint's folder
+        state = run_pso(problem, settings, checkpoint=checkpoint, resume=resume, progress=report)
     k = best_index(state.best_f, state.best_g)
     return _finish(
         "pso",
@@ -211,6 +225,7 @@ def optimize(
         started,
         settings.seed,
         state.history,
+        extra={"resumed_from_generation": resumed_from} if resume else None,
     )
 
 

@@ -55,10 +55,12 @@ class ParetoResult(RunResult):
 
     def save(self, directory: str | Path) -> dict[str, Path]:
         """Write the front (CSV with units), a summary (JSON) and the plot (PNG)."""
+        return super().save(directory)
+
+    def _save_into(self, out: Path) -> dict[str, Path]:
         from pneulaunch.config import unit_of
         from pneulaunch.plotting import plot_pareto, save_figure
 
-        out = self._folder(directory)
         paths = {"front": out / "pareto.csv", "summary": out / "pareto.json", "plot": out / "pareto.png"}
         frame = self.to_dataframe()
         units = {
@@ -66,7 +68,7 @@ class ParetoResult(RunResult):
             **{k: label.split(" [")[1][:-1] for k, label, _ in OBJECTIVES},
         }
         frame.columns = [f"{c} [{units.get(c, '-')}]" for c in frame.columns]
-        frame.to_csv(paths["front"], index=False, float_format="%.10g")
+        self._write_csv(frame, paths["front"])
         self._write_summary(paths["summary"])
         title = f"NSGA-II front: {len(frame)} designs, {self.evaluations} evaluations"
         save_figure(plot_pareto(self.objectives, self.reference, title), paths["plot"])

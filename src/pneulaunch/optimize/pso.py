@@ -33,7 +33,7 @@ import numpy as np
 from pneulaunch.config import OptimizeConfig
 from pneulaunch.optimize.problem import DesignProblem, best_index, better
 
-CHECKPOINT_VERSION = 1
+CHECKPOINT_VERSION = 2  # 2: the checkpoint records the problem it belongs to
 
 
 @dataclass
@@ -51,6 +51,7 @@ class SwarmState:
     rng_state: dict[str, Any]
     evaluations: int
     history: dict[str, list[float]] = field(default_factory=dict)
+    problem: dict[str, Any] = field(default_factory=dict)  # run_fingerprint() of the run
 
     def to_json(self) -> str:
         def arr(a: np.ndarray) -> list:
@@ -63,6 +64,7 @@ class SwarmState:
             **{k: arr(getattr(self, k)) for k in ("x", "v", "f", "g", "best_x", "best_f", "best_g")},
             "rng_state": self.rng_state,
             "evaluations": self.evaluations,
+            "problem": self.problem,
             "history": {
                 k: [None if not np.isfinite(v) else v for v in vals] for k, vals in self.history.items()
             },
@@ -73,7 +75,10 @@ class SwarmState:
     def from_json(cls, text: str) -> SwarmState:
         data = json.loads(text)
         if data.get("version") != CHECKPOINT_VERSION:
-            raise ValueError("checkpoint: unknown version")
+            raise ValueError(
+                f"checkpoint: version {data.get('version')} (this pneulaunch writes {CHECKPOINT_VERSION}; "
+                "the older one does not record its problem); run without --resume"
+            )
         shape = tuple(data["shape"])
 
         def arr(key: str, matrix: bool) -> np.ndarray:
@@ -91,6 +96,7 @@ class SwarmState:
             best_g=arr("best_g", False),
             rng_state=data["rng_state"],
             evaluations=int(data["evaluations"]),
+            problem=data.get("problem", {}),
             history={k: [np.nan if v is None else v for v in vals] for k, vals in data["history"].items()},
         )
 
@@ -167,6 +173,7 @@ def step(problem: DesignProblem, settings: OptimizeConfig, state: SwarmState) ->
         rng_state=rng.bit_generator.state,
         evaluations=state.evaluations + len(x),
         history=state.history,
+        problem=state.problem,
     )
     _record(new)
     return new
@@ -185,32 +192,97 @@ def run_pso(
     ``checkpoint``: a JSON file written every ``settings.checkpoint_every`` generations and at
     the end. ``progress`` is called after every generation with the state.
     """
+    fingerprint = run_fingerprint(problem, settings)
     if resume:
         if checkpoint is None or not checkpoint.exists():
             raise FileNotFoundError(f"no checkpoint to resume from: {checkpoint}")
-        state = SwarmState.from_json(checkpoint.read_text(encoding="utf-8"))
-        if state.x.shape != (settings.particles, problem.dimension):
+        try:
+            state = SwarmState.from_json(checkpoint.read_text(encoding="utf-8"))
+        except (ValueError, KeyError) as error:  # JSONDecodeError is a ValueError
             raise ValueError(
-                f"checkpoint has {state.x.shape[0]} particles x {state.x.shape[1]} variables, "
-                f"the run asks for {settings.particles} x {problem.dimension}"
+                f"--resume: {checkpoint} is not a checkpoint this pneulaunch reads ({error})"
+            ) from None
+        differences = fingerprint_differences(state.problem, fingerprint)
+        if differences:
+            raise ValueError(
+                f"--resume: {checkpoint} is of another problem ({'; '.join(differences)}); run without "
+                "--resume, or into another --out"
+            )
+        if state.generation > settings.generations:
+            raise ValueError(
+                f"--resume: {checkpoint} is at generation {state.generation}, past the "
+                f"{settings.generations} asked (ask for {state.generation} or more to continue it)"
             )
     else:
         state = initial_state(problem, settings)
+        state.problem = fingerprint
     if progress is not None:
         progress(state)
-    while state.generation < settings.generations:
-        state = step(problem, settings, state)
-        if progress is not None:
-            progress(state)
-        if checkpoint is not None and state.generation % settings.checkpoint_every == 0:
+    try:
+        while state.generation < settings.generations:
+            state = step(problem, settings, state)
+            if progress is not None:
+                progress(state)
+            if checkpoint is not None and state.generation % settings.checkpoint_every == 0:
+                _write(checkpoint, state)
+    except KeyboardInterrupt:
+        if checkpoint is not None:  # keep what was computed: --resume continues from here
             _write(checkpoint, state)
+        raise
     if checkpoint is not None:
         _write(checkpoint, state)
     return state
 
 
+def run_fingerprint(problem: DesignProblem, settings: OptimizeConfig) -> dict[str, Any]:
+    """Everything that makes a run the run it is, JSON-ready: the launcher (a hash of its
+    config), the variables and their bounds, the objective and constraints, the algorithm and
+    its settings, the seed. Not the generations (a run may be continued) nor how often it is
+    checkpointed."""
+    import hashlib
+
+    launcher = problem.config.to_dict()
+    for key in ("optimize", "name", "description"):
+        launcher.pop(key, None)
+    digest = hashlib.sha256(json.dumps(launcher, sort_keys=True).encode()).hexdigest()[:16]
+    return {
+        "launcher": digest,
+        "variables": {
+            n: [float(lo), float(hi)]
+            for n, lo, hi in zip(problem.names, problem.lower, problem.upper, strict=True)
+        },
+        "objective": problem.objective_name,
+        "alpha": problem.alpha,
+        "constraints": problem.constraints.model_dump(),
+        "algorithm": settings.algorithm,
+        "particles": settings.particles,
+        "inertia": settings.inertia,
+        "cognitive": settings.cognitive,
+        "social": settings.social,
+        "velocity_limit": settings.velocity_limit,
+        "seed": settings.seed,
+    }
+
+
+def fingerprint_differences(old: dict[str, Any], new: dict[str, Any]) -> list[str]:
+    """What differs between two :func:`run_fingerprint` s, one phrase per key."""
+    differences = []
+    for key in sorted(set(old) | set(new)):
+        a, b = old.get(key), new.get(key)
+        if isinstance(a, dict) and isinstance(b, dict):
+            differences += [f"{key}.{d}" for d in fingerprint_differences(a, b)]
+        elif a != b:
+            if key == "launcher":
+                differences.append("the launcher's config changed")
+            else:
+                differences.append(f"{key}: {a!r} then, {b!r} now")
+    return differences
+
+
 def _write(path: Path, state: SwarmState) -> None:
+    """Write the checkpoint atomically (a unique temporary name, then a rename: an interrupted
+    write never leaves half a checkpoint, and two writers never share a temporary file)."""
+    from pneulaunch.output import write_text
+
     path.parent.mkdir(parents=True, exist_ok=True)
-    temporary = path.with_suffix(".tmp")
-    temporary.write_text(state.to_json(), encoding="utf-8")
-    temporary.replace(path)  # atomic: an interrupted write never leaves half a checkpoint
+    write_text(path, state.to_json())

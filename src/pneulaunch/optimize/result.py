@@ -8,6 +8,7 @@ from pathlib import Path
 from typing import Any
 
 from pneulaunch.optimize.problem import DesignProblem
+from pneulaunch.summary import json_safe
 
 
 @dataclass
@@ -38,13 +39,27 @@ class RunResult:
         """JSON-ready summary; subclasses put their own keys first."""
         return self.run_info()
 
-    @staticmethod
-    def _folder(directory: str | Path) -> Path:
-        out = Path(directory)
-        out.mkdir(parents=True, exist_ok=True)
-        return out
+    def save(self, directory: str | Path) -> dict[str, Path]:
+        """Write the run's files into ``directory``, holding it against other runs
+        (:func:`pneulaunch.output.writing`), each file atomically; returns the paths by kind."""
+        from pneulaunch.output import writing
+
+        with writing(directory) as out:
+            return self._save_into(out)
+
+    def _save_into(self, out: Path) -> dict[str, Path]:
+        raise NotImplementedError
 
     def _write_summary(self, path: Path) -> Path:
         """Write :meth:`to_dict` as indented JSON (no NaN: a design that did not exit is null)."""
-        path.write_text(json.dumps(self.to_dict(), indent=2, allow_nan=False) + "\n", encoding="utf-8")
-        return path
+        from pneulaunch.output import write_text
+
+        text = json.dumps(json_safe(self.to_dict()), indent=2, allow_nan=False) + "\n"
+        return write_text(path, text)
+
+    @staticmethod
+    def _write_csv(frame: Any, path: Path) -> Path:
+        """A table as CSV (10 significant digits), atomically."""
+        from pneulaunch.output import write_with
+
+        return write_with(path, lambda temporary: frame.to_csv(temporary, index=False, float_format="%.10g"))

@@ -167,20 +167,31 @@ def simulate(config: LaunchConfig) -> Result:
             if events.watched(kind, moving, head_out, gap_open) and kind != just_fired
         ]
         just_fired = -1
-        solution = solve_ivp(
-            derivative,
-            (t, segment_end),
-            y,
-            method=settings.method,
-            rtol=settings.rtol,
-            atol=atol,
-            events=[_terminal(kind, params) for kind in watched],
-            dense_output=True,
-            args=(params, moving),
-        )
+        if not np.isfinite(y).all():
+            outcome, reason = (
+                Outcome.FAILED,
+                f"the state is not finite at t = {t:.6g} s (an input far outside the model's range?)",
+            )
+            break
+        try:
+            solution = solve_ivp(
+                derivative,
+                (t, segment_end),
+                y,
+                method=settings.method,
+                rtol=settings.rtol,
+                atol=atol,
+                events=[_terminal(kind, params) for kind in watched],
+                dense_output=True,
+                args=(params, moving),
+            )
+        except (ValueError, ArithmeticError) as error:  # NaN rates, a step that underflows t
+            outcome, reason = Outcome.FAILED, f"integrator failed at t = {t:.6g} s: {error}"
+            break
         evaluations += solution.nfev
-        if solution.status < 0:
-            outcome, reason = Outcome.FAILED, f"integrator failed at t = {t:.6g} s: {solution.message}"
+        if solution.status < 0 or not np.isfinite(solution.y).all():
+            message = solution.message if solution.status < 0 else "the state became NaN or infinite"
+            outcome, reason = Outcome.FAILED, f"integrator failed at t = {t:.6g} s: {message}"
             break
         peaks.steps(solution.t, solution.y, solution.sol, moving)
         if not moving:

@@ -1,0 +1,73 @@
+"""``--set table.key=value`` overrides: parsing them and applying them to a config mapping."""
+
+from __future__ import annotations
+
+import tomllib
+from typing import Any
+
+from pneulaunch.errors import ConfigError
+
+
+def parse_override(assignment: str) -> tuple[list[str], Any]:
+    """Split ``table.key=value`` into its key path and value.
+
+    The key is read as a TOML key, so a quoted part keeps its dots
+    (``optimize.variables."tube.length"``). The value is read as a TOML value when it is one
+    (``3``, ``"2 MPa"``, ``[[0, 0], [0.02, 1]]``) and taken as a plain string otherwise
+    (``2 MPa`` after the shell removed the quotes).
+    """
+    key, sep, raw = _split_assignment(assignment)
+    if not sep or not key:
+        raise ConfigError(f"--set {assignment!r}: expected KEY=VALUE, e.g. valve.area='1e-4 m^2'")
+    try:
+        path = _key_path(tomllib.loads(f"{key} = 0"))
+    except tomllib.TOMLDecodeError:
+        raise ConfigError(
+            f"--set {assignment!r}: {key!r} is not a key (write table.key, quote a key with dots)"
+        ) from None
+    raw = raw.strip()
+    try:
+        value = tomllib.loads(f"v = {raw}")["v"]
+    except tomllib.TOMLDecodeError:
+        value = raw
+    return path, value
+
+
+def _split_assignment(assignment: str) -> tuple[str, str, str]:
+    """(key, "=", value) at the first ``=`` outside quotes."""
+    quote = ""
+    for i, char in enumerate(assignment):
+        if quote:
+            quote = "" if char == quote else quote
+        elif char in "\"'":
+            quote = char
+        elif char == "=":
+            return assignment[:i].strip(), "=", assignment[i + 1 :]
+    return assignment.strip(), "", ""
+
+
+def _key_path(tree: dict[str, Any]) -> list[str]:
+    """The one key path of a parsed ``key = 0``."""
+    path = []
+    node: Any = tree
+    while isinstance(node, dict):
+        ((name, node),) = node.items()
+        path.append(name)
+    return path
+
+
+def apply_overrides(data: dict[str, Any], assignments: list[str]) -> dict[str, Any]:
+    """Return a copy of the config mapping with each ``table.key=value`` override applied."""
+    import copy
+
+    result = copy.deepcopy(data)
+    for assignment in assignments:
+        path, value = parse_override(assignment)
+        node = result
+        for part in path[:-1]:
+            child = node.setdefault(part, {})
+            if not isinstance(child, dict):
+                raise ConfigError(f"--set {assignment!r}: {part} is not a table")
+            node = child
+        node[path[-1]] = value
+    return result
