@@ -116,7 +116,11 @@ def main(out: str, *cases: str) -> None:
     figures["lumped_no_leak"] = {k: sealed.summary[k] for k in keys}
     figures["comparison"] = report
     (out_path / "figures.json").write_text(json.dumps(figures, indent=2) + "\n")
-    save_figure(plot_comparison(results, labels, panels=COMPARE_PANELS), out_path / "compare.png", dpi=110)
+    save_figure(
+        plot_comparison([r.histories for r in results], labels, panels=COMPARE_PANELS),
+        out_path / "compare.png",
+        dpi=110,
+    )
     print(json.dumps(figures, indent=2))
 
 

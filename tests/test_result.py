@@ -59,16 +59,33 @@ def test_gas_used_equals_tube_gain(result):
     assert result.summary["gas_used_kg"] == pytest.approx(gained, rel=1e-9)
 
 
-def test_plot_has_four_labelled_panels(result):
+def test_plot_has_six_labelled_panels(result):
     figure = result.plot()
     labels = [ax.get_ylabel() for ax in figure.axes]
     assert labels == [
         "cylinder pressure [MPa]",
         "tube pressure [MPa]",
+        "tube gas temperature [K]",
         "robot velocity [m/s]",
         "robot displacement [m]",
+        "robot acceleration [m/s^2]",
     ]
-    assert all(ax.get_xlabel() == "time [s]" for ax in figure.axes[2:])
+    assert all(ax.get_xlabel() == "time [s]" for ax in figure.axes[3:])
+    imperial = [ax.get_ylabel() for ax in result.plot("imperial").axes]
+    assert imperial[:3] == ["cylinder pressure [psi]", "tube pressure [psi]", "tube gas temperature [degF]"]
+    # the cylinder's 2 MPa is 290.08 psi
+    assert max(result.plot("imperial").axes[0].lines[0].get_ydata()) == pytest.approx(290.075, abs=1e-3)
+
+
+def test_a_millisecond_launch_is_drawn_in_ms():
+    from pathlib import Path
+
+    import pneulaunch
+
+    bench = Path(__file__).resolve().parents[1] / "examples" / "air_bench_launcher.toml"
+    air = pneulaunch.simulate(pneulaunch.load_config(bench))
+    assert air.summary["final_time_s"] < 0.05  # 43 ms
+    assert all(ax.get_xlabel() == "time [ms]" for ax in air.plot().axes[3:])
 
 
 def test_save(result, tmp_path):

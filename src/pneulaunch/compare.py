@@ -28,7 +28,14 @@ HISTORIES = ("velocity", "displacement", "tube_pressure")
 def load_run(path: str | Path) -> Result:
     """A result folder (``summary.json``) or a CFD case folder (``pneulaunch.json``)."""
     folder = Path(path)
+    if any((folder / name).exists() for name in ("best_config.toml", "checkpoint.json", "pareto.json")):
+        raise ValueError(
+            f"{folder}: an optimization's folder; compare takes result folders (simulate --out, e.g. of "
+            "the optimum's best_config.toml) and CFD cases"
+        )
     if (folder / "summary.json").exists():
+        if not (folder / "histories.csv").exists():
+            raise ValueError(f"{folder}: summary.json without histories.csv (not written by simulate --out)")
         return Result.load(folder)
     if (folder / "pneulaunch.json").exists():
         from pneulaunch.cfd.post import case_result
@@ -78,15 +85,15 @@ def compare(results: list[Result], labels: list[str]) -> dict[str, Any]:
 
 # The panels of a comparison figure: (history, scale from SI, axis label).
 COMPARE_PANELS = (
-    ("tube_pressure", 1e-6, "pressure behind the robot [MPa]"),
-    ("velocity", 1.0, "robot velocity [m/s]"),
-    ("displacement", 1.0, "robot displacement [m]"),
-    ("acceleration", 1.0, "robot acceleration [m/s^2]"),
+    ("tube_pressure", "Pa", "pressure behind the robot"),
+    ("velocity", "m/s", "robot velocity"),
+    ("displacement", "m", "robot displacement"),
+    ("acceleration", "m/s^2", "robot acceleration"),
 )
 
 
 def save_comparison(
-    report: dict[str, Any], results: list[Result], labels: list[str], out: Path
+    report: dict[str, Any], results: list[Result], labels: list[str], out: Path, units: str = "si"
 ) -> list[Path]:
     """Write ``compare.json`` (the report) and ``compare.png`` (the histories overlaid) to ``out``."""
     import json
@@ -99,5 +106,5 @@ def save_comparison(
         path = write_text(
             out / "compare.json", json.dumps(json_safe(report), indent=2, allow_nan=False) + "\n"
         )
-        figure = plot_comparison([r.histories for r in results], labels, panels=COMPARE_PANELS)
+        figure = plot_comparison([r.histories for r in results], labels, panels=COMPARE_PANELS, units=units)
         return [path, save_figure(figure, out / "compare.png")]

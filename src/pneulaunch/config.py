@@ -25,7 +25,7 @@ from pneulaunch.physics.environment import (
     muzzle_pressure,
 )
 from pneulaunch.physics.gas import GASES, STANDARD_TEMPERATURE
-from pneulaunch.units import UnitError, to_si
+from pneulaunch.units import UnitError, gauge_pressure, to_si
 
 
 def _bound_text(unit: str, gt: float | None, ge: float | None, le: float | None) -> str:
@@ -284,6 +284,10 @@ class OptimizeConfig(BaseModel):
         return self
 
 
+# The absolute-pressure keys that also take gauge units (the [optimize.constraints] pressures too).
+GAUGE_KEYS = (("cylinder", "pressure"), ("environment", "ambient_pressure"))
+
+
 class LaunchConfig(BaseModel):
     """A whole launcher: every table of the config file."""
 
@@ -298,6 +302,40 @@ class LaunchConfig(BaseModel):
     leakage: LeakageConfig = Field(default_factory=LeakageConfig)
     solver: SolverConfig = Field(default_factory=SolverConfig)
     optimize: OptimizeConfig = Field(default_factory=OptimizeConfig)
+
+    @model_validator(mode="before")
+    @classmethod
+    def _absolute_pressures(cls, data: Any) -> Any:
+        """Gauge pressures (``"7 barg"``, ``"70 psig"``) to absolute ones, relative to
+        ``environment.surface_pressure``: the atmosphere where the gauge is read."""
+        if not isinstance(data, dict):
+            return data
+        environment = data.get("environment") if isinstance(data.get("environment"), dict) else {}
+        surface_text = environment.get("surface_pressure", STANDARD_ATMOSPHERE)
+        if gauge_pressure(surface_text) is not None:
+            raise ValueError(
+                "environment.surface_pressure: must be absolute (it is what gauges read against)"
+            )
+        try:
+            surface = to_si(surface_text, "Pa")
+        except UnitError:
+            return data  # the field's own validation says what is wrong
+        converted = dict(data)
+        for table, key in GAUGE_KEYS:
+            section = converted.get(table)
+            if isinstance(section, dict) and (gauge := gauge_pressure(section.get(key))) is not None:
+                converted[table] = {**section, key: surface + gauge}
+        constraints = (
+            (converted.get("optimize") or {}).get("constraints")
+            if isinstance(converted.get("optimize"), dict)
+            else None
+        )
+        if isinstance(constraints, dict):
+            fixed = {
+                k: surface + g if (g := gauge_pressure(v)) is not None else v for k, v in constraints.items()
+            }
+            converted["optimize"] = {**converted["optimize"], "constraints": fixed}
+        return converted
 
     @model_validator(mode="after")
     def _check_consistency(self) -> LaunchConfig:

@@ -11,13 +11,14 @@ from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING
 
+import numpy as np
+
 if TYPE_CHECKING:
-    import numpy as np
     from matplotlib.figure import Figure
 
     from pneulaunch.events import Event
 
-Histories = Mapping[str, "np.ndarray"]
+Histories = Mapping[str, np.ndarray]
 
 
 def _figure(rows: int, cols: int, size: tuple[float, float]) -> tuple[Figure, object]:
@@ -43,6 +44,24 @@ def save_figure(figure: Figure, path: str | Path, dpi: int = 120) -> Path:
     return Path(path)
 
 
+def _scaled(unit: str, system: str) -> tuple[str, float, float]:
+    """(shown unit, factor, offset) of an SI unit in a display system; pressures in MPa in SI."""
+    from pneulaunch.units import shown_unit
+
+    return shown_unit(unit, system)
+
+
+# The panels of a launch: (history, SI unit, what it is).
+LAUNCH_PANELS = (
+    ("cylinder_pressure", "Pa", "cylinder pressure"),
+    ("tube_pressure", "Pa", "tube pressure"),
+    ("tube_temperature", "K", "tube gas temperature"),
+    ("velocity", "m/s", "robot velocity"),
+    ("displacement", "m", "robot displacement"),
+    ("acceleration", "m/s^2", "robot acceleration"),
+)
+
+
 def plot_launch(
     histories: Histories,
     events: Sequence[Event] = (),
@@ -50,39 +69,50 @@ def plot_launch(
     title: str = "",
     ambient_pressure: float | None = None,
     tube_length: float | None = None,
+    units: str = "si",
 ) -> Figure:
-    """Cylinder pressure, tube pressure, velocity and displacement against time (paper Fig. 8).
+    """Pressures, tube gas temperature, velocity, displacement and acceleration against time
+    (the paper's Figure 8 and more).
 
     ``histories`` by name in SI units (``time`` [s], ``cylinder_pressure`` and ``tube_pressure``
-    [Pa], ``velocity`` [m/s], ``displacement`` [m]); pressures are drawn absolute in MPa. The
-    exit and the start of motion among ``events`` are marked, and the ``ambient_pressure`` [Pa]
-    and ``tube_length`` [m] where given.
+    [Pa], ``tube_temperature`` [K], ``velocity`` [m/s], ``displacement`` [m], ``acceleration``
+    [m/s^2]); drawn in ``units`` (``si``: pressures absolute in MPa; ``imperial``: psi, degF,
+    ft/s, ft, ft/s^2). The exit and the start of motion among ``events`` are marked, and the
+    ``ambient_pressure`` [Pa] and ``tube_length`` [m] where given. Time is in ms for a launch
+    shorter than 50 ms, so that the ticks stay readable.
     """
-    fig, axes = _figure(2, 2, (10, 7))
+    fig, axes = _figure(2, 3, (14, 7))
     h = histories
-    t = h["time"]
-    panels = [
-        ("cylinder_pressure", 1e-6, "cylinder pressure [MPa]"),
-        ("tube_pressure", 1e-6, "tube pressure [MPa]"),
-        ("velocity", 1.0, "robot velocity [m/s]"),
-        ("displacement", 1.0, "robot displacement [m]"),
-    ]
-    for ax, (name, scale, label) in zip(axes.flat, panels, strict=True):
+    t = np.asarray(h["time"])
+    milliseconds = len(t) > 0 and t[-1] < 0.05
+    time_scale, time_label = (1e3, "time [ms]") if milliseconds else (1.0, "time [s]")
+    for ax, (name, unit, what) in zip(axes.flat, LAUNCH_PANELS, strict=True):
+        shown, factor, offset = _scaled(unit, units)
         if name in h:
-            ax.plot(t, h[name] * scale, color="C0")
-        ax.set_ylabel(label)
+            ax.plot(t * time_scale, np.asarray(h[name]) * factor + offset, color="C0")
+        ax.set_ylabel(f"{what} [{shown}]")
         ax.grid(alpha=0.3)
         for event in events:
             if event.name in ("exit", "start"):
-                ax.axvline(event.time, color="0.5", ls="--", lw=0.8)
-    if ambient_pressure is not None:
-        axes[0, 1].axhline(ambient_pressure * 1e-6, color="C3", lw=0.8, ls=":")
-    if tube_length is not None:
-        axes[1, 1].axhline(tube_length, color="0.5", lw=0.8, ls=":")
+                ax.axvline(event.time * time_scale, color="0.5", ls="--", lw=0.8)
+        if name == "tube_pressure" and ambient_pressure is not None:
+            ax.axhline(ambient_pressure * factor + offset, color="C3", lw=0.8, ls=":", label="ambient")
+            ax.legend(fontsize="small")
+        if name == "displacement" and tube_length is not None:
+            ax.axhline(tube_length * factor + offset, color="0.5", lw=0.8, ls=":", label="tube length")
+            ax.legend(fontsize="small")
+        ax.xaxis.set_major_locator(matplotlib_ticker().MaxNLocator(6))
     for ax in axes[1]:
-        ax.set_xlabel("time [s]")
+        ax.set_xlabel(time_label)
     fig.suptitle(title)
     return fig
+
+
+def matplotlib_ticker():
+    """matplotlib's ticker module (imported when a figure is drawn)."""
+    import matplotlib.ticker
+
+    return matplotlib.ticker
 
 
 def plot_convergence(history: Mapping[str, Sequence[float]], objective_label: str, title: str = "") -> Figure:
@@ -118,33 +148,36 @@ def plot_convergence(history: Mapping[str, Sequence[float]], objective_label: st
 
 
 COMPARISON_PANELS = (
-    ("cylinder_pressure", 1e-6, "cylinder pressure [MPa]"),
-    ("tube_pressure", 1e-6, "tube pressure [MPa]"),
-    ("velocity", 1.0, "robot velocity [m/s]"),
+    ("cylinder_pressure", "Pa", "cylinder pressure"),
+    ("tube_pressure", "Pa", "tube pressure"),
+    ("velocity", "m/s", "robot velocity"),
 )
 
 
 def plot_comparison(
     runs: Sequence[Histories],
     labels: Sequence[str],
-    panels: tuple[tuple[str, float, str], ...] = COMPARISON_PANELS,
+    panels: tuple[tuple[str, str, str], ...] = COMPARISON_PANELS,
+    units: str = "si",
 ) -> Figure:
-    """Histories of several launches overlaid, one panel per (name, scale, axis label);
-    by default cylinder pressure, tube pressure and velocity (paper Fig. 8). A run without a
-    history is left out of that panel."""
-    import numpy as np
-
+    """Histories of several launches overlaid, one panel per (history, SI unit, what it is),
+    drawn in ``units`` (``si`` or ``imperial``); by default cylinder pressure, tube pressure and
+    velocity (paper Fig. 8). A run without a history is left out of that panel."""
     rows = 1 if len(panels) <= 3 else 2
     columns = len(panels) if rows == 1 else int(np.ceil(len(panels) / 2))
     fig, grid = _figure(rows, columns, (4.7 * columns, 4.2 * rows))
     axes = list(np.atleast_1d(grid).flat)
+    longest = max((float(np.asarray(h["time"])[-1]) for h in runs if len(h["time"])), default=1.0)
+    time_scale, time_label = (1e3, "time [ms]") if longest < 0.05 else (1.0, "time [s]")
     for index, (h, label) in enumerate(zip(runs, labels, strict=True)):
-        for ax, (name, scale, _) in zip(axes, panels, strict=False):
+        for ax, (name, unit, _) in zip(axes, panels, strict=False):
             if name in h:
-                ax.plot(h["time"], h[name] * scale, color=f"C{index}", label=label)
-    for ax, (_, _, ylabel) in zip(axes, panels, strict=False):
-        ax.set_ylabel(ylabel)
-        ax.set_xlabel("time [s]")
+                _, factor, offset = _scaled(unit, units)
+                ax.plot(np.asarray(h["time"]) * time_scale, np.asarray(h[name]) * factor + offset,
+                        color=f"C{index}", label=label)  # fmt: skip
+    for ax, (_, unit, what) in zip(axes, panels, strict=False):
+        ax.set_ylabel(f"{what} [{_scaled(unit, units)[0]}]")
+        ax.set_xlabel(time_label)
         ax.grid(alpha=0.3)
     axes[0].legend()
     return fig

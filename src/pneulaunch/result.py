@@ -57,6 +57,7 @@ class Outcome(StrEnum):
     EXITED = "exited"  # the robot's tail passed the muzzle
     STALLED = "stalled"  # still in the tube at solver.max_time, or stopped for good
     FAILED = "failed"  # the integrator gave up (a numerical failure, not a physical one)
+    INCOMPLETE = "incomplete"  # the run was stopped before the launch ended (CFD: --until)
 
 
 @dataclass
@@ -78,6 +79,8 @@ class Result:
         Start of motion, valve fully open, exit, ... in time order.
     balances
         Mass and energy budgets at the end of the run [kg, J] and their relative errors.
+    warnings
+        Where the run leaves the model's validity (a real gas, a fast projectile), one line each.
     """
 
     config: LaunchConfig
@@ -88,6 +91,7 @@ class Result:
     events: list[Event]
     balances: dict[str, float]
     solver: dict[str, Any] = field(default_factory=dict)
+    warnings: list[str] = field(default_factory=list)
 
     @property
     def units(self) -> dict[str, str]:
@@ -111,6 +115,7 @@ class Result:
                 "events": [e.to_dict() for e in self.events],
                 "balances": self.balances,
                 "solver": self.solver,
+                "warnings": self.warnings,
             }
         )
 
@@ -127,10 +132,11 @@ class Result:
         frame.attrs["units"] = self.units
         return frame
 
-    def save(self, directory: str | Path) -> dict[str, Path]:
+    def save(self, directory: str | Path, units: str = "si") -> dict[str, Path]:
         """Write histories (CSV), summary (JSON), resolved config (TOML) and plots (PNG).
 
-        Returns the written paths by kind.
+        The files are SI; ``units`` (``si`` or ``imperial``) is the units of the plot. Returns
+        the written paths by kind.
         """
         from pneulaunch.output import write_text, write_with, writing
         from pneulaunch.plotting import save_figure
@@ -146,7 +152,7 @@ class Result:
             write_with(paths["histories"], lambda t: frame.to_csv(t, index=False, float_format="%.10g"))
             write_text(paths["summary"], json.dumps(self.to_dict(), indent=2, allow_nan=False) + "\n")
             write_text(paths["config"], self.config.to_toml())
-            save_figure(self.plot(), paths["plot"])
+            save_figure(self.plot(units), paths["plot"])
         return paths
 
     @classmethod
@@ -169,12 +175,16 @@ class Result:
         events = [Event(e["name"], e["time_s"], e["description"]) for e in data.pop("events", [])]
         balances = data.pop("balances", {})
         solver = data.pop("solver", {})
+        warnings = data.pop("warnings", [])
         outcome = Outcome(data["outcome"])
         config = load_config(folder / "config.toml")
-        return cls(config, outcome, data.get("reason", ""), histories, data, events, balances, solver)
+        return cls(
+            config, outcome, data.get("reason", ""), histories, data, events, balances, solver, warnings
+        )
 
-    def plot(self) -> Figure:
-        """The paper's Figure 8 and more: pressures, velocity and displacement against time."""
+    def plot(self, units: str = "si") -> Figure:
+        """The paper's Figure 8 and more: pressures, tube temperature, velocity, displacement and
+        acceleration against time, in ``units`` (``si`` or ``imperial``)."""
         from pneulaunch.plotting import plot_launch
 
         title = f"{self.config.name}: {self.outcome}"
@@ -186,6 +196,7 @@ class Result:
             title=title,
             ambient_pressure=self.summary.get("ambient_pressure_pa"),
             tube_length=self.config.tube.length,
+            units=units,
         )
 
 

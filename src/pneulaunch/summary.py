@@ -24,7 +24,8 @@ import numpy as np
 EXITED = 0
 STALLED = 1
 FAILED = 2
-OUTCOME_NAMES = ("exited", "stalled", "failed")
+INCOMPLETE = 3  # a run stopped before the launch ended (a CFD run cut short by --until)
+OUTCOME_NAMES = ("exited", "stalled", "failed", "incomplete")
 
 # The summary's keys with a label and their unit, in display order (after outcome and reason).
 SUMMARY_FIELDS: dict[str, tuple[str, str]] = {
@@ -41,7 +42,10 @@ SUMMARY_FIELDS: dict[str, tuple[str, str]] = {
     "gas_used_kg": ("gas used", "kg"),
     "peak_tube_temperature_k": ("peak tube gas temperature", "K"),
     "robot_kinetic_energy_j": ("robot kinetic energy at end", "J"),
-    "efficiency": ("robot kinetic energy / enthalpy through valve", "-"),
+    "muzzle_energy_j": ("muzzle energy (kinetic energy at exit)", "J"),
+    "stored_energy_j": ("energy stored in the charge (adiabatic work to ambient)", "J"),
+    "efficiency_of_stored_energy": ("muzzle energy / stored energy", "-"),
+    "efficiency_of_valve_enthalpy": ("muzzle energy / enthalpy through the valve", "-"),
     "ambient_pressure_pa": ("ambient pressure at muzzle", "Pa"),
     "mass_balance_error": ("mass balance error (relative)", "-"),
     "energy_balance_error": ("energy balance error (relative)", "-"),
@@ -173,19 +177,27 @@ def peak_of_steps(times: np.ndarray, values: np.ndarray) -> tuple[float, float]:
     return float(buffer[6]), float(buffer[7])
 
 
-def summarize(record: RunRecord, robot_mass: Any, ambient_pressure: Any) -> dict[str, Any]:
+def summarize(
+    record: RunRecord, robot_mass: Any, ambient_pressure: Any, stored_energy: Any = np.nan
+) -> dict[str, Any]:
     """The summary figures of one run or of many (elementwise), SI; NaN where a figure does not
     apply (no exit time for a robot still in the tube).
 
-    ``robot_mass`` [kg] and ``ambient_pressure`` [Pa] are the parameters the figures need
-    besides the record. The keys are those of :data:`SUMMARY_FIELDS` before the balances.
+    ``robot_mass`` [kg], ``ambient_pressure`` [Pa] and the charge's ``stored_energy`` [J]
+    (:func:`pneulaunch.physics.cylinder.stored_energy`) are the parameters the figures need
+    besides the record. The keys are those of :data:`SUMMARY_FIELDS` before the balances. The
+    two efficiencies divide the muzzle energy by the energy stored in the charge (what the gas
+    could do at best) and by the enthalpy that passed the valve (what the tube received).
     """
     exited = np.asarray(record.outcome) == EXITED
     nan = np.nan
     kinetic = 0.5 * np.asarray(robot_mass, dtype=float) * np.asarray(record.final_velocity, dtype=float) ** 2
+    muzzle = np.where(exited, kinetic, nan)
     enthalpy = np.asarray(record.enthalpy_through_valve, dtype=float)
+    stored = np.asarray(stored_energy, dtype=float)
     with np.errstate(divide="ignore", invalid="ignore"):
-        efficiency = np.where(enthalpy > 0.0, kinetic / enthalpy, nan)
+        of_enthalpy = np.where(enthalpy > 0.0, muzzle / enthalpy, nan)
+        of_stored = np.where(stored > 0.0, muzzle / stored, nan)
     figures = {
         "exit_time_s": np.where(exited, record.final_time, nan),
         "exit_velocity_m_s": np.where(exited, record.final_velocity, nan),
@@ -200,7 +212,10 @@ def summarize(record: RunRecord, robot_mass: Any, ambient_pressure: Any) -> dict
         "gas_used_kg": record.gas_used,
         "peak_tube_temperature_k": record.peak_tube_temperature,
         "robot_kinetic_energy_j": kinetic,
-        "efficiency": efficiency,
+        "muzzle_energy_j": muzzle,
+        "stored_energy_j": stored,
+        "efficiency_of_stored_energy": of_stored,
+        "efficiency_of_valve_enthalpy": of_enthalpy,
         "ambient_pressure_pa": ambient_pressure,
     }
     return {key: np.asarray(value, dtype=float) for key, value in figures.items()}
@@ -236,12 +251,13 @@ def run_summary(
     robot_mass: float,
     ambient_pressure: float,
     balances: dict[str, float] | None = None,
+    stored_energy: float = math.nan,
 ) -> dict[str, Any]:
     """The JSON summary of one run: outcome, whether it exited, the reason, the figures of
     :func:`summarize` (None where they do not apply) and, given the ``balances`` of
     :func:`pneulaunch.model.budgets`, their relative errors."""
     out: dict[str, Any] = {"outcome": outcome, "exited": outcome == OUTCOME_NAMES[EXITED], "reason": reason}
-    out |= json_ready(summarize(record, robot_mass, ambient_pressure))
+    out |= json_ready(summarize(record, robot_mass, ambient_pressure, stored_energy))
     if balances is not None:
         out["mass_balance_error"] = balances["mass_balance_error"]
         out["energy_balance_error"] = balances["energy_balance_error"]

@@ -7,6 +7,7 @@ Everything inside pneulaunch is SI. Parsing is done by pint, whose registry is b
 from __future__ import annotations
 
 import math
+import re
 from functools import lru_cache
 from typing import Any
 
@@ -132,3 +133,73 @@ def _parse(text: str, unit: str) -> float:
         what = SI_UNITS.get(unit, unit)
         raise UnitError(f"{text!r} is not a {what} (expected units convertible to {unit or '1'})")
     return float(quantity.to(target.units).magnitude)
+
+
+# Gauge pressure units: read relative to the atmosphere where the gauge is read
+# (environment.surface_pressure). psi is the international avoirdupois pound-force per square
+# inch, 6894.757293168 Pa (NIST SP 811, B.8).
+GAUGE_UNITS: dict[str, float] = {
+    "Pag": 1.0,
+    "kPag": 1e3,
+    "MPag": 1e6,
+    "barg": 1e5,
+    "psig": 6894.757293168361,
+}
+_GAUGE = re.compile(r"^\s*([-+]?[0-9.]+(?:[eE][-+]?[0-9]+)?)\s*(" + "|".join(GAUGE_UNITS) + r")\s*$")
+
+
+def gauge_pressure(value: Any) -> float | None:
+    """The gauge pressure [Pa] of a string such as ``"7 barg"`` or ``"70 psig"``; None if the
+    value is not written in a gauge unit.
+
+    Examples
+    --------
+    >>> gauge_pressure("7 barg"), round(gauge_pressure("70 psig")), gauge_pressure("7 bar")
+    (700000.0, 482633, None)
+    """
+    if not isinstance(value, str):
+        return None
+    match = _GAUGE.match(value)
+    return float(match.group(1)) * GAUGE_UNITS[match.group(2)] if match else None
+
+
+# How quantities are shown in tables and plots (JSON and files stay SI): SI unit ->
+# (shown unit, factor, offset), shown = SI x factor + offset. Exact conversion factors from
+# NIST SP 811, Appendix B (ft = 0.3048 m, lb = 0.45359237 kg, lbf = 4.4482216152605 N).
+_FT, _LB, _LBF, _PSI = 0.3048, 0.45359237, 4.4482216152605, 6894.757293168361
+DISPLAY_SYSTEMS: dict[str, dict[str, tuple[str, float, float]]] = {
+    "si": {
+        "Pa": ("MPa", 1e-6, 0.0),
+        "m^3": ("L", 1e3, 0.0),
+        "m^2": ("mm^2", 1e6, 0.0),
+    },
+    "imperial": {
+        "Pa": ("psi", 1.0 / _PSI, 0.0),
+        "m": ("ft", 1.0 / _FT, 0.0),
+        "m/s": ("ft/s", 1.0 / _FT, 0.0),
+        "m/s^2": ("ft/s^2", 1.0 / _FT, 0.0),
+        "kg": ("lb", 1.0 / _LB, 0.0),
+        "kg/s": ("lb/s", 1.0 / _LB, 0.0),
+        "N": ("lbf", 1.0 / _LBF, 0.0),
+        "J": ("ft lbf", 1.0 / (_FT * _LBF), 0.0),
+        "K": ("degF", 1.8, -459.67),
+        "m^3": ("in^3", 1.0 / _FT**3 * 1728.0, 0.0),
+        "m^2": ("in^2", 1.0 / _FT**2 * 144.0, 0.0),
+        "kg/m^3": ("lb/ft^3", _FT**3 / _LB, 0.0),
+    },
+}
+UNIT_SYSTEMS = tuple(DISPLAY_SYSTEMS)
+
+
+def shown_unit(unit: str, system: str = "si") -> tuple[str, float, float]:
+    """(shown unit, factor, offset) of an SI ``unit`` in a display ``system`` (``si`` or
+    ``imperial``); units without a conversion are shown as they are.
+
+    Examples
+    --------
+    >>> shown_unit("Pa", "imperial")[0], round(2e6 * shown_unit("Pa", "imperial")[1], 1)
+    ('psi', 290.1)
+    >>> unit, factor, offset = shown_unit("K", "imperial"); round(293.15 * factor + offset, 2)
+    68.0
+    """
+    return DISPLAY_SYSTEMS[system].get(unit, (unit, 1.0, 0.0))

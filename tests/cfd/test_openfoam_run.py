@@ -122,7 +122,8 @@ def test_post_json_result_and_phase_image(coupled_case, tmp_path):
     out = tmp_path / "cfd-result"
     assert runner.invoke(app, ["cfd", "post", str(coupled_case), "--out", str(out)]).exit_code == 0
     saved = pneulaunch.Result.load(out)
-    assert saved.outcome == "stalled" and saved["velocity"][-1] == pytest.approx(data["velocity_m_s"])
+    assert saved.outcome == "incomplete"  # stopped by --until: not a robot stalled in the tube
+    assert saved["velocity"][-1] == pytest.approx(data["velocity_m_s"])
     lumped = tmp_path / "lumped"
     config = str(coupled_case / "pneulaunch-config.toml")
     assert runner.invoke(app, ["simulate", config, "--out", str(lumped)]).exit_code == 0

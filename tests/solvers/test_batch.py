@@ -75,11 +75,17 @@ def test_invalid_designs_are_reported_not_raised(minirobot):
     assert "robot.diameter" in batch.errors[1]
 
 
-def test_bad_keys_and_ranges_raise(minirobot):
+def test_bad_keys_raise_and_bad_values_mark_their_rows(minirobot):
     with pytest.raises(pneulaunch.ConfigError, match="not a config key"):
         simulate_batch(minirobot, {"valve.colour": [1.0]})
-    with pytest.raises(pneulaunch.ConfigError, match=r"valve\.area"):
-        simulate_batch(minirobot, {"valve.area": [-1.0, 1e-4]})
+    batch = simulate_batch(minirobot, {"valve.area": [-1.0, 1e-4]})
+    assert list(batch.outcome) == ["invalid", "exited"]
+    assert batch.errors[0].startswith("valve.area: must be > 0")
+    # the case: one cylinder pressure below the ambient one (0.244 MPa at 14.2 m)
+    batch = simulate_batch(minirobot, {"cylinder.pressure": [2e6, 0.2e6, 2.5e6]})
+    assert list(batch.outcome) == ["exited", "invalid", "exited"]
+    assert "cylinder.pressure: must exceed the ambient pressure" in batch.errors[1]
+    assert np.isnan(batch.exit_velocity_m_s[1]) and batch.exit_velocity_m_s[0] > 0
     with pytest.raises(pneulaunch.ConfigError, match="same length"):
         parameter_rows(minirobot, {"valve.area": [1e-4], "cylinder.volume": [0.02, 0.03]})
 

@@ -17,6 +17,7 @@ lumped model, in rooms of their own:
 
 from __future__ import annotations
 
+import shutil
 from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING
@@ -72,8 +73,12 @@ def write_case(
     far_lengths: float = 3.0,
     far_radii: float = 10.0,
     past: float = DEFAULT_PAST,
+    force: bool = False,
 ) -> CaseInfo:
     """Write a complete OpenFOAM case for ``config`` into ``case`` (run it with ``./Allrun``).
+
+    A folder that holds an earlier run (written times, logs, a mesh) is refused unless
+    ``force``, which empties it first: a new case must not resume from another's times.
 
     The run is meant to stop once the robot's tail is ``past`` [m] beyond the muzzle
     (``pneulaunch cfd run`` watches for it; ``endTime`` is the lumped estimate of that moment,
@@ -126,6 +131,14 @@ def write_case(
     from pneulaunch.solvers.reference import simulate
 
     case = Path(case)
+    earlier = results_in(case)
+    if earlier and not force:
+        raise ValueError(
+            f"--case {case}: holds an earlier run ({', '.join(earlier[:3])}{', ...' * (len(earlier) > 3)}); "
+            "--force empties it first, or choose another --case"
+        )
+    if force and case.exists():
+        shutil.rmtree(case)
     result = lumped if lumped is not None else simulate(sealed(config))
     geometry = write_mesh_dictionaries(config, case, resolution, far_lengths=far_lengths, far_radii=far_radii)
     share = WEDGE_ANGLE_DEG / 360.0
@@ -171,6 +184,26 @@ def write_case(
     return CaseInfo(
         case, geometry, resolution, turbulence, motion, end_time, choked_until, hold_until, stop_displacement
     )
+
+
+def results_in(case: Path) -> list[str]:
+    """What in a case folder an earlier run wrote: written times after 0, logs, meshes,
+    processor folders, post-processing."""
+    from pneulaunch.cfd.metadata import is_time_folder
+
+    if not case.is_dir():
+        return []
+    found = []
+    for entry in sorted(case.iterdir(), key=lambda e: e.name):
+        name = entry.name
+        if (
+            (is_time_folder(name) and float(name) > 0)
+            or name.startswith(("log.", "processor"))
+            or name in ("postProcessing", "0.orig")
+            or (name == "constant" and (entry / "polyMesh").exists())
+        ):
+            found.append(name)
+    return found
 
 
 def _time_to_reach(result: Result, displacement: float) -> float:

@@ -14,7 +14,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from pneulaunch.cfd.metadata import is_time_folder
+from pneulaunch.cfd.metadata import foamlib, is_time_folder
 
 if TYPE_CHECKING:
     from matplotlib.figure import Figure
@@ -40,7 +40,7 @@ def cell_polygons(case: str | Path, time: str) -> tuple[list[np.ndarray], np.nda
     Returns (polygons, cell index of each). Every cell of a wedge mesh has exactly one face on
     the front patch, so this draws the mesh exactly, holes (the robot) and walls included.
     """
-    from foamlib import FoamFile
+    FoamFile = foamlib().FoamFile  # noqa: N806
 
     case = Path(case)
     points = np.asarray(FoamFile(_mesh_file(case, time, "points"))[None], dtype=float)
@@ -65,7 +65,8 @@ def phase_figure(case: str | Path, times: list[str], x_range: tuple[float, float
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    from foamlib import FoamFieldFile
+
+    FoamFieldFile = foamlib().FoamFieldFile  # noqa: N806
     from matplotlib.collections import PolyCollection
 
     case = Path(case)

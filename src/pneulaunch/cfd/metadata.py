@@ -78,6 +78,17 @@ class CaseMetadata:
         return cls(**{k: v for k, v in data.items() if k in known} | {"version": VERSION})
 
 
+def foamlib() -> Any:
+    """The foamlib module, or a one-line ``ModuleNotFoundError`` naming the extra to install."""
+    try:
+        import foamlib as module
+    except ModuleNotFoundError:
+        raise ModuleNotFoundError(
+            "foamlib is not installed; install the CFD extra: pip install 'pneulaunch[cfd]'"
+        ) from None
+    return module
+
+
 def is_time_folder(name: str) -> bool:
     """Whether a case sub-folder name is a written time ("0", "0.05", ...)."""
     try:
@@ -87,4 +98,4 @@ def is_time_folder(name: str) -> bool:
     return True
 
 
-__all__ = ["CONFIG_FILE", "METADATA_FILE", "VERSION", "CaseMetadata", "is_time_folder"]
+__all__ = ["CONFIG_FILE", "METADATA_FILE", "VERSION", "CaseMetadata", "foamlib", "is_time_folder"]

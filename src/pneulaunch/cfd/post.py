@@ -22,7 +22,15 @@ import numpy as np
 from pneulaunch.cfd.dictionaries import SOLVER
 from pneulaunch.cfd.log import Step, read_log
 from pneulaunch.cfd.metadata import CONFIG_FILE, CaseMetadata
-from pneulaunch.summary import EXITED, OUTCOME_NAMES, STALLED, RunRecord, peak_of_steps, run_summary
+from pneulaunch.summary import (
+    EXITED,
+    INCOMPLETE,
+    OUTCOME_NAMES,
+    STALLED,
+    RunRecord,
+    peak_of_steps,
+    run_summary,
+)
 
 if TYPE_CHECKING:
     from pneulaunch.config import LaunchConfig
@@ -80,6 +88,21 @@ class CFDLaunch:
         moving = np.nonzero(self.displacement > 1e-9)[0]
         return float(self.time[max(moving[0] - 1, 0)]) if len(moving) else None
 
+    def ended(self) -> int:
+        """How the run ended: ``EXITED``; ``STALLED`` where the robot stopped in the tube (it
+        moved and turned back, or it was still there at the case's end time); ``INCOMPLETE``
+        where the run was stopped before (``cfd run --until``, an interrupted run)."""
+        if self.exited:
+            return EXITED
+        if len(self.time) == 0:
+            return INCOMPLETE
+        moved = bool(np.any(self.displacement > 1e-9))
+        if moved and self.velocity[-1] <= 0.0:
+            return STALLED
+        if self.time[-1] >= self.info.end_time * (1.0 - 1e-6):
+            return STALLED
+        return INCOMPLETE
+
     def record(self) -> RunRecord:
         """The run's raw figures for :func:`pneulaunch.summary.summarize`, up to the exit: the
         peaks by the same rule as the lumped solvers' (:func:`pneulaunch.summary.peak_of_steps`)
@@ -93,7 +116,7 @@ class CFDLaunch:
         has = len(self.time) > 0
         start = self.start_time()
         return RunRecord(
-            outcome=EXITED if exit_ is not None else STALLED,
+            outcome=self.ended(),
             final_time=exit_[0] if exit_ is not None else (float(self.time[-1]) if has else 0.0),
             start_time=math.nan if start is None else start,
             peak_acceleration=peak_a,
@@ -118,6 +141,7 @@ class CFDLaunch:
             "", "", self.record(), self.info.robot_mass or math.nan, self.info.ambient_pressure
         )
         return {
+            "outcome": OUTCOME_NAMES[self.ended()],
             "motion": self.motion,
             "simulated_time_s": float(self.time[-1]) if has else 0.0,
             "displacement_m": float(self.displacement[-1]) if has else 0.0,
@@ -170,8 +194,17 @@ class CFDLaunch:
         if exit_ is not None:
             events.append(Event("exit", exit_[0], "the robot's tail passes the muzzle"))
             reason = "the robot's tail passed the muzzle"
+        elif self.ended() == STALLED:
+            reason = (
+                f"the robot stopped in the tube at x = {self.displacement[-1]:.4g} m (CFD, {t[-1]:.4g} s)"
+            )
         else:
-            reason = f"CFD run ended at {t[-1]:.4g} s with the robot in the tube" if len(t) else "no steps"
+            reason = (
+                f"the CFD run was stopped at {t[-1]:.4g} s, the robot at x = {self.displacement[-1]:.4g} m, "
+                f"before the launch ended (the case runs to {self.info.end_time:.4g} s)"
+                if len(t)
+                else "the CFD run has no steps yet"
+            )
         record = self.record()
         outcome = Outcome(OUTCOME_NAMES[record.outcome])
         summary = run_summary(outcome.value, reason, record, config.robot.mass, self.info.ambient_pressure)

@@ -15,7 +15,7 @@ from pathlib import Path
 
 from pneulaunch.cfd.dictionaries import P_RGH_AT_REST, P_RGH_MOVING, SOLVER, write_interval
 from pneulaunch.cfd.log import LogReader
-from pneulaunch.cfd.metadata import METADATA_FILE, CaseMetadata, is_time_folder
+from pneulaunch.cfd.metadata import METADATA_FILE, CaseMetadata, foamlib, is_time_folder
 
 DEFAULT_PROJECT_DIR = "/usr/share/openfoam"
 TIME_TOLERANCE = 1e-6  # relative: written time names carry 8 significant digits
@@ -54,6 +54,21 @@ def _utility(case: Path, *command: str, log_name: str | None = None) -> None:
 
 
 MESHED = "log.setFields"  # the last step of meshing; a case with it is meshed
+MESHED_FROM = "log.pneulaunch-mesh"  # the hash of the set-up files the mesh was made from
+
+
+def setup_hash(case: Path) -> str:
+    """A hash of what ``cfd setup`` wrote that the mesh and the run depend on: the config and
+    the case metadata."""
+    import hashlib
+
+    from pneulaunch.cfd.metadata import CONFIG_FILE
+
+    digest = hashlib.sha256()
+    for name in (CONFIG_FILE, METADATA_FILE):
+        path = case / name
+        digest.update(path.read_bytes() if path.exists() else b"")
+    return digest.hexdigest()
 
 
 def mesh(case: Path) -> None:
@@ -61,6 +76,12 @@ def mesh(case: Path) -> None:
     createBaffles (the pair and the seal); topoSet again (the face zones of the motion regions,
     which must hold both sides of the seal); setFields (gas in the chamber)."""
     if (case / MESHED).exists():
+        recorded = (case / MESHED_FROM).read_text().strip() if (case / MESHED_FROM).exists() else None
+        if recorded is not None and recorded != setup_hash(case):
+            raise CFDError(
+                f"{case}: its config changed since it was meshed; write the case again with "
+                "`pneulaunch cfd setup --force` (a run must not go on from another config's times)"
+            )
         return
     if not (case / "0").exists() and (case / "0.orig").exists():  # an earlier try failed in createBaffles
         shutil.copytree(case / "0.orig", case / "0")
@@ -76,10 +97,11 @@ def mesh(case: Path) -> None:
     except CFDError:
         (case / MESHED).unlink(missing_ok=True)
         raise
+    (case / MESHED_FROM).write_text(setup_hash(case) + "\n")
 
 
 def end_time(case: Path) -> float:
-    from foamlib import FoamFile
+    FoamFile = foamlib().FoamFile  # noqa: N806
 
     return float(FoamFile(case / "system" / "controlDict")["endTime"])
 
@@ -215,7 +237,7 @@ class LaunchWatcher:
 
 
 def _set_control(case: Path, **entries: object) -> None:
-    from foamlib import FoamFile
+    FoamFile = foamlib().FoamFile  # noqa: N806
 
     control = FoamFile(case / "system" / "controlDict")
     for key, value in entries.items():
@@ -300,7 +322,7 @@ def _number(text: str) -> bool | int | float | str:
 
 def _set_pressure_solver(case: Path, settings: str) -> None:
     """Set the p_rgh solver (see :data:`pneulaunch.cfd.case.P_RGH_AT_REST`)."""
-    from foamlib import FoamFile
+    FoamFile = foamlib().FoamFile  # noqa: N806
 
     entries: dict[str, bool | int | float | str] = {}
     for item in settings.split(";"):
@@ -364,7 +386,7 @@ def _stage(
 
 
 def _decompose(case: Path, processes: int) -> None:
-    from foamlib import FoamFile
+    FoamFile = foamlib().FoamFile  # noqa: N806
 
     decompose = FoamFile(case / "system" / "decomposeParDict")
     decompose["numberOfSubdomains"] = processes

@@ -8,7 +8,7 @@ from typing import Annotated
 
 import typer
 
-from pneulaunch.cli.common import fail, length, load, progress_bar, save
+from pneulaunch.cli.common import fail, format_value, length, load, progress_bar, save
 from pneulaunch.cli.options import ConfigArg, JsonOpt, PresetOpt, SetOpt, out_option
 from pneulaunch.summary import json_safe
 
@@ -37,6 +37,9 @@ def setup(
         float, typer.Option(help="length of the water domain beyond the muzzle, in tube lengths")
     ] = 3.0,
     far_radii: Annotated[float, typer.Option(help="radius of the water domain, in robot diameters")] = 10.0,
+    force: Annotated[
+        bool, typer.Option("--force", help="empty a case folder that holds an earlier run")
+    ] = False,
 ) -> None:
     """Write a complete OpenFOAM case for a design (run it with `pneulaunch cfd run` or ./Allrun)."""
     from pneulaunch.cfd.case import write_case
@@ -52,6 +55,7 @@ def setup(
             past=length("--past", past),
             far_lengths=far_lengths,
             far_radii=far_radii,
+            force=force,
         )
     except ValueError as error:
         fail(str(error))
@@ -81,6 +85,8 @@ def run(
     past_m = length("--past", past) if past is not None else None
     try:
         total = until if until is not None else end_time(case)
+    except ModuleNotFoundError as error:
+        fail(str(error))
     except (OSError, KeyError, ValueError):
         fail(f"{case}: not a case folder (no system/controlDict); write one with `pneulaunch cfd setup`")
     with progress_bar() as bar:
@@ -96,6 +102,8 @@ def run(
         except CFDError as error:
             typer.echo(f"error: {error}", err=True)
             raise typer.Exit(1) from None
+        except ModuleNotFoundError as error:
+            fail(str(error))
     typer.echo(f"done; log in {log}")
 
 
@@ -115,6 +123,8 @@ def post(
 
     try:
         launch = read_launch(case)
+    except ModuleNotFoundError as error:
+        fail(str(error))
     except (OSError, KeyError, ValueError) as error:
         fail(f"{case}: cannot read the case ({error})")
     if images:
@@ -124,6 +134,8 @@ def post(
             path = write_phase_image(case, [t.strip() for t in images.split(",") if t.strip()])
         except ValueError as error:
             fail(f"--images: {error}")
+        except ModuleNotFoundError as error:
+            fail(str(error))
         if not as_json:
             typer.echo(f"wrote {path}")
     if out is not None:
@@ -134,5 +146,34 @@ def post(
     if as_json:
         typer.echo(json.dumps(json_safe(summary), allow_nan=False))
         return
+    print_post(case, summary)
+
+
+# The unit of a `cfd post` figure, by the end of its key.
+POST_UNITS = (
+    ("_cpu_s_per_ms", "s/ms"),
+    ("_m_s2", "m/s^2"),
+    ("_m_s", "m/s"),
+    ("_pa", "Pa"),
+    ("_s", "s"),
+    ("_m", "m"),
+)
+
+
+def print_post(case: Path, summary: dict[str, object]) -> None:
+    """The figures of a CFD run as a table with units, like ``simulate``'s."""
+    from rich.console import Console
+    from rich.table import Table
+
+    table = Table(title=f"pneulaunch cfd post: {case}", title_justify="left")
+    table.add_column("quantity")
+    table.add_column("value", justify="right")
+    table.add_column("unit")
     for key, value in summary.items():
-        typer.echo(f"{key:28s} {value}")
+        unit = next((u for suffix, u in POST_UNITS if key.endswith(suffix)), "")
+        label = key
+        for suffix, _ in POST_UNITS:
+            label = label.removesuffix(suffix)
+        shown, shown_unit = format_value(value, unit) if isinstance(value, int | float) else (str(value), "")
+        table.add_row(label.replace("_", " "), shown, shown_unit)
+    Console().print(table)

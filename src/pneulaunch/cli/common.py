@@ -47,29 +47,43 @@ def load(config: Path | None, preset: str | None, overrides: list[str] | None) -
         fail(str(error))
 
 
+UNITS = {"system": "si"}  # how this command shows quantities (--units); files and JSON stay SI
+
+
+def use_units(system: str) -> str:
+    """Show quantities in ``system`` (``si`` or ``imperial``) for the rest of this command."""
+    from pneulaunch.units import UNIT_SYSTEMS
+
+    if system not in UNIT_SYSTEMS:
+        fail(f"--units: must be one of {', '.join(UNIT_SYSTEMS)}, got {system!r}")
+    UNITS["system"] = system
+    return system
+
+
 def format_value(value: Any, unit: str) -> tuple[str, str]:
-    """A summary value as (number, unit) for display; pressures in MPa."""
+    """A summary value in SI ``unit`` as (number, unit) for display in the chosen system
+    (pressures in MPa or psi)."""
+    from pneulaunch.units import shown_unit
+
     if value is None:
         return "-", ""
     if isinstance(value, bool):
         return ("yes" if value else "no"), ""
-    if unit == "Pa":
-        return f"{value / 1e6:.4f}", "MPa"
     if unit == "-":
         return (f"{value:.2e}" if abs(value) < 1e-3 else f"{value:.4g}"), "-"
-    return f"{value:.4g}", unit
-
-
-# SI unit -> (display unit, factor) for design variables in tables
-DISPLAY_UNITS = {"Pa": ("MPa", 1e-6), "m^3": ("L", 1e3), "m^2": ("mm^2", 1e6)}
+    shown, factor, offset = shown_unit(unit, UNITS["system"])
+    number = value * factor + offset
+    return (f"{number:.4f}" if shown == "MPa" else f"{number:.4g}"), shown
 
 
 def display(key: str) -> tuple[str, float]:
-    """(display unit, factor from SI) of a numeric config key."""
+    """(display unit, factor from SI) of a numeric config key in the chosen system (bounds and
+    design values, which have no offset units)."""
     from pneulaunch.config import unit_of
+    from pneulaunch.units import shown_unit
 
-    unit = unit_of(key)
-    return DISPLAY_UNITS.get(unit, (unit, 1.0))
+    unit, factor, _ = shown_unit(unit_of(key), UNITS["system"])
+    return unit, factor
 
 
 @contextlib.contextmanager
@@ -99,7 +113,7 @@ def save(result: Any, out: Path) -> dict[str, Path]:
     from pneulaunch.output import OutputBusyError
 
     try:
-        return result.save(out)
+        return result.save(out, units=UNITS["system"])
     except OutputBusyError as error:
         fail(f"--out {error}")
     except OSError as error:

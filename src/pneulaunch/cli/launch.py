@@ -8,8 +8,9 @@ from typing import Annotated, Any
 
 import typer
 
-from pneulaunch.cli.common import SOLVER_FAILED, emit, fail, format_value, load
-from pneulaunch.cli.options import ConfigArg, JsonOpt, OutOpt, PresetOpt, SetOpt, out_option
+from pneulaunch.cli.common import SOLVER_FAILED, emit, fail, format_value, load, use_units
+from pneulaunch.cli.options import ConfigArg, JsonOpt, OutOpt, PresetOpt, SetOpt, UnitsOpt, out_option
+from pneulaunch.output import OutputBusyError
 from pneulaunch.summary import json_safe
 
 
@@ -19,11 +20,15 @@ def simulate(
     set_: SetOpt = None,
     as_json: JsonOpt = False,
     out: OutOpt = None,
+    units: UnitsOpt = "si",
 ) -> None:
     """Simulate one launch and print its summary."""
     from pneulaunch.solvers.reference import simulate as run
 
+    use_units(units)
     result = run(load(config, preset, set_))
+    for warning in result.warnings:
+        typer.echo(f"warning: {warning}", err=True)
     emit(result, out, as_json, print_summary)
     if result.outcome == "failed":
         raise typer.Exit(SOLVER_FAILED)
@@ -64,8 +69,10 @@ def compare(
     ] = None,
     as_json: JsonOpt = False,
     out: Annotated[Path | None, out_option("compare.json and compare.png")] = None,
+    units: UnitsOpt = "si",
 ) -> None:
     """Compare launches: exit figures against the first run, histories overlaid."""
+    use_units(units)
     from pneulaunch.compare import compare as compare_runs
     from pneulaunch.compare import load_run, save_comparison
 
@@ -82,7 +89,9 @@ def compare(
     report = compare_runs(results, labels)
     if out is not None:
         try:
-            written = save_comparison(report, results, labels, out)
+            written = save_comparison(report, results, labels, out, units)
+        except OutputBusyError as error:
+            fail(f"--out {error}")
         except OSError as error:
             fail(f"--out {out}: cannot write ({error.strerror or error})")
     if as_json:
@@ -116,7 +125,7 @@ def print_comparison(report: dict[str, Any]) -> None:
             difference = run["relative_difference"][key]
             first = run is report["runs"][0]
             cells.append(number if difference is None or first else f"{number} ({difference:+.1%})")
-        table.add_row(name, "MPa" if unit == "Pa" else unit, *cells)
+        table.add_row(name, format_value(1.0, unit)[1] if unit != "-" else "-", *cells)
     Console().print(table)
 
 

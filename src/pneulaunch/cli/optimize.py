@@ -7,8 +7,18 @@ from typing import Annotated, Any
 
 import typer
 
-from pneulaunch.cli.common import INTERRUPTED, display, emit, fail, format_value, holding, load, progress_bar
-from pneulaunch.cli.options import ConfigArg, JsonOpt, PresetOpt, SetOpt, out_option
+from pneulaunch.cli.common import (
+    INTERRUPTED,
+    display,
+    emit,
+    fail,
+    format_value,
+    holding,
+    load,
+    progress_bar,
+    use_units,
+)
+from pneulaunch.cli.options import ConfigArg, JsonOpt, PresetOpt, SetOpt, UnitsOpt, out_option
 from pneulaunch.errors import ConfigError
 
 
@@ -26,10 +36,12 @@ def optimize(
     as_json: JsonOpt = False,
     out: Annotated[Path | None, out_option("summary, convergence, plots")] = None,
     resume: Annotated[bool, typer.Option(help="continue from the checkpoint in --out")] = False,
+    units: UnitsOpt = "si",
 ) -> None:
     """Optimize the design variables of the [optimize] table (default: the paper's Table 1 and PSO)."""
     from pneulaunch.optimize import optimize as run
 
+    use_units(units)
     launch = load(config, preset, set_)
     if resume and out is None:
         fail("--resume needs --out DIR (the checkpoint is DIR/checkpoint.json)")
@@ -129,8 +141,10 @@ def pareto(
     seed: Annotated[int, typer.Option(help="random seed", min=0)] = 0,
     as_json: JsonOpt = False,
     out: Annotated[Path | None, out_option("the front (CSV, JSON) and plot")] = None,
+    units: UnitsOpt = "si",
 ) -> None:
     """Front of exit velocity against peak acceleration and gas used (pymoo NSGA-II)."""
+    use_units(units)
     from pneulaunch.optimize.pareto import paper_reference, pareto_front
     from pneulaunch.optimize.problem import DesignProblem
 
@@ -166,16 +180,19 @@ def print_front(result: Any) -> None:
     )
     shown = {name: display(name) for name in problem.names}
     headers = [f"{n} [{shown[n][0]}]" for n in problem.names]
-    headers += ["exit velocity [m/s]", "peak acceleration [m/s^2]", "gas used [g]"]
+    figures = (
+        ("exit_velocity_m_s", "m/s", "exit velocity"),
+        ("peak_acceleration_m_s2", "m/s^2", "peak acceleration"),
+        ("gas_used_kg", "kg", "gas used"),
+    )
+    headers += [f"{what} [{format_value(1.0, unit)[1]}]" for _, unit, what in figures]
     for header in headers:
         table.add_column(escape(header), justify="right")
     step = max(1, len(frame) // 15)
     for _, row in frame.iloc[::step].iterrows():
         table.add_row(
             *(f"{row[name] * shown[name][1]:.4g}" for name in problem.names),
-            f"{row['exit_velocity_m_s']:.3f}",
-            f"{row['peak_acceleration_m_s2']:.1f}",
-            f"{row['gas_used_kg'] * 1e3:.2f}",
+            *(format_value(float(row[key]), unit)[0] for key, unit, _ in figures),
         )
     console = Console()
     console.print(table)

@@ -22,3 +22,6 @@ def out_option(what: str) -> object:
 
 
 OutOpt = Annotated[Path | None, out_option("CSV, JSON, TOML and plots")]
+UnitsOpt = Annotated[
+    str, typer.Option("--units", help="si | imperial: the units of tables and plots (files and JSON stay SI)")
+]

@@ -78,11 +78,11 @@ class OptimizationResult(RunResult):
 
         return pd.DataFrame(self.history)
 
-    def save(self, directory: str | Path) -> dict[str, Path]:
+    def save(self, directory: str | Path, units: str = "si") -> dict[str, Path]:
         """Write summary (JSON), convergence (CSV, PNG), best vs start (PNG) and the best config."""
-        return super().save(directory)
+        return super().save(directory, units)
 
-    def _save_into(self, out: Path) -> dict[str, Path]:
+    def _save_into(self, out: Path, units: str) -> dict[str, Path]:
         from pneulaunch.output import write_text
         from pneulaunch.plotting import plot_comparison, plot_convergence, save_figure
 
@@ -114,7 +114,7 @@ class OptimizationResult(RunResult):
         )
         labels = ["starting design", f"{self.algorithm.upper()} optimum"]
         runs = [self.start_result.histories, self.best_result.histories]
-        save_figure(plot_comparison(runs, labels), paths["comparison_plot"])
+        save_figure(plot_comparison(runs, labels, units=units), paths["comparison_plot"])
         write_text(paths["best_config"], self.best_result.config.to_toml())
         return paths
 

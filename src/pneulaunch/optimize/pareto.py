@@ -53,11 +53,11 @@ class ParetoResult(RunResult):
             **self.run_info(),
         }
 
-    def save(self, directory: str | Path) -> dict[str, Path]:
-        """Write the front (CSV with units), a summary (JSON) and the plot (PNG)."""
-        return super().save(directory)
+    def save(self, directory: str | Path, units: str = "si") -> dict[str, Path]:
+        """Write the front (CSV with units), a summary (JSON) and the plot (PNG, SI)."""
+        return super().save(directory, units)
 
-    def _save_into(self, out: Path) -> dict[str, Path]:
+    def _save_into(self, out: Path, units: str) -> dict[str, Path]:
         from pneulaunch.config import unit_of
         from pneulaunch.plotting import plot_pareto, save_figure
 

@@ -39,15 +39,16 @@ class RunResult:
         """JSON-ready summary; subclasses put their own keys first."""
         return self.run_info()
 
-    def save(self, directory: str | Path) -> dict[str, Path]:
+    def save(self, directory: str | Path, units: str = "si") -> dict[str, Path]:
         """Write the run's files into ``directory``, holding it against other runs
-        (:func:`pneulaunch.output.writing`), each file atomically; returns the paths by kind."""
+        (:func:`pneulaunch.output.writing`), each file atomically; returns the paths by kind.
+        Files are SI; ``units`` is that of the launch plots."""
         from pneulaunch.output import writing
 
         with writing(directory) as out:
-            return self._save_into(out)
+            return self._save_into(out, units)
 
-    def _save_into(self, out: Path) -> dict[str, Path]:
+    def _save_into(self, out: Path, units: str) -> dict[str, Path]:
         raise NotImplementedError
 
     def _write_summary(self, path: Path) -> Path:

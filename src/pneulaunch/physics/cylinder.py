@@ -85,3 +85,46 @@ def isentropic_pressure(initial_pressure: float, mass_fraction: float, kappa: fl
     757858
     """
     return initial_pressure * mass_fraction**kappa
+
+
+def stored_energy(pressure: float, volume: float, ambient_pressure: float, kappa: float) -> float:
+    """Energy stored in a gas charge: the work it does expanding adiabatically to ambient [J].
+
+    The charge (pressure P0, volume V0) expands isentropically until its pressure is the
+    ambient P_a; its internal energy falls by P0 V0 / (kappa - 1) (1 - (P_a/P0)^((kappa-1)/kappa)),
+    of which P_a (V1 - V0), V1 = V0 (P0/P_a)^(1/kappa), pushes the ambient back. The rest,
+
+        E = P0 V0 / (kappa - 1) [1 - (P_a/P0)^((kappa-1)/kappa)] - P_a V0 [(P0/P_a)^(1/kappa) - 1],
+
+    is the most an adiabatic launcher can give the projectile: the denominator of
+    ``efficiency_of_stored_energy``. Elementwise for numpy arrays.
+
+    Parameters
+    ----------
+    pressure : float
+        P0, absolute [Pa].
+    volume : float
+        V0 [m^3].
+    ambient_pressure : float
+        P_a, absolute [Pa], where the gas ends (at the muzzle).
+    kappa : float
+        Ratio of specific heats [-].
+
+    References
+    ----------
+    The closed adiabatic expansion work of an ideal gas, e.g. Cengel & Boles,
+    *Thermodynamics*, 8th ed., Sect. 7-11; net of the atmosphere as in the exergy of a closed
+    system (Sect. 8-4) without heat exchange.
+
+    Examples
+    --------
+    The minirobot's 30 L at 2 MPa into 0.244 MPa of water, and 1 L of air at 7 bar gauge:
+
+    >>> round(stored_energy(2e6, 0.03, 0.244e6, 1.4))
+    42192
+    >>> round(stored_energy(801325.0, 1e-3, 101325.0, 1.4), 1)
+    551.3
+    """
+    ratio = ambient_pressure / pressure
+    expansion = pressure * volume / (kappa - 1.0) * (1.0 - ratio ** ((kappa - 1.0) / kappa))
+    return expansion - ambient_pressure * volume * (ratio ** (-1.0 / kappa) - 1.0)

@@ -30,6 +30,7 @@ from pneulaunch.errors import ConfigError
 from pneulaunch.events import Event
 from pneulaunch.model import LaunchParameters, parameters_from_row, parameters_to_row
 from pneulaunch.parameters import parameters_from_config
+from pneulaunch.physics import cylinder
 from pneulaunch.summary import OUTCOME_NAMES, RunRecord, summarize
 
 if TYPE_CHECKING:
@@ -174,10 +175,25 @@ def warm_up(config: LaunchConfig) -> float:
     return time.perf_counter() - start
 
 
-def _check_direct_column(base: dict[str, Any], key: str, values: np.ndarray) -> None:
-    """Validate a directly written column by its extremes (every field's allowed set is an interval)."""
-    for value in (float(np.min(values)), float(np.max(values))):
-        parse_config(apply_overrides(base, [f"{key}={value!r}"]))
+def _invalid_rows(base: dict[str, Any], key: str, values: np.ndarray) -> dict[int, str]:
+    """The rows of a directly written column that fail validation, with the reason of each.
+
+    Every field's allowed set is an interval, so valid extremes mean a valid column (two
+    validations); otherwise each row is validated.
+    """
+    try:
+        for value in (float(np.min(values)), float(np.max(values))):
+            parse_config(apply_overrides(base, [f"{key}={value!r}"]))
+        return {}
+    except ConfigError:
+        pass
+    errors = {}
+    for i, value in enumerate(values):
+        try:
+            parse_config(apply_overrides(base, [f"{key}={float(value)!r}"]))
+        except ConfigError as error:
+            errors[i] = str(error)
+    return errors
 
 
 def parameter_rows(
@@ -188,10 +204,11 @@ def parameter_rows(
 ) -> tuple[np.ndarray, np.ndarray, LaunchParameters, dict[int, str]]:
     """Model parameter rows for each design on top of ``config``.
 
-    Returns (rows, valid mask, base parameters, errors of invalid designs by index).
-    Raises :class:`ConfigError` for an unknown key or a direct column out of its allowed range;
-    ``check_ranges=False`` skips that check (for a caller, such as an optimizer, that keeps
-    every value inside bounds it has validated).
+    Returns (rows, valid mask, base parameters, errors of invalid designs by index): a design
+    that fails validation is marked invalid with its reason, row by row. Raises
+    :class:`ConfigError` for an unknown key or columns of different lengths;
+    ``check_ranges=False`` skips the validation of the direct columns (for a caller, such as an
+    optimizer, that keeps every value inside bounds it has validated).
     """
     base = parameters_from_config(config)
     columns = {key: np.atleast_1d(np.asarray(values, dtype=float)) for key, values in designs.items()}
@@ -208,7 +225,9 @@ def parameter_rows(
     for key, values in columns.items():
         if key not in indirect:
             if check_ranges:
-                _check_direct_column(base_data, key, values)
+                for i, message in _invalid_rows(base_data, key, values).items():
+                    valid[i] = False
+                    errors.setdefault(i, message)
             rows[:, fields.index(DIRECT_KEYS[key])] = values
     if indirect:
         _check_keys_exist(indirect)
@@ -267,9 +286,11 @@ def simulate_batch(
     codes = np.where(valid, np.nan_to_num(raw[:, 0], nan=INVALID), INVALID).astype(int)
     record = RunRecord(*(raw[:, i] for i in range(len(RunRecord._fields))))
     fields = LaunchParameters._fields
-    figures = summarize(
-        record, rows[:, fields.index("robot_mass")], rows[:, fields.index("ambient_pressure")]
+    column = {name: rows[:, fields.index(name)] for name in fields[: len(rows[0])]}
+    stored = cylinder.stored_energy(
+        column["cylinder_pressure"], column["cylinder_volume"], column["ambient_pressure"], column["kappa"]
     )
+    figures = summarize(record, column["robot_mass"], column["ambient_pressure"], stored)
     n = len(rows)
     designs_out = {k: np.broadcast_to(np.asarray(v, dtype=float), (n,)).copy() for k, v in designs.items()}
     return BatchResult(

@@ -42,7 +42,7 @@ from pneulaunch.model import (
     state_scales,
 )
 from pneulaunch.parameters import parameters_from_config
-from pneulaunch.physics import valve
+from pneulaunch.physics import cylinder, valve
 from pneulaunch.result import Outcome, Result
 from pneulaunch.summary import (
     OUTCOME_NAMES,
@@ -238,13 +238,20 @@ def simulate(config: LaunchConfig) -> Result:
     histories = _sample(pieces, params, settings.output_interval)
     record = _record(outcome, t, y, y0, located, peaks, params)
     balances = budgets(y0, y, params)
+    warnings = _validity(config, params, histories)
     return Result(
         config=config,
         outcome=outcome,
         reason=reason,
         histories=histories,
         summary=run_summary(
-            outcome.value, reason, record, params.robot_mass, params.ambient_pressure, balances
+            outcome.value,
+            reason,
+            record,
+            params.robot_mass,
+            params.ambient_pressure,
+            balances,
+            stored_energy(params),
         ),
         events=run_events,
         balances=balances,
@@ -256,6 +263,31 @@ def simulate(config: LaunchConfig) -> Result:
             "segments": len(pieces),
             "wall_time_s": wallclock.perf_counter() - started,
         },
+        warnings=warnings,
+    )
+
+
+def _validity(config: LaunchConfig, params: LaunchParameters, histories: dict[str, np.ndarray]) -> list[str]:
+    """The run's :func:`pneulaunch.physics.validity.warnings_for`: the cylinder gas at the start
+    and at the end, the projectile against the speed of sound behind it."""
+    from pneulaunch.physics import validity
+
+    finite = np.isfinite(histories["velocity"]) & np.isfinite(histories["tube_temperature"])
+    if not finite.any():
+        return []
+    velocity = histories["velocity"][finite]
+    mach = velocity / np.sqrt(params.kappa * params.R * histories["tube_temperature"][finite])
+    k = int(np.argmax(mach))
+    states = [("cylinder at the start", params.cylinder_pressure, params.initial_temperature)]
+    end = histories["cylinder_pressure"][finite][-1], histories["cylinder_temperature"][finite][-1]
+    states.append(("cylinder at the end", float(end[0]), float(end[1])))
+    return validity.warnings_for(config.cylinder.gas, states, float(mach[k]), float(velocity[k]))
+
+
+def stored_energy(params: LaunchParameters) -> float:
+    """The energy stored in the charge [J] (:func:`pneulaunch.physics.cylinder.stored_energy`)."""
+    return cylinder.stored_energy(
+        params.cylinder_pressure, params.cylinder_volume, params.ambient_pressure, params.kappa
     )
 
 

@@ -1,0 +1,109 @@
+"""Where the lumped ideal-gas model stops being right: checks that become warnings.
+
+- **Ideal gas.** The model's gas obeys P = rho R T. A real gas differs by its compressibility
+  Z = P / (rho R T) - 1; :func:`ideal_gas_error` reads |Z - 1| from a table made with CoolProp's
+  reference equations of state (``data/compressibility.json``, ``scripts/ideal_gas_table.py``).
+  At 20 degC it passes 2 % between 10 and 20 MPa for air and nitrogen and near 4 MPa for
+  helium; CO2 is 12 % off at 2 MPa.
+- **Lumped tube.** The tube gas has one pressure. Pressure waves cross it at the speed of sound
+  a, so the pressure on the projectile's face differs from the mean by about kappa v / a (the
+  simple-wave relation); above a Mach number of the projectile of :data:`LUMPED_MACH_LIMIT`
+  the uniform-pressure tube is questionable.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from functools import lru_cache
+from importlib import resources
+
+import numpy as np
+
+IDEAL_GAS_TOLERANCE = 0.02  # |Z - 1| above which the ideal gas is reported as off
+LUMPED_MACH_LIMIT = 0.2  # projectile speed / sound speed of the tube gas
+
+
+@lru_cache(maxsize=1)
+def _table() -> dict:
+    text = (resources.files("pneulaunch.physics") / "data" / "compressibility.json").read_text(
+        encoding="utf-8"
+    )
+    return json.loads(text)
+
+
+def ideal_gas_error(gas: str, pressure: float, temperature: float) -> float:
+    """|Z - 1| of ``gas`` at ``pressure`` [Pa] and ``temperature`` [K]: the relative error of
+    the ideal-gas law there [-], interpolated in (temperature, log pressure); NaN outside the
+    table (0.1-100 MPa, 200-600 K) or where the substance is not a fluid (solid CO2).
+
+    Examples
+    --------
+    >>> round(ideal_gas_error("air", 2e6, 293.15), 4)  # the minirobot's charge: 0.6 %
+    0.0064
+    >>> round(ideal_gas_error("carbon_dioxide", 2e6, 293.15), 2)
+    0.12
+    """
+    table = _table()
+    temperatures = np.asarray(table["temperature_k"])
+    log_p = np.log(np.asarray(table["pressure_pa"]))
+    if not (
+        temperatures[0] <= temperature <= temperatures[-1] and log_p[0] <= math.log(pressure) <= log_p[-1]
+    ):
+        return math.nan
+    z = np.array([[np.nan if v is None else v for v in row] for row in table["z"][gas]])
+    i = min(int(np.searchsorted(temperatures, temperature, side="right")) - 1, len(temperatures) - 2)
+    j = min(int(np.searchsorted(log_p, math.log(pressure), side="right")) - 1, len(log_p) - 2)
+    s = (temperature - temperatures[i]) / (temperatures[i + 1] - temperatures[i])
+    r = (math.log(pressure) - log_p[j]) / (log_p[j + 1] - log_p[j])
+    value = (
+        (1 - s) * (1 - r) * z[i, j]
+        + s * (1 - r) * z[i + 1, j]
+        + (1 - s) * r * z[i, j + 1]
+        + s * r * z[i + 1, j + 1]
+    )
+    return abs(float(value) - 1.0)
+
+
+def projectile_mach(velocity: float, kappa: float, R: float, temperature: float) -> float:  # noqa: N803
+    """The projectile's speed over the speed of sound of the gas behind it, v / sqrt(kappa R T) [-].
+
+    Examples
+    --------
+    >>> round(projectile_mach(12.0, 1.4, 287.055, 336.6), 3)  # the minirobot at its exit
+    0.033
+    """
+    return velocity / math.sqrt(kappa * R * temperature)
+
+
+def warnings_for(
+    gas: str, states: list[tuple[str, float, float]], peak_mach: float, peak_velocity: float
+) -> list[str]:
+    """One-line warnings where a run leaves the model's validity.
+
+    ``states``: (what, pressure [Pa], temperature [K]) of the gas to check, e.g. the cylinder at
+    the start and at the end; ``peak_mach``: the largest :func:`projectile_mach` of the run, at
+    ``peak_velocity`` [m/s].
+    """
+    found = []
+    worst = max(
+        ((ideal_gas_error(gas, p, t), what, p, t) for what, p, t in states),
+        key=lambda w: -1 if math.isnan(w[0]) else w[0],
+    )
+    error, what, p, t = worst
+    if math.isnan(error):
+        found.append(
+            f"the {gas} of the {what} at {p / 1e6:.4g} MPa and {t:.4g} K is outside the real-gas table "
+            "(0.1-100 MPa, 200-600 K, fluid): the ideal-gas result is unchecked there"
+        )
+    elif error > IDEAL_GAS_TOLERANCE:
+        found.append(
+            f"the ideal gas is off by {error:.1%} for the {gas} of the {what} at {p / 1e6:.4g} MPa and "
+            f"{t:.4g} K (real-gas Z from CoolProp's reference equation); treat the result as an estimate"
+        )
+    if peak_mach > LUMPED_MACH_LIMIT:
+        found.append(
+            f"the projectile reaches {peak_velocity:.4g} m/s, Mach {peak_mach:.2f} in the gas behind it: "
+            f"above {LUMPED_MACH_LIMIT:g} a uniform-pressure (lumped) tube is questionable (pressure waves)"
+        )
+    return found
