@@ -186,10 +186,13 @@ class Result:
         """The paper's Figure 8 and more: pressures, tube temperature, velocity, displacement and
         acceleration against time, in ``units`` (``si`` or ``imperial``)."""
         from pneulaunch.plotting import plot_launch
+        from pneulaunch.units import shown_unit
 
         title = f"{self.config.name}: {self.outcome}"
         if self.exited:
-            title += f" at {self.summary['exit_time_s']:.3f} s, {self.summary['exit_velocity_m_s']:.2f} m/s"
+            unit, factor, _ = shown_unit("m/s", units)
+            velocity = self.summary["exit_velocity_m_s"] * factor
+            title += f" at {self.summary['exit_time_s']:.3f} s, {velocity:.2f} {unit}"
         return plot_launch(
             self.histories,
             self.events,

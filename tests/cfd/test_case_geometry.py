@@ -278,3 +278,25 @@ def test_the_water_domain_must_leave_room_for_the_travel(config, tmp_path):
     assert info.geometry.r_far == pytest.approx(6.0 * config.robot.diameter)
     result = CliRunner().invoke(app, ["cfd", "setup", "--case", str(tmp_path / "cli"), "--far-radii", "1"])
     assert result.exit_code == 2 and "far_radii" in result.output and "Traceback" not in result.output
+
+
+def test_setup_refuses_a_folder_with_an_earlier_run_unless_forced(config, tmp_path):
+    """A new case must not resume from another case's written times (issue 10)."""
+    from typer.testing import CliRunner
+
+    from pneulaunch.cli import app
+
+    runner = CliRunner()
+    case = tmp_path / "c"
+    assert runner.invoke(app, ["cfd", "setup", "--case", str(case)]).exit_code == 0
+    (case / "0.003").mkdir()  # what an earlier run leaves
+    (case / "log.compressibleInterDyMFoam").write_text("Time = 0.003\n")
+    again = runner.invoke(app, ["cfd", "setup", "--case", str(case), "--set", "environment.depth=30 m"])
+    assert again.exit_code == 2
+    assert "holds an earlier run (0.003, log.compressibleInterDyMFoam)" in again.output
+    forced = runner.invoke(
+        app, ["cfd", "setup", "--case", str(case), "--force", "--set", "environment.depth=30 m"]
+    )
+    assert forced.exit_code == 0, forced.output
+    assert not (case / "0.003").exists() and not (case / "log.compressibleInterDyMFoam").exists()
+    assert pneulaunch.load_config(case / "pneulaunch-config.toml").environment.depth == 30.0

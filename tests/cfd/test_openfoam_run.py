@@ -203,3 +203,24 @@ def test_failure_reports_the_log_tail(tmp_path):
     result = runner.invoke(app, ["cfd", "run", str(case), "--until", "0.0001"])
     assert result.exit_code == 1
     assert "failed" in result.output and "end of" in result.output
+
+
+def test_run_refuses_a_case_whose_config_changed_since_it_was_meshed(tmp_path):
+    case = tmp_path / "edited"
+    assert runner.invoke(app, ["cfd", "setup", "--case", str(case)]).exit_code == 0
+    (case / "log.setFields").write_text("meshed\n")  # as if meshed from another config
+    (case / "log.pneulaunch-mesh").write_text("0" * 64 + "\n")
+    result = runner.invoke(app, ["cfd", "run", str(case), "--until", "0.0001"])
+    assert result.exit_code == 1
+    assert "its config changed since it was meshed" in result.output
+
+
+def test_post_prints_a_table_with_units(coupled_case, tmp_path):
+    import shutil
+
+    case = shutil.copytree(coupled_case, tmp_path / "table", symlinks=True)
+    result = runner.invoke(app, ["cfd", "post", str(case)])
+    assert result.exit_code == 0, result.output
+    assert "MPa" in result.output and "m/s" in result.output and "incomplete" in result.output
+    imperial = runner.invoke(app, ["cfd", "post", str(case), "--units", "imperial"])
+    assert "psi" in imperial.output and "ft/s" in imperial.output

@@ -28,6 +28,25 @@ app = typer.Typer(
     add_completion=False,
     pretty_exceptions_enable=False,
 )
+
+
+def _version(value: bool) -> None:
+    if value:
+        from importlib.metadata import version
+
+        typer.echo(f"pneulaunch {version('pneulaunch')}")
+        raise typer.Exit()
+
+
+@app.callback()
+def _main(
+    version: bool = typer.Option(
+        False, "--version", callback=_version, is_eager=True, help="print the version and exit"
+    ),
+) -> None:
+    """Interior ballistics of pneumatic launchers: simulate, optimize and CFD from a config file."""
+
+
 app.command()(launch.simulate)
 app.command("compare")(launch.compare)
 app.command()(optimize.optimize)

@@ -8,8 +8,8 @@ from typing import Annotated
 
 import typer
 
-from pneulaunch.cli.common import fail, format_value, length, load, progress_bar, save
-from pneulaunch.cli.options import ConfigArg, JsonOpt, PresetOpt, SetOpt, out_option
+from pneulaunch.cli.common import fail, format_value, length, load, progress_bar, save, use_units
+from pneulaunch.cli.options import ConfigArg, JsonOpt, PresetOpt, SetOpt, UnitsOpt, out_option
 from pneulaunch.summary import json_safe
 
 app = typer.Typer(
@@ -70,7 +70,7 @@ def setup(
 def run(
     case: Annotated[Path, typer.Argument(help="case folder written by `cfd setup`")],
     np_: Annotated[int, typer.Option("--np", help="MPI processes (1: serial)", min=1)] = 1,
-    until: Annotated[float | None, typer.Option(help="stop at this simulated time [s]")] = None,
+    until: Annotated[float | None, typer.Option(help="stop at this simulated time, in seconds")] = None,
     past: Annotated[
         str | None,
         typer.Option(
@@ -117,8 +117,10 @@ def post(
     out: Annotated[
         Path | None, out_option("the run as a result (CSV, JSON, TOML, plot) like simulate --out")
     ] = None,
+    units: UnitsOpt = "si",
 ) -> None:
     """The robot's motion and the chamber pressure of a run, exit time and velocity."""
+    use_units(units)
     from pneulaunch.cfd.post import case_result, post_summary, read_launch
 
     try:

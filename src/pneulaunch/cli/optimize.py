@@ -38,7 +38,7 @@ def optimize(
     resume: Annotated[bool, typer.Option(help="continue from the checkpoint in --out")] = False,
     units: UnitsOpt = "si",
 ) -> None:
-    """Optimize the design variables of the [optimize] table (default: the paper's Table 1 and PSO)."""
+    """Optimize the design variables of the \\[optimize] table (default: the paper's Table 1 and PSO)."""
     from pneulaunch.optimize import optimize as run
 
     use_units(units)

@@ -287,9 +287,13 @@ def simulate_batch(
     record = RunRecord(*(raw[:, i] for i in range(len(RunRecord._fields))))
     fields = LaunchParameters._fields
     column = {name: rows[:, fields.index(name)] for name in fields[: len(rows[0])]}
-    stored = cylinder.stored_energy(
-        column["cylinder_pressure"], column["cylinder_volume"], column["ambient_pressure"], column["kappa"]
-    )
+    with np.errstate(all="ignore"):  # invalid rows hold NaN
+        stored = cylinder.stored_energy(
+            column["cylinder_pressure"],
+            column["cylinder_volume"],
+            column["ambient_pressure"],
+            column["kappa"],
+        )
     figures = summarize(record, column["robot_mass"], column["ambient_pressure"], stored)
     n = len(rows)
     designs_out = {k: np.broadcast_to(np.asarray(v, dtype=float), (n,)).copy() for k, v in designs.items()}

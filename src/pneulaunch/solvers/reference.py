@@ -128,8 +128,15 @@ def simulate(config: LaunchConfig) -> Result:
     """Simulate one launch with the reference integrator and return its :class:`Result`.
 
     A launch that fails physically (the robot never leaves the tube before
-    ``solver.max_time``) is a result with ``outcome == "stalled"`` and a reason, not an error.
+    ``solver.max_time``) is a result with ``outcome == "stalled"`` and a reason, not an error;
+    one that fails numerically (an input far outside the model's range) has ``"failed"`` and
+    the integrator's reason, and no floating-point warnings on the way.
     """
+    with np.errstate(all="ignore"):
+        return _simulate(config)
+
+
+def _simulate(config: LaunchConfig) -> Result:
     from scipy.integrate import solve_ivp
 
     started = wallclock.perf_counter()
