@@ -204,3 +204,65 @@ def test_nan_free_json_helper():
     from pneulaunch.summary import json_safe
 
     assert json_safe({"a": math.nan, "b": [1.0, math.inf]}) == {"a": None, "b": [1.0, None]}
+
+
+def test_ctrl_c_keeps_a_checkpoint_and_says_how_to_resume(tmp_path, monkeypatch):
+    from pneulaunch.optimize import pso
+
+    real_step = pso.step
+
+    def interrupted(problem, settings, state):
+        if state.generation == 3:
+            raise KeyboardInterrupt
+        return real_step(problem, settings, state)
+
+    monkeypatch.setattr(pso, "step", interrupted)
+    out = tmp_path / "cut"
+    result = run("optimize", "--generations", "10", "--particles", "4", "--out", str(out))
+    assert result.exit_code == 130
+    assert "interrupted at generation 3" in result.output and "--resume" in result.output
+    assert pso.SwarmState.from_json((out / "checkpoint.json").read_text()).generation == 3
+    monkeypatch.setattr(pso, "step", real_step)
+    resumed = run(
+        "optimize", "--generations", "10", "--particles", "4", "--out", str(out), "--resume", "--json"
+    )
+    assert resumed.exit_code == 0 and strict_json(resumed.stdout)["generations"] == 10
+
+
+def test_a_missing_optional_dependency_names_the_extra(tmp_path, monkeypatch):
+    import sys
+
+    case = tmp_path / "c"
+    assert run("cfd", "setup", "--case", str(case)).exit_code == 0
+    monkeypatch.setitem(sys.modules, "foamlib", None)  # as if not installed
+    result = run("cfd", "run", str(case))
+    assert result.exit_code == 2
+    assert "pip install 'pneulaunch[cfd]'" in result.output
+
+
+def test_a_case_is_held_while_it_is_written_or_run(tmp_path):
+    from pneulaunch.cfd.run import CFDError
+    from pneulaunch.cfd.run import run as run_case
+    from pneulaunch.output import writing
+
+    case = tmp_path / "c"
+    assert run("cfd", "setup", "--case", str(case)).exit_code == 0
+    import subprocess
+    import sys
+
+    code = (
+        "from pneulaunch.output import writing; import time, sys\n"
+        f"with writing({str(case)!r}):\n    print('held', flush=True); time.sleep(30)\n"
+    )
+    holder = subprocess.Popen([sys.executable, "-c", code], stdout=subprocess.PIPE, text=True)
+    try:
+        assert holder.stdout.readline().strip() == "held"
+        again = run("cfd", "setup", "--case", str(tmp_path / "c2"))  # another folder: fine
+        assert again.exit_code == 0
+        with pytest.raises(CFDError, match="another pneulaunch run is writing there"):
+            run_case(case, until=1e-4)
+    finally:
+        holder.kill()
+        holder.wait()
+    with writing(case):  # free again once the holder is gone
+        pass

@@ -139,51 +139,64 @@ def write_case(
         )
     if force and case.exists():
         shutil.rmtree(case)
-    result = lumped if lumped is not None else simulate(sealed(config))
-    geometry = write_mesh_dictionaries(config, case, resolution, far_lengths=far_lengths, far_radii=far_radii)
-    share = WEDGE_ANGLE_DEG / 360.0
-    p_h = ambient_pressure(config)
-    t0 = config.cylinder.temperature
-    time = result["time"]
-    stop_displacement = config.tube.length + past
-    end_time = _time_to_reach(result, stop_displacement)
-    if motion == "coupled":
-        end_time *= COUPLED_END_MARGIN  # the CFD robot may be slower; the run stops on position
-    choked = result["valve_choked"].astype(bool) | (result["valve_area"] <= 0)
-    choked_until = None if choked.all() else float(time[np.argmin(choked)])
-    start = result.summary["start_time_s"]
-    # the run's first stage ends where the lumped robot starts to move (0: no such stage)
-    motion_start = float(start) if start and start < end_time else 0.0
-    hold_until = motion_start if motion == "coupled" else 0.0
+    from pneulaunch.output import writing
 
-    spec = FieldSpec(p_h, t0, share, turbulence, motion, end_time, hold_until)
-    write_fields(case, config, geometry, result, spec)
-    write_constant(case, config, turbulence)
-    write_system(case, geometry, end_time, motion_start)
-    write_allrun(case, end_time, motion_start, coupled=motion == "coupled")
-    CaseMetadata(
-        tube_length=config.tube.length,
-        robot_length=config.robot.length,
-        centre_of_mass=0.5 * (geometry.x_tail + geometry.x_head),
-        ambient_pressure=p_h,
-        resolution=resolution,
-        turbulence=turbulence,
-        motion=motion,
-        end_time=end_time,
-        hold_until=hold_until,
-        motion_start=motion_start,
-        stop_displacement=stop_displacement,
-        friction_force=friction(config),
-        wedge_share=share,
-        choked_until=choked_until,
-        lumped_exit_time_s=result.summary["exit_time_s"],
-        lumped_exit_velocity_m_s=result.summary["exit_velocity_m_s"],
-        robot_mass=config.robot.mass,
-    ).write(case)
-    (case / CONFIG_FILE).write_text(config.to_toml(), encoding="utf-8")
-    return CaseInfo(
-        case, geometry, resolution, turbulence, motion, end_time, choked_until, hold_until, stop_displacement
-    )
+    with writing(case):  # one setup at a time; cfd run holds it too
+        result = lumped if lumped is not None else simulate(sealed(config))
+        geometry = write_mesh_dictionaries(
+            config, case, resolution, far_lengths=far_lengths, far_radii=far_radii
+        )
+        share = WEDGE_ANGLE_DEG / 360.0
+        p_h = ambient_pressure(config)
+        t0 = config.cylinder.temperature
+        time = result["time"]
+        stop_displacement = config.tube.length + past
+        end_time = _time_to_reach(result, stop_displacement)
+        if motion == "coupled":
+            end_time *= COUPLED_END_MARGIN  # the CFD robot may be slower; the run stops on position
+        choked = result["valve_choked"].astype(bool) | (result["valve_area"] <= 0)
+        choked_until = None if choked.all() else float(time[np.argmin(choked)])
+        start = result.summary["start_time_s"]
+        # the run's first stage ends where the lumped robot starts to move (0: no such stage)
+        motion_start = float(start) if start and start < end_time else 0.0
+        hold_until = motion_start if motion == "coupled" else 0.0
+
+        spec = FieldSpec(p_h, t0, share, turbulence, motion, end_time, hold_until)
+        write_fields(case, config, geometry, result, spec)
+        write_constant(case, config, turbulence)
+        write_system(case, geometry, end_time, motion_start)
+        write_allrun(case, end_time, motion_start, coupled=motion == "coupled")
+        CaseMetadata(
+            tube_length=config.tube.length,
+            robot_length=config.robot.length,
+            centre_of_mass=0.5 * (geometry.x_tail + geometry.x_head),
+            ambient_pressure=p_h,
+            resolution=resolution,
+            turbulence=turbulence,
+            motion=motion,
+            end_time=end_time,
+            hold_until=hold_until,
+            motion_start=motion_start,
+            stop_displacement=stop_displacement,
+            friction_force=friction(config),
+            wedge_share=share,
+            choked_until=choked_until,
+            lumped_exit_time_s=result.summary["exit_time_s"],
+            lumped_exit_velocity_m_s=result.summary["exit_velocity_m_s"],
+            robot_mass=config.robot.mass,
+        ).write(case)
+        (case / CONFIG_FILE).write_text(config.to_toml(), encoding="utf-8")
+        return CaseInfo(
+            case,
+            geometry,
+            resolution,
+            turbulence,
+            motion,
+            end_time,
+            choked_until,
+            hold_until,
+            stop_displacement,
+        )
 
 
 def results_in(case: Path) -> list[str]:

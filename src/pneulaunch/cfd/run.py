@@ -274,6 +274,22 @@ def run(
         raise CFDError("OpenFOAM not found: install it with `apt-get install openfoam` (Debian)")
     if not (case / METADATA_FILE).exists():
         raise CFDError(f"{case}: no {METADATA_FILE}; write the case with `pneulaunch cfd setup`")
+    from pneulaunch.output import OutputBusyError, writing
+
+    try:
+        with writing(case):  # one run at a time in a case
+            return _run(case, processes, until, past, progress)
+    except OutputBusyError as error:
+        raise CFDError(str(error)) from None
+
+
+def _run(
+    case: Path,
+    processes: int,
+    until: float | None,
+    past: float | None,
+    progress: Callable[[float, float], None] | None,
+) -> Path:
     info = CaseMetadata.read(case)
     stop = min(info.end_time, until) if until is not None else info.end_time
     stop_displacement = info.tube_length + past if past is not None else info.stop_displacement

@@ -10,6 +10,7 @@ import typer
 
 from pneulaunch.cli.common import fail, format_value, length, load, progress_bar, save, use_units
 from pneulaunch.cli.options import ConfigArg, JsonOpt, PresetOpt, SetOpt, UnitsOpt, out_option
+from pneulaunch.output import OutputBusyError
 from pneulaunch.summary import json_safe
 
 app = typer.Typer(
@@ -57,7 +58,7 @@ def setup(
             far_radii=far_radii,
             force=force,
         )
-    except ValueError as error:
+    except (ValueError, OutputBusyError) as error:
         fail(str(error))
     valve = "choked throughout" if info.choked_until is None else f"unchokes at {info.choked_until:.4f} s"
     typer.echo(
