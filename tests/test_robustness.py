@@ -266,3 +266,23 @@ def test_a_case_is_held_while_it_is_written_or_run(tmp_path):
         holder.wait()
     with writing(case):  # free again once the holder is gone
         pass
+
+
+def test_output_files_are_whole_and_no_temporary_is_left(tmp_path):
+    from pneulaunch.output import write_with
+
+    out = tmp_path / "r"
+    assert run("simulate", "--out", str(out)).exit_code == 0
+    names = sorted(p.name for p in out.iterdir())
+    assert names == [".pneulaunch.lock", "config.toml", "histories.csv", "launch.png", "summary.json"]
+    assert (out / "summary.json").stat().st_mode & 0o044  # readable like any written file
+
+    def broken(path):
+        path.write_text("half")
+        raise OSError("disk full")
+
+    (out / "keep.txt").write_text("whole")
+    with pytest.raises(OSError, match="disk full"):
+        write_with(out / "keep.txt", broken)
+    assert (out / "keep.txt").read_text() == "whole"  # the old file stays, no temporary left
+    assert not [p for p in out.iterdir() if ".tmp" in p.name]

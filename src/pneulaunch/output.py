@@ -56,11 +56,18 @@ def write_with(path: str | Path, writer: Callable[[Path], object]) -> Path:
     os.close(handle)
     try:
         writer(Path(temporary))
+        os.chmod(temporary, 0o666 & ~_umask())  # mkstemp makes 0600; a written file is 0644-like
         os.replace(temporary, path)
     except BaseException:
         Path(temporary).unlink(missing_ok=True)
         raise
     return path
+
+
+def _umask() -> int:
+    mask = os.umask(0)
+    os.umask(mask)
+    return mask
 
 
 def write_text(path: str | Path, text: str) -> Path:

@@ -139,7 +139,7 @@ def write_case(
         )
     if force and case.exists():
         shutil.rmtree(case)
-    from pneulaunch.output import writing
+    from pneulaunch.output import write_text, writing
 
     with writing(case):  # one setup at a time; cfd run holds it too
         result = lumped if lumped is not None else simulate(sealed(config))
@@ -185,7 +185,7 @@ def write_case(
             lumped_exit_velocity_m_s=result.summary["exit_velocity_m_s"],
             robot_mass=config.robot.mass,
         ).write(case)
-        (case / CONFIG_FILE).write_text(config.to_toml(), encoding="utf-8")
+        write_text(case / CONFIG_FILE, config.to_toml())
         return CaseInfo(
             case,
             geometry,

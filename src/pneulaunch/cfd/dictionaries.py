@@ -16,6 +16,7 @@ from pathlib import Path
 
 from pneulaunch.cfd.geometry import HALF_WEDGE, RESOLUTIONS, WedgeGeometry, wedge_mass
 from pneulaunch.config import LaunchConfig
+from pneulaunch.output import write_text
 from pneulaunch.parameters import friction, medium_density
 from pneulaunch.physics.gas import get_gas
 
@@ -35,12 +36,11 @@ FoamFile
 
 
 def write_dictionary(case: Path, relative: str, cls: str, body: str) -> None:
+    """Write an OpenFOAM file ``relative`` to the case, with its header, atomically."""
     path = case / relative
     path.parent.mkdir(parents=True, exist_ok=True)
     location = str(Path(relative).parent)
-    path.write_text(
-        HEADER.format(note="launch case", cls=cls, location=location, obj=path.name) + body, "utf-8"
-    )
+    write_text(path, HEADER.format(note="launch case", cls=cls, location=location, obj=path.name) + body)
 
 
 class _Vertices:
@@ -393,7 +393,7 @@ def write_allrun(case: Path, end_time: float, motion_start: float, coupled: bool
             f"{SOLVER} >> log.{SOLVER} 2>&1 || exit 1",
         ]
     script = case / "Allrun"
-    script.write_text("\n".join(lines) + "\n", encoding="utf-8")
+    write_text(script, "\n".join(lines) + "\n")
     script.chmod(0o755)
 
 
@@ -475,5 +475,5 @@ def write_mesh_dictionaries(
     geometry = WedgeGeometry.from_config(config, far_lengths=far_lengths, far_radii=far_radii)
     (case / "system").mkdir(parents=True, exist_ok=True)
     (case / "constant").mkdir(parents=True, exist_ok=True)
-    (case / "system" / "blockMeshDict").write_text(block_mesh_dict(geometry, resolution), encoding="utf-8")
+    write_text(case / "system" / "blockMeshDict", block_mesh_dict(geometry, resolution))
     return geometry

@@ -16,6 +16,7 @@ import numpy as np
 from pneulaunch.cfd.dictionaries import body_motion, write_dictionary
 from pneulaunch.cfd.geometry import WedgeGeometry
 from pneulaunch.config import LaunchConfig
+from pneulaunch.output import write_text
 from pneulaunch.result import Result
 
 PATCHES = (
@@ -133,7 +134,7 @@ def write_fields(
         body = body_motion(config, geometry)
         if hold_until > 0.0:
             # held until breakaway; `pneulaunch cfd run` (or Allrun) then sets system/bodyMotion
-            (case / "system" / "bodyMotion").write_text(body + " value uniform (0 0 0);\n", "utf-8")
+            write_text(case / "system" / "bodyMotion", body + " value uniform (0 0 0);\n")
             body = "type uniformFixedValue; uniformValue constant (0 0 0);"
     _field(case, "pointDisplacement", "pointVectorField", "[0 1 0 0 0 0 0]", "uniform (0 0 0)", {
         "wall": "type fixedValue; value uniform (0 0 0);",

@@ -54,8 +54,9 @@ class CaseMetadata:
     def write(self, case: str | Path) -> Path:
         """Write ``pneulaunch.json`` into the case folder; returns its path."""
         path = Path(case) / METADATA_FILE
-        path.write_text(json.dumps(dataclasses.asdict(self), indent=2) + "\n", encoding="utf-8")
-        return path
+        from pneulaunch.output import write_text
+
+        return write_text(path, json.dumps(dataclasses.asdict(self), indent=2) + "\n")
 
     @classmethod
     def read(cls, case: str | Path) -> CaseMetadata:
