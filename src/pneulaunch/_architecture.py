@@ -22,7 +22,7 @@ LAYERS: tuple[tuple[str, ...], ...] = (
     ("physics", "errors", "units", "output"),
     ("model",),
     ("events", "summary"),
-    ("presets", "plotting", "overrides"),
+    ("presets", "plotting", "overrides", "quantities"),
     ("config",),
     ("parameters",),
     ("result",),

@@ -15,7 +15,7 @@ import tomllib
 from pathlib import Path
 from typing import Annotated, Any, Literal
 
-from pydantic import BaseModel, BeforeValidator, ConfigDict, Field, ValidationError, model_validator
+from pydantic import BaseModel, Field, ValidationError, model_validator
 
 from pneulaunch.errors import ConfigError
 from pneulaunch.overrides import apply_overrides, parse_override
@@ -25,57 +25,8 @@ from pneulaunch.physics.environment import (
     muzzle_pressure,
 )
 from pneulaunch.physics.gas import GASES, STANDARD_TEMPERATURE
+from pneulaunch.quantities import Length, Pressure, Time, Volume, quantity, strict
 from pneulaunch.units import UnitError, gauge_pressure, to_si
-
-
-def _bound_text(unit: str, gt: float | None, ge: float | None, le: float | None) -> str:
-    suffix = f" {unit}" if unit else ""
-    parts = []
-    if gt is not None:
-        parts.append(f"> {gt:g}{suffix}")
-    if ge is not None:
-        parts.append(f">= {ge:g}{suffix}")
-    if le is not None:
-        parts.append(f"<= {le:g}{suffix}")
-    return " and ".join(parts)
-
-
-def quantity(
-    unit: str,
-    *,
-    gt: float | None = None,
-    ge: float | None = None,
-    le: float | None = None,
-) -> Any:
-    """A float field given in SI or as a unit string, converted to ``unit`` and bound-checked."""
-
-    def convert(value: Any) -> Any:
-        if value is None:
-            return None
-        try:
-            number = to_si(value, unit)
-        except UnitError as error:
-            raise ValueError(str(error)) from None
-        if (
-            (gt is not None and not number > gt)
-            or (ge is not None and not number >= ge)
-            or (le is not None and not number <= le)
-        ):
-            raise ValueError(f"must be {_bound_text(unit, gt, ge, le)}, got {value!r}")
-        return number
-
-    convert.si_unit = unit  # type: ignore[attr-defined]  # read back by unit_of()
-    return BeforeValidator(convert)
-
-
-def _strict() -> ConfigDict:
-    return ConfigDict(extra="forbid", validate_assignment=True)
-
-
-Pressure = Annotated[float, quantity("Pa", gt=0)]
-Volume = Annotated[float, quantity("m^3", gt=0)]
-Length = Annotated[float, quantity("m", gt=0)]
-Time = Annotated[float, quantity("s", gt=0)]
 
 GasName = Literal["air", "nitrogen", "helium", "carbon_dioxide"]
 assert set(GasName.__args__) == set(GASES)  # type: ignore[attr-defined]
@@ -84,7 +35,7 @@ assert set(GasName.__args__) == set(GASES)  # type: ignore[attr-defined]
 class CylinderConfig(BaseModel):
     """``[cylinder]``: the high-pressure gas source."""
 
-    model_config = _strict()
+    model_config = strict()
     pressure: Pressure = Field(description="initial absolute pressure P_B0 [Pa]")
     volume: Volume = Field(description="internal volume V_B [m^3]")
     temperature: Annotated[float, quantity("K", gt=0)] = Field(
@@ -96,7 +47,7 @@ class CylinderConfig(BaseModel):
 class ValveConfig(BaseModel):
     """``[valve]``: the launch valve between cylinder and tube."""
 
-    model_config = _strict()
+    model_config = strict()
     area: Annotated[float, quantity("m^2", gt=0)] = Field(description="full opening area A_i [m^2]")
     opening_time: Annotated[float, quantity("s", ge=0)] = Field(
         0.02, description="time to full opening t_i [s]; 0 opens at once (the 'instant' law)"
@@ -134,7 +85,7 @@ class ValveConfig(BaseModel):
 class TubeConfig(BaseModel):
     """``[tube]``: the launch tube."""
 
-    model_config = _strict()
+    model_config = strict()
     diameter: Length = Field(description="bore (inner diameter) [m]")
     length: Length = Field(description="length from breech to muzzle [m]")
     dead_volume: Volume = Field(
@@ -145,7 +96,7 @@ class TubeConfig(BaseModel):
 class RobotConfig(BaseModel):
     """``[robot]``: the launched body (a cylinder with a flat tail)."""
 
-    model_config = _strict()
+    model_config = strict()
     diameter: Length = Field(description="outer diameter [m]")
     length: Length = Field(description="length [m]")
     mass: Annotated[float, quantity("kg", gt=0)] = Field(description="mass [kg]")
@@ -158,12 +109,15 @@ class RobotConfig(BaseModel):
     seal_friction: Annotated[float, quantity("N", ge=0)] = Field(
         0.0, description="constant friction force of the seal rings [N]"
     )
+    thrust_efficiency: Annotated[float, quantity("", gt=0, le=1)] = Field(
+        1.0, description="share of the net pressure force the tail turns into thrust [-]; 1 = flat tail"
+    )
 
 
 class EnvironmentConfig(BaseModel):
     """``[environment]``: the medium around and ahead of the robot."""
 
-    model_config = _strict()
+    model_config = strict()
     medium: Literal["water", "air"] = Field("water", description="'water' (underwater launch) or 'air'")
     depth: Annotated[float | None, quantity("m", ge=0)] = Field(
         None, description="depth of the muzzle below the surface [m] (water only)"
@@ -189,7 +143,7 @@ class EnvironmentConfig(BaseModel):
 class LeakageConfig(BaseModel):
     """``[leakage]``: water expelled through the annular gap between robot and tube (eq. 16)."""
 
-    model_config = _strict()
+    model_config = strict()
     gap_flow_coefficient: Annotated[float, quantity("", ge=0, le=1)] = Field(
         0.0, description="flow coefficient phi_j of the annular gap [-]; 0 means sealed"
     )
@@ -201,7 +155,7 @@ MAX_SAMPLES = 1_000_000  # stored samples of each history: 1e6 x 28 histories is
 class SolverConfig(BaseModel):
     """``[solver]``: the reference integrator."""
 
-    model_config = _strict()
+    model_config = strict()
     max_time: Time = Field(2.0, description="simulated time after which the run ends as stalled [s]")
     rtol: Annotated[float, quantity("", gt=0, le=0.1)] = Field(1e-9, description="relative tolerance [-]")
     atol: Annotated[float, quantity("", gt=0, le=0.1)] = Field(
@@ -237,7 +191,7 @@ OBJECTIVES = ("paper", "max_exit_velocity", "min_gas_used", "min_peak_accelerati
 class ConstraintsConfig(BaseModel):
     """``[optimize.constraints]``: limits a design must respect (feasibility rules, no penalties)."""
 
-    model_config = _strict()
+    model_config = strict()
     min_exit_velocity: Annotated[float | None, quantity("m/s", gt=0)] = Field(
         None, description="the design velocity: exit at least this fast [m/s]"
     )
@@ -255,7 +209,7 @@ class ConstraintsConfig(BaseModel):
 class OptimizeConfig(BaseModel):
     """``[optimize]``: design optimization (the paper's PSO, Sections 2.2 and 3.1)."""
 
-    model_config = _strict()
+    model_config = strict()
     objective: Literal["paper", "max_exit_velocity", "min_gas_used", "min_peak_acceleration"] = Field(
         "paper", description="'paper': minimize -v_exit + alpha * peak acceleration (eq. 22, corrected)"
     )
@@ -291,7 +245,7 @@ GAUGE_KEYS = (("cylinder", "pressure"), ("environment", "ambient_pressure"))
 class LaunchConfig(BaseModel):
     """A whole launcher: every table of the config file."""
 
-    model_config = _strict()
+    model_config = strict()
     name: str = Field("custom", description="a name for the design")
     description: str = Field("", description="free text")
     cylinder: CylinderConfig

@@ -92,6 +92,7 @@ class LaunchParameters(NamedTuple):
     medium_density: float  # [kg/m^3]
     ambient_pressure: float  # [Pa]
     gap_flow_coefficient: float  # [-]
+    thrust_efficiency: float  # [-], share of the net pressure force the tail turns into thrust
     table_time: np.ndarray  # [s]
     table_fraction: np.ndarray  # [-]
 
@@ -129,7 +130,7 @@ def parameters_from_row(
     return LaunchParameters(
         row[0], row[1], row[2], row[3], row[4], row[5], row[6], row[7], row[8], row[9], row[10],
         int(row[11]), row[12], row[13], row[14], row[15], row[16], row[17], row[18], row[19],
-        row[20], row[21], row[22], row[23], row[24], row[25], table_time, table_fraction,
+        row[20], row[21], row[22], row[23], row[24], row[25], row[26], table_time, table_fraction,
     )  # fmt: skip
 
 
@@ -200,7 +201,7 @@ def evaluate_into(
 
     water_length = p.tube_length - p.robot_length - x
     mass = robot.moving_mass(p.robot_mass, p.medium_density, p.bore_area, water_length)
-    force = robot.pressure_force(p_e, p.ambient_pressure, p.robot_area)
+    force = robot.pressure_force(p_e, p.ambient_pressure, p.robot_area, p.thrust_efficiency)
     drag = robot.drag_force(p.drag_coefficient, p.medium_density, p.robot_area, speed)
     # at rest until the solver's breakaway event switches the mode
     accel = robot.acceleration(force, drag, p.friction, mass, speed) if moving else 0.0
@@ -250,7 +251,7 @@ def tube_pressure(y: np.ndarray, p: LaunchParameters) -> float:
 
 def breakaway_margin(t: float, y: np.ndarray, p: LaunchParameters) -> float:
     """Pressure force minus static friction [N]; the robot starts moving where it turns positive."""
-    drive = robot.pressure_force(tube_pressure(y, p), p.ambient_pressure, p.robot_area)
+    drive = robot.pressure_force(tube_pressure(y, p), p.ambient_pressure, p.robot_area, p.thrust_efficiency)
     return robot.breakaway_margin(drive, p.friction)
 
 
@@ -297,7 +298,8 @@ def budgets(y0: np.ndarray, y: np.ndarray, p: LaunchParameters) -> dict[str, flo
 
     - cylinder: U_B0 - U_B = H (eqs. 1-3);
     - tube gas: U_E - U_E0 = H - W_robot - W_gap (eq. 11);
-    - robot and water: W_robot = KE + KE_out + drag + friction + back-pressure work (eq. 18 x v).
+    - robot and water: W_robot = KE + KE_out + drag + friction + back-pressure work + the thrust
+      a non-flat tail does not deliver (eq. 18 x v).
 
     ``energy_balance_error`` is the largest of the three. Values in kg and J (see
     ``docs/physics.md``, "Mass and energy balances").
@@ -311,7 +313,12 @@ def budgets(y0: np.ndarray, y: np.ndarray, p: LaunchParameters) -> dict[str, flo
     scale = max(abs(enthalpy), 1e-300)
     cylinder_residual = (u_b0 - u_b) - enthalpy
     tube_residual = (y[U_E] - y0[U_E]) - (enthalpy - y[W_ROBOT] - y[W_GAP])
-    mechanical_residual = y[W_ROBOT] - (kinetic + y[KE_OUT] + y[E_DRAG] + y[E_FRICTION] + y[W_BACK])
+    # the share of the net pressure work a non-flat tail does not turn into thrust: eta is
+    # constant, so it is (1 - eta) of the net work, no state of its own
+    thrust_loss = (1.0 - p.thrust_efficiency) * (y[W_ROBOT] - y[W_BACK])
+    mechanical_residual = y[W_ROBOT] - (
+        kinetic + y[KE_OUT] + y[E_DRAG] + y[E_FRICTION] + y[W_BACK] + thrust_loss
+    )
     errors = [float(abs(r) / scale) for r in (cylinder_residual, tube_residual, mechanical_residual)]
     return {
         "initial_gas_mass_kg": float(mass0),
@@ -327,6 +334,7 @@ def budgets(y0: np.ndarray, y: np.ndarray, p: LaunchParameters) -> dict[str, flo
         "drag_loss_j": float(y[E_DRAG]),
         "friction_loss_j": float(y[E_FRICTION]),
         "back_pressure_work_j": float(y[W_BACK]),
+        "thrust_loss_j": float(thrust_loss),
         "cylinder_energy_error": errors[0],
         "tube_energy_error": errors[1],
         "mechanical_energy_error": errors[2],

@@ -92,6 +92,7 @@ def parameters_from_config(config: LaunchConfig) -> LaunchParameters:
         medium_density=medium_density(config),
         ambient_pressure=ambient_pressure(config),
         gap_flow_coefficient=config.leakage.gap_flow_coefficient,
+        thrust_efficiency=config.robot.thrust_efficiency,
         table_time=np.ascontiguousarray(table[:, 0]),
         table_fraction=np.ascontiguousarray(table[:, 1]),
     )

@@ -60,4 +60,5 @@ def test_drag_and_pressure_force():
     s = robot.circle_area(0.1)
     assert robot.drag_force(0.8, 1025.0, s, 10.0) == pytest.approx(322.013, rel=1e-6)  # q S C_D at 10 m/s
     assert robot.drag_force(0.8, 1025.0, s, -10.0) < 0
-    assert robot.pressure_force(3e5, 3e5, s) == 0.0
+    assert robot.pressure_force(3e5, 3e5, s, 1.0) == 0.0
+    assert robot.pressure_force(3e5, 3e5, s, 0.7) == 0.0  # no net force at equal pressures, whatever the tail

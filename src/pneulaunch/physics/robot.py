@@ -46,17 +46,25 @@ def moving_mass(robot_mass: float, water_density: float, bore_area: float, water
     return robot_mass + water_density * bore_area * max(water_length, 0.0)
 
 
-def pressure_force(tube_pressure: float, ambient_pressure: float, robot_area: float) -> float:
-    """Net pressure force on the robot (P_E - P_h) S [N]; drive and back pressure of eqs. 18-19.
+def pressure_force(
+    tube_pressure: float, ambient_pressure: float, robot_area: float, thrust_efficiency: float
+) -> float:
+    """Net pressure force on the robot eta (P_E - P_h) S [N]; drive and back pressure of eqs. 18-19.
 
-    Pressures [Pa]; robot_area S [m^2] (one area for drive and back pressure: the errata).
+    Pressures [Pa]; robot_area S [m^2] (one area for drive and back pressure: the errata);
+    thrust_efficiency eta [-], the share of the net pressure force that the tail turns into
+    thrust: 1 for the paper's flat tail, less for a conical tail with fins, where part of the
+    gas's push is lost sideways ("partial push compensation", the paper's Section 3.4). The
+    lost share is booked as ``thrust_loss`` in the energy budget.
 
     Examples
     --------
-    >>> round(pressure_force(0.48e6, 0.244e6, circle_area(0.1)))
+    >>> round(pressure_force(0.48e6, 0.244e6, circle_area(0.1), 1.0))
     1854
+    >>> round(pressure_force(0.48e6, 0.244e6, circle_area(0.1), 0.8))
+    1483
     """
-    return (tube_pressure - ambient_pressure) * robot_area
+    return thrust_efficiency * (tube_pressure - ambient_pressure) * robot_area
 
 
 def drag_force(drag_coefficient: float, density: float, robot_area: float, velocity: float) -> float:

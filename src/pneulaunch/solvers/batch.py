@@ -48,6 +48,7 @@ DIRECT_KEYS: dict[str, str] = {
     "tube.length": "tube_length",
     "tube.dead_volume": "dead_volume",
     "robot.drag_coefficient": "drag_coefficient",
+    "robot.thrust_efficiency": "thrust_efficiency",
 }
 OUTCOMES = (*OUTCOME_NAMES, "invalid")
 INVALID = len(OUTCOME_NAMES)
