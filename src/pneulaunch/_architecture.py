@@ -27,7 +27,7 @@ LAYERS: tuple[tuple[str, ...], ...] = (
     ("parameters",),
     ("result",),
     ("solvers",),
-    ("optimize", "cfd"),
+    ("optimize", "cfd", "experiment"),
     ("compare",),
     ("cli",),
     ("facade",),  # pneulaunch/__init__.py and __main__.py

@@ -25,9 +25,19 @@ COMPARED = (
 HISTORIES = ("velocity", "displacement", "tube_pressure")
 
 
-def load_run(path: str | Path) -> Result:
-    """A result folder (``summary.json``) or a CFD case folder (``pneulaunch.json``)."""
+def load_run(path: str | Path, tube_length: float | None = None) -> Any:
+    """A result folder (``summary.json``), a CFD case folder (``pneulaunch.json``), a
+    measurement folder (``measurement.json``) or a measured time series file (CSV or Excel:
+    its first shot, its exit found at ``tube_length`` [m] if given)."""
     folder = Path(path)
+    if folder.is_file() and folder.suffix.lower() in (".csv", ".xlsx", ".xls"):
+        from pneulaunch.experiment import read_time_series
+
+        return read_time_series(folder, tube_length=tube_length)[0]
+    if (folder / "measurement.json").exists():
+        from pneulaunch.experiment import Measurement
+
+        return Measurement.load(folder)
     if any((folder / name).exists() for name in ("best_config.toml", "checkpoint.json", "pareto.json")):
         raise ValueError(
             f"{folder}: an optimization's folder; compare takes result folders (simulate --out, e.g. of "
@@ -44,7 +54,7 @@ def load_run(path: str | Path) -> Result:
     raise ValueError(f"{folder}: neither a result folder (summary.json) nor a CFD case (pneulaunch.json)")
 
 
-def compare(results: list[Result], labels: list[str]) -> dict[str, Any]:
+def compare(results: list[Any], labels: list[str]) -> dict[str, Any]:
     """Figures of merit of each run and their differences from the first; RMS and largest
     differences of the histories from the first's, over the time they share (SI units)."""
     reference = results[0]
@@ -70,16 +80,20 @@ def compare(results: list[Result], labels: list[str]) -> dict[str, Any]:
                     "rms": float(np.sqrt(np.mean(delta**2))),
                     "max_abs": float(np.max(np.abs(delta))),
                 }
-        runs.append(
-            {
-                "label": label,
-                "solver": result.solver.get("solver", "lumped"),
-                "outcome": str(result.outcome),
-                **figures,
-                "relative_difference": differences,
-                "history_difference": histories,
+        entry = {
+            "label": label,
+            "solver": result.solver.get("solver", "lumped"),
+            "outcome": str(result.outcome),
+            **figures,
+            "relative_difference": differences,
+            "history_difference": histories,
+        }
+        if result.solver.get("solver") == "measurement":  # the measurement's own uncertainty
+            entry["uncertainty"] = {
+                "exit_time_std_s": result.summary.get("exit_time_std_s"),
+                "exit_velocity_std_m_s": result.summary.get("exit_velocity_std_m_s"),
             }
-        )
+        runs.append(entry)
     return {"reference": labels[0], "runs": runs}
 
 

@@ -108,6 +108,65 @@ def plot_launch(
     return fig
 
 
+def plot_measurement(
+    histories: Histories, events: Sequence[Event] = (), *, title: str = "", units: str = "si"
+) -> Figure:
+    """A measured launch: displacement and velocity against time, the velocity with its 95 %
+    band (``velocity_std``), in ``units``."""
+    fig, axes = _figure(1, 2, (11, 4))
+    t = np.asarray(histories["time"])
+    milliseconds = len(t) > 0 and t[-1] < 0.05
+    time_scale, time_label = (1e3, "time [ms]") if milliseconds else (1.0, "time [s]")
+    for ax, (name, unit, what) in zip(
+        axes, (("displacement", "m", "displacement"), ("velocity", "m/s", "velocity")), strict=True
+    ):
+        shown, factor, offset = _scaled(unit, units)
+        values = np.asarray(histories[name]) * factor + offset
+        ax.plot(t * time_scale, values, color="C0", label="measured (smoothed)")
+        band = histories.get(f"{name}_std")
+        if band is not None:
+            width = 1.96 * np.asarray(band) * factor
+            ax.fill_between(
+                t * time_scale, values - width, values + width, color="C0", alpha=0.25, label="95 %"
+            )
+        for event in events:
+            if event.name in ("exit", "start"):
+                ax.axvline(event.time * time_scale, color="0.5", ls="--", lw=0.8)
+        ax.set_ylabel(f"{what} [{shown}]")
+        ax.set_xlabel(time_label)
+        ax.grid(alpha=0.3)
+    axes[1].legend(fontsize="small")
+    fig.suptitle(title)
+    return fig
+
+
+def plot_calibration(series: Sequence[Mapping[str, object]], units: str = "si") -> Figure:
+    """Measured exit velocity of each series (mean, and the shot scatter as error bars) against
+    the calibrated model's prediction; series trained on and left out marked apart."""
+    fig, axes = _figure(1, 1, (max(6.0, 1.1 * len(series) + 3), 4.5))
+    ax = axes
+    shown, factor, _ = _scaled("m/s", units)
+    for k, s in enumerate(series):
+        colour = "C0" if s["train"] else "C3"
+        if s["measured_mean_m_s"] is not None:
+            scatter = float(s["measured_std_m_s"] or 0.0) * factor
+            mean = float(s["measured_mean_m_s"]) * factor
+            ax.errorbar(k, mean, yerr=scatter, fmt="o", color="0.2", capsize=4, label="measured")
+        if s["predicted_m_s"] is not None:
+            label = "model, trained on" if s["train"] else "model, predicted"
+            ax.plot(
+                k, float(s["predicted_m_s"]) * factor, marker="D", ls="none", color=colour, ms=8, label=label
+            )
+    ax.set_xticks(range(len(series)), [str(s["name"]) for s in series], rotation=20)
+    ax.set_ylabel(f"exit velocity [{shown}]")
+    ax.grid(alpha=0.3)
+    handles, labels = ax.get_legend_handles_labels()
+    unique = dict(zip(labels, handles, strict=True))
+    ax.legend(unique.values(), unique.keys())
+    fig.suptitle("calibration: measured against the calibrated model")
+    return fig
+
+
 def matplotlib_ticker():
     """matplotlib's ticker module (imported when a figure is drawn)."""
     import matplotlib.ticker

@@ -82,8 +82,9 @@ def compare(
     labels = labels or [p.name for p in runs]
     results = []
     for path in runs:
+        tube_length = next((r.config.tube.length for r in results if hasattr(r, "config")), None)
         try:
-            results.append(load_run(path))
+            results.append(load_run(path, tube_length))
         except (OSError, ValueError, KeyError) as error:
             fail(f"{path}: cannot read ({error})")
     report = compare_runs(results, labels)

@@ -20,7 +20,7 @@ from typing import Any
 
 import numpy as np
 
-from pneulaunch.config import ConfigError, LaunchConfig, apply_overrides, parse_config
+from pneulaunch.config import LaunchConfig, apply_overrides, parse_config, resolve_bounds
 from pneulaunch.solvers.batch import BatchResult, simulate_batch
 
 INVALID_VIOLATION = 10.0  # a design the config validation rejects: worse than any other
@@ -112,21 +112,7 @@ class DesignProblem:
         self.upper = np.array([b[1] for b in bounds])
 
     def _resolve_bounds(self, key: str, pair: tuple[Any, Any]) -> tuple[float, float]:
-        data = self.config.to_dict()
-        data.pop("optimize", None)
-        values = []
-        for bound in pair:
-            try:
-                resolved = parse_config(apply_overrides(data, [f"{key}={bound!r}"]))
-            except ConfigError as error:
-                raise ConfigError(f"optimize.variables.{key}: bound {bound!r}: {error}") from None
-            values.append(_get(resolved, key))
-        low, high = values
-        if not isinstance(low, float | int) or isinstance(low, bool):
-            raise ConfigError(f"optimize.variables.{key}: not a numeric config key")
-        if not high > low:
-            raise ConfigError(f"optimize.variables.{key}: the upper bound must exceed the lower, got {pair}")
-        return float(low), float(high)
+        return resolve_bounds(self.config, key, pair, f"optimize.variables.{key}")
 
     @property
     def dimension(self) -> int:

@@ -1,0 +1,205 @@
+"""Measurements, the differentiator and the calibration (issue 11), on data made by the model
+or by a known motion, with noise: they must recover what made it."""
+
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+from typer.testing import CliRunner
+
+import pneulaunch
+from pneulaunch.cli import app
+from pneulaunch.errors import ConfigError
+from pneulaunch.experiment import chronograph, from_displacement, from_pixels, read_time_series
+from pneulaunch.experiment.calibrate import Series, calibrate, read_experiment
+from pneulaunch.experiment.differentiate import differentiate
+from pneulaunch.solvers.batch import simulate_batch
+
+runner = CliRunner()
+EXAMPLE = Path(__file__).resolve().parents[1] / "examples" / "paper_experiment" / "experiment.toml"
+
+
+def launch_record(noise=5e-4, seed=0):
+    """A camera's view of a launch at 1500 frames/s: at rest until 50 ms, then x = 40 (t-0.05)^2."""
+    t = np.arange(0.0, 0.32, 1 / 1500)
+    x = np.where(t > 0.05, 40.0 * (t - 0.05) ** 2, 0.0)
+    return t, x + np.random.default_rng(seed).normal(0.0, noise, t.size)
+
+
+def test_the_differentiator_recovers_a_known_velocity():
+    t, x = launch_record()
+    d = differentiate(t, x)
+    truth = np.where(t > 0.05, 80.0 * (t - 0.05), 0.0)
+    moving = t > 0.07
+    assert d.noise == pytest.approx(5e-4, rel=0.1)  # the noise it estimated
+    error = d.velocity[moving] - truth[moving]
+    assert np.sqrt(np.mean(error**2)) < 0.05  # m/s, against 21 m/s at the end
+    # its stated uncertainty is of the size of its error (within a factor of 2)
+    assert 0.5 < np.sqrt(np.mean(error**2)) / np.median(d.velocity_std[moving]) < 2.0
+    assert d.velocity_std[-1] > 2 * np.median(d.velocity_std)  # weakest at the end of the record
+    assert "Savitzky-Golay" in d.method
+
+
+def test_exit_time_and_velocity_with_their_uncertainty():
+    t, x = launch_record()
+    m = from_displacement("shot", t, x, tube_length=0.8)
+    s = m.summary
+    t_exit, v_exit = 0.05 + np.sqrt(0.8 / 40), 80 * np.sqrt(0.8 / 40)  # 0.19142 s, 11.314 m/s
+    assert m.exited and s["exit_time_s"] == pytest.approx(t_exit, abs=4 * s["exit_time_std_s"] + 1e-5)
+    assert s["exit_velocity_m_s"] == pytest.approx(v_exit, abs=4 * s["exit_velocity_std_m_s"])
+    assert 0.05 <= s["start_time_s"] < 0.06  # 5 noise levels after it leaves rest
+    assert [e.name for e in m.events] == ["start", "exit"]
+    aligned = from_displacement("shot", t, x, tube_length=0.8, trigger="start")
+    assert aligned.summary["start_time_s"] == 0.0
+
+
+def test_a_time_series_file_with_units_and_shots(tmp_path):
+    t, x = launch_record()
+    path = tmp_path / "shots.csv"
+    rows = ["shot,time [ms],displacement [mm]"]
+    rows += [f"{k},{ti * 1e3:.6f},{xi * 1e3:.6f}" for k in ("a", "b") for ti, xi in zip(t, x, strict=True)]
+    path.write_text("\n".join(rows) + "\n")
+    shots = read_time_series(path, tube_length=0.8)
+    assert [m.name for m in shots] == ["shots:a", "shots:b"]
+    assert shots[0].summary["exit_velocity_m_s"] == pytest.approx(11.314, abs=0.1)
+    saved = shots[0].save(tmp_path / "m")
+    assert {"summary", "histories", "plot"} <= set(saved)
+    back = pneulaunch.experiment.Measurement.load(tmp_path / "m")
+    assert back.summary["exit_velocity_m_s"] == shots[0].summary["exit_velocity_m_s"]
+    assert back.units["velocity"] == "m/s"
+
+
+@pytest.mark.parametrize(
+    ("text", "message"),
+    [
+        (
+            "time [s],position [m]\n" + "\n".join(f"{i},{i}" for i in range(20)),
+            "needs a 'displacement [unit]'",
+        ),
+        (
+            "time [s],displacement\n" + "\n".join(f"{i},{i}" for i in range(20)),
+            "column 'displacement' has no unit",
+        ),
+        (
+            "time [s],displacement [furlong/s]\n" + "\n".join(f"{i},{i}" for i in range(20)),
+            "displacement [furlong/s]",
+        ),
+        (
+            "time [s],displacement [m]\n" + "\n".join(f"{20 - i},{i}" for i in range(20)),
+            "time: must increase",
+        ),
+    ],
+)
+def test_bad_files_are_one_line_errors(tmp_path, text, message):
+    path = tmp_path / "bad.csv"
+    path.write_text(text)
+    with pytest.raises(ConfigError, match=message.replace("[", r"\[").replace("]", r"\]")) as info:
+        read_time_series(path, tube_length=0.8)
+    assert "\n" not in str(info.value)
+
+
+def test_pixels_with_two_marks_and_a_chronograph():
+    t, x = launch_record(noise=0.0)
+    frames = np.round(t * 1500)
+    pixels = 100.0 + x * 500.0  # 500 px/m: marks 250 px apart are 0.5 m apart
+    m = from_pixels("video", frames, pixels, fps=1500, marks=(100.0, 350.0, 0.5), tube_length=0.8)
+    assert m.summary["exit_velocity_m_s"] == pytest.approx(11.314, rel=2e-3)
+    c = chronograph("darts", [30.1, 29.7, 30.4])
+    assert c.summary["exit_velocity_m_s"] == pytest.approx(30.0667, rel=1e-4) and c.summary["shots"] == 3
+    with pytest.raises(ConfigError, match="scale"):
+        from_pixels("video", frames, pixels, fps=1500)
+
+
+def series_from_the_model(truth, pressures, shots=5, noise=0.15, seed=0):
+    rng = np.random.default_rng(seed)
+    made = []
+    for p in pressures:
+        c = pneulaunch.load_config(overrides=[f"cylinder.pressure={p}", f"robot.thrust_efficiency={truth}"])
+        v = simulate_batch(c).exit_velocity_m_s[0]
+        made.append(Series(p, {"cylinder.pressure": p}, v + rng.normal(0.0, noise, shots)))
+    return made
+
+
+def test_calibration_recovers_a_known_parameter_and_predicts_the_others():
+    series = series_from_the_model(0.8, ["1.6 MPa", "2 MPa", "2.4 MPa", "2.8 MPa", "3 MPa"])
+    fit = calibrate(pneulaunch.load_config(), series, {"robot.thrust_efficiency": [0.3, 1.0]},
+                    train=["1.6 MPa", "2 MPa", "2.4 MPa"], bootstrap=40)  # fmt: skip
+    low, high = fit.interval_95["robot.thrust_efficiency"]
+    assert low < 0.8 < high and high - low < 0.05
+    held_out = [s for s in fit.series if not s["train"]]
+    assert len(held_out) == 2 and all(abs(s["error"]) < 0.3 for s in held_out)  # m/s, shots scatter 0.15
+    assert fit.warnings == []
+
+
+def test_the_interval_covers_the_truth_at_about_its_rate():
+    covered = 0
+    trials = 12
+    for seed in range(trials):
+        series = series_from_the_model(0.7, ["1.8 MPa", "2.4 MPa"], shots=6, noise=0.2, seed=seed)
+        fit = calibrate(pneulaunch.load_config(), series, {"robot.thrust_efficiency": [0.3, 1.0]},
+                        bootstrap=30, seed=seed)  # fmt: skip
+        low, high = fit.interval_95["robot.thrust_efficiency"]
+        covered += low <= 0.7 <= high
+    assert covered >= 9  # a 95 % interval: 11.4 of 12 expected; a bootstrap of 6 shots runs a little narrow
+
+
+def test_a_key_the_data_cannot_see_is_reported():
+    series = series_from_the_model(1.0, ["2 MPa"], shots=4)
+    # a valve that closes seconds after the launch is over: the exit cannot tell when
+    fit = calibrate(pneulaunch.load_config(), series, {"valve.closing_time": ["5 s", "10 s"]}, bootstrap=5)
+    assert any("not identifiable" in w for w in fit.warnings)
+
+
+def test_the_paper_experiment_and_the_cli_contract(tmp_path):
+    out = str(tmp_path / "cal")
+    result = runner.invoke(app, ["calibrate", "--preset", "minirobot", "--data", str(EXAMPLE), "--json",
+                                 "--fit", "robot.thrust_efficiency=[0.2, 1]", "--out", out])  # fmt: skip
+    assert result.exit_code == 0, result.output
+    data = json.loads(result.stdout)
+    assert set(data) >= {"fitted", "interval_95", "correlation", "series"}
+    assert data["fitted"]["robot.thrust_efficiency"] == pytest.approx(0.472, abs=0.01)
+    series = data["series"][0]
+    assert set(series) >= {"name", "train", "shots", "measured_mean_m_s", "measured_std_m_s", "predicted_m_s",
+                           "error", "exited"}  # fmt: skip
+    assert series["measured_mean_m_s"] == 7.3 and series["train"] is True
+    assert (tmp_path / "cal" / "calibrated_config.toml").exists()
+    both = runner.invoke(app, ["calibrate", "--preset", "minirobot", "--data", str(EXAMPLE), "--json",
+                               "--fit", "robot.thrust_efficiency=[0.2, 1]",
+                               "--fit", 'robot.seal_friction=["200 N", "2000 N"]'])  # fmt: skip
+    assert both.exit_code == 0
+    assert "not separately identifiable" in both.output
+
+
+def test_an_experiment_naming_an_unknown_key_is_a_one_line_error(tmp_path):
+    path = tmp_path / "exp.toml"
+    path.write_text(
+        '[[series]]\nname = "a"\nset = { "cylinder.presure" = "2 MPa" }\nexit_velocity = [10.0]\n'
+    )
+    with pytest.raises(ConfigError, match=r"series 'a': set: cylinder.presure: unknown key \(did you mean"):
+        read_experiment(path, pneulaunch.load_config())
+    result = runner.invoke(
+        app, ["calibrate", "--data", str(path), "--fit", "robot.thrust_efficiency=[0.2, 1]"]
+    )
+    assert result.exit_code == 2 and len(result.output.strip().splitlines()) == 1
+
+
+def test_compare_takes_a_measurement_beside_a_simulation(tmp_path):
+    t, x = launch_record()
+    path = tmp_path / "shot.csv"
+    path.write_text(
+        "time [s],displacement [m]\n" + "\n".join(f"{a:.6f},{b:.7f}" for a, b in zip(t, x, strict=True))
+    )
+    assert runner.invoke(app, ["simulate", "--out", str(tmp_path / "model")]).exit_code == 0
+    result = runner.invoke(
+        app, ["compare", str(tmp_path / "model"), str(path), "--json", "--out", str(tmp_path / "c")]
+    )
+    assert result.exit_code == 0, result.output
+    report = json.loads(result.stdout)
+    measured = report["runs"][1]
+    assert measured["solver"] == "measurement" and measured["exit_velocity_m_s"] == pytest.approx(
+        11.31, abs=0.1
+    )
+    assert measured["uncertainty"]["exit_velocity_std_m_s"] > 0
+    assert "velocity" in measured["history_difference"]
+    assert (tmp_path / "c" / "compare.png").exists()
