@@ -3,7 +3,7 @@
 - :mod:`.launch`: ``simulate``, ``compare``, ``presets``, ``init``;
 - :mod:`.optimize`: ``optimize``, ``pareto``;
 - :mod:`.cfd`: ``cfd setup``, ``cfd run``, ``cfd post``;
-- :mod:`.experiment`: ``calibrate``;
+- :mod:`.experiment`: ``track``, ``calibrate``;
 - :mod:`.options` and :mod:`.common`: the shared option aliases, loading, errors and output.
 
 Exit codes: 0 for a completed simulation whatever its outcome (exited or stalled), 2 for invalid
@@ -53,6 +53,7 @@ app.command("compare")(launch.compare)
 app.command()(optimize.optimize)
 app.command()(optimize.pareto)
 app.add_typer(cfd.app, name="cfd")
+app.command()(experiment.track)
 app.command()(experiment.calibrate)
 app.command()(launch.presets)
 app.command()(launch.init)

@@ -1,4 +1,5 @@
-"""Experiment commands: ``calibrate`` (fit the model to measured series, predict the others)."""
+"""Experiment commands: ``track`` (a body through a video) and ``calibrate`` (fit the model to
+measured series, predict the others)."""
 
 from __future__ import annotations
 
@@ -94,3 +95,45 @@ def print_calibration(result: Any) -> None:
             s["name"], "yes" if s["train"] else "no", str(s["shots"]), *shown, format_value(1.0, "m/s")[1]
         )
     console.print(series)
+
+
+def _scale(text: str) -> float:
+    """A scale such as "2500 px/m", "2.5 px/mm" or a bare number of px/m, in px/m."""
+    import re
+
+    match = re.fullmatch(r"\s*([0-9.eE+-]+)\s*(?:px\s*/\s*(m|cm|mm))?\s*", text)
+    if not match:
+        fail(f"--scale: write pixels per length, e.g. '2500 px/m' or '2.5 px/mm', got {text!r}")
+    per = {"m": 1.0, "cm": 1e-2, "mm": 1e-3, None: 1.0}[match.group(2)]
+    try:
+        return float(match.group(1)) / per
+    except ValueError:
+        fail(f"--scale: {text!r} is not a number of px/m")
+
+
+def track(
+    source: Annotated[Path, typer.Argument(help="a high-speed video, or a folder of its frames as images")],
+    fps: Annotated[float, typer.Option("--fps", help="frames per second of the recording")],
+    scale: Annotated[str, typer.Option("--scale", help="pixels per length, e.g. '2500 px/m'")],
+    roi: Annotated[str, typer.Option("--roi", help="X,Y,W,H: the body's region on the first frame [px]")],
+    out: Annotated[Path, typer.Option("--out", "-o", help="the CSV to write")] = Path("track.csv"),
+    axis: Annotated[
+        str, typer.Option("--axis", help="x | y: the direction of the launch in the image")
+    ] = "x",
+) -> None:
+    """Follow the body through a video: time and displacement along the axis (and velocity) as CSV."""
+    from pneulaunch.experiment.tracking import write_track
+
+    try:
+        region = tuple(int(v) for v in roi.split(","))
+    except ValueError:
+        fail(f"--roi: give X,Y,W,H in pixels, got {roi!r}")
+    if len(region) != 4:
+        fail(f"--roi: give X,Y,W,H in pixels, got {roi!r}")
+    try:
+        path = write_track(source, fps, _scale(scale), region, out, axis)  # type: ignore[arg-type]
+    except ConfigError as error:
+        fail(str(error))
+    except ModuleNotFoundError as error:
+        fail(str(error))
+    typer.echo(f"wrote {path}")

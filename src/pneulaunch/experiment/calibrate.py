@@ -157,6 +157,7 @@ class Calibration:
     series: list[dict[str, Any]]
     cost: float
     warnings: list[str] = field(default_factory=list)
+    residuals: list[float] = field(default_factory=list)  # weighted, at the fit, training series
     bootstrap: int = 0
     config: LaunchConfig | None = None  # the calibrated config
 
@@ -171,6 +172,7 @@ class Calibration:
                 "correlation": self.correlation,
                 "series": self.series,
                 "cost": self.cost,
+                "residuals": self.residuals,
                 "bootstrap": self.bootstrap,
                 "warnings": self.warnings,
             }
@@ -363,7 +365,16 @@ def calibrate(
     calibrated = parse_config(apply_overrides(config.to_dict(), [f"{k}={v!r}" for k, v in fitted.items()]))
     report = _predictions(model, series, x_best, set(train))
     return Calibration(
-        names, fitted, intervals, correlation, report, float(2.0 * best.cost), warnings, bootstrap, calibrated
+        names=names,
+        fitted=fitted,
+        interval_95=intervals,
+        correlation=correlation,
+        series=report,
+        cost=float(2.0 * best.cost),
+        warnings=warnings,
+        residuals=[float(r) for r in best.fun],
+        bootstrap=bootstrap,
+        config=calibrated,
     )
 
 

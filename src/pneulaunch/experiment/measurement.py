@@ -264,7 +264,9 @@ def read_time_series(
         frame = pd.read_excel(path) if path.suffix.lower() in (".xlsx", ".xls") else pd.read_csv(path)
     except FileNotFoundError:
         raise ConfigError(f"{path}: no such file") from None
-    except (ValueError, OSError, ImportError) as error:
+    except ImportError:
+        raise ConfigError(f"{path}: reading Excel needs openpyxl: pip install 'pneulaunch[excel]'") from None
+    except (ValueError, OSError) as error:
         raise ConfigError(f"{path}: cannot read ({error})") from None
     columns: dict[str, tuple[str, float]] = {}
     for column in frame.columns:
