@@ -203,3 +203,57 @@ def test_compare_takes_a_measurement_beside_a_simulation(tmp_path):
     assert measured["uncertainty"]["exit_velocity_std_m_s"] > 0
     assert "velocity" in measured["history_difference"]
     assert (tmp_path / "c" / "compare.png").exists()
+
+
+def test_an_excel_file_is_read_like_a_csv(tmp_path):
+    import pandas as pd
+
+    t, x = launch_record()
+    path = tmp_path / "shot.xlsx"
+    pd.DataFrame({"time [s]": t, "displacement [cm]": x * 100}).to_excel(path, index=False)
+    (shot,) = read_time_series(path, tube_length=0.8)
+    assert shot.summary["exit_velocity_m_s"] == pytest.approx(11.314, abs=0.1)
+
+
+def test_calibration_with_a_history_and_a_series_that_did_not_exit(tmp_path):
+    """A series given as a measured record (its exit time and velocity), and one whose
+    projectile stayed in the tube (a cylinder at 0.6 MPa cannot beat the 1060 N seal)."""
+    config = pneulaunch.load_config(overrides=["robot.thrust_efficiency=0.8"])
+    made = pneulaunch.simulate(config)
+    t = np.arange(0.0, made.summary["exit_time_s"] + 0.02, 1 / 1500)
+    x = np.interp(t, made["time"], made["displacement"], right=np.nan)
+    beyond = np.isnan(x)  # past the exit: on at the exit velocity
+    x[beyond] = 0.8 + made.summary["exit_velocity_m_s"] * (t[beyond] - made.summary["exit_time_s"])
+    x = x + np.random.default_rng(3).normal(0.0, 3e-4, t.size)
+    (tmp_path / "shot.csv").write_text(
+        "time [s],displacement [m]\n" + "\n".join(f"{a:.7f},{b:.7f}" for a, b in zip(t, x, strict=True))
+    )
+    (tmp_path / "exp.toml").write_text(
+        '[[series]]\nname = "record"\nhistory = "shot.csv"\n\n'
+        '[[series]]\nname = "too weak"\nset = { "cylinder.pressure" = "0.6 MPa" }\nexited = false\n'
+    )
+    series = read_experiment(tmp_path / "exp.toml", pneulaunch.load_config())
+    assert series[0].history.exited and not series[1].exited
+    fit = calibrate(pneulaunch.load_config(), series, {"robot.thrust_efficiency": [0.3, 1.0]}, bootstrap=10)
+    assert fit.fitted["robot.thrust_efficiency"] == pytest.approx(0.8, abs=0.02)
+    weak = fit.series[1]
+    assert weak["exited"] is False and weak["predicted_m_s"] is None and weak["error"] is None
+
+
+def test_a_video_file_is_tracked_like_a_folder(tmp_path):
+    cv2 = pytest.importorskip("cv2")
+    from pneulaunch.experiment.tracking import read_frames, track
+
+    path = tmp_path / "shot.avi"
+    writer = cv2.VideoWriter(str(path), cv2.VideoWriter_fourcc(*"MJPG"), 30, (200, 80), False)
+    if not writer.isOpened():
+        pytest.skip("this OpenCV build writes no AVI")
+    for k in range(20):
+        image = np.full((80, 200), 20, np.uint8)
+        image[30:50, 10 + 3 * k : 40 + 3 * k] = 220
+        writer.write(image)
+    writer.release()
+    frames = read_frames(path)
+    assert len(frames) == 20
+    found = track(frames, (5, 25, 40, 30))  # the body and a margin of background
+    assert found.position[-1] - found.position[0] == pytest.approx(57.0, abs=0.5)

@@ -114,6 +114,8 @@ def track(
             f"{first.shape[1]} x {first.shape[0]} frame"
         )
     template = first[y0 : y0 + h, x0 : x0 + w]
+    if float(template.std()) < 1.0:
+        raise ConfigError(f"--roi: {roi} is uniform on the first frame; include the body's edges in it")
     positions = np.empty((len(frames), 2))  # (y, x) of the region's corner
     scores = np.ones(len(frames))
     positions[0] = (y0, x0)
