@@ -97,31 +97,9 @@ def read_experiment(path: str | Path, config: LaunchConfig) -> list[Series]:
             raise ConfigError(f"{path}: series {name!r}: set must be a table of config keys")
         series_config = config_of(config, overrides, f"{path}: series {name!r}")
         exited = bool(entry.get("exited", True))
-        velocities = None
-        if "exit_velocity" in entry:
-            values = entry["exit_velocity"]
-            values = values if isinstance(values, list) else [values]
-            try:
-                velocities = np.array([float(v) for v in values])
-            except (TypeError, ValueError):
-                raise ConfigError(
-                    f"{path}: series {name!r}: exit_velocity: give numbers in m/s, got {values!r}"
-                ) from None
-            if velocities.size == 0 or not (np.isfinite(velocities).all() and (velocities > 0).all()):
-                raise ConfigError(
-                    f"{path}: series {name!r}: exit_velocity: give velocities > 0 m/s, one per shot"
-                )
-        times = None
-        if "exit_time" in entry:
-            values = entry["exit_time"] if isinstance(entry["exit_time"], list) else [entry["exit_time"]]
-            try:
-                times = np.array([float(v) for v in values])
-            except (TypeError, ValueError):
-                raise ConfigError(
-                    f"{path}: series {name!r}: exit_time: give numbers in s, got {values!r}"
-                ) from None
-            if times.size == 0 or not (np.isfinite(times).all() and (times > 0).all()):
-                raise ConfigError(f"{path}: series {name!r}: exit_time: give times > 0 s, one per shot")
+        where = f"{path}: series {name!r}"
+        velocities = _shots(entry, "exit_velocity", "m/s", where)
+        times = _shots(entry, "exit_time", "s", where)
         history = None
         if "history" in entry:
             shots = read_time_series(
@@ -135,6 +113,20 @@ def read_experiment(path: str | Path, config: LaunchConfig) -> list[Series]:
     if len(set(names)) != len(names):
         raise ConfigError(f"{path}: series names must differ, got {names}")
     return found
+
+
+def _shots(entry: dict[str, Any], key: str, unit: str, where: str) -> np.ndarray | None:
+    """The per-shot values of ``key`` in a series (one number or a list, each > 0), or None."""
+    if key not in entry:
+        return None
+    values = entry[key] if isinstance(entry[key], list) else [entry[key]]
+    try:
+        shots = np.array([float(v) for v in values])
+    except (TypeError, ValueError):
+        raise ConfigError(f"{where}: {key}: give numbers in {unit}, got {values!r}") from None
+    if shots.size == 0 or not (np.isfinite(shots).all() and (shots > 0).all()):
+        raise ConfigError(f"{where}: {key}: give values > 0 {unit}, one per shot")
+    return shots
 
 
 def config_of(config: LaunchConfig, overrides: dict[str, Any], where: str) -> LaunchConfig:
