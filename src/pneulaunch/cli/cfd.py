@@ -60,6 +60,8 @@ def setup(
         )
     except (ValueError, OutputBusyError) as error:
         fail(str(error))
+    except OSError as error:
+        fail(f"--case {case}: cannot write ({error.strerror or error})")
     valve = "choked throughout" if info.choked_until is None else f"unchokes at {info.choked_until:.4f} s"
     typer.echo(
         f"wrote {case} ({resolution}, {turbulence}, {motion} motion, end {info.end_time:.4g} s; "
