@@ -147,3 +147,18 @@ def test_peaks_agree_with_the_reference_dense_output(minirobot):
     assert reference["peak_tube_pressure_pa"] == pytest.approx(480422.03, rel=1e-7)
     assert batch.peak_acceleration_m_s2[0] == pytest.approx(reference["peak_acceleration_m_s2"], rel=3e-4)
     assert batch.peak_tube_pressure_pa[0] == pytest.approx(reference["peak_tube_pressure_pa"], rel=3e-4)
+
+
+def test_every_summary_figure_of_a_batch_is_the_single_runs(minirobot):
+    """One summarize: the batch's energies and efficiencies equal the reference run's (to the
+    solvers' agreement)."""
+    batch = simulate_batch(minirobot)
+    reference = pneulaunch.simulate(minirobot).summary
+    for key in (
+        "muzzle_energy_j",
+        "stored_energy_j",
+        "efficiency_of_stored_energy",
+        "efficiency_of_valve_enthalpy",
+    ):
+        assert batch.figures[key][0] == pytest.approx(reference[key], rel=1e-4), key
+    assert "efficiency_of_stored_energy" in batch.to_dataframe().columns

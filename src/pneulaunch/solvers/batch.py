@@ -87,7 +87,8 @@ class BatchResult:
 
     The figures are those of :func:`pneulaunch.summary.summarize`, the same as a single run's
     summary: ``exit_time_s`` and ``exit_velocity_m_s`` are NaN where the robot did not exit (see
-    ``outcome``); ``errors`` holds the validation message of each ``invalid`` design;
+    ``outcome``); ``figures`` holds every one of them by its summary key (the energies and
+    efficiencies too); ``errors`` holds the validation message of each ``invalid`` design;
     :meth:`events` gives a design's event sequence.
     """
 
@@ -106,6 +107,7 @@ class BatchResult:
     rhs_evaluations: np.ndarray
     errors: dict[int, str] = field(default_factory=dict)
     peak_tube_temperature_k: np.ndarray | None = None
+    figures: dict[str, np.ndarray] = field(default_factory=dict, repr=False)  # every summarize key
     raw: np.ndarray | None = field(default=None, repr=False)  # the kernel's rows (events)
     parameters: np.ndarray | None = field(default=None, repr=False)  # the designs' parameter rows
     tables: tuple[np.ndarray, np.ndarray] | None = field(default=None, repr=False)
@@ -141,6 +143,8 @@ class BatchResult:
         columns: dict[str, Any] = dict(self.designs)
         for name in SUMMARY_COLUMNS:
             columns[name] = getattr(self, name)
+        for name, values in self.figures.items():
+            columns.setdefault(name, values)
         return pd.DataFrame(columns)
 
 
@@ -314,6 +318,7 @@ def simulate_batch(
         rhs_evaluations=raw[:, RHS_EVALUATIONS],
         errors=errors,
         peak_tube_temperature_k=figures["peak_tube_temperature_k"],
+        figures=figures,
         raw=raw,
         parameters=rows,
         tables=(base.table_time, base.table_fraction),
