@@ -113,6 +113,9 @@ def test_post_json_result_and_phase_image(coupled_case, tmp_path):
     assert result.exit_code == 0
     data = json.loads(result.stdout)
     assert set(data) >= {"simulated_time_s", "displacement_m", "velocity_m_s", "exited", "exit_time_s"}
+    health = data["solver_health"]
+    assert health["steps"] > 10 and 0 < health["courant_max"] <= 0.5 + 1e-9  # maxCo 0.5
+    assert {"p_rgh", "pcorr"} <= set(health["iterations"])
     assert data["simulated_time_s"] == pytest.approx(UNTIL, rel=0.02)
     assert data["exited"] is False and data["exit_time_s"] is None and data["exit_velocity_m_s"] is None
     assert (coupled_case / "phase.png").read_bytes()[:4] == b"\x89PNG"

@@ -89,3 +89,33 @@ def test_a_resumed_log_replaces_the_steps_it_redoes(tmp_path):
     assert [s.time for s in steps] == [0.1, 0.2, 0.25, 0.35]
     assert [s.velocity for s in steps] == [0.0, 1.0, 1.5, 2.5]
     assert steps[-1].displacement == pytest.approx(0.4)
+
+
+def test_the_log_reader_reports_the_solver_health():
+    """Courant numbers, time steps, and the linear solves that hit the iteration limit."""
+    from pneulaunch.cfd.log import read_steps
+
+    lines = [
+        "Courant Number mean: 0.01 max: 0.42",
+        "Interface Courant Number mean: 0 max: 0.08",
+        "deltaT = 2e-05",
+        "Time = 0.001",
+        "DICPCG:  Solving for pcorr, Initial residual = 1, Final residual = 2e-06, No Iterations 15",
+        "smoothSolver:  Solving for T, Initial residual = 0.0015, Final residual = 2e-4, No Iterations 1000",
+        "GAMG:  Solving for p_rgh, Initial residual = 0.9, Final residual = 0.01, No Iterations 7",
+        "Courant Number mean: 0.02 max: 0.51",
+        "deltaT = 3e-05",
+        "Time = 0.00103",
+        "smoothSolver:  Solving for T, Initial residual = 0.001, Final residual = 1e-06, No Iterations 12",
+    ]
+    from pneulaunch.cfd.log import LogReader
+
+    reader = LogReader(0.0)
+    for line in lines:
+        reader.feed(line + "\n")
+    health = reader.health.summary()
+    assert [s.time for s in read_steps([f"{x}\n" for x in lines], 0.0)] == [0.001, 0.00103]
+    assert health["steps"] == 2 and health["courant_max"] == 0.51 and health["interface_courant_max"] == 0.08
+    assert health["delta_t_min_s"] == 2e-05 and health["delta_t_max_s"] == 3e-05
+    assert health["iterations"]["T"] == {"solves": 2, "mean": 506.0, "max": 1000, "at_limit": 1}
+    assert health["iterations"]["pcorr"]["at_limit"] == 0

@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import re
 from collections.abc import Iterable
-from dataclasses import dataclass, replace
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 TIME_LINE = re.compile(r"^Time = ([0-9.eE+-]+)\s*$")
@@ -20,6 +20,12 @@ TOTAL_LINE = re.compile(r"^\s*Total\s*: \(([-0-9.eE+]+) ")
 VELOCITY_LINE = re.compile(r"^\s*Linear velocity: \(([-0-9.eE+]+) [-0-9.eE+]+ [-0-9.eE+]+\)")
 CENTRE_LINE = re.compile(r"^\s*Centre of mass: \(([-0-9.eE+]+) [-0-9.eE+]+ [-0-9.eE+]+\)")
 EXECUTION_LINE = re.compile(r"^ExecutionTime = ([0-9.eE+-]+) s\s+ClockTime = ([0-9.eE+-]+) s")
+COURANT_LINE = re.compile(r"^(Interface )?Courant Number mean: [-0-9.eE+]+ max: ([-0-9.eE+]+)")
+DELTA_T_LINE = re.compile(r"^deltaT = ([0-9.eE+-]+)")
+SOLVE_LINE = re.compile(
+    r"^\w+:\s+Solving for (\S+), Initial residual = [^,]+, Final residual = [^,]+, No Iterations (\d+)"
+)
+ITERATION_LIMIT = 1000  # OpenFOAM's default maxIter: a solve that reaches it stopped short
 
 
 @dataclass
@@ -50,6 +56,7 @@ class LogReader:
         self.centre = centre_of_mass
         self.steps: list[Step] = []
         self._in_forces = False
+        self.health = SolverHealth()
         self._offset = (0.0, 0.0)  # the clocks of earlier solver processes [s]
         self._clock = (0.0, 0.0)  # the last clocks reported by this process [s]
 
@@ -60,7 +67,16 @@ class LogReader:
 
     def feed(self, line: str) -> str | None:
         """Read one line; returns what it was (``time``, ``centre``, ``velocity``, ``force``,
-        ``clock``) or None for any other line."""
+        ``clock``, ``solve``, ``courant``, ``delta_t``) or None for any other line."""
+        if match := SOLVE_LINE.match(line):
+            self.health.solve(match.group(1), int(match.group(2)))
+            return "solve"
+        if match := COURANT_LINE.match(line):
+            self.health.courant(float(match.group(2)), interface=bool(match.group(1)))
+            return "courant"
+        if match := DELTA_T_LINE.match(line):
+            self.health.steps.append(float(match.group(1)))
+            return "delta_t"
         if match := TIME_LINE.match(line):
             time = float(match.group(1))
             while self.steps and self.steps[-1].time >= time:  # a resumed run redoes these
@@ -97,6 +113,51 @@ class LogReader:
         return None
 
 
+@dataclass
+class SolverHealth:
+    """What the solver's log says about its own health, over every step it ran (redone steps
+    of a resumed run included): the Courant numbers, the time steps, and each field's linear
+    solves with how many reached the iteration limit (and so stopped short of the tolerance)."""
+
+    steps: list[float] = field(default_factory=list)  # deltaT of each step [s]
+    courant_max: float = 0.0
+    interface_courant_max: float = 0.0
+    solves: dict[str, list[int]] = field(default_factory=dict)  # field -> iterations of each solve
+
+    def solve(self, name: str, iterations: int) -> None:
+        self.solves.setdefault(name, []).append(iterations)
+
+    def courant(self, value: float, interface: bool) -> None:
+        if interface:
+            self.interface_courant_max = max(self.interface_courant_max, value)
+        else:
+            self.courant_max = max(self.courant_max, value)
+
+    def summary(self) -> dict[str, object]:
+        """JSON-ready: steps, time step range, Courant maxima, and per field the solves, their
+        mean and largest iterations and how many hit the limit."""
+        import numpy as np
+
+        steps = np.asarray(self.steps)
+        return {
+            "steps": int(steps.size),
+            "delta_t_min_s": float(steps.min()) if steps.size else None,
+            "delta_t_median_s": float(np.median(steps)) if steps.size else None,
+            "delta_t_max_s": float(steps.max()) if steps.size else None,
+            "courant_max": self.courant_max,
+            "interface_courant_max": self.interface_courant_max,
+            "iterations": {
+                name: {
+                    "solves": len(counts),
+                    "mean": float(np.mean(counts)),
+                    "max": int(max(counts)),
+                    "at_limit": int(sum(c >= ITERATION_LIMIT for c in counts)),
+                }
+                for name, counts in sorted(self.solves.items())
+            },
+        }
+
+
 def read_steps(lines: Iterable[str], centre_of_mass: float) -> list[Step]:
     """Every step of a log's lines (see :class:`LogReader`)."""
     reader = LogReader(centre_of_mass)
@@ -107,10 +168,17 @@ def read_steps(lines: Iterable[str], centre_of_mass: float) -> list[Step]:
 
 def read_log(path: Path, centre_of_mass: float) -> list[Step]:
     """Every step of the log file at ``path``; none if it does not exist yet."""
-    if not path.exists():
-        return []
-    with path.open(encoding="utf-8", errors="replace") as lines:
-        return read_steps(lines, centre_of_mass)
+    return read_log_with_health(path, centre_of_mass)[0]
 
 
-__all__ = ["LogReader", "Step", "read_log", "read_steps"]
+def read_log_with_health(path: Path, centre_of_mass: float) -> tuple[list[Step], SolverHealth]:
+    """Every step of the log file at ``path`` and the solver's health, in one reading."""
+    reader = LogReader(centre_of_mass)
+    if path.exists():
+        with path.open(encoding="utf-8", errors="replace") as lines:
+            for line in lines:
+                reader.feed(line)
+    return reader.steps, reader.health
+
+
+__all__ = ["LogReader", "SolverHealth", "Step", "read_log", "read_log_with_health", "read_steps"]

@@ -20,7 +20,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from pneulaunch.cfd.dictionaries import SOLVER
-from pneulaunch.cfd.log import Step, read_log
+from pneulaunch.cfd.log import SolverHealth, Step, read_log_with_health
 from pneulaunch.cfd.metadata import CONFIG_FILE, CaseMetadata
 from pneulaunch.summary import (
     EXITED,
@@ -56,6 +56,7 @@ class CFDLaunch:
     motion: str
     info: CaseMetadata
     steps: list[Step] = field(default_factory=list, repr=False)  # the log's, with the clocks
+    health: SolverHealth = field(default_factory=SolverHealth, repr=False)
 
     @property
     def acceleration(self) -> np.ndarray:
@@ -226,7 +227,7 @@ def read_launch(case: str | Path) -> CFDLaunch:
     """
     case = Path(case)
     info = CaseMetadata.read(case)
-    steps = read_log(case / f"log.{SOLVER}", info.centre_of_mass)
+    steps, health = read_log_with_health(case / f"log.{SOLVER}", info.centre_of_mass)
     t = np.array([s.time for s in steps])
     force = np.array([s.force for s in steps]) / info.wedge_share
     if info.motion == "coupled":
@@ -240,7 +241,7 @@ def read_launch(case: str | Path) -> CFDLaunch:
         x = np.interp(t, tt, xx)
         v = np.interp(t, tt[1:], np.diff(xx) / np.diff(tt)) if len(tt) > 1 else np.zeros_like(t)
     chamber_t, chamber_p = _probe(case)
-    return CFDLaunch(t, x, v, force, chamber_t, chamber_p, info.tube_length, info.motion, info, steps)
+    return CFDLaunch(t, x, v, force, chamber_t, chamber_p, info.tube_length, info.motion, info, steps, health)
 
 
 def case_result(case: str | Path, launch: CFDLaunch | None = None) -> Result:
@@ -253,9 +254,10 @@ def case_result(case: str | Path, launch: CFDLaunch | None = None) -> Result:
 
 
 def post_summary(case: str | Path, launch: CFDLaunch | None = None) -> dict[str, Any]:
-    """What ``cfd post --json`` prints: :meth:`CFDLaunch.summary` and :func:`read_timing`."""
+    """What ``cfd post --json`` prints: :meth:`CFDLaunch.summary`, :func:`read_timing` and the
+    solver's health (:class:`pneulaunch.cfd.log.SolverHealth`)."""
     launch = launch if launch is not None else read_launch(case)
-    return launch.summary() | read_timing(case, launch)
+    return launch.summary() | read_timing(case, launch) | {"solver_health": launch.health.summary()}
 
 
 def read_timing(case: str | Path, launch: CFDLaunch | None = None) -> dict[str, float | None]:

@@ -174,11 +174,25 @@ def print_post(case: Path, summary: dict[str, object]) -> None:
     table.add_column("quantity")
     table.add_column("value", justify="right")
     table.add_column("unit")
-    for key, value in summary.items():
+    rows = dict(summary)
+    health = rows.pop("solver_health", None)
+    for key, value in rows.items():
         unit = next((u for suffix, u in POST_UNITS if key.endswith(suffix)), "")
         label = key
         for suffix, _ in POST_UNITS:
             label = label.removesuffix(suffix)
         shown, shown_unit = format_value(value, unit) if isinstance(value, int | float) else (str(value), "")
         table.add_row(label.replace("_", " "), shown, shown_unit)
-    Console().print(table)
+    console = Console()
+    console.print(table)
+    if isinstance(health, dict) and health.get("steps"):
+        console.print(
+            f"solver health: {health['steps']} steps, "
+            f"dt {health['delta_t_min_s']:.3g}-{health['delta_t_max_s']:.3g} s, "
+            f"Courant max {health['courant_max']:.3g} (interface {health['interface_courant_max']:.3g})"
+        )
+        for name, solves in health["iterations"].items():
+            limit = f", {solves['at_limit']} at the iteration limit" if solves["at_limit"] else ""
+            console.print(
+                f"  {name}: {solves['solves']} solves, {solves['mean']:.1f} iterations on average{limit}"
+            )
