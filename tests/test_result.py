@@ -91,3 +91,11 @@ def test_a_millisecond_launch_is_drawn_in_ms():
 def test_save(result, tmp_path):
     paths = result.save(tmp_path)
     assert all(p.exists() for p in paths.values())
+
+
+def test_outcome_names_are_one_list():
+    """Result.Outcome (names) and summary's outcome codes (the kernel's) are the same list."""
+    from pneulaunch.result import Outcome
+    from pneulaunch.summary import OUTCOME_NAMES
+
+    assert tuple(o.value for o in Outcome) == OUTCOME_NAMES
