@@ -179,6 +179,45 @@ def test_sealed_gap_expels_no_water(minirobot_data):
     assert np.allclose(result["tube_gas_volume"], expected_volume, rtol=1e-8)
 
 
+def test_a_tail_seal_puts_the_gas_on_the_bore_and_carries_the_gap_water(minirobot_data):
+    """robot.tail_seal: the gas fills the bore behind the robot (its volume grows with the
+    bore area), no water leaks whatever the gap coefficient, the robot breaks away when the
+    pressure over the bore area beats the friction, and the gap water moves with it."""
+    from pneulaunch.parameters import ambient_pressure, friction, medium_density
+
+    minirobot_data["robot"]["tail_seal"] = True
+    config = pneulaunch.load_config(minirobot_data)
+    result = pneulaunch.simulate(config)
+    assert result.outcome == "exited"
+    assert result.balances["work_on_gap_water_j"] == 0.0 and np.all(result["gap_volume_flow"] == 0.0)
+    bore, robot = math.pi / 4 * 0.102**2, math.pi / 4 * 0.1**2
+    assert np.allclose(result["tube_gas_volume"], 12.5e-3 + bore * result["displacement"], rtol=1e-8)
+    start = result.summary["start_time_s"]
+    pressure = np.interp(start, result["time"], result["tube_pressure"])
+    assert (pressure - ambient_pressure(config)) * bore == pytest.approx(friction(config), rel=1e-6)
+    # at rest: robot, the column ahead (bore x 0.4 m) and the water in the gap (annulus x 0.4 m)
+    water = medium_density(config) * 0.4
+    assert result["moving_mass"][0] == pytest.approx(3.3 + water * bore + water * (bore - robot), rel=1e-9)
+    assert result.summary["energy_balance_error"] < 1e-6
+    # the same robot without the seal (and without a leak) is pushed on its section only
+    minirobot_data["robot"]["tail_seal"] = False
+    minirobot_data["leakage"]["gap_flow_coefficient"] = 0.0
+    open_gap = pneulaunch.simulate(minirobot_data)
+    assert open_gap.summary["start_time_s"] > start
+    assert open_gap.summary["exit_velocity_m_s"] > result.summary["exit_velocity_m_s"] * 0.9
+
+
+def test_the_batch_solver_knows_the_tail_seal(minirobot_data):
+    from pneulaunch.solvers.batch import simulate_batch
+
+    minirobot_data["robot"]["tail_seal"] = True
+    config = pneulaunch.load_config(minirobot_data)
+    reference = pneulaunch.simulate(config).summary
+    batch = simulate_batch(config, {"cylinder.pressure": np.array([config.cylinder.pressure])})
+    assert batch.figures["exit_velocity_m_s"][0] == pytest.approx(reference["exit_velocity_m_s"], rel=1e-5)
+    assert batch.figures["start_time_s"][0] == pytest.approx(reference["start_time_s"], rel=1e-5)
+
+
 designs = st.fixed_dictionaries(
     {
         "pressure": st.floats(0.5e6, 5e6),
@@ -192,6 +231,7 @@ designs = st.fixed_dictionaries(
         "seal": st.floats(0.0, 2000.0),
         "gap": st.floats(0.0, 1.0),
         "gas": st.sampled_from(["air", "nitrogen", "helium", "carbon_dioxide"]),
+        "tail_seal": st.booleans(),
     }
 )
 
@@ -213,6 +253,7 @@ def test_mass_and_energy_are_conserved_over_random_designs(design):
             "mass": design["mass"],
             "seal_friction": design["seal"],
             "friction_coefficient": 0.1,
+            "tail_seal": design["tail_seal"],
         },
         "environment": {"depth": design["depth"]},
         "leakage": {"gap_flow_coefficient": design["gap"]},

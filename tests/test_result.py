@@ -17,7 +17,7 @@ def result():
 def test_histories_have_units_and_equal_lengths(result):
     lengths = {len(v) for v in result.histories.values()}
     assert len(lengths) == 1
-    assert set(result.units) == set(HISTORY_UNITS) - {"flow_force"}  # flow_force: CFD runs only
+    assert set(result.units) == set(HISTORY_UNITS) - {"flow_force", "seal_force"}  # CFD runs only
     assert result.units["tube_pressure"] == "Pa"
     assert np.all(np.diff(result["time"]) > 0)
 

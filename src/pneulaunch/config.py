@@ -112,6 +112,11 @@ class RobotConfig(BaseModel):
     thrust_efficiency: Annotated[float, quantity("", gt=0, le=1)] = Field(
         1.0, description="share of the net pressure force the tail turns into thrust [-]; 1 = flat tail"
     )
+    tail_seal: bool = Field(
+        False,
+        description="true: a seal ring at the tail closes the gap (the gas pushes on the bore area, the gap "
+        "water moves with the robot, no leak); false: the paper's robot, the gap open to the water (eq. 16)",
+    )
 
 
 class EnvironmentConfig(BaseModel):

@@ -93,6 +93,7 @@ class LaunchParameters(NamedTuple):
     ambient_pressure: float  # [Pa]
     gap_flow_coefficient: float  # [-]
     thrust_efficiency: float  # [-], share of the net pressure force the tail turns into thrust
+    tail_seal: float  # 1: a tail seal ring closes the gap (gas on the bore area), 0: the paper's open gap
     table_time: np.ndarray  # [s]
     table_fraction: np.ndarray  # [-]
 
@@ -130,7 +131,8 @@ def parameters_from_row(
     return LaunchParameters(
         row[0], row[1], row[2], row[3], row[4], row[5], row[6], row[7], row[8], row[9], row[10],
         int(row[11]), row[12], row[13], row[14], row[15], row[16], row[17], row[18], row[19],
-        row[20], row[21], row[22], row[23], row[24], row[25], row[26], table_time, table_fraction,
+        row[20], row[21], row[22], row[23], row[24], row[25], row[26], row[27], table_time,
+        table_fraction,
     )  # fmt: skip
 
 
@@ -185,23 +187,29 @@ def evaluate_into(
     fraction = valve.opening_fraction(
         t, p.opening_law, p.opening_time, p.closing_time, p.table_time, p.table_fraction
     )
-    area = p.valve_area * fraction
+    opening = p.valve_area * fraction
     mdot = valve.valve_mass_flow(
-        area, p.discharge_coefficient, p_b, t_b, p_e, t_e, p.kappa, p.R, p.critical_ratio, p.choked_factor
+        opening, p.discharge_coefficient, p_b, t_b, p_e, t_e, p.kappa, p.R, p.critical_ratio, p.choked_factor
     )
     lo, hi = (p_e, p_b) if p_b >= p_e else (p_b, p_e)
-    choked = area > 0.0 and lo <= hi * p.critical_ratio
+    choked = opening > 0.0 and lo <= hi * p.critical_ratio
     upstream_temperature = t_b if mdot >= 0.0 else t_e
 
-    q_gap = tube.gap_volume_flow(
-        p.gap_flow_coefficient, p.gap_area, p_e, p.ambient_pressure, p.medium_density
+    sealed = p.tail_seal > 0.5
+    # a tail seal closes the gap: no leak (eq. 16), the gas on the bore area
+    q_gap = (
+        0.0
+        if sealed
+        else tube.gap_volume_flow(
+            p.gap_flow_coefficient, p.gap_area, p_e, p.ambient_pressure, p.medium_density
+        )
     )
+    area = robot.drive_area(p.robot_area, p.bore_area, sealed)
     speed = v if moving else 0.0
-    dv_e = tube.gas_volume_rate(p.robot_area, speed, q_gap)
+    dv_e = tube.gas_volume_rate(area, speed, q_gap)
 
-    water_length = p.tube_length - p.robot_length - x
-    mass = robot.moving_mass(p.robot_mass, p.medium_density, p.bore_area, water_length)
-    force = robot.pressure_force(p_e, p.ambient_pressure, p.robot_area, p.thrust_efficiency)
+    mass = carried_mass(x, p)
+    force = robot.pressure_force(p_e, p.ambient_pressure, area, p.thrust_efficiency)
     drag = robot.drag_force(p.drag_coefficient, p.medium_density, p.robot_area, speed)
     # at rest until the solver's breakaway event switches the mode
     accel = robot.acceleration(force, drag, p.friction, mass, speed) if moving else 0.0
@@ -214,12 +222,17 @@ def evaluate_into(
     rates[X] = speed
     rates[V] = accel
     rates[H_IN] = mdot * p.cp * upstream_temperature
-    rates[W_ROBOT] = p_e * p.robot_area * speed
+    rates[W_ROBOT] = p_e * area * speed
     rates[W_GAP] = p_e * q_gap
     rates[E_DRAG] = drag * speed
     rates[E_FRICTION] = p.friction * speed
-    rates[W_BACK] = p.ambient_pressure * p.robot_area * speed
+    rates[W_BACK] = p.ambient_pressure * area * speed
+    # water leaving the muzzle with the robot's speed: the column ahead, and with a tail seal
+    # the gap water once the head is out
+    water_length = p.tube_length - p.robot_length - x
     column_outflow = p.medium_density * p.bore_area * speed if water_length > 0.0 else 0.0
+    if sealed and water_length < 0.0 and x < p.tube_length:
+        column_outflow += p.medium_density * p.gap_area * speed
     rates[KE_OUT] = 0.5 * speed * speed * column_outflow
     return Quantities(
         cylinder_pressure=p_b,
@@ -251,7 +264,8 @@ def tube_pressure(y: np.ndarray, p: LaunchParameters) -> float:
 
 def breakaway_margin(t: float, y: np.ndarray, p: LaunchParameters) -> float:
     """Pressure force minus static friction [N]; the robot starts moving where it turns positive."""
-    drive = robot.pressure_force(tube_pressure(y, p), p.ambient_pressure, p.robot_area, p.thrust_efficiency)
+    area = robot.drive_area(p.robot_area, p.bore_area, p.tail_seal > 0.5)
+    drive = robot.pressure_force(tube_pressure(y, p), p.ambient_pressure, area, p.thrust_efficiency)
     return robot.breakaway_margin(drive, p.friction)
 
 
@@ -282,11 +296,19 @@ def stop_margin(t: float, y: np.ndarray, p: LaunchParameters) -> float:
     return y[V]
 
 
-def kinetic_energy(y: np.ndarray, p: LaunchParameters) -> float:
-    """Kinetic energy of the robot and the water column moving with it [J]."""
-    water_length = p.tube_length - p.robot_length - y[X]
+def carried_mass(x: float, p: LaunchParameters) -> float:
+    """The robot's mass and the water moving with it at displacement x [m] [kg]: the column
+    ahead (eq. 18) and, with a tail seal, the water in the gap."""
+    water_length = p.tube_length - p.robot_length - x
     mass = robot.moving_mass(p.robot_mass, p.medium_density, p.bore_area, water_length)
-    return 0.5 * mass * y[V] ** 2
+    if p.tail_seal > 0.5:
+        mass += robot.gap_water_mass(p.medium_density, p.gap_area, p.robot_length, p.tube_length - x)
+    return mass
+
+
+def kinetic_energy(y: np.ndarray, p: LaunchParameters) -> float:
+    """Kinetic energy of the robot and the water moving with it [J]."""
+    return 0.5 * carried_mass(y[X], p) * y[V] ** 2
 
 
 def budgets(y0: np.ndarray, y: np.ndarray, p: LaunchParameters) -> dict[str, float]:

@@ -93,6 +93,7 @@ def parameters_from_config(config: LaunchConfig) -> LaunchParameters:
         ambient_pressure=ambient_pressure(config),
         gap_flow_coefficient=config.leakage.gap_flow_coefficient,
         thrust_efficiency=config.robot.thrust_efficiency,
+        tail_seal=float(config.robot.tail_seal),
         table_time=np.ascontiguousarray(table[:, 0]),
         table_fraction=np.ascontiguousarray(table[:, 1]),
     )

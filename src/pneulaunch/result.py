@@ -48,6 +48,7 @@ HISTORY_UNITS: dict[str, str] = {
     "friction_force": "N",
     "acceleration": "m/s^2",
     "flow_force": "N",  # CFD: axial pressure and viscous force of the flow on the robot
+    "seal_force": "N",  # CFD: the tail seal ring's share of flow_force (gas behind less gap water ahead)
 }
 
 

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 import pneulaunch
-from pneulaunch.cfd.dictionaries import DYNAMIC_MESH, MOTION_ZONES, block_mesh_dict, motion_zones
+from pneulaunch.cfd.dictionaries import DYNAMIC_MESH, MOTION_ZONES, MOVING_MESH, block_mesh_dict, motion_zones
 from pneulaunch.cfd.fields import read_table
 from pneulaunch.cfd.geometry import RESOLUTIONS, WEDGE_ANGLE_DEG, WedgeGeometry, wedge_mass
 from pneulaunch.parameters import ambient_pressure, friction
@@ -70,7 +70,7 @@ def test_motion_regions_are_bounded_by_the_four_cross_sections(config):
     """Each motion region (cellZone) names two of the face zones topoSet makes, and each face
     zone's box is a thin slab at its station that stops at the bore radius."""
     foamlib = pytest.importorskip("foamlib")
-    regions = foamlib.FoamFile.loads(DYNAMIC_MESH)["displacementLayeredMotionCoeffs"]["regions"]
+    regions = foamlib.FoamFile.loads(DYNAMIC_MESH % MOVING_MESH)["displacementLayeredMotionCoeffs"]["regions"]
     assert set(regions) == {"rear", "beside", "front"}
     bounds = {name: list(region["boundaryField"]) for name, region in regions.items()}
     assert bounds == {
@@ -145,9 +145,9 @@ def test_write_case_writes_a_complete_case(config, tmp_path):
     assert control["application"] == "compressibleInterDyMFoam"
     # the first stage (robot at rest, PCG pressure solver) ends where the lumped robot starts
     assert control["endTime"] == pytest.approx(lumped.summary["start_time_s"])
-    past = config.tube.length + 0.1  # the default stop: tail 0.1 m past the muzzle
-    exit_time, exit_velocity = lumped.summary["exit_time_s"], lumped.summary["exit_velocity_m_s"]
-    assert info.end_time == pytest.approx(exit_time + (past - config.tube.length) / exit_velocity, rel=1e-6)
+    # the default stop: the exit (tail at the muzzle)
+    assert info.stop_displacement == pytest.approx(config.tube.length)
+    assert info.end_time == pytest.approx(lumped.summary["exit_time_s"], rel=1e-6)
     assert FoamFile(case / "system" / "fvSolution")["solvers"]["p_rgh"]["solver"] == "PCG"
     allrun = (case / "Allrun").read_text()
     assert "-entry solvers/p_rgh" in allrun and "GAMG" in allrun  # the second stage's solver
@@ -194,7 +194,7 @@ def test_coupled_motion_holds_then_frees_the_wedge_mass_with_friction(config, tm
     # over a 1 m launch the pull changes by at most 0.01 %
     assert 1.0 / length <= 1e-4
     # the run stops when the tail is `past` beyond the muzzle; endTime leaves a margin
-    assert info.stop_displacement == pytest.approx(config.tube.length + 0.1)
+    assert info.stop_displacement == pytest.approx(config.tube.length)  # the exit, by default
     assert info.end_time > lumped.summary["exit_time_s"]
     allrun = (info.path / "Allrun").read_text()
     assert "foamDictionary -entry boundaryField/body" in allrun and "bodyMotion" in allrun
@@ -272,7 +272,7 @@ def test_the_water_domain_must_leave_room_for_the_travel(config, tmp_path):
     from pneulaunch.cli import app
 
     with pytest.raises(ValueError, match=r"far_lengths: .* must be > 1.11 tube lengths"):
-        write_case(config, tmp_path / "short", far_lengths=1.0)
+        write_case(config, tmp_path / "short", far_lengths=1.0, past=0.1)
     info = write_case(config, tmp_path / "ok", far_lengths=1.5, far_radii=6.0)
     assert info.geometry.x_far == pytest.approx(2.5 * config.tube.length)
     assert info.geometry.r_far == pytest.approx(6.0 * config.robot.diameter)
@@ -300,3 +300,42 @@ def test_setup_refuses_a_folder_with_an_earlier_run_unless_forced(config, tmp_pa
     assert forced.exit_code == 0, forced.output
     assert not (case / "0.003").exists() and not (case / "log.compressibleInterDyMFoam").exists()
     assert pneulaunch.load_config(case / "pneulaunch-config.toml").environment.depth == 30.0
+
+
+@pytest.mark.parametrize("tail_seal", [True, False])
+def test_the_tail_seal_is_part_of_the_body_and_only_there_with_robot_tail_seal(tmp_path, tail_seal):
+    """robot.tail_seal chooses the CFD's robot as it chooses the lumped model's: with a seal
+    ring, a baffle across the gap at the tail whose two sides join the `body` patch (the 6-DOF
+    body sums the forces over its own patch only, so the seal's force must be on it), and a
+    `sealForce` record of it; without, no baffle: the gap is open to the water."""
+    foamlib = pytest.importorskip("foamlib")
+    from pneulaunch.cfd.case import write_case
+
+    config = pneulaunch.load_config(
+        preset="minirobot", overrides=[f"robot.tail_seal={str(tail_seal).lower()}"]
+    )
+    info = write_case(config, tmp_path / "case")
+    baffles = foamlib.FoamFile(info.path / "system" / "createBafflesDict")["baffles"]
+    assert ("seal" in baffles) is tail_seal
+    if tail_seal:
+        sides = baffles["seal"]["patches"]
+        assert sides["master"]["name"] == sides["slave"]["name"] == "body"
+    functions = foamlib.FoamFile(info.path / "system" / "controlDict")["functions"]
+    assert ("sealForce" in functions) is tail_seal
+    if tail_seal:
+        # the bins are narrower than half the gap: the seal's faces are alone in the last one
+        g = info.geometry
+        width = g.r_bore / functions["sealForce"]["binData"]["nBin"]
+        assert width < 0.5 * (g.r_bore - g.r_robot)
+
+
+def test_the_run_starts_on_a_static_mesh_while_the_robot_is_at_rest(config, tmp_path):
+    """Nothing moves before breakaway, so the motion solver is not run (cfd run switches)."""
+    foamlib = pytest.importorskip("foamlib")
+    from pneulaunch.cfd.case import write_case
+    from pneulaunch.cfd.dictionaries import STATIC_MESH
+
+    info = write_case(config, tmp_path / "case")
+    assert foamlib.FoamFile(info.path / "constant" / "dynamicMeshDict")["dynamicFvMesh"] == STATIC_MESH
+    allrun = (info.path / "Allrun").read_text()
+    assert f"-set {MOVING_MESH} constant/dynamicMeshDict" in allrun

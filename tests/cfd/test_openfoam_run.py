@@ -14,15 +14,24 @@ from pneulaunch.parameters import ambient_pressure, medium_density
 pytestmark = pytest.mark.skipif(not openfoam_available(), reason="OpenFOAM is not installed")
 runner = CliRunner()
 UNTIL = 0.008
+# the sealed robot (a tail seal ring), an instant valve and a 1 L chamber
+OVERRIDES = [
+    "--set",
+    "robot.tail_seal=true",
+    "--set",
+    "valve.opening_law=instant",
+    "--set",
+    "tube.dead_volume=1 L",
+]
 
 
 @pytest.fixture(scope="module")
 def coupled_case(tmp_path_factory):
-    """Coarse minirobot case, 6-DOF motion, an instant valve and a 1 L chamber so that the
-    pressure builds up, the robot breaks away and moves within the 8 ms a CI run can afford."""
+    """Coarse minirobot case with a tail seal, 6-DOF motion, an instant valve and a 1 L chamber
+    so that the pressure builds up, the robot breaks away and moves within the 8 ms a CI run
+    can afford."""
     case = tmp_path_factory.mktemp("cfd") / "coupled"
-    overrides = ["--set", "valve.opening_law=instant", "--set", "tube.dead_volume=1 L"]
-    result = runner.invoke(app, ["cfd", "setup", "--case", str(case), "--motion", "coupled", *overrides])
+    result = runner.invoke(app, ["cfd", "setup", "--case", str(case), "--motion", "coupled", *OVERRIDES])
     assert result.exit_code == 0, result.output
     result = runner.invoke(app, ["cfd", "run", str(case), "--until", str(UNTIL)])
     assert result.exit_code == 0, result.output
@@ -41,10 +50,12 @@ def test_robot_is_held_until_the_flow_beats_the_friction(launch):
     start = int(np.argmax(launch.displacement > 0)) - 1  # the last step at rest
     assert 0 < start < len(launch.time) - 5  # it broke away, and moved for some steps
     assert np.all(launch.displacement[:start] == 0) and np.all(launch.velocity[:start] == 0)
-    # held while the force was below the friction; freed within two steps of exceeding it
-    assert np.all(launch.force[: start - 2] < friction)
-    assert launch.force[start] > friction
-    assert np.all(np.diff(launch.displacement[start:]) > 0)  # forward, never back
+    # held while the force was below the friction, freed where it crossed it (cfd run goes
+    # back to the written time before and runs to the crossing, interpolated between steps)
+    assert np.all(launch.force[:start] < friction)
+    assert launch.force[start] == pytest.approx(friction, rel=2e-3)
+    assert launch.start_time() == pytest.approx(launch.time[start], abs=1e-9)
+    assert np.all(np.diff(launch.displacement[start + 1 :]) > 0)  # forward, never back
 
 
 def test_robot_moves_as_the_flow_force_minus_friction_says(launch):
@@ -60,10 +71,11 @@ def test_robot_moves_as_the_flow_force_minus_friction_says(launch):
 
 
 def test_acceleration_is_consistent_with_the_pressure_behind_it(launch, coupled_case):
-    # Newton for the robot and the water column ahead, pushed by the chamber over ambient
+    # Newton for the robot, the water column ahead and the gap water, pushed by the chamber
+    # over ambient on the bore area (the seal ring is part of the robot)
     config = pneulaunch.load_config(coupled_case / "pneulaunch-config.toml")
     ambient = ambient_pressure(config)
-    area = np.pi / 4 * config.robot.diameter**2
+    area = np.pi / 4 * config.tube.diameter**2
     bore = np.pi / 4 * config.tube.diameter**2
     column = medium_density(config) * bore * (config.tube.length - config.robot.length)
     start = launch.start_time()
@@ -184,14 +196,13 @@ def test_a_parallel_run_matches_the_serial_one(launch, tmp_path):
     from pneulaunch.cfd.run import latest_time
 
     case = tmp_path / "parallel"
-    overrides = ["--set", "valve.opening_law=instant", "--set", "tube.dead_volume=1 L"]
-    assert runner.invoke(app, ["cfd", "setup", "--case", str(case), *overrides]).exit_code == 0
-    until = 0.006
+    assert runner.invoke(app, ["cfd", "setup", "--case", str(case), *OVERRIDES]).exit_code == 0
+    until = UNTIL  # the same written times as the serial run, so both restart at the same one
     result = runner.invoke(app, ["cfd", "run", str(case), "--np", "2", "--until", str(until)])
     assert result.exit_code == 0, result.output
     assert (case / "processor1").is_dir() and latest_time(case) == pytest.approx(until)
     parallel = read_launch(case)
-    assert parallel.start_time() == pytest.approx(launch.start_time())
+    assert parallel.start_time() == pytest.approx(launch.start_time(), abs=1e-6)  # a step is 2e-4 s
     serial_velocity = np.interp(until, launch.time, launch.velocity)
     assert serial_velocity > 0
     assert parallel.velocity[-1] == pytest.approx(serial_velocity, rel=1e-3)
@@ -216,6 +227,23 @@ def test_run_refuses_a_case_whose_config_changed_since_it_was_meshed(tmp_path):
     result = runner.invoke(app, ["cfd", "run", str(case), "--until", "0.0001"])
     assert result.exit_code == 1
     assert "its config changed since it was meshed" in result.output
+
+
+def test_the_seal_ring_force_reaches_the_robot(launch):
+    """The seal's net force (gas behind, gap water ahead, over the annulus) is recorded and is
+    part of the force on the 6-DOF body: the gas over the annulus less the gap water's
+    pressure, which carries the ambient and the inertia of the water ahead of the seal,
+    rho a (L - x) (the gap water and the column ahead move with the robot)."""
+    config = pneulaunch.load_config(preset="minirobot")
+    annulus = np.pi / 4 * (config.tube.diameter**2 - config.robot.diameter**2)
+    assert len(launch.seal_time) > 10
+    t = launch.seal_time[-1]
+    chamber = np.interp(t, launch.chamber_time, launch.chamber_pressure)
+    a, x = np.interp(t, launch.time, launch.acceleration), np.interp(t, launch.time, launch.displacement)
+    gap = ambient_pressure(config) + medium_density(config) * a * (config.tube.length - x)
+    expected = (chamber - gap) * annulus
+    assert launch.seal_force[-1] == pytest.approx(expected, rel=0.15)
+    assert 0 < launch.seal_force[-1] < 0.1 * np.interp(t, launch.time, launch.force)
 
 
 def test_post_prints_a_table_with_units(coupled_case, tmp_path):

@@ -62,3 +62,14 @@ def test_drag_and_pressure_force():
     assert robot.drag_force(0.8, 1025.0, s, -10.0) < 0
     assert robot.pressure_force(3e5, 3e5, s, 1.0) == 0.0
     assert robot.pressure_force(3e5, 3e5, s, 0.7) == 0.0  # no net force at equal pressures, whatever the tail
+
+
+def test_a_tail_seal_drives_the_bore_area_and_carries_the_gap_water():
+    s, bore = robot.circle_area(0.1), robot.circle_area(0.102)
+    assert robot.drive_area(s, bore, True) == bore
+    assert robot.drive_area(s, bore, False) == s
+    gap = bore - s
+    assert robot.gap_water_mass(1025.0, gap, 0.4, 1.0) == pytest.approx(1025.0 * gap * 0.4)
+    # the head is out: only the part still in the tube carries gap water; none once out
+    assert robot.gap_water_mass(1025.0, gap, 0.4, 0.1) == pytest.approx(1025.0 * gap * 0.1)
+    assert robot.gap_water_mass(1025.0, gap, 0.4, -0.1) == 0.0

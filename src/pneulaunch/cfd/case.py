@@ -7,7 +7,8 @@ lumped model, in rooms of their own:
 - :mod:`.geometry`: the wedge's stations and radii;
 - :mod:`.dictionaries`: the mesh, zones, baffles, motion, thermophysics, numerics and
   ``Allrun`` (a moving column from the axis to the bore radius in three cellZones, ``rear``,
-  ``beside`` and ``front``, with the robot a hole in it and a ``seal`` baffle at its tail; the
+  ``beside`` and ``front``, with the robot a hole in it and, with ``robot.tail_seal``, a seal
+  baffle at its tail; the
   open water beyond the muzzle joined to it by a ``cyclicACMI`` pair whose blockage is the
   tube wall; the column moves without topology changes);
 - :mod:`.fields`: the field files, with the lumped model's valve flow as the breech inflow;
@@ -25,7 +26,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from pneulaunch.cfd.dictionaries import write_allrun, write_constant, write_mesh_dictionaries, write_system
-from pneulaunch.cfd.fields import FieldSpec, write_fields
+from pneulaunch.cfd.fields import FieldSpec, Turbulence, write_fields
 from pneulaunch.cfd.geometry import RESOLUTIONS, WEDGE_ANGLE_DEG, WedgeGeometry
 from pneulaunch.cfd.metadata import CONFIG_FILE, CaseMetadata
 from pneulaunch.config import LaunchConfig
@@ -34,7 +35,7 @@ from pneulaunch.parameters import ambient_pressure, friction
 if TYPE_CHECKING:
     from pneulaunch.result import Result
 
-DEFAULT_PAST = 0.1  # the run stops when the robot's tail is this far past the muzzle [m]
+DEFAULT_PAST = 0.0  # the run stops when the robot's tail is this far past the muzzle [m]: the exit
 MIN_SQUEEZE = 0.3  # the water ahead keeps at least this share of its length at the stop
 COUPLED_END_MARGIN = 1.5  # endTime of a coupled run: the lumped estimate times this
 
@@ -54,14 +55,6 @@ class CaseInfo:
     stop_displacement: float  # the run stops when the tail is this far from its start [m]
 
 
-def sealed(config: LaunchConfig) -> LaunchConfig:
-    """``config`` without the water leak through the gap (eq. 16): the CFD's robot has a tail
-    seal (the ``seal`` baffle), so this is the lumped model that drives and is compared with the
-    CFD (its valve flow, breakaway time and prescribed motion)."""
-    leakage = config.leakage.model_copy(update={"gap_flow_coefficient": 0.0})
-    return config.model_copy(update={"leakage": leakage})
-
-
 def write_case(
     config: LaunchConfig,
     case: str | Path,
@@ -74,6 +67,8 @@ def write_case(
     far_radii: float = 10.0,
     past: float = DEFAULT_PAST,
     force: bool = False,
+    turbulence_intensity: float = 0.05,
+    turbulence_length: float | None = None,
 ) -> CaseInfo:
     """Write a complete OpenFOAM case for ``config`` into ``case`` (run it with ``./Allrun``).
 
@@ -85,10 +80,17 @@ def write_case(
     with a margin for a coupled run).
 
     ``far_lengths`` and ``far_radii`` size the water domain beyond the muzzle (tube lengths,
-    robot diameters). ``turbulence``: ``laminar`` or ``realizableKE`` (the paper's). ``motion``: ``coupled``
+    robot diameters). With realizableKE, ``turbulence_intensity`` [-] (of the lumped exit
+    velocity for the still water at t = 0, of the local velocity at the breech inlet) and
+    ``turbulence_length`` [m] (default 0.07 bore diameters, the pipe-flow mixing length) give k
+    and epsilon (:func:`pneulaunch.cfd.fields.turbulence_state`). ``turbulence``: ``laminar`` or
+    ``realizableKE`` (the paper's). ``motion``: ``coupled``
     (6-DOF along the axis, mass scaled to the wedge) or ``prescribed`` (the robot follows the
-    lumped model's displacement). The lumped run behind the case (``lumped``, else simulated here)
-    is the :func:`sealed` one: the robot's tail seal closes the gap. The gas enters at the
+    lumped model's displacement). ``robot.tail_seal`` chooses the robot, in the case as in the
+    lumped model: with a tail seal ring (a baffle across the gap at the tail, part of the ``body``
+    patch, so the gas pushes on the bore area and the gap water moves with the robot) or
+    without (the paper's robot: the gap open to the water, gas can blow by). The lumped run
+    behind the case (``lumped``, else simulated here) is the same config. The gas enters at the
     breech with the lumped model's valve mass flow and cylinder temperature: while the valve is
     choked (tube below 0.528 of the cylinder pressure for air) that flow depends on the
     cylinder state alone, which the lumped model computes exactly, so it is the same inflow the
@@ -106,6 +108,10 @@ def write_case(
         raise ValueError(f"turbulence: must be 'laminar' or 'realizableKE', got {turbulence!r}")
     if motion not in ("prescribed", "coupled"):
         raise ValueError(f"motion: must be 'prescribed' or 'coupled', got {motion!r}")
+    if not 0.0 < turbulence_intensity < 1.0:
+        raise ValueError(f"turbulence_intensity: must be between 0 and 1, got {turbulence_intensity!r}")
+    if turbulence_length is not None and not turbulence_length > 0.0:
+        raise ValueError(f"turbulence_length: must be a length > 0 m, got {turbulence_length!r}")
     if not past >= 0.0:
         raise ValueError(f"past: must be a distance >= 0 m beyond the muzzle, got {past!r}")
     if not far_radii >= 2.0:
@@ -142,7 +148,7 @@ def write_case(
     from pneulaunch.output import write_text, writing
 
     with writing(case):  # one setup at a time; cfd run holds it too
-        result = lumped if lumped is not None else simulate(sealed(config))
+        result = lumped if lumped is not None else simulate(config)
         geometry = write_mesh_dictionaries(
             config, case, resolution, far_lengths=far_lengths, far_radii=far_radii
         )
@@ -161,10 +167,17 @@ def write_case(
         motion_start = float(start) if start and start < end_time else 0.0
         hold_until = motion_start if motion == "coupled" else 0.0
 
-        spec = FieldSpec(p_h, t0, share, turbulence, motion, end_time, hold_until)
+        speed = result.summary["exit_velocity_m_s"] or float(np.max(result["velocity"])) or 1.0
+        inputs = None
+        if turbulence == "realizableKE":
+            length = turbulence_length if turbulence_length is not None else 0.07 * config.tube.diameter
+            inputs = Turbulence(turbulence_intensity, length, float(speed))
+        spec = FieldSpec(p_h, t0, share, turbulence, motion, end_time, hold_until, inputs)
         write_fields(case, config, geometry, result, spec)
-        write_constant(case, config, turbulence)
-        write_system(case, geometry, end_time, motion_start)
+        write_constant(case, config, turbulence, at_rest_first=motion_start > 0.0)
+        write_system(
+            case, geometry, end_time, motion_start, sealed=config.robot.tail_seal, turbulence=turbulence
+        )
         write_allrun(case, end_time, motion_start, coupled=motion == "coupled")
         CaseMetadata(
             tube_length=config.tube.length,
@@ -184,6 +197,12 @@ def write_case(
             lumped_exit_time_s=result.summary["exit_time_s"],
             lumped_exit_velocity_m_s=result.summary["exit_velocity_m_s"],
             robot_mass=config.robot.mass,
+            tail_seal=config.robot.tail_seal,
+            turbulence_intensity=inputs.intensity if inputs else None,
+            turbulence_length=inputs.length if inputs else None,
+            turbulence_speed=inputs.speed if inputs else None,
+            initial_k=inputs.k if inputs else None,
+            initial_epsilon=inputs.epsilon if inputs else None,
         ).write(case)
         write_text(case / CONFIG_FILE, config.to_toml())
         return CaseInfo(

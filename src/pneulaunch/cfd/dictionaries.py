@@ -14,10 +14,20 @@ from __future__ import annotations
 import math
 from pathlib import Path
 
-from pneulaunch.cfd.geometry import HALF_WEDGE, RESOLUTIONS, WedgeGeometry, wedge_mass
+from pneulaunch.cfd.functions import seal_forces, verification_functions
+from pneulaunch.cfd.geometry import HALF_WEDGE, RESOLUTIONS, WedgeGeometry
+from pneulaunch.cfd.motion import (  # noqa: F401 (the case's motion, written here; re-exported)
+    DYNAMIC_MESH,
+    FRICTION_ANCHOR,
+    MOTION_ZONES,
+    MOVING_MESH,
+    STATIC_MESH,
+    body_motion,
+    motion_zones,
+)
 from pneulaunch.config import LaunchConfig
 from pneulaunch.output import write_text
-from pneulaunch.parameters import friction, medium_density
+from pneulaunch.parameters import medium_density
 from pneulaunch.physics.gas import get_gas
 
 SOLVER = "compressibleInterDyMFoam"
@@ -172,40 +182,9 @@ def block_mesh_dict(geometry: WedgeGeometry, resolution: str = "coarse") -> str:
     )
 
 
-FRICTION_ANCHOR = 1.0e4  # [m] behind the robot: the friction spring's length (see body_motion)
-
-
-def body_motion(config: LaunchConfig, geometry: WedgeGeometry) -> str:
-    """The ``body`` patch's ``sixDoFRigidBodyDisplacement`` entry (without ``value``).
-
-    The body is the wedge's share of the robot (mass, inertia), free along the axis only. The
-    running friction of the lumped model (Coulomb on the net weight plus the seal,
-    :func:`pneulaunch.physics.robot.friction_force`) has no built-in restraint in v1912 and no
-    coded one can be compiled here, so it is a ``linearSpring`` of zero rest length anchored
-    ``FRICTION_ANCHOR`` behind the robot: its pull, stiffness x length, is the friction force
-    and changes by displacement / length (1e-4 over a 1 m launch). It acts while the robot moves
-    forward, which is all this stage sees (the robot is held until breakaway), and ends when the
-    tail leaves the tube (``pneulaunch cfd run`` then empties ``restraints``).
-    """
-    mass = wedge_mass(config.robot.mass)
-    centre = 0.5 * (geometry.x_tail + geometry.x_head)
-    inertia = mass * (geometry.r_robot**2) / 2.0
-    pull = wedge_mass(friction(config))  # the wedge's share [N]
-    stiffness = pull / FRICTION_ANCHOR
-    return (
-        f"type sixDoFRigidBodyDisplacement; centreOfMass ({centre:.9g} 0 0); "
-        f"momentOfInertia ({inertia:.6g} {inertia:.6g} {inertia:.6g}); mass {mass:.8g}; "
-        "velocity (0 0 0); report on; accelerationRelaxation 1; accelerationDamping 1; "
-        f"constraints {{ axis {{ sixDoFRigidBodyMotionConstraint line; centreOfRotation ({centre:.9g} 0 0); "
-        "direction (1 0 0); } fixedOrientation { sixDoFRigidBodyMotionConstraint orientation; } } "
-        f"restraints {{ friction {{ sixDoFRigidBodyMotionRestraint linearSpring; "
-        f"anchor ({centre - FRICTION_ANCHOR:.9g} 0 0); refAttachmentPt ({centre:.9g} 0 0); "
-        f"stiffness {stiffness:.9g}; damping 0; restLength 0; }} }} "
-        "solver { type Newmark; }"
-    )
-
-
-def write_constant(case: Path, config: LaunchConfig, turbulence: str) -> None:
+def write_constant(case: Path, config: LaunchConfig, turbulence: str, at_rest_first: bool = False) -> None:
+    """The ``constant`` dictionaries; ``at_rest_first``: the run starts with the robot at rest,
+    on a static mesh (``cfd run`` switches to the moving one when the robot starts)."""
     species = get_gas(config.cylinder.gas)
     write_dictionary(
         case, "constant/g", "uniformDimensionedVectorField", "dimensions [0 1 -2 0 0 0 0];\nvalue (0 0 0);\n"
@@ -231,56 +210,20 @@ def write_constant(case: Path, config: LaunchConfig, turbulence: str) -> None:
           "equationOfState rhoConst; specie specie; energy sensibleInternalEnergy; }\n"
           f"mixture {{ specie {{ molWeight 18.0; }} equationOfState {{ rho {medium_density(config):.6g}; }} "
           "thermodynamics { Cp 4184; Hf 0; } transport { mu 1.0e-3; Pr 7.0; } }\n")  # fmt: skip
-    write_dictionary(case, "constant/dynamicMeshDict", "dictionary", DYNAMIC_MESH)
-
-
-# The column moves without topology changes: the gas behind the robot stretches (the breech
-# end stays put), the strip beside the robot moves with it and the water ahead is squeezed
-# towards the fixed far end; the column slides past the open water on the cyclicACMI pair.
-# For the minirobot the chamber (1.53 m) grows by 0.9 m and the 2.8 m ahead shrinks by as much
-# (cells 1.6 x longer and 0.68 x shorter at the end). Layer addition and removal
-# (layerAdditionRemoval) is not used: a new layer adds a face to the ACMI patch but not to its
-# blockage twin, and the first layer change blew the run up (6-DOF velocity 13 km/s at 79.8 ms).
-DYNAMIC_MESH = """dynamicFvMesh dynamicMotionSolverFvMesh;
-motionSolverLibs (fvMotionSolvers);
-solver displacementLayeredMotion;
-displacementLayeredMotionCoeffs
-{
-    regions
-    {
-        rear
-        {
-            interpolationScheme linear;
-            boundaryField
-            {
-                breechFaces { type fixedValue; value uniform (0 0 0); }
-                tailFaces { type uniformFollow; patch body; }
-            }
-        }
-        beside
-        {
-            interpolationScheme oneSided;
-            boundaryField
-            {
-                tailFaces { type uniformFollow; patch body; }
-                headFaces { type uniformFollow; patch body; }
-            }
-        }
-        front
-        {
-            interpolationScheme linear;
-            boundaryField
-            {
-                headFaces { type uniformFollow; patch body; }
-                farFaces { type fixedValue; value uniform (0 0 0); }
-            }
-        }
-    }
-}
-"""
+    write_dictionary(case, "constant/dynamicMeshDict", "dictionary",
+                     DYNAMIC_MESH % (STATIC_MESH if at_rest_first else MOVING_MESH))  # fmt: skip
 
 
 WRITE_INTERVAL = 0.005  # [s] of simulated time between written times
+
+# The time step (docs/cfd.md, "Cost"): the Courant limits, and the largest step at rest (the
+# robot held, nothing but the gas filling the chamber) and moving.
+MAX_CO = 0.5
+MAX_ALPHA_CO = 0.5
+MAX_DELTA_T_AT_REST = 2e-4  # [s]
+MAX_DELTA_T_MOVING = 2e-4  # [s]
+# The flux correction after each mesh motion (correctPhi)
+PCORR = "solver PCG; preconditioner DIC; tolerance 1e-5; relTol 0;"
 
 
 def write_interval(duration: float) -> float:
@@ -290,7 +233,16 @@ def write_interval(duration: float) -> float:
     return duration / max(1, math.ceil(duration / WRITE_INTERVAL))
 
 
-def write_system(case: Path, geometry: WedgeGeometry, end_time: float, motion_start: float) -> None:
+def write_system(
+    case: Path,
+    geometry: WedgeGeometry,
+    end_time: float,
+    motion_start: float,
+    sealed: bool = True,
+    turbulence: str = "laminar",
+) -> None:
+    """The ``system`` dictionaries; ``sealed``: the robot has a tail seal ring (a baffle
+    across the gap at its tail, part of the ``body`` patch), else its gap is open."""
     stage_end = motion_start if motion_start > 0.0 else end_time  # the first stage: at rest
     interval = write_interval(stage_end)
     write_dictionary(case, "system/topoSetDict", "dictionary",
@@ -309,9 +261,13 @@ def write_system(case: Path, geometry: WedgeGeometry, end_time: float, motion_st
         f"nonOverlapPatch ACMI{n}_blockage; transform noOrdering; }} slave {{ name ACMI{n}_couple; type patch; }} "
         f"master2 {{ name ACMI{n}_blockage; type wall; }} slave2 {{ name ACMI{n}_blockage; type wall; }} }} }}\n"
     )
+    # the tail seal ring: a baffle across the gap at the tail whose two sides join the robot's
+    # `body` patch, so that its net force (gas behind, gap water ahead) acts on the 6-DOF body,
+    # which sums the forces over its own patch only
+    seal = ("    seal { type faceZone; zoneName sealFaces; patches { master { name body; type wall; } "
+            "slave { name body; type wall; } } }\n") if sealed else ""  # fmt: skip
     write_dictionary(case, "system/createBafflesDict", "dictionary",
-          "internalFacesOnly false;\nbaffles\n{\n" + acmi(1, 2) + acmi(2, 1)
-          + "    seal { type faceZone; zoneName sealFaces; patches { master { name seal; type wall; } slave { name seal; type wall; } } }\n}\n")  # fmt: skip
+          "internalFacesOnly false;\nbaffles\n{\n" + acmi(1, 2) + acmi(2, 1) + seal + "}\n")  # fmt: skip
     write_dictionary(case, "system/setFieldsDict", "dictionary",
           "defaultFieldValues ( volScalarFieldValue alpha.water 1 );\n"
           f"regions ( boxToCell {{ box ({geometry.x_breech - 1:.6g} -1 -1) (0 {geometry.r_bore:.6g} 1); "
@@ -320,45 +276,24 @@ def write_system(case: Path, geometry: WedgeGeometry, end_time: float, motion_st
           f"application compressibleInterDyMFoam;\nstartFrom latestTime;\nstartTime 0;\nstopAt endTime;\n"
           f"endTime {stage_end:.10g};\ndeltaT 1e-5;\nwriteControl adjustable;\nwriteInterval {interval:.10g};\n"
           "purgeWrite 0;\nwriteFormat ascii;\nwritePrecision 10;\nwriteCompression off;\ntimeFormat general;\n"
-          "timePrecision 8;\nrunTimeModifiable true;\nadjustTimeStep yes;\nmaxCo 0.5;\nmaxAlphaCo 0.5;\n"
-          "maxDeltaT 2e-4;\nlibs (sixDoFRigidBodyMotion);\n"
+          f"timePrecision 8;\nrunTimeModifiable true;\nadjustTimeStep yes;\nmaxCo {MAX_CO:g};\nmaxAlphaCo {MAX_ALPHA_CO:g};\n"
+          f"maxDeltaT {MAX_DELTA_T_AT_REST if motion_start > 0.0 else MAX_DELTA_T_MOVING:g};\nlibs (sixDoFRigidBodyMotion);\n"
           "// see edits to this file (stopAt writeNow) at once, not 10 s later\n"
           "OptimisationSwitches { fileModificationSkew 0; }\n"
           "functions\n{\n    bodyForces\n    {\n        type forces;\n        libs (forces);\n"
           "        patches (body);\n        rho rhoInf;\n        rhoInf 1;\n        CofR (0 0 0);\n"
           "        writeControl timeStep;\n        writeInterval 1;\n    }\n"
+          + (seal_forces(geometry) if sealed else "") +
           "    chamberPressure\n    {\n        type probes;\n        libs (sampling);\n"
           "        writeControl timeStep;\n        writeInterval 1;\n        fields (p);\n"
-          f"        probeLocations (({0.5 * geometry.x_breech:.6g} {0.5 * geometry.r_robot:.6g} 0));\n    }}\n}}\n")  # fmt: skip
+          f"        probeLocations (({0.5 * geometry.x_breech:.6g} {0.5 * geometry.r_robot:.6g} 0));\n    }}\n"
+          + verification_functions(geometry, turbulence) + "}\n")  # fmt: skip
     write_dictionary(case, "system/fvSchemes", "dictionary", FV_SCHEMES)
-    write_dictionary(case, "system/fvSolution", "dictionary", FV_SOLUTION % {"p_rgh": P_RGH_AT_REST})
+    write_dictionary(
+        case, "system/fvSolution", "dictionary", FV_SOLUTION % {"p_rgh": P_RGH_AT_REST, "pcorr": PCORR}
+    )
     write_dictionary(case, "system/decomposeParDict", "dictionary",
           "numberOfSubdomains 2;\nmethod hierarchical;\nhierarchicalCoeffs { n (2 1 1); order xyz; }\n")  # fmt: skip
-
-
-MOTION_ZONES = ("breechFaces", "tailFaces", "headFaces", "farFaces")  # at x_breech, x_tail, x_head, x_far
-
-
-def motion_zones(geometry: WedgeGeometry) -> str:
-    """The ``actions`` of ``system/topoSetDict.motion``: the four face zones that bound the
-    motion regions (:data:`DYNAMIC_MESH`), each every face of the column in one cross-section.
-
-    A thin box around each station picks the faces whose centres lie in it, under the bore
-    radius (a wedge face's centre sits at its mean radius x cos(2.5 deg)), so the open water
-    beyond the muzzle is left out. It runs after ``createBaffles``, so ``tailFaces`` holds both
-    sides of the seal baffle.
-    """
-    g = geometry
-    tol = 1e-5  # [m]; the mesh points are written to 9 digits, the cells are >= 2.5 mm long
-    top = g.r_bore * math.cos(HALF_WEDGE)
-    actions = []
-    for name, x in zip(MOTION_ZONES, (g.x_breech, g.x_tail, g.x_head, g.x_far), strict=True):
-        actions.append(
-            f"    {{ name {name}; type faceSet; action new; source boxToFace; "
-            f"box ({x - tol:.9g} -1 -1) ({x + tol:.9g} {top:.9g} 1); }}\n"
-            f"    {{ name {name}; type faceZoneSet; action new; source setToFaceZone; faceSet {name}; }}\n"
-        )
-    return "actions\n(\n" + "".join(actions) + ");\n"
 
 
 def write_allrun(case: Path, end_time: float, motion_start: float, coupled: bool) -> None:
@@ -379,7 +314,10 @@ def write_allrun(case: Path, end_time: float, motion_start: float, coupled: bool
     ]
     if motion_start > 0.0:
         dictionary = "foamDictionary"
-        lines += [f"# the robot starts to move at {motion_start:.10g} s (lumped model)", "latest=$(foamListTimes -latestTime 2>/dev/null | tail -1)"]  # fmt: skip
+        lines += [f"# the robot starts to move at {motion_start:.10g} s (lumped model)", "latest=$(foamListTimes -latestTime 2>/dev/null | tail -1)",
+                  "# from the static mesh of the rest stage to the moving one (nothing has moved yet)",
+                  '[ -f "$latest/pointDisplacement" ] || cp 0/pointDisplacement "$latest/"',
+                  f"foamDictionary -entry dynamicFvMesh -set {MOVING_MESH} constant/dynamicMeshDict > log.foamDictionary.mesh 2>&1 || exit 1"]  # fmt: skip
         if coupled:
             lines.append(
                 f'{dictionary} -entry boundaryField/body -set "{{ $(cat system/bodyMotion) }}" '
@@ -443,7 +381,7 @@ FV_SOLUTION = """solvers
     "rho.*" { solver PCG; preconditioner DIC; tolerance 1e-8; relTol 0; }
     p_rgh { %(p_rgh)s }
     p_rghFinal { $p_rgh; relTol 0; }
-    "pcorr.*" { solver PCG; preconditioner DIC; tolerance 1e-5; relTol 0; }
+    "pcorr.*" { %(pcorr)s }
     "(U|k|epsilon|T)" { solver smoothSolver; smoother symGaussSeidel; tolerance 1e-8; relTol 0.1; }
     "(U|k|epsilon|T)Final" { $U; tolerance 1e-8; relTol 0; }
 }

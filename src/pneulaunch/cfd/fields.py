@@ -21,9 +21,9 @@ from pneulaunch.result import Result
 
 PATCHES = (
     "breech", "body", "ACMI1_couple", "ACMI1_blockage", "ACMI2_couple", "ACMI2_blockage",
-    "muzzleWall", "outlet", "front", "back", "seal",
+    "muzzleWall", "outlet", "front", "back",
 )  # fmt: skip
-WALLS = ("breech", "body", "ACMI1_blockage", "ACMI2_blockage", "muzzleWall", "seal")
+WALLS = ("breech", "body", "ACMI1_blockage", "ACMI2_blockage", "muzzleWall")
 TABLE_POINTS = 400  # rows of the time tables taken from the lumped model
 
 
@@ -37,7 +37,7 @@ def _field(case: Path, name: str, cls: str, dims: str, internal: str, bcs: dict[
         elif patch.endswith("_couple"):
             bc = f"type cyclicACMI; value {internal};"
         else:
-            bc = bcs.get(patch) or (patch == "seal" and bcs.get("body")) or bcs["wall"]
+            bc = bcs.get(patch) or bcs["wall"]
         entries.append(f"    {patch}\n    {{\n        {bc}\n    }}")
     body = (
         f"dimensions {dims};\ninternalField {internal};\nboundaryField\n{{\n" + "\n".join(entries) + "\n}\n"
@@ -70,6 +70,48 @@ def read_table(path: Path, entry: str) -> np.ndarray:
     return np.array([(float(t), float(v)) for t, v in TABLE_ROW.findall(text[start + 7 : end])])
 
 
+C_MU = 0.09  # the k-epsilon models' constant (Launder & Spalding 1974)
+
+
+def turbulence_state(speed: float, intensity: float, length: float) -> tuple[float, float]:
+    """Turbulent kinetic energy k [m^2/s^2] and dissipation rate epsilon [m^2/s^3] from a
+    turbulence intensity I [-] of a speed U [m/s] and a length scale l [m]:
+    k = 3/2 (I U)^2, epsilon = C_mu^(3/4) k^(3/2) / l (the relations OpenFOAM's
+    ``turbulentIntensityKineticEnergyInlet`` and ``turbulentMixingLengthDissipationRateInlet``
+    apply at an inlet; Versteeg & Malalasekera, *An Introduction to CFD*, 2nd ed., eq. 3.49).
+
+    Examples
+    --------
+    5 % of 12.8 m/s, l = 0.07 x a 102 mm bore:
+
+    >>> k, eps = turbulence_state(12.8, 0.05, 0.07 * 0.102)
+    >>> round(k, 4), round(eps, 2), round(C_MU * k * k / eps, 5)  # and the eddy viscosity
+    (0.6144, 11.08, 0.00307)
+    """
+    k = 1.5 * (intensity * speed) ** 2
+    return k, C_MU**0.75 * k**1.5 / length
+
+
+@dataclass(frozen=True)
+class Turbulence:
+    """The k-epsilon inputs of a case: ``intensity`` [-] of the ``speed`` [m/s] (the lumped
+    model's exit velocity, the flow's scale), ``length`` [m]; ``k`` and ``epsilon`` of the
+    still water at t = 0 from them (:func:`turbulence_state`). The breech inlet applies the same
+    intensity and length to its own velocity."""
+
+    intensity: float
+    length: float
+    speed: float
+
+    @property
+    def k(self) -> float:
+        return turbulence_state(self.speed, self.intensity, self.length)[0]
+
+    @property
+    def epsilon(self) -> float:
+        return turbulence_state(self.speed, self.intensity, self.length)[1]
+
+
 @dataclass(frozen=True)
 class FieldSpec:
     """What the field files depend on besides the lumped run: SI units.
@@ -87,6 +129,7 @@ class FieldSpec:
     motion: str
     end_time: float
     hold_until: float
+    turbulence_inputs: Turbulence | None = None  # realizableKE: its k and epsilon
 
 
 def write_fields(
@@ -140,19 +183,25 @@ def write_fields(
         "wall": "type fixedValue; value uniform (0 0 0);",
         "outlet": "type fixedValue; value uniform (0 0 0);",
         "body": body + " value uniform (0 0 0);",
-        "seal": "type calculated; value uniform (0 0 0);",
         "ACMI1_blockage": "type calculated; value uniform (0 0 0);",
     })  # fmt: skip
     if turbulence == "realizableKE":
-        k0, eps0 = 1e-6, 1e-6  # quiescent start
+        # from a stated intensity and length scale (not a quiescent 1e-6, a time scale of 1 s
+        # and an eddy viscosity of 9e-8 m^2/s: laminar in effect); the inlet applies them to
+        # its own velocity
+        inputs = spec.turbulence_inputs or Turbulence(0.05, 0.07 * config.tube.diameter, 10.0)
+        k0, eps0 = f"{inputs.k:.6g}", f"{inputs.epsilon:.6g}"
         wall_k = f"type kqRWallFunction; value uniform {k0};"
         _field(case, "k", "volScalarField", "[0 2 -2 0 0 0 0]", f"uniform {k0}", {
-            "wall": wall_k, "breech": f"type fixedValue; value uniform {k0};",
+            "wall": wall_k,
+            "breech": f"type turbulentIntensityKineticEnergyInlet; intensity {inputs.intensity:.6g}; "
+            f"value uniform {k0};",
             "outlet": f"type inletOutlet; inletValue uniform {k0}; value uniform {k0};",
         })  # fmt: skip
         _field(case, "epsilon", "volScalarField", "[0 2 -3 0 0 0 0]", f"uniform {eps0}", {
             "wall": f"type epsilonWallFunction; value uniform {eps0};",
-            "breech": f"type fixedValue; value uniform {eps0};",
+            "breech": f"type turbulentMixingLengthDissipationRateInlet; mixingLength {inputs.length:.6g}; "
+            f"value uniform {eps0};",
             "outlet": f"type inletOutlet; inletValue uniform {eps0}; value uniform {eps0};",
         })  # fmt: skip
         _field(case, "nut", "volScalarField", "[0 2 -1 0 0 0 0]", "uniform 0", {

@@ -14,7 +14,8 @@ from typing import Any
 
 METADATA_FILE = "pneulaunch.json"
 CONFIG_FILE = "pneulaunch-config.toml"
-VERSION = 2  # 1: the untyped dictionary of the first CFD releases (no version, no robot_mass)
+VERSION = 3  # 1: the untyped dictionary of the first CFD releases (no version, no robot_mass); 2: no
+# tail_seal and turbulence inputs
 
 
 @dataclass(frozen=True)
@@ -29,7 +30,9 @@ class CaseMetadata:
     ``stop_displacement`` [m] from its start; a coupled robot is held until ``hold_until`` [s]
     (the lumped breakaway; ``cfd run`` releases it at the CFD's own), ``motion_start`` [s] is the
     first stage's end. The lumped run behind it: ``choked_until`` [s] (None: choked throughout),
-    ``lumped_exit_time_s`` and ``lumped_exit_velocity_m_s``.
+    ``lumped_exit_time_s`` and ``lumped_exit_velocity_m_s``. ``tail_seal``: the robot has a seal
+    ring (``robot.tail_seal``). With realizableKE, the turbulence inputs and the k and epsilon
+    of the still water they give.
     """
 
     tube_length: float
@@ -49,6 +52,12 @@ class CaseMetadata:
     lumped_exit_time_s: float | None = None
     lumped_exit_velocity_m_s: float | None = None
     robot_mass: float | None = None
+    tail_seal: bool | None = None  # None: written before the key (those cases had a seal)
+    turbulence_intensity: float | None = None  # realizableKE: I [-] of turbulence_speed [m/s]
+    turbulence_length: float | None = None  # [m]
+    turbulence_speed: float | None = None  # [m/s]
+    initial_k: float | None = None  # [m^2/s^2]
+    initial_epsilon: float | None = None  # [m^2/s^3]
     version: int = VERSION
 
     def write(self, case: str | Path) -> Path:

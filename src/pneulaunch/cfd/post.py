@@ -56,6 +56,10 @@ class CFDLaunch:
     motion: str
     info: CaseMetadata
     steps: list[Step] = field(default_factory=list, repr=False)  # the log's, with the clocks
+    # the tail seal ring's axial force [N] (whole robot; part of ``force``), at seal_time [s]
+    seal_time: np.ndarray = field(default_factory=lambda: np.zeros(0), repr=False)
+    seal_force: np.ndarray = field(default_factory=lambda: np.zeros(0), repr=False)
+    released_at: float | None = None  # a coupled robot's release [s] (``cfd run``)
     health: SolverHealth = field(default_factory=SolverHealth, repr=False)
 
     @property
@@ -85,7 +89,11 @@ class CFDLaunch:
         return float(t_exit), float(np.interp(t_exit, self.time, self.velocity))
 
     def start_time(self) -> float | None:
-        """When the robot starts to move [s] (first step with a forward displacement)."""
+        """When the robot starts to move [s]: a coupled robot's release (when the flow's force
+        passed the friction, ``cfd run`` records it), else the step before the first forward
+        displacement."""
+        if self.released_at is not None and len(self.time) and self.time[-1] >= self.released_at:
+            return self.released_at
         moving = np.nonzero(self.displacement > 1e-9)[0]
         return float(self.time[max(moving[0] - 1, 0)]) if len(moving) else None
 
@@ -163,12 +171,11 @@ class CFDLaunch:
         breech-chamber gas), ``flow_force`` and ``cylinder_pressure``, which is the lumped
         model's (``lumped``, or simulated here): the CFD takes its inflow from it.
         """
-        from pneulaunch.cfd.case import sealed
         from pneulaunch.events import Event
         from pneulaunch.result import Outcome, Result
         from pneulaunch.solvers.reference import simulate
 
-        lumped = lumped if lumped is not None else simulate(sealed(config))
+        lumped = lumped if lumped is not None else simulate(config)
         exit_ = self.exit()
         keep = self.time <= exit_[0] if exit_ is not None else np.ones_like(self.time, dtype=bool)
         t = self.time[keep]
@@ -187,6 +194,7 @@ class CFDLaunch:
             if len(self.chamber_time)
             else np.full_like(t, np.nan),
             "flow_force": on(self.force),
+            "seal_force": on(self.seal_force, self.seal_time) if len(self.seal_time) else np.zeros_like(t),
             "cylinder_pressure": on(lumped["cylinder_pressure"], lumped["time"]),
         }
         events = []
@@ -241,7 +249,11 @@ def read_launch(case: str | Path) -> CFDLaunch:
         x = np.interp(t, tt, xx)
         v = np.interp(t, tt[1:], np.diff(xx) / np.diff(tt)) if len(tt) > 1 else np.zeros_like(t)
     chamber_t, chamber_p = _probe(case)
-    return CFDLaunch(t, x, v, force, chamber_t, chamber_p, info.tube_length, info.motion, info, steps, health)
+    seal_t, seal_f = _seal_force(case)
+    return CFDLaunch(
+        t, x, v, force, chamber_t, chamber_p, info.tube_length, info.motion, info, steps,
+        health=health, seal_time=seal_t, seal_force=seal_f / info.wedge_share, released_at=_released(case),
+    )  # fmt: skip
 
 
 def case_result(case: str | Path, launch: CFDLaunch | None = None) -> Result:
@@ -251,13 +263,6 @@ def case_result(case: str | Path, launch: CFDLaunch | None = None) -> Result:
     case = Path(case)
     launch = launch if launch is not None else read_launch(case)
     return launch.to_result(load_config(case / CONFIG_FILE))
-
-
-def post_summary(case: str | Path, launch: CFDLaunch | None = None) -> dict[str, Any]:
-    """What ``cfd post --json`` prints: :meth:`CFDLaunch.summary`, :func:`read_timing` and the
-    solver's health (:class:`pneulaunch.cfd.log.SolverHealth`)."""
-    launch = launch if launch is not None else read_launch(case)
-    return launch.summary() | read_timing(case, launch) | {"solver_health": launch.health.summary()}
 
 
 def read_timing(case: str | Path, launch: CFDLaunch | None = None) -> dict[str, float | None]:
@@ -287,15 +292,24 @@ def read_timing(case: str | Path, launch: CFDLaunch | None = None) -> dict[str, 
     return timing
 
 
+def _released(case: Path) -> float | None:
+    from pneulaunch.cfd.run import RELEASED
+
+    path = case / RELEASED
+    return float(path.read_text().strip()) if path.exists() else None
+
+
 def _probe(case: Path) -> tuple[np.ndarray, np.ndarray]:
-    rows: dict[float, float] = {}
-    for path in sorted(
-        (case / "postProcessing" / "chamberPressure").glob("*/p"), key=lambda p: float(p.parent.name)
-    ):
-        for line in path.read_text().splitlines():
-            if line.startswith("#") or not line.strip():
-                continue
-            parts = line.split()
-            rows[float(parts[0])] = float(parts[1])  # a restart's later record wins
-    times = np.array(sorted(rows))
-    return times, np.array([rows[k] for k in times])
+    from pneulaunch.cfd.records import records
+
+    t, p = records(case, "chamberPressure/*/p")
+    return t, p[:, 0]
+
+
+def _seal_force(case: Path) -> tuple[np.ndarray, np.ndarray]:
+    """The seal ring's axial force on the wedge [N] against time [s]: the outermost radial bin
+    of ``sealForce`` holds the seal's faces alone (:func:`pneulaunch.cfd.dictionaries.seal_forces`)."""
+    from pneulaunch.cfd.records import force_bins
+
+    t, _, bins = force_bins(case)
+    return t, (bins[:, -1] if len(t) else np.zeros(0))

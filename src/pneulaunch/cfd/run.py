@@ -13,7 +13,8 @@ import subprocess
 from collections.abc import Callable
 from pathlib import Path
 
-from pneulaunch.cfd.dictionaries import P_RGH_AT_REST, P_RGH_MOVING, SOLVER, write_interval
+from pneulaunch.cfd import dictionaries
+from pneulaunch.cfd.dictionaries import MOVING_MESH, P_RGH_AT_REST, P_RGH_MOVING, SOLVER, write_interval
 from pneulaunch.cfd.log import LogReader
 from pneulaunch.cfd.metadata import METADATA_FILE, CaseMetadata, foamlib, is_time_folder
 
@@ -55,6 +56,7 @@ def _utility(case: Path, *command: str, log_name: str | None = None) -> None:
 
 MESHED = "log.setFields"  # the last step of meshing; a case with it is meshed
 MESHED_FROM = "log.pneulaunch-mesh"  # the hash of the set-up files the mesh was made from
+RELEASED = "log.pneulaunch-release"  # when a coupled robot was freed [s]: its breakaway
 
 
 def setup_hash(case: Path) -> str:
@@ -131,10 +133,36 @@ def _set_body(case: Path, time: float, entry: str, value: str) -> None:
                  str((folder / "pointDisplacement").resolve()))  # fmt: skip
 
 
+def start_moving_mesh(case: Path, time: float) -> None:
+    """Switch the case from the static mesh of the at-rest stage to the moving one, from written
+    time ``time`` on: the motion solver reads ``pointDisplacement`` there, which a static run
+    does not write, so it is copied from ``0`` (nothing has moved)."""
+    dictionary = case / "constant" / "dynamicMeshDict"
+    if foam_entry(dictionary, "dynamicFvMesh") == MOVING_MESH:
+        return
+    for folder in _time_folders(case, time):
+        initial = folder.parent / "0" / "pointDisplacement"
+        if not (folder / "pointDisplacement").exists() and initial.exists():
+            shutil.copy(initial, folder / "pointDisplacement")
+    command = ("foamDictionary", "-entry", "dynamicFvMesh", "-set", MOVING_MESH, str(dictionary.resolve()))
+    _utility(case, *command, log_name="foamDictionary.mesh")
+
+
 def release_body(case: Path, time: float) -> None:
     """Switch the robot from held to 6-DOF (``system/bodyMotion``) in written time ``time``."""
+    start_moving_mesh(case, time)
     motion = (case / "system" / "bodyMotion").read_text(encoding="utf-8").strip()
     _set_body(case, time, "body", "{ " + motion + " }")
+
+
+def rewind(case: Path, time: float) -> float:
+    """Remove the written times after the latest one at or before ``time`` [s] (every
+    processor's, if decomposed); returns that time, from which a run goes on."""
+    keep = max((t for t, _ in _written_times(case) if t <= time * (1 + TIME_TOLERANCE)), default=0.0)
+    for t, folder in _written_times(case):
+        if t > keep * (1 + TIME_TOLERANCE) and t > 0.0:
+            shutil.rmtree(folder)
+    return keep
 
 
 def free_of_friction(case: Path, time: float) -> None:
@@ -193,6 +221,8 @@ class LaunchWatcher:
         self.release_force = release_force
         self.stopping = False
         self.released = False
+        self.crossing: float | None = None  # when the force passed release_force [s], interpolated
+        self._last_force: tuple[float, float] | None = None  # (time, force) of the step before
 
     @property
     def time(self) -> float:
@@ -226,9 +256,16 @@ class LaunchWatcher:
         elif kind == "velocity" and self.stop_on_reversal and step.velocity < 0.0:
             self.reversed = True  # friction cannot push the robot back: it stopped
             self._stop()
-        elif kind == "force" and self.release_force is not None and step.force > self.release_force:
-            self.released = True
-            self._stop()
+        elif kind == "force" and self.release_force is not None and not self.released:
+            if step.force > self.release_force:
+                self.released = True
+                self.crossing = step.time
+                if self._last_force is not None and self._last_force[0] < step.time:
+                    t0, f0 = self._last_force  # linear between the steps on either side
+                    share = (self.release_force - f0) / (step.force - f0)
+                    self.crossing = t0 + min(max(share, 0.0), 1.0) * (step.time - t0)
+                self._stop()
+            self._last_force = (step.time, step.force)
 
     def _stop(self) -> None:
         if not self.stopping:
@@ -304,12 +341,20 @@ def _run(
         release = info.friction_force * info.wedge_share
         watcher = LaunchWatcher(case, None, centre, release_force=release)
         _stage(case, processes, log, watcher, progress, stop)
-        if not watcher.released:
+        if not watcher.released or watcher.crossing is None:
             return _finish(case, processes, log)  # still held at the end: it never broke away
+        # the solver saw the crossing a step late and wrote the step after: go back to the
+        # last written time before it and run (held) to the crossing itself, where it is freed
+        crossing = watcher.crossing
+        if rewind(case, crossing) < crossing * (1 - TIME_TOLERANCE):
+            _stage(case, processes, log, LaunchWatcher(case, None, centre), progress, crossing)
         release_body(case, latest_time(case))
+        (case / RELEASED).write_text(f"{latest_time(case):.10g}\n")
     elif latest_time(case) < start * (1 - TIME_TOLERANCE):  # prescribed, first stage: at rest
         _set_pressure_solver(case, P_RGH_AT_REST)
         _stage(case, processes, log, LaunchWatcher(case, None, centre), progress, min(start, stop))
+    if latest_time(case) >= start * (1 - TIME_TOLERANCE):
+        start_moving_mesh(case, latest_time(case))
     if latest_time(case) < stop * (1 - TIME_TOLERANCE):
         _set_pressure_solver(case, P_RGH_MOVING)
         if body_is_six_dof(case, latest_time(case)) and _has_friction(case, latest_time(case)):
@@ -337,7 +382,12 @@ def _number(text: str) -> bool | int | float | str:
 
 
 def _set_pressure_solver(case: Path, settings: str) -> None:
-    """Set the p_rgh solver (see :data:`pneulaunch.cfd.case.P_RGH_AT_REST`)."""
+    """Set the p_rgh solver (see :data:`pneulaunch.cfd.case.P_RGH_AT_REST`) and the largest
+    time step of the stage (at rest or moving)."""
+    at_rest = settings == P_RGH_AT_REST
+    _set_control(
+        case, maxDeltaT=dictionaries.MAX_DELTA_T_AT_REST if at_rest else dictionaries.MAX_DELTA_T_MOVING
+    )
     FoamFile = foamlib().FoamFile  # noqa: N806
 
     entries: dict[str, bool | int | float | str] = {}

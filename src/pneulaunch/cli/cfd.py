@@ -32,12 +32,19 @@ def setup(
         str, typer.Option(help="coupled (6-DOF, the CFD's own motion) | prescribed (lumped displacement)")
     ] = "coupled",
     past: Annotated[
-        str, typer.Option(help="the run stops when the robot's tail is this far past the muzzle")
-    ] = ("10 cm"),
+        str, typer.Option(help="stop when the robot's tail is this far past the muzzle (0: at the exit)")
+    ] = ("0 cm"),
     far_lengths: Annotated[
         float, typer.Option(help="length of the water domain beyond the muzzle, in tube lengths")
     ] = 3.0,
     far_radii: Annotated[float, typer.Option(help="radius of the water domain, in robot diameters")] = 10.0,
+    turbulence_intensity: Annotated[
+        float, typer.Option(help="realizableKE: turbulence intensity of the flow's speed (initial k, inlet)")
+    ] = 0.05,
+    turbulence_length: Annotated[
+        str | None,
+        typer.Option(help="realizableKE: turbulence length scale, e.g. '7 mm' (default 0.07 bore)"),
+    ] = None,
     force: Annotated[
         bool, typer.Option("--force", help="empty a case folder that holds an earlier run")
     ] = False,
@@ -57,6 +64,10 @@ def setup(
             far_lengths=far_lengths,
             far_radii=far_radii,
             force=force,
+            turbulence_intensity=turbulence_intensity,
+            turbulence_length=None
+            if turbulence_length is None
+            else length("--turbulence-length", turbulence_length),
         )
     except (ValueError, OutputBusyError) as error:
         fail(str(error))
@@ -124,7 +135,8 @@ def post(
 ) -> None:
     """The robot's motion and the chamber pressure of a run, exit time and velocity."""
     use_units(units)
-    from pneulaunch.cfd.post import case_result, post_summary, read_launch
+    from pneulaunch.cfd.post import case_result, read_launch
+    from pneulaunch.cfd.report import post_summary
 
     try:
         launch = read_launch(case)

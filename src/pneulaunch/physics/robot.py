@@ -1,9 +1,13 @@
 """The robot in the tube: the forces on it and its equation of motion (eqs. 18-20, corrected).
 
 Area convention (the errata of eqs. 17-20): the gas pressure, the ambient back pressure and the
-volume work all act on one area, the robot's cross-section S. The thin annulus of the gap is
-accounted for by the gap flow of eq. (16) instead. With this choice a robot with equal pressure
-on both ends feels no force, and the work P S v is exactly the P dV of the gas.
+volume work all act on one area, the *drive area* (:func:`drive_area`). For the paper's robot,
+with the gap open to the water (``robot.tail_seal = false``), it is the robot's cross-section
+S, and the thin annulus of the gap is accounted for by the gap flow of eq. (16). A robot with a
+tail seal ring (``robot.tail_seal = true``) closes the gap: the gas fills the bore behind it
+and pushes on the whole bore area S_i, no water leaks and the water in the gap moves with the
+robot (:func:`gap_water_mass`). With either choice a robot with equal pressure on both ends
+feels no force, and the work P A v is exactly the P dV of the gas.
 """
 
 from __future__ import annotations
@@ -20,6 +24,45 @@ def circle_area(diameter: float) -> float:
     78.5398
     """
     return 0.25 * math.pi * diameter * diameter
+
+
+def drive_area(robot_area: float, bore_area: float, tail_seal: bool) -> float:
+    """Area the tube gas pushes on and grows over [m^2]: the bore area S_i with a tail seal
+    ring, the robot's section S without (the paper's robot, its gap open to the water).
+
+    Examples
+    --------
+    >>> round(drive_area(circle_area(0.1), circle_area(0.102), True) / circle_area(0.1), 4)
+    1.0404
+    """
+    return bore_area if tail_seal else robot_area
+
+
+def gap_water_mass(
+    water_density: float, gap_area: float, robot_length: float, head_to_muzzle: float
+) -> float:
+    """Mass of the water in the gap that a tail seal drives along with the robot [kg]:
+    rho_w A_gap times the robot's length still inside the tube, min(l_R, L - x).
+
+    Parameters
+    ----------
+    water_density : float
+        rho_w [kg/m^3].
+    gap_area : float
+        A_gap, the annulus between robot and bore [m^2].
+    robot_length : float
+        l_R [m].
+    head_to_muzzle : float
+        L - x [m], from the robot's tail to the muzzle: the gap water ahead of the muzzle has left.
+
+    Examples
+    --------
+    The minirobot's gap (0.317 cm^2 x 0.4 m of seawater):
+
+    >>> round(gap_water_mass(1025.0, circle_area(0.102) - circle_area(0.1), 0.4, 1.0), 4)
+    0.1301
+    """
+    return water_density * gap_area * min(robot_length, max(head_to_muzzle, 0.0))
 
 
 def moving_mass(robot_mass: float, water_density: float, bore_area: float, water_length: float) -> float:
@@ -49,9 +92,10 @@ def moving_mass(robot_mass: float, water_density: float, bore_area: float, water
 def pressure_force(
     tube_pressure: float, ambient_pressure: float, robot_area: float, thrust_efficiency: float
 ) -> float:
-    """Net pressure force on the robot eta (P_E - P_h) S [N]; drive and back pressure of eqs. 18-19.
+    """Net pressure force on the robot eta (P_E - P_h) A [N]; drive and back pressure of eqs. 18-19.
 
-    Pressures [Pa]; robot_area S [m^2] (one area for drive and back pressure: the errata);
+    Pressures [Pa]; robot_area A [m^2], the :func:`drive_area` (one area for drive and back
+    pressure: the errata);
     thrust_efficiency eta [-], the share of the net pressure force that the tail turns into
     thrust: 1 for the paper's flat tail, less for a conical tail with fins, where part of the
     gas's push is lost sideways ("partial push compensation", the paper's Section 3.4). The
