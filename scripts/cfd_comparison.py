@@ -5,7 +5,11 @@ this writes into OUT: ``<name>.csv`` (the CFD's time series, SI units in the hea
 model's ``lumped.csv``, ``figures.json`` (exit figures, differences from the lumped model and
 between resolutions, cell counts, cost), ``compare.png`` (all runs overlaid) and
 ``phase-<name>.png`` (the water volume fraction at four written times, like the paper's Fig. 9)
-with ``phase-<name>-gap.png``, the same close to the robot and its gap.
+with ``phase-<name>-gap.png``, the same close to the robot and its gap, ``fields-<name>.png``
+(phase, pressure and speed side by side), ``forces-<name>.csv`` (the force on the robot taken
+apart: seal, side, tail, head, the head's resistance, the column's inertia, the dynamic force),
+and in ``figures.json`` each run's verification (``cfd post``'s) and, for three runs named
+coarse, medium and fine, the grid convergence index of the exit figures.
 
 Run: python scripts/cfd_comparison.py OUT CASE[=NAME] [CASE[=NAME] ...]   (NAME defaults to
 the case's resolution; the first case is the coarsest)
@@ -21,10 +25,11 @@ from pathlib import Path
 import numpy as np
 
 import pneulaunch
-from pneulaunch.cfd.case import sealed as sealed_config
-from pneulaunch.cfd.images import phase_figure
+from pneulaunch.cfd.geometry import RESOLUTIONS
+from pneulaunch.cfd.images import fields_figure, phase_figure
 from pneulaunch.cfd.metadata import is_time_folder
 from pneulaunch.cfd.post import read_launch, read_timing
+from pneulaunch.cfd.verify import force_decomposition, grid_convergence_index, verification
 from pneulaunch.compare import COMPARE_PANELS, compare
 from pneulaunch.plotting import plot_comparison, save_figure
 
@@ -57,19 +62,23 @@ def main(out: str, *cases: str) -> None:
         {k: lumped[k] for k in ("time", "displacement", "velocity", "acceleration", "tube_pressure")},
         units,
     )
-    # the CFD robot's tail seal closes the gap: the lumped model without gap leakage is the
-    # like-for-like reference; the configured one (eq. 16 leakage) is shown as well
-    sealed = pneulaunch.simulate(sealed_config(config))
+    # the lumped model of the same robot is the like-for-like reference (robot.tail_seal as the
+    # case has it); the other robot is drawn too (with a seal: the paper's open gap, eq. 16)
+    other_robot = "robot.tail_seal=" + ("false" if config.robot.tail_seal else "true")
+    other = pneulaunch.simulate(
+        pneulaunch.load_config(folders[0] / "pneulaunch-config.toml", overrides=[other_robot])
+    )
+    other_label = "lumped, open gap (eq. 16)" if config.robot.tail_seal else "lumped, tail seal"
     _save_series(
-        out_path / "lumped-no-leak.csv",
-        {k: sealed[k] for k in ("time", "displacement", "velocity", "acceleration", "tube_pressure")},
+        out_path / "lumped-other-robot.csv",
+        {k: other[k] for k in ("time", "displacement", "velocity", "acceleration", "tube_pressure")},
         units,
     )
-    results, labels, figures = [sealed, lumped], ["lumped, no gap leak", "lumped model"], {"runs": {}}
+    results, labels, figures = [lumped, other], ["lumped model", other_label], {"runs": {}}
     for folder, given in zip(folders, names, strict=True):
         launch = read_launch(folder)
         name = given or launch.info.resolution
-        result = launch.to_result(config, sealed)
+        result = launch.to_result(config, lumped)
         results.append(result)
         labels.append(f"CFD {name}")
         _save_series(
@@ -93,7 +102,14 @@ def main(out: str, *cases: str) -> None:
             "motion": launch.motion,
             **launch.summary(),
             **read_timing(folder, launch),
+            "solver_health": launch.health.summary(),
+            "verification": verification(folder, launch, config, lumped),
         }
+        forces = force_decomposition(folder, launch, config)
+        if forces:
+            history = forces["histories"]
+            force_units = {k: "N" for k in history} | {"time": "s", "displacement": "m"}
+            _save_series(out_path / f"forces-{name}.csv", history, force_units)
         times = sorted((p.name for p in folder.iterdir() if is_time_folder(p.name)), key=float)
         start = launch.start_time() or 0.0
         moving = [t for t in times if float(t) >= start] or times
@@ -103,6 +119,7 @@ def main(out: str, *cases: str) -> None:
             out_path / f"phase-{name}.png",
             dpi=110,
         )
+        save_figure(fields_figure(folder, picks), out_path / f"fields-{name}.png", dpi=110)
         # the tube and the gap beside the robot along its travel (radii stretched)
         gap = (-0.05, config.robot.length + launch.info.stop_displacement)
         save_figure(
@@ -113,7 +130,21 @@ def main(out: str, *cases: str) -> None:
     report = compare(results, labels)
     keys = ("exit_time_s", "exit_velocity_m_s", "start_time_s", "peak_tube_pressure_pa")
     figures["lumped"] = {k: lumped.summary[k] for k in keys}
-    figures["lumped_no_leak"] = {k: sealed.summary[k] for k in keys}
+    figures["lumped_other_robot"] = {k: other.summary[k] for k in keys}
+    runs = figures["runs"]
+    if {"coarse", "medium", "fine"} <= set(runs):
+        h = {name: RESOLUTIONS[name][0] for name in ("coarse", "medium", "fine")}
+        figures["grid_convergence"] = {
+            key: grid_convergence_index(
+                runs["fine"][key],
+                runs["medium"][key],
+                runs["coarse"][key],
+                h["medium"] / h["fine"],
+                h["coarse"] / h["medium"],
+            )
+            for key in ("exit_velocity_m_s", "exit_time_s", "peak_chamber_pressure_pa", "start_time_s")
+            if all(runs[n].get(key) is not None for n in h)
+        }
     figures["comparison"] = report
     (out_path / "figures.json").write_text(json.dumps(figures, indent=2) + "\n")
     save_figure(

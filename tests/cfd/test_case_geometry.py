@@ -339,3 +339,41 @@ def test_the_run_starts_on_a_static_mesh_while_the_robot_is_at_rest(config, tmp_
     assert foamlib.FoamFile(info.path / "constant" / "dynamicMeshDict")["dynamicFvMesh"] == STATIC_MESH
     allrun = (info.path / "Allrun").read_text()
     assert f"-set {MOVING_MESH} constant/dynamicMeshDict" in allrun
+
+
+def test_the_coupling_relaxation_keeps_a_light_robot_stable():
+    """The explicit 6-DOF coupling's error recursion (cfd/motion.py): without relaxation it
+    grows once the water pushed weighs more than twice the robot; the chosen relaxation keeps
+    its spectral radius at 0.8, and the minirobot (r = 1.05) needs none."""
+    from pneulaunch.cfd.motion import MOTION_UPDATES_PER_STEP, coupling_radius, coupling_relaxation
+
+    def error_after(steps, w, r):
+        e = [1.0, 0.0, 0.0]  # e_n, e_(n-1), e_(n-2)
+        for _ in range(steps):
+            e = [(1 - w) * e[0] - w * r * (e[0] + 2 * e[1] + e[2]) / 4, e[0], e[1]]
+        return abs(e[0])
+
+    assert coupling_radius(1.0, 1.9) < 1.0 < coupling_radius(1.0, 2.1)
+    assert error_after(200, 1.0, 2.5) > 1e3 and error_after(200, 1.0, 1.5) < 1e-3
+    for robot_mass in (3.3, 1.6, 1.0, 0.5):
+        ratio = 3.48 / robot_mass
+        per_call = coupling_relaxation(robot_mass, 3.48)
+        w = 1 - (1 - per_call) ** MOTION_UPDATES_PER_STEP
+        assert coupling_radius(w, ratio) <= 0.8 + 1e-9
+        assert error_after(200, w, ratio) < 1e-6
+    assert coupling_relaxation(3.3, 3.48) == 1.0
+
+
+def test_a_light_robot_gets_a_relaxed_6dof_body(tmp_path):
+    foamlib = pytest.importorskip("foamlib")
+    from pneulaunch.cfd.case import write_case
+    from pneulaunch.cfd.motion import added_mass, coupling_relaxation
+
+    config = pneulaunch.load_config(preset="minirobot", overrides=["robot.tail_seal=true", "robot.mass=1 kg"])
+    info = write_case(config, tmp_path / "light")
+    body = foamlib.FoamFile(info.path / "system" / "bodyMotion")
+    assert added_mass(config) == pytest.approx(3.48, rel=1e-3)
+    assert body["accelerationRelaxation"] == pytest.approx(
+        coupling_relaxation(1.0, added_mass(config)), rel=1e-5
+    )
+    assert body["accelerationRelaxation"] < 0.1

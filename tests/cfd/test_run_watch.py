@@ -59,6 +59,18 @@ def test_stops_when_a_free_robot_turns_back(case):
     assert watcher.reversed and stop_at(case) == "writeNow"
 
 
+def test_a_robot_freed_at_the_friction_may_step_back_once(case):
+    """Freed at the interpolated crossing, the force may sit a hair below the friction for the
+    first step: a small step back before it ever moved forward is no stop; going on back is."""
+    watcher = LaunchWatcher(case, 0.9, 0.2, stop_on_reversal=True)
+    watcher.feed("    Centre of mass: (0.2 0 0)\n")
+    watcher.feed("    Linear velocity: (-1e-6 0 0)\n")
+    assert not watcher.reversed and stop_at(case) == "endTime"
+    watcher.feed("    Centre of mass: (0.1998 0 0)\n")  # 0.2 mm back: it is not starting
+    watcher.feed("    Linear velocity: (-1e-3 0 0)\n")
+    assert watcher.reversed and stop_at(case) == "writeNow"
+
+
 def test_the_pressure_solver_switches_to_gamg_when_the_robot_moves(tmp_path):
     from pneulaunch.cfd.case import write_case
     from pneulaunch.cfd.dictionaries import P_RGH_MOVING

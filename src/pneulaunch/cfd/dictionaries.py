@@ -218,9 +218,9 @@ WRITE_INTERVAL = 0.005  # [s] of simulated time between written times
 
 # The time step (docs/cfd.md, "Cost"): the Courant limits, and the largest step at rest (the
 # robot held, nothing but the gas filling the chamber) and moving.
-MAX_CO = 0.5
+MAX_CO = 0.9
 MAX_ALPHA_CO = 0.5
-MAX_DELTA_T_AT_REST = 2e-4  # [s]
+MAX_DELTA_T_AT_REST = 1e-3  # [s]
 MAX_DELTA_T_MOVING = 2e-4  # [s]
 # The flux correction after each mesh motion (correctPhi)
 PCORR = "solver PCG; preconditioner DIC; tolerance 1e-5; relTol 0;"

@@ -7,6 +7,8 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
+
 from pneulaunch.cfd.geometry import HALF_WEDGE, WedgeGeometry, wedge_mass
 from pneulaunch.config import LaunchConfig
 from pneulaunch.parameters import friction, medium_density
@@ -14,21 +16,38 @@ from pneulaunch.parameters import friction, medium_density
 FRICTION_ANCHOR = 1.0e4  # [m] behind the robot: the friction spring's length (see body_motion)
 
 # The explicit 6-DOF coupling and the water column's added mass (docs/cfd.md, "The 6-DOF
-# coupling"). The body moves with the force of the fields of the step before, which answer its
-# acceleration with the column's added mass m_a: with Newmark's velocity update the error obeys
-# e_(n+1) = (1 - w) e_n - w r (e_n + e_(n-1)) / 2, r = m_a / m, stable while w r / 2 < 1: for
-# w = 1 (no relaxation) only below r = 2. The relaxation w of the acceleration from step to
-# step is therefore min(1, 1.5 / r) (|lambda|^2 = w r / 2 <= 0.75). OpenFOAM relaxes against the
-# previous *call* of the motion solver, and the layered motion calls it MOTION_UPDATES_PER_STEP
-# times a step with the same force, so the per-call accelerationRelaxation a is the one that
-# gives w over them: 1 - (1 - a)^n = w.
+# coupling"). The body moves with the force of the fields of the step before, and those fields
+# answer the mesh's acceleration with the column's added mass m_a. With Newmark's update
+# (beta 1/4, gamma 1/2) the mesh's acceleration in step n is (a_n + 2 a_(n-1) + a_(n-2)) / 4, so
+# with a relaxation w of the acceleration from step to step an error obeys
+#     e_(n+1) = (1 - w) e_n - w r (e_n + 2 e_(n-1) + e_(n-2)) / 4,   r = m_a / m,
+# whose spectral radius passes 1 at r = 2 for w = 1 (no relaxation): a robot lighter than half
+# the water it pushes is unstable. coupling_relaxation takes the largest w that keeps the radius
+# at or below TARGET_RADIUS (w = 1 up to r = 1.08, which covers the minirobot, r = 1.05).
+# OpenFOAM relaxes against the previous *call* of the motion solver, and the layered motion calls
+# it MOTION_UPDATES_PER_STEP times a step with the same force, so the per-call
+# accelerationRelaxation a is the one that gives w over them: 1 - (1 - a)^n = w.
 MOTION_UPDATES_PER_STEP = 10  # counted in the log: 10 6-DOF reports a step, every step
-STABILITY_MARGIN = 1.5
+TARGET_RADIUS = 0.8
+
+
+def coupling_radius(relaxation: float, ratio: float) -> float:
+    """The spectral radius [-] of the explicit coupling's error recursion (see above) for a
+    step-to-step relaxation w and an added-mass ratio r = m_a / m; below 1 is stable.
+
+    Examples
+    --------
+    >>> round(coupling_radius(1.0, 2.0), 6)  # the limit without relaxation
+    1.0
+    """
+    w, r = relaxation, ratio
+    return float(max(abs(np.roots([1.0, -(1.0 - w - w * r / 4.0), w * r / 2.0, w * r / 4.0]))))
 
 
 def coupling_relaxation(robot_mass: float, added_mass: float, calls: int = MOTION_UPDATES_PER_STEP) -> float:
     """The 6-DOF ``accelerationRelaxation`` [-] that keeps the explicit coupling stable for a
-    robot of ``robot_mass`` [kg] pushing ``added_mass`` [kg] of water (see the comment above).
+    robot of ``robot_mass`` [kg] pushing ``added_mass`` [kg] of water: the largest step-to-step
+    relaxation with :func:`coupling_radius` <= TARGET_RADIUS, per motion-solver call.
 
     Examples
     --------
@@ -37,12 +56,21 @@ def coupling_relaxation(robot_mass: float, added_mass: float, calls: int = MOTIO
     >>> coupling_relaxation(3.3, 3.48)
     1.0
     >>> round(coupling_relaxation(1.0, 3.48), 4)
-    0.0548
+    0.0242
     """
     ratio = added_mass / robot_mass
-    step = min(1.0, STABILITY_MARGIN / ratio) if ratio > 0 else 1.0
-    if step >= 1.0:
+    if coupling_radius(1.0, ratio) <= TARGET_RADIUS:
         return 1.0
+    low, high = 0.0, 1.0  # the radius grows with w beyond its best: bisect on the upper branch
+    best = min(np.linspace(0.005, 1.0, 200), key=lambda w: coupling_radius(float(w), ratio))
+    low = float(best)
+    if coupling_radius(low, ratio) > TARGET_RADIUS:
+        step = low  # the target cannot be met: the best there is
+    else:
+        for _ in range(60):
+            middle = 0.5 * (low + high)
+            low, high = (middle, high) if coupling_radius(middle, ratio) <= TARGET_RADIUS else (low, middle)
+        step = low
     return 1.0 - (1.0 - step) ** (1.0 / calls)
 
 

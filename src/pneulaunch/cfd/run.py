@@ -20,6 +20,7 @@ from pneulaunch.cfd.metadata import METADATA_FILE, CaseMetadata, foamlib, is_tim
 
 DEFAULT_PROJECT_DIR = "/usr/share/openfoam"
 TIME_TOLERANCE = 1e-6  # relative: written time names carry 8 significant digits
+REVERSAL_TOLERANCE = 1e-4  # [m] back from the start: a freed robot going back has stopped
 
 
 class CFDError(RuntimeError):
@@ -221,6 +222,7 @@ class LaunchWatcher:
         self.release_force = release_force
         self.stopping = False
         self.released = False
+        self.moved_forward = False
         self.crossing: float | None = None  # when the force passed release_force [s], interpolated
         self._last_force: tuple[float, float] | None = None  # (time, force) of the step before
 
@@ -253,9 +255,15 @@ class LaunchWatcher:
             and step.displacement >= self.stop_displacement
         ):
             self._stop()
-        elif kind == "velocity" and self.stop_on_reversal and step.velocity < 0.0:
-            self.reversed = True  # friction cannot push the robot back: it stopped
-            self._stop()
+        elif kind == "velocity" and self.stop_on_reversal:
+            self.moved_forward = self.moved_forward or step.velocity > 0.0
+            # friction cannot push the robot back: a robot that moved and turns back has
+            # stopped. Just after release the force sits at the friction (the crossing is
+            # interpolated between steps), so a first step slightly back is no stop, unless
+            # the robot keeps going back.
+            if step.velocity < 0.0 and (self.moved_forward or step.displacement < -REVERSAL_TOLERANCE):
+                self.reversed = True
+                self._stop()
         elif kind == "force" and self.release_force is not None and not self.released:
             if step.force > self.release_force:
                 self.released = True

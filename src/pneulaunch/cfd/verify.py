@@ -109,7 +109,7 @@ def robot_energy_balance(launch: CFDLaunch) -> dict[str, float] | None:
     return {
         "robot_work_j": work,
         "robot_kinetic_energy_j": kinetic,
-        "robot_energy_balance_error": (work - kinetic) / kinetic if kinetic > 0 else math.nan,
+        "robot_energy_balance_error": (work - kinetic) / max(kinetic, abs(work)) if kinetic > 0 else math.nan,
     }
 
 

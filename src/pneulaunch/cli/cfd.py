@@ -3,8 +3,9 @@
 from __future__ import annotations
 
 import json
+import math
 from pathlib import Path
-from typing import Annotated
+from typing import Annotated, Any
 
 import typer
 
@@ -188,6 +189,7 @@ def print_post(case: Path, summary: dict[str, object]) -> None:
     table.add_column("unit")
     rows = dict(summary)
     health = rows.pop("solver_health", None)
+    checks = rows.pop("verification", None)
     for key, value in rows.items():
         unit = next((u for suffix, u in POST_UNITS if key.endswith(suffix)), "")
         label = key
@@ -208,3 +210,41 @@ def print_post(case: Path, summary: dict[str, object]) -> None:
             console.print(
                 f"  {name}: {solves['solves']} solves, {solves['mean']:.1f} iterations on average{limit}"
             )
+    if isinstance(checks, dict):
+        print_checks(console, checks)
+
+
+def print_checks(console: Any, checks: dict[str, Any]) -> None:
+    """The verification checks of ``cfd post`` (:func:`pneulaunch.cfd.verify.verification`)."""
+    c = checks
+    latest = c.get("mesh_latest") or {}
+    lines = []
+    if latest:
+        state = "OK" if latest.get("mesh_ok") else "FAILED checks"
+        aspect, skew = latest.get("max_aspect_ratio", math.nan), latest.get("max_skewness", math.nan)
+        lines.append(
+            f"moved mesh {state}: max aspect ratio {aspect:.3g}, skewness {skew:.3g}; cells "
+            f"{c['rear_cell_stretch']:.3g} x longer behind the robot, {c['front_cell_squeeze']:.3g} x ahead"
+        )
+    if "gas_mass_balance_error" in c:
+        lines.append(f"gas mass balance: largest error {c['gas_mass_balance_error']:.2e} (relative)")
+    if "robot_energy_balance_error" in c:
+        lines.append(f"robot energy balance: {c['robot_energy_balance_error']:+.2e} (work against energy)")
+    if "valve_choked_in_cfd" in c:
+        state = "stays choked" if c["valve_choked_in_cfd"] else "UNCHOKES (the lumped inflow is not valid)"
+        ratio, critical = c["largest_chamber_to_cylinder_ratio"], c["critical_pressure_ratio"]
+        lines.append(
+            f"valve {state} against the CFD chamber: ratio up to {ratio:.3f}, critical {critical:.3f}"
+        )
+    if "far_field_pressure_deviation" in c:
+        lines.append(f"far-field pressure: within {c['far_field_pressure_deviation']:.2%} of ambient")
+    if "body_y_plus_mean" in c:
+        lines.append(f"y+ on the robot: {c['body_y_plus_min']:.3g}-{c['body_y_plus_max']:.3g}")
+    forces = c.get("force_decomposition") or {}
+    if forces.get("head_out_work_averaged_drag_coefficient") is not None:
+        drag = forces["head_out_work_averaged_drag_coefficient"]
+        lines.append(
+            f"forces: seal {forces['mean_seal_force_n']:.1f} N on average; head out: C_D {drag:.3f} by work"
+        )
+    for line in lines:
+        console.print("check: " + line)
