@@ -344,6 +344,9 @@ def _run(
     log = case / f"log.{SOLVER}"
     centre = info.centre_of_mass
     start = info.motion_start
+    # a robot that turns back has stopped only where friction holds it; without friction it
+    # may move back and on (the flow decides)
+    holds = info.friction_force > 0.0
     if _held(case):  # coupled, first stage: held until the flow's force beats the friction
         _set_pressure_solver(case, P_RGH_AT_REST)
         release = info.friction_force * info.wedge_share
@@ -367,12 +370,12 @@ def _run(
         _set_pressure_solver(case, P_RGH_MOVING)
         if body_is_six_dof(case, latest_time(case)) and _has_friction(case, latest_time(case)):
             # second stage: in the tube, against the seal's friction, until the tail is out
-            watcher = LaunchWatcher(case, info.tube_length, centre, stop_on_reversal=True)
+            watcher = LaunchWatcher(case, info.tube_length, centre, stop_on_reversal=holds)
             _stage(case, processes, log, watcher, progress, stop)
             if watcher.reversed or not watcher.stopping:
                 return _finish(case, processes, log)  # stopped in the tube, or at --until
             free_of_friction(case, latest_time(case))
-        watcher = LaunchWatcher(case, stop_displacement, centre, stop_on_reversal=True)
+        watcher = LaunchWatcher(case, stop_displacement, centre, stop_on_reversal=holds)
         if latest_time(case) < stop * (1 - TIME_TOLERANCE):
             _stage(case, processes, log, watcher, progress, stop)
     return _finish(case, processes, log)

@@ -133,17 +133,27 @@ def valve_choking(launch: CFDLaunch, lumped: Result, critical_ratio: float) -> d
 
 def probe_summary(case: Path, ambient: float) -> dict[str, float] | None:
     """The pressure at the muzzle probe (its extremes) and how far the far-field probe strays
-    from the ambient pressure (relative), from ``flowProbes``."""
+    from the ambient pressure (relative), from ``flowProbes``. A probe inside the robot (the
+    muzzle one as it passes) has no cell: OpenFOAM writes -1e300 there, left out here."""
     t, p = records(case, "flowProbes/*/p", columns=2)
     if len(t) == 0:
         return None
     _, alpha = records(case, "flowProbes/*/alpha.water", columns=2)
-    return {
-        "muzzle_pressure_max_pa": float(p[:, 0].max()),
-        "muzzle_pressure_min_pa": float(p[:, 0].min()),
-        "muzzle_gas_reached": bool(len(alpha) and alpha[:, 0].min() < 0.5),
-        "far_field_pressure_deviation": float(np.max(np.abs(p[:, 1] - ambient)) / ambient),
+    muzzle = p[:, 0][p[:, 0] > -1e299]
+    water = alpha[:, 0][alpha[:, 0] > -1e299] if len(alpha) else np.zeros(0)
+    far = p[:, 1][p[:, 1] > -1e299]
+    figures = {
+        "muzzle_gas_reached": bool(len(water) and water.min() < 0.5),
+        "far_field_pressure_deviation": float(np.max(np.abs(far - ambient)) / ambient)
+        if len(far)
+        else math.nan,
     }
+    if len(muzzle):
+        figures |= {
+            "muzzle_pressure_max_pa": float(muzzle.max()),
+            "muzzle_pressure_min_pa": float(muzzle.min()),
+        }
+    return figures
 
 
 def y_plus(case: Path) -> dict[str, float] | None:
