@@ -377,3 +377,24 @@ def test_a_light_robot_gets_a_relaxed_6dof_body(tmp_path):
         coupling_relaxation(1.0, added_mass(config)), rel=1e-5
     )
     assert body["accelerationRelaxation"] < 0.1
+
+
+def test_the_courant_limit_and_the_turbulence_inputs_are_the_users(config, tmp_path):
+    """--max-co sets maxCo (0.9 by default; a reference run takes 0.5 or less); realizableKE
+    starts from k and epsilon of the stated intensity and length scale, recorded with the case."""
+    foamlib = pytest.importorskip("foamlib")
+    from pneulaunch.cfd.case import write_case
+    from pneulaunch.cfd.fields import turbulence_state
+    from pneulaunch.cfd.metadata import CaseMetadata
+
+    info = write_case(config, tmp_path / "ref", max_courant=0.5, turbulence="realizableKE",
+                      turbulence_intensity=0.02, turbulence_length=0.01)  # fmt: skip
+    assert foamlib.FoamFile(info.path / "system" / "controlDict")["maxCo"] == 0.5
+    meta = CaseMetadata.read(info.path)
+    k, epsilon = turbulence_state(meta.turbulence_speed, 0.02, 0.01)
+    assert (meta.initial_k, meta.initial_epsilon) == (pytest.approx(k), pytest.approx(epsilon))
+    assert foamlib.FoamFile(info.path / "0" / "k")["internalField"] == pytest.approx(k, rel=1e-5)
+    breech = foamlib.FoamFile(info.path / "0" / "epsilon")["boundaryField"]["breech"]
+    assert breech["type"] == "turbulentMixingLengthDissipationRateInlet" and breech["mixingLength"] == 0.01
+    with pytest.raises(ValueError, match="max_courant"):
+        write_case(config, tmp_path / "bad", max_courant=3.0)

@@ -25,7 +25,13 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from pneulaunch.cfd.dictionaries import write_allrun, write_constant, write_mesh_dictionaries, write_system
+from pneulaunch.cfd.dictionaries import (
+    MAX_CO,
+    write_allrun,
+    write_constant,
+    write_mesh_dictionaries,
+    write_system,
+)
 from pneulaunch.cfd.fields import FieldSpec, Turbulence, write_fields
 from pneulaunch.cfd.geometry import RESOLUTIONS, WEDGE_ANGLE_DEG, WedgeGeometry
 from pneulaunch.cfd.metadata import CONFIG_FILE, CaseMetadata
@@ -69,6 +75,7 @@ def write_case(
     force: bool = False,
     turbulence_intensity: float = 0.05,
     turbulence_length: float | None = None,
+    max_courant: float = MAX_CO,
 ) -> CaseInfo:
     """Write a complete OpenFOAM case for ``config`` into ``case`` (run it with ``./Allrun``).
 
@@ -83,8 +90,9 @@ def write_case(
     robot diameters). With realizableKE, ``turbulence_intensity`` [-] (of the lumped exit
     velocity for the still water at t = 0, of the local velocity at the breech inlet) and
     ``turbulence_length`` [m] (default 0.07 bore diameters, the pipe-flow mixing length) give k
-    and epsilon (:func:`pneulaunch.cfd.fields.turbulence_state`). ``turbulence``: ``laminar`` or
-    ``realizableKE`` (the paper's). ``motion``: ``coupled``
+    and epsilon (:func:`pneulaunch.cfd.fields.turbulence_state`). ``max_courant``: the time
+    step's Courant limit (0.9 by default; 0.5 or 0.25 for a reference, docs/cfd.md).
+    ``turbulence``: ``laminar`` or ``realizableKE`` (the paper's). ``motion``: ``coupled``
     (6-DOF along the axis, mass scaled to the wedge) or ``prescribed`` (the robot follows the
     lumped model's displacement). ``robot.tail_seal`` chooses the robot, in the case as in the
     lumped model: with a tail seal ring (a baffle across the gap at the tail, part of the ``body``
@@ -108,6 +116,8 @@ def write_case(
         raise ValueError(f"turbulence: must be 'laminar' or 'realizableKE', got {turbulence!r}")
     if motion not in ("prescribed", "coupled"):
         raise ValueError(f"motion: must be 'prescribed' or 'coupled', got {motion!r}")
+    if not 0.0 < max_courant <= 2.0:
+        raise ValueError(f"max_courant: must be > 0 and <= 2, got {max_courant!r}")
     if not 0.0 < turbulence_intensity < 1.0:
         raise ValueError(f"turbulence_intensity: must be between 0 and 1, got {turbulence_intensity!r}")
     if turbulence_length is not None and not turbulence_length > 0.0:
@@ -176,7 +186,13 @@ def write_case(
         write_fields(case, config, geometry, result, spec)
         write_constant(case, config, turbulence, at_rest_first=motion_start > 0.0)
         write_system(
-            case, geometry, end_time, motion_start, sealed=config.robot.tail_seal, turbulence=turbulence
+            case,
+            geometry,
+            end_time,
+            motion_start,
+            sealed=config.robot.tail_seal,
+            turbulence=turbulence,
+            max_courant=max_courant,
         )
         write_allrun(case, end_time, motion_start, coupled=motion == "coupled")
         CaseMetadata(

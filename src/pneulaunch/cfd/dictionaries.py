@@ -240,9 +240,11 @@ def write_system(
     motion_start: float,
     sealed: bool = True,
     turbulence: str = "laminar",
+    max_courant: float = MAX_CO,
 ) -> None:
     """The ``system`` dictionaries; ``sealed``: the robot has a tail seal ring (a baffle
-    across the gap at its tail, part of the ``body`` patch), else its gap is open."""
+    across the gap at its tail, part of the ``body`` patch), else its gap is open;
+    ``max_courant``: the Courant number the time step keeps to (``maxCo``)."""
     stage_end = motion_start if motion_start > 0.0 else end_time  # the first stage: at rest
     interval = write_interval(stage_end)
     write_dictionary(case, "system/topoSetDict", "dictionary",
@@ -276,7 +278,7 @@ def write_system(
           f"application compressibleInterDyMFoam;\nstartFrom latestTime;\nstartTime 0;\nstopAt endTime;\n"
           f"endTime {stage_end:.10g};\ndeltaT 1e-5;\nwriteControl adjustable;\nwriteInterval {interval:.10g};\n"
           "purgeWrite 0;\nwriteFormat ascii;\nwritePrecision 10;\nwriteCompression off;\ntimeFormat general;\n"
-          f"timePrecision 8;\nrunTimeModifiable true;\nadjustTimeStep yes;\nmaxCo {MAX_CO:g};\nmaxAlphaCo {MAX_ALPHA_CO:g};\n"
+          f"timePrecision 8;\nrunTimeModifiable true;\nadjustTimeStep yes;\nmaxCo {max_courant:g};\nmaxAlphaCo {MAX_ALPHA_CO:g};\n"
           f"maxDeltaT {MAX_DELTA_T_AT_REST if motion_start > 0.0 else MAX_DELTA_T_MOVING:g};\nlibs (sixDoFRigidBodyMotion);\n"
           "// see edits to this file (stopAt writeNow) at once, not 10 s later\n"
           "OptimisationSwitches { fileModificationSkew 0; }\n"

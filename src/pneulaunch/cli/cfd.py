@@ -39,6 +39,10 @@ def setup(
         float, typer.Option(help="length of the water domain beyond the muzzle, in tube lengths")
     ] = 3.0,
     far_radii: Annotated[float, typer.Option(help="radius of the water domain, in robot diameters")] = 10.0,
+    max_co: Annotated[
+        float,
+        typer.Option("--max-co", help="the time step's Courant limit (0.5 or less for a reference)"),
+    ] = 0.9,
     turbulence_intensity: Annotated[
         float, typer.Option(help="realizableKE: turbulence intensity of the flow's speed (initial k, inlet)")
     ] = 0.05,
@@ -66,6 +70,7 @@ def setup(
             far_radii=far_radii,
             force=force,
             turbulence_intensity=turbulence_intensity,
+            max_courant=max_co,
             turbulence_length=None
             if turbulence_length is None
             else length("--turbulence-length", turbulence_length),
