@@ -27,6 +27,7 @@ import numpy as np
 
 from pneulaunch.cfd.dictionaries import (
     MAX_CO,
+    MAX_DELTA_T_MOVING,
     write_allrun,
     write_constant,
     write_mesh_dictionaries,
@@ -76,6 +77,7 @@ def write_case(
     turbulence_intensity: float = 0.05,
     turbulence_length: float | None = None,
     max_courant: float = MAX_CO,
+    max_delta_t: float = MAX_DELTA_T_MOVING,
 ) -> CaseInfo:
     """Write a complete OpenFOAM case for ``config`` into ``case`` (run it with ``./Allrun``).
 
@@ -91,7 +93,9 @@ def write_case(
     velocity for the still water at t = 0, of the local velocity at the breech inlet) and
     ``turbulence_length`` [m] (default 0.07 bore diameters, the pipe-flow mixing length) give k
     and epsilon (:func:`pneulaunch.cfd.fields.turbulence_state`). ``max_courant``: the time
-    step's Courant limit (0.9 by default; 0.5 or 0.25 for a reference, docs/cfd.md).
+    step's Courant limit (0.9 by default; 0.5 or 0.25 for a reference, docs/cfd.md);
+    ``max_delta_t`` [s] the largest step once the robot moves (2e-4; 4e-4 halves the coarse
+    launch's cost at +0.16 % of the exit velocity).
     ``turbulence``: ``laminar`` or ``realizableKE`` (the paper's). ``motion``: ``coupled``
     (6-DOF along the axis, mass scaled to the wedge) or ``prescribed`` (the robot follows the
     lumped model's displacement). ``robot.tail_seal`` chooses the robot, in the case as in the
@@ -116,6 +120,8 @@ def write_case(
         raise ValueError(f"turbulence: must be 'laminar' or 'realizableKE', got {turbulence!r}")
     if motion not in ("prescribed", "coupled"):
         raise ValueError(f"motion: must be 'prescribed' or 'coupled', got {motion!r}")
+    if not 0.0 < max_delta_t <= 1e-2:
+        raise ValueError(f"max_delta_t: must be a time step > 0 s and <= 0.01 s, got {max_delta_t!r}")
     if not 0.0 < max_courant <= 2.0:
         raise ValueError(f"max_courant: must be > 0 and <= 2, got {max_courant!r}")
     if not 0.0 < turbulence_intensity < 1.0:
@@ -219,6 +225,7 @@ def write_case(
             turbulence_speed=inputs.speed if inputs else None,
             initial_k=inputs.k if inputs else None,
             initial_epsilon=inputs.epsilon if inputs else None,
+            max_delta_t_moving=max_delta_t,
         ).write(case)
         write_text(case / CONFIG_FILE, config.to_toml())
         return CaseInfo(

@@ -58,6 +58,7 @@ class CaseMetadata:
     turbulence_speed: float | None = None  # [m/s]
     initial_k: float | None = None  # [m^2/s^2]
     initial_epsilon: float | None = None  # [m^2/s^3]
+    max_delta_t_moving: float | None = None  # [s], the largest step once the robot moves
     version: int = VERSION
 
     def write(self, case: str | Path) -> Path:

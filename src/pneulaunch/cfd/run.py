@@ -367,7 +367,7 @@ def _run(
     if latest_time(case) >= start * (1 - TIME_TOLERANCE):
         start_moving_mesh(case, latest_time(case))
     if latest_time(case) < stop * (1 - TIME_TOLERANCE):
-        _set_pressure_solver(case, P_RGH_MOVING)
+        _set_pressure_solver(case, P_RGH_MOVING, info.max_delta_t_moving)
         if body_is_six_dof(case, latest_time(case)) and _has_friction(case, latest_time(case)):
             # second stage: in the tube, against the seal's friction, until the tail is out
             watcher = LaunchWatcher(case, info.tube_length, centre, stop_on_reversal=holds)
@@ -392,13 +392,12 @@ def _number(text: str) -> bool | int | float | str:
     return text
 
 
-def _set_pressure_solver(case: Path, settings: str) -> None:
+def _set_pressure_solver(case: Path, settings: str, max_delta_t_moving: float | None = None) -> None:
     """Set the p_rgh solver (see :data:`pneulaunch.cfd.case.P_RGH_AT_REST`) and the largest
-    time step of the stage (at rest or moving)."""
+    time step of the stage (at rest, or moving: the case's own, else the default)."""
     at_rest = settings == P_RGH_AT_REST
-    _set_control(
-        case, maxDeltaT=dictionaries.MAX_DELTA_T_AT_REST if at_rest else dictionaries.MAX_DELTA_T_MOVING
-    )
+    moving = max_delta_t_moving or dictionaries.MAX_DELTA_T_MOVING
+    _set_control(case, maxDeltaT=dictionaries.MAX_DELTA_T_AT_REST if at_rest else moving)
     FoamFile = foamlib().FoamFile  # noqa: N806
 
     entries: dict[str, bool | int | float | str] = {}

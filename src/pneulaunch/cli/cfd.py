@@ -9,7 +9,7 @@ from typing import Annotated, Any
 
 import typer
 
-from pneulaunch.cli.common import fail, format_value, length, load, progress_bar, save, use_units
+from pneulaunch.cli.common import duration, fail, format_value, length, load, progress_bar, save, use_units
 from pneulaunch.cli.options import ConfigArg, JsonOpt, PresetOpt, SetOpt, UnitsOpt, out_option
 from pneulaunch.output import OutputBusyError
 from pneulaunch.summary import json_safe
@@ -43,6 +43,9 @@ def setup(
         float,
         typer.Option("--max-co", help="the time step's Courant limit (0.5 or less for a reference)"),
     ] = 0.9,
+    max_dt: Annotated[
+        str, typer.Option("--max-dt", help="the largest time step once the robot moves, e.g. '0.4 ms'")
+    ] = "0.2 ms",
     turbulence_intensity: Annotated[
         float, typer.Option(help="realizableKE: turbulence intensity of the flow's speed (initial k, inlet)")
     ] = 0.05,
@@ -71,6 +74,7 @@ def setup(
             force=force,
             turbulence_intensity=turbulence_intensity,
             max_courant=max_co,
+            max_delta_t=duration("--max-dt", max_dt),
             turbulence_length=None
             if turbulence_length is None
             else length("--turbulence-length", turbulence_length),

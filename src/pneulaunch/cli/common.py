@@ -26,14 +26,23 @@ def fail(message: str) -> NoReturn:
 
 def length(option: str, text: str) -> float:
     """A length option ("10 cm", "0.1 m", or a bare number in m) in metres, >= 0."""
+    return _quantity(option, text, "m", "a distance >= 0 m")
+
+
+def duration(option: str, text: str) -> float:
+    """A time option ("0.4 ms", "4e-4 s", or a bare number in s) in seconds, >= 0."""
+    return _quantity(option, text, "s", "a time >= 0 s")
+
+
+def _quantity(option: str, text: str, unit: str, allowed: str) -> float:
     from pneulaunch.units import UnitError, to_si
 
     try:
-        value = to_si(text, "m")
+        value = to_si(text, unit)
     except UnitError as error:
         fail(f"{option}: {error}")
     if value < 0:
-        fail(f"{option}: must be a distance >= 0 m, got {text!r}")
+        fail(f"{option}: must be {allowed}, got {text!r}")
     return value
 
 
