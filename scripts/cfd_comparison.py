@@ -105,7 +105,7 @@ def main(out: str, *cases: str) -> None:
             "solver_health": launch.health.summary(),
             "verification": verification(folder, launch, config, lumped),
         }
-        forces = force_decomposition(folder, launch, config)
+        forces = force_decomposition(launch, config)
         if forces:
             history = forces["histories"]
             force_units = {k: "N" for k in history} | {"time": "s", "displacement": "m"}

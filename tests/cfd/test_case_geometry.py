@@ -406,12 +406,12 @@ def test_the_largest_moving_step_is_the_cases(config, tmp_path):
     from pneulaunch.cfd.case import write_case
     from pneulaunch.cfd.dictionaries import MAX_DELTA_T_AT_REST, P_RGH_AT_REST, P_RGH_MOVING
     from pneulaunch.cfd.metadata import CaseMetadata
-    from pneulaunch.cfd.run import _set_pressure_solver
+    from pneulaunch.cfd.run import _set_stage_numerics
 
     info = write_case(config, tmp_path / "fast", max_delta_t=4e-4)
     assert CaseMetadata.read(info.path).max_delta_t_moving == 4e-4
     control = info.path / "system" / "controlDict"
-    _set_pressure_solver(info.path, P_RGH_AT_REST)
+    _set_stage_numerics(info.path, P_RGH_AT_REST)
     assert foamlib.FoamFile(control)["maxDeltaT"] == MAX_DELTA_T_AT_REST
-    _set_pressure_solver(info.path, P_RGH_MOVING, 4e-4)
+    _set_stage_numerics(info.path, P_RGH_MOVING, 4e-4)
     assert foamlib.FoamFile(control)["maxDeltaT"] == 4e-4

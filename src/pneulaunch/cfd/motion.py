@@ -61,9 +61,9 @@ def coupling_relaxation(robot_mass: float, added_mass: float, calls: int = MOTIO
     ratio = added_mass / robot_mass
     if coupling_radius(1.0, ratio) <= TARGET_RADIUS:
         return 1.0
-    low, high = 0.0, 1.0  # the radius grows with w beyond its best: bisect on the upper branch
-    best = min(np.linspace(0.005, 1.0, 200), key=lambda w: coupling_radius(float(w), ratio))
-    low = float(best)
+    # the radius grows with w beyond its best: bisect on that upper branch
+    low = float(min(np.linspace(0.005, 1.0, 200), key=lambda w: coupling_radius(float(w), ratio)))
+    high = 1.0
     if coupling_radius(low, ratio) > TARGET_RADIUS:
         step = low  # the target cannot be met: the best there is
     else:

@@ -56,10 +56,26 @@ class CFDLaunch:
     motion: str
     info: CaseMetadata
     steps: list[Step] = field(default_factory=list, repr=False)  # the log's, with the clocks
-    # the tail seal ring's axial force [N] (whole robot; part of ``force``), at seal_time [s]
-    seal_time: np.ndarray = field(default_factory=lambda: np.zeros(0), repr=False)
-    seal_force: np.ndarray = field(default_factory=lambda: np.zeros(0), repr=False)
+    # the `sealForce` record (time [s], radial bin centres [m], axial force per bin [N, wedge];
+    # pneulaunch.cfd.records.force_bins), read once for the seal force and the decomposition
+    force_bins: tuple[np.ndarray, np.ndarray, np.ndarray] = field(
+        default_factory=lambda: (np.zeros(0), np.zeros(0), np.zeros((0, 0))), repr=False
+    )
     released_at: float | None = None  # a coupled robot's release [s] (``cfd run``)
+
+    @property
+    def seal_time(self) -> np.ndarray:
+        """The times of the seal force record [s]."""
+        return self.force_bins[0]
+
+    @property
+    def seal_force(self) -> np.ndarray:
+        """The tail seal ring's axial force [N] (whole robot; part of ``force``): the outermost
+        radial bin of ``sealForce`` holds the seal's faces alone
+        (:func:`pneulaunch.cfd.functions.seal_forces`)."""
+        t, _, bins = self.force_bins
+        return bins[:, -1] / self.info.wedge_share if len(t) else np.zeros(0)
+
     health: SolverHealth = field(default_factory=SolverHealth, repr=False)
 
     @property
@@ -249,10 +265,11 @@ def read_launch(case: str | Path) -> CFDLaunch:
         x = np.interp(t, tt, xx)
         v = np.interp(t, tt[1:], np.diff(xx) / np.diff(tt)) if len(tt) > 1 else np.zeros_like(t)
     chamber_t, chamber_p = _probe(case)
-    seal_t, seal_f = _seal_force(case)
+    from pneulaunch.cfd.records import force_bins
+
     return CFDLaunch(
         t, x, v, force, chamber_t, chamber_p, info.tube_length, info.motion, info, steps,
-        health=health, seal_time=seal_t, seal_force=seal_f / info.wedge_share, released_at=_released(case),
+        health=health, force_bins=force_bins(case), released_at=_released(case),
     )  # fmt: skip
 
 
@@ -304,12 +321,3 @@ def _probe(case: Path) -> tuple[np.ndarray, np.ndarray]:
 
     t, p = records(case, "chamberPressure/*/p")
     return t, p[:, 0]
-
-
-def _seal_force(case: Path) -> tuple[np.ndarray, np.ndarray]:
-    """The seal ring's axial force on the wedge [N] against time [s]: the outermost radial bin
-    of ``sealForce`` holds the seal's faces alone (:func:`pneulaunch.cfd.dictionaries.seal_forces`)."""
-    from pneulaunch.cfd.records import force_bins
-
-    t, _, bins = force_bins(case)
-    return t, (bins[:, -1] if len(t) else np.zeros(0))

@@ -348,7 +348,7 @@ def _run(
     # may move back and on (the flow decides)
     holds = info.friction_force > 0.0
     if _held(case):  # coupled, first stage: held until the flow's force beats the friction
-        _set_pressure_solver(case, P_RGH_AT_REST)
+        _set_stage_numerics(case, P_RGH_AT_REST)
         release = info.friction_force * info.wedge_share
         watcher = LaunchWatcher(case, None, centre, release_force=release)
         _stage(case, processes, log, watcher, progress, stop)
@@ -362,12 +362,12 @@ def _run(
         release_body(case, latest_time(case))
         (case / RELEASED).write_text(f"{latest_time(case):.10g}\n")
     elif latest_time(case) < start * (1 - TIME_TOLERANCE):  # prescribed, first stage: at rest
-        _set_pressure_solver(case, P_RGH_AT_REST)
+        _set_stage_numerics(case, P_RGH_AT_REST)
         _stage(case, processes, log, LaunchWatcher(case, None, centre), progress, min(start, stop))
     if latest_time(case) >= start * (1 - TIME_TOLERANCE):
         start_moving_mesh(case, latest_time(case))
     if latest_time(case) < stop * (1 - TIME_TOLERANCE):
-        _set_pressure_solver(case, P_RGH_MOVING, info.max_delta_t_moving)
+        _set_stage_numerics(case, P_RGH_MOVING, info.max_delta_t_moving)
         if body_is_six_dof(case, latest_time(case)) and _has_friction(case, latest_time(case)):
             # second stage: in the tube, against the seal's friction, until the tail is out
             watcher = LaunchWatcher(case, info.tube_length, centre, stop_on_reversal=holds)
@@ -392,9 +392,9 @@ def _number(text: str) -> bool | int | float | str:
     return text
 
 
-def _set_pressure_solver(case: Path, settings: str, max_delta_t_moving: float | None = None) -> None:
-    """Set the p_rgh solver (see :data:`pneulaunch.cfd.case.P_RGH_AT_REST`) and the largest
-    time step of the stage (at rest, or moving: the case's own, else the default)."""
+def _set_stage_numerics(case: Path, settings: str, max_delta_t_moving: float | None = None) -> None:
+    """Set a stage's numerics: the p_rgh solver (see :data:`pneulaunch.cfd.case.P_RGH_AT_REST`)
+    and the largest time step (at rest, or moving: the case's own, else the default)."""
     at_rest = settings == P_RGH_AT_REST
     moving = max_delta_t_moving or dictionaries.MAX_DELTA_T_MOVING
     _set_control(case, maxDeltaT=dictionaries.MAX_DELTA_T_AT_REST if at_rest else moving)

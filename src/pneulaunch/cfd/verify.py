@@ -21,7 +21,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from pneulaunch.cfd.records import force_bins, records
+from pneulaunch.cfd.records import records
 
 if TYPE_CHECKING:
     from pneulaunch.cfd.post import CFDLaunch
@@ -171,7 +171,7 @@ def y_plus(case: Path) -> dict[str, float] | None:
     return {"body_y_plus_min": float(low), "body_y_plus_max": float(high), "body_y_plus_mean": float(mean)}
 
 
-def force_decomposition(case: Path, launch: CFDLaunch, config: LaunchConfig) -> dict[str, Any] | None:
+def force_decomposition(launch: CFDLaunch, config: LaunchConfig) -> dict[str, Any] | None:
     """The axial force on the robot taken apart over the whole travel, whole robot [N]:
 
     - ``seal``: the seal ring (the outermost radial bin);
@@ -186,7 +186,7 @@ def force_decomposition(case: Path, launch: CFDLaunch, config: LaunchConfig) -> 
     """
     from pneulaunch.parameters import ambient_pressure, medium_density
 
-    t, centres, bins = force_bins(case)
+    t, centres, bins = launch.force_bins
     if len(t) < 3 or launch.motion != "coupled":
         return None
     share = launch.info.wedge_share
@@ -304,7 +304,7 @@ def verification(case: Path, launch: CFDLaunch, config: LaunchConfig, lumped: Re
     ):
         if part:
             checks.update(part)
-    forces = force_decomposition(case, launch, config)
+    forces = force_decomposition(launch, config)
     if forces:
         forces.pop("histories")
         checks["force_decomposition"] = forces
