@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import difflib
 import itertools
+import math
 import re
 import tomllib
 from pathlib import Path
@@ -20,12 +21,13 @@ from pydantic import BaseModel, Field, ValidationError, model_validator
 from pneulaunch.errors import ConfigError
 from pneulaunch.overrides import apply_overrides, parse_override
 from pneulaunch.physics.environment import (
+    DEFAULT_DENSITY,
     STANDARD_ATMOSPHERE,
     STANDARD_GRAVITY,
     muzzle_pressure,
 )
 from pneulaunch.physics.gas import GASES, STANDARD_TEMPERATURE
-from pneulaunch.quantities import Length, Pressure, Time, Volume, quantity, strict
+from pneulaunch.quantities import Length, Pressure, Volume, quantity, strict
 from pneulaunch.units import UnitError, gauge_pressure, to_si
 
 GasName = Literal["air", "nitrogen", "helium", "carbon_dioxide"]
@@ -48,7 +50,10 @@ class ValveConfig(BaseModel):
     """``[valve]``: the launch valve between cylinder and tube."""
 
     model_config = strict()
-    area: Annotated[float, quantity("m^2", gt=0)] = Field(description="full opening area A_i [m^2]")
+    area: Annotated[float, quantity("m^2", gt=0, le=1)] = Field(
+        description="full opening area A_i [m^2]; at most 1 m^2 (larger ones equalise in nanoseconds and "
+        "only make the integration stiff)"
+    )
     opening_time: Annotated[float, quantity("s", ge=0)] = Field(
         0.02, description="time to full opening t_i [s]; 0 opens at once (the 'instant' law)"
     )
@@ -91,6 +96,10 @@ class TubeConfig(BaseModel):
     dead_volume: Volume = Field(
         description="gas volume behind the robot at t = 0 (breech chamber and piping) [m^3]"
     )
+    elevation: Annotated[float, quantity("rad", ge=-0.5 * math.pi, le=0.5 * math.pi)] = Field(
+        0.0,
+        description="angle of the tube above horizontal [rad]; '90 deg' vertical upward, negative downward",
+    )
 
 
 class RobotConfig(BaseModel):
@@ -117,6 +126,15 @@ class RobotConfig(BaseModel):
         description="true: a seal ring at the tail closes the gap (the gas pushes on the bore area, the gap "
         "water moves with the robot, no leak); false: the paper's robot, the gap open to the water (eq. 16)",
     )
+    resistance_model: Literal["paper", "refined"] = Field(
+        "paper",
+        description="'paper': drag 1/2 rho C_D S v^2 all the way (eq. 19); 'refined': in the tube the water "
+        "column's inertia with its end correction, outside drag that builds as the head leaves the slug",
+    )
+    head_drag_coefficient: Annotated[float | None, quantity("", ge=0)] = Field(
+        None,
+        description="open-water C_D of the head for resistance_model 'refined' [-]; default 0.8 (flat face)",
+    )
 
 
 class EnvironmentConfig(BaseModel):
@@ -135,6 +153,11 @@ class EnvironmentConfig(BaseModel):
     )
     surface_pressure: Pressure = Field(STANDARD_ATMOSPHERE, description="pressure at the surface [Pa]")
     gravity: Annotated[float, quantity("m/s^2", ge=0)] = Field(STANDARD_GRAVITY, description="[m/s^2]")
+    ahead_model: Literal["column", "ambient", "gas_dynamic"] | None = Field(
+        None,
+        description="the medium in the bore ahead: 'column' (rigid, water's default), 'ambient' (ambient "
+        "pressure, no mass), 'gas_dynamic' (1D compressible air, air's default)",
+    )
 
     @model_validator(mode="after")
     def _check_medium(self) -> EnvironmentConfig:
@@ -142,6 +165,10 @@ class EnvironmentConfig(BaseModel):
             raise ValueError("depth: give either depth or ambient_pressure for water, not both")
         if self.medium == "air" and self.depth is not None:
             raise ValueError("depth: not allowed for medium 'air' (give ambient_pressure)")
+        if self.medium == "water" and self.ahead_model == "gas_dynamic":
+            raise ValueError(
+                "ahead_model: 'gas_dynamic' is for medium 'air'; in water use 'column' or 'ambient'"
+            )
         return self
 
 
@@ -152,96 +179,38 @@ class LeakageConfig(BaseModel):
     gap_flow_coefficient: Annotated[float, quantity("", ge=0, le=1)] = Field(
         0.0, description="flow coefficient phi_j of the annular gap [-]; 0 means sealed"
     )
+    blowby_coefficient: Annotated[float, quantity("", ge=0, le=1)] = Field(
+        0.0, description="discharge coefficient of the gas blowing by through the gap in air [-]; 0: none"
+    )
 
 
-MAX_SAMPLES = 1_000_000  # stored samples of each history: 1e6 x 28 histories is 220 MB
-
-
-class SolverConfig(BaseModel):
-    """``[solver]``: the reference integrator."""
+class HeatTransferConfig(BaseModel):
+    """``[heat_transfer]``: heat between the gas and the walls of cylinder and tube."""
 
     model_config = strict()
-    max_time: Time = Field(2.0, description="simulated time after which the run ends as stalled [s]")
-    rtol: Annotated[float, quantity("", gt=0, le=0.1)] = Field(1e-9, description="relative tolerance [-]")
-    atol: Annotated[float, quantity("", gt=0, le=0.1)] = Field(
-        1e-9, description="absolute tolerance on the states scaled by their initial sizes [-]"
+    model: Literal["adiabatic", "isothermal", "convective"] = Field(
+        "adiabatic",
+        description="'adiabatic' (the paper), 'isothermal' (gas held at its initial temperature) or "
+        "'convective' (h A (T_wall - T), walls at the initial temperature)",
     )
-    method: Literal["DOP853", "RK45", "Radau", "LSODA", "BDF"] = Field(
-        "LSODA", description="scipy solve_ivp method (LSODA switches to a stiff method when needed)"
+    coefficient: Annotated[float | None, quantity("W/(m^2 K)", ge=0)] = Field(
+        None,
+        description="wall heat-transfer coefficient h [W/(m^2 K)] for 'convective'; default: correlations "
+        "(natural convection in the cylinder, forced and natural in the tube)",
     )
-    output_interval: Time = Field(2e-4, description="spacing of the stored histories [s]")
-
-    @model_validator(mode="after")
-    def _check_samples(self) -> SolverConfig:
-        samples = self.max_time / self.output_interval
-        if samples > MAX_SAMPLES:
-            raise ValueError(
-                f"output_interval: {self.output_interval:g} s over max_time = {self.max_time:g} s stores "
-                f"{samples:.3g} samples of each history; at most {MAX_SAMPLES:,} (give output_interval >= "
-                f"{self.max_time / MAX_SAMPLES:.3g} s)"
-            )
-        return self
-
-
-# The paper's Table 1: the design variables and their bounds, the default of [optimize.variables].
-TABLE_1_VARIABLES: dict[str, tuple[str, str]] = {
-    "cylinder.pressure": ("1.5 MPa", "3 MPa"),
-    "cylinder.volume": ("20 L", "50 L"),
-    "valve.opening_time": ("0.02 s", "0.05 s"),
-    "valve.area": ("1.96625e-5 m^2", "1.76625e-4 m^2"),
-}
-OBJECTIVES = ("paper", "max_exit_velocity", "min_gas_used", "min_peak_acceleration")
-
-
-class ConstraintsConfig(BaseModel):
-    """``[optimize.constraints]``: limits a design must respect (feasibility rules, no penalties)."""
-
-    model_config = strict()
-    min_exit_velocity: Annotated[float | None, quantity("m/s", gt=0)] = Field(
-        None, description="the design velocity: exit at least this fast [m/s]"
-    )
-    max_acceleration: Annotated[float | None, quantity("m/s^2", gt=0)] = Field(
-        None, description="the robot's g-limit: peak acceleration at most this [m/s^2]"
-    )
-    max_tube_pressure: Annotated[float | None, quantity("Pa", gt=0)] = Field(
-        None, description="peak absolute tube pressure at most this [Pa]"
-    )
-    min_cylinder_pressure: Annotated[float | None, quantity("Pa", gt=0)] = Field(
-        None, description="absolute cylinder pressure left after the launch at least this [Pa]"
+    cylinder_wall_area: Annotated[float | None, quantity("m^2", gt=0)] = Field(
+        None, description="inner wall area of the gas cylinder [m^2]; default a bottle 3 diameters long"
     )
 
 
-class OptimizeConfig(BaseModel):
-    """``[optimize]``: design optimization (the paper's PSO, Sections 2.2 and 3.1)."""
-
-    model_config = strict()
-    objective: Literal["paper", "max_exit_velocity", "min_gas_used", "min_peak_acceleration"] = Field(
-        "paper", description="'paper': minimize -v_exit + alpha * peak acceleration (eq. 22, corrected)"
-    )
-    alpha: Annotated[float, quantity("s", ge=0)] = Field(
-        0.1, description="weight of the peak acceleration in the paper's objective [s]"
-    )
-    algorithm: Literal["pso", "de"] = Field("pso", description="'pso' (the paper's) or 'de' (scipy)")
-    particles: int = Field(50, ge=2, description="swarm (or population) size N")
-    generations: int = Field(500, ge=1, description="generations G")
-    inertia: float = Field(0.8, ge=0, description="inertia weight w")
-    cognitive: float = Field(2.0, ge=0, description="learning factor c1 (own best)")
-    social: float = Field(2.0, ge=0, description="learning factor c2 (swarm best)")
-    velocity_limit: float = Field(0.2, gt=0, le=1, description="v_max as a fraction of each range")
-    seed: int = Field(0, ge=0, description="seed of the numpy random Generator")
-    checkpoint_every: int = Field(25, ge=1, description="generations between checkpoints")
-    variables: dict[str, tuple[Any, Any]] = Field(
-        default_factory=lambda: dict(TABLE_1_VARIABLES),
-        description="config key -> [lower, upper] bounds (units allowed); default Table 1",
-    )
-    constraints: ConstraintsConfig = Field(default_factory=ConstraintsConfig)
-
-    @model_validator(mode="after")
-    def _check_variables(self) -> OptimizeConfig:
-        if not self.variables:
-            raise ValueError("variables: give at least one design variable")
-        return self
-
+from pneulaunch.settings import (  # noqa: E402, F401 - the run-settings tables, re-exported
+    MAX_SAMPLES,
+    OBJECTIVES,
+    TABLE_1_VARIABLES,
+    ConstraintsConfig,
+    OptimizeConfig,
+    SolverConfig,
+)
 
 # The absolute-pressure keys that also take gauge units (the [optimize.constraints] pressures too).
 GAUGE_KEYS = (("cylinder", "pressure"), ("environment", "ambient_pressure"))
@@ -259,6 +228,7 @@ class LaunchConfig(BaseModel):
     robot: RobotConfig
     environment: EnvironmentConfig = Field(default_factory=EnvironmentConfig)
     leakage: LeakageConfig = Field(default_factory=LeakageConfig)
+    heat_transfer: HeatTransferConfig = Field(default_factory=HeatTransferConfig)
     solver: SolverConfig = Field(default_factory=SolverConfig)
     optimize: OptimizeConfig = Field(default_factory=OptimizeConfig)
 
@@ -313,7 +283,31 @@ class LaunchConfig(BaseModel):
                 f"got {self.cylinder.pressure:g} Pa"
             )
         if self.environment.medium == "air" and self.leakage.gap_flow_coefficient > 0:
-            raise ValueError("leakage.gap_flow_coefficient: must be 0 for medium 'air' (no water in the gap)")
+            raise ValueError(
+                "leakage.gap_flow_coefficient: must be 0 for medium 'air' (no water in the gap; gas blowing "
+                "by is leakage.blowby_coefficient)"
+            )
+        if self.environment.medium == "water" and self.leakage.blowby_coefficient > 0:
+            raise ValueError(
+                "leakage.blowby_coefficient: only for medium 'air' (in water the gap passes water: "
+                "gap_flow_coefficient)"
+            )
+        if self.robot.tail_seal and self.leakage.blowby_coefficient > 0:
+            raise ValueError(
+                "leakage.blowby_coefficient: must be 0 with robot.tail_seal (the seal closes the gap)"
+            )
+        if env.medium == "air" and env.ahead_model in (None, "gas_dynamic"):
+            air = GASES["air"]
+            density = env.density if env.density is not None else DEFAULT_DENSITY["air"]
+            temperature = ambient / (density * air.R)
+            if not 150.0 <= temperature <= 1500.0:
+                raise ValueError(
+                    f"environment.density: the air ahead (ahead_model 'gas_dynamic') at {ambient:g} Pa and "
+                    f"{density:g} kg/m^3 would be at {temperature:.4g} K; give a density for 150-1500 K "
+                    f"or ahead_model 'ambient'"
+                )
+        if self.heat_transfer.model != "convective" and self.heat_transfer.coefficient is not None:
+            raise ValueError("heat_transfer.coefficient: only used with model = 'convective'")
         return self
 
     def to_dict(self) -> dict[str, Any]:

@@ -24,6 +24,8 @@ SI_UNITS: dict[str, str] = {
     "kg/m^3": "density",
     "m/s^2": "acceleration",
     "m/s": "velocity",
+    "rad": "angle",
+    "W/(m^2 K)": "heat transfer coefficient",
     "": "dimensionless",
 }
 
