@@ -28,7 +28,7 @@ def test_instant_large_valve_matches_adiabatic_expansion(p0, v0, mass):
         "valve": {"area": 0.05, "opening_law": "instant", "discharge_coefficient": 1.0},
         "tube": {"diameter": 0.1001, "length": length, "dead_volume": 1e-6},
         "robot": {"diameter": diameter, "length": 0.2, "mass": mass},
-        "environment": {"medium": "air", "density": 1e-9},
+        "environment": {"medium": "air", "ahead_model": "ambient"},
     }
     result = pneulaunch.simulate(config)
     assert result.exited

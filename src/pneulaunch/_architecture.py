@@ -21,8 +21,9 @@ PACKAGE = Path(__file__).resolve().parent
 LAYERS: tuple[tuple[str, ...], ...] = (
     ("physics", "errors", "units", "output"),
     ("model",),
-    ("events", "summary"),
+    ("events", "summary", "balances"),
     ("presets", "plotting", "overrides", "quantities"),
+    ("settings",),
     ("config",),
     ("parameters",),
     ("result",),

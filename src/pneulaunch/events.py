@@ -27,7 +27,7 @@ from typing import Any
 import numpy as np
 
 from pneulaunch import model
-from pneulaunch.physics import valve
+from pneulaunch.physics import ahead, tube, valve
 
 # Located events (integer codes: the compiled kernel branches on them).
 EXIT = 0  # the tail passes the muzzle: the run ends
@@ -108,16 +108,45 @@ def value(kind: int, t: float, y: np.ndarray, p: model.LaunchParameters) -> floa
     ambient, from above or below.
     """
     if kind == EXIT:
-        return model.exit_margin(t, y, p)
+        return exit_margin(t, y, p)
     if kind == STOP:
-        return -model.stop_margin(t, y, p)
+        return -stop_margin(t, y, p)
     if kind == HEAD_OUT:
-        return model.head_margin(t, y, p)
+        return head_margin(t, y, p)
     if kind == GAP_BAND_ABOVE:
-        return model.gap_band_entry_from_above(t, y, p)
+        return gap_band_entry_from_above(t, y, p)
     if kind == GAP_BAND_BELOW:
-        return model.gap_band_entry_from_below(t, y, p)
+        return gap_band_entry_from_below(t, y, p)
     return model.breakaway_margin(t, y, p)
+
+
+def gap_band_entry_from_above(t: float, y: np.ndarray, p: model.LaunchParameters) -> float:
+    """GAP_EVENT_BAND minus (tube - ambient) pressure [Pa]: rises through zero as the tube
+    pressure falls into the band around ambient where the gap flow law is steep."""
+    return tube.GAP_EVENT_BAND - (model.tube_pressure(y, p) - p.ambient_pressure)
+
+
+def gap_band_entry_from_below(t: float, y: np.ndarray, p: model.LaunchParameters) -> float:
+    """(tube - ambient) pressure plus GAP_EVENT_BAND [Pa]: rises through zero as the tube
+    pressure climbs into the band around ambient."""
+    return model.tube_pressure(y, p) - p.ambient_pressure + tube.GAP_EVENT_BAND
+
+
+def exit_margin(t: float, y: np.ndarray, p: model.LaunchParameters) -> float:
+    """Tail position minus tube length [m]; the robot exits where it turns positive."""
+    return y[model.X] - p.tube_length
+
+
+def head_margin(t: float, y: np.ndarray, p: model.LaunchParameters) -> float:
+    """Head position minus tube length [m]; the water column ahead is gone where it turns
+    positive (gas-dynamic: where the column is no longer solved, just before)."""
+    end = ahead.END_FRACTION * model.ahead_length(p) if model.gas_dynamic(p) else 0.0
+    return y[model.X] + p.robot_length - p.tube_length + end
+
+
+def stop_margin(t: float, y: np.ndarray, p: model.LaunchParameters) -> float:
+    """Robot velocity [m/s]; a moving robot stops where it falls to zero."""
+    return y[model.V]
 
 
 def watched(kind: int, moving: bool, head_out: bool, gap_open: bool) -> bool:

@@ -8,7 +8,11 @@ energy U_E (eq. 11), tube gas volume V_E (eq. 17), robot displacement x and velo
 (eq. 18), and six running integrals used for the energy balance: enthalpy carried through the
 valve, work on the robot (eq. 20), work on the gap water (eq. 21), energy dissipated by drag and
 friction, work against the ambient back pressure, and kinetic energy carried out of the muzzle
-by the water column ahead of the robot.
+by the water column ahead of the robot; then (issue 13) the heat into the cylinder and tube gas,
+the gas mass and enthalpy blown by, the work against the weight along an inclined tube, and the
+mass and energy of the air ahead leaving the muzzle. With ``environment.ahead_model =
+"gas_dynamic"`` the 3 x :data:`pneulaunch.physics.ahead.N_CELLS` states of the air column
+ahead follow (:func:`n_states`).
 
 The robot has two modes: at rest (``moving=False``) it waits until the pressure force beats the
 static friction; moving, it obeys eq. (18) until it exits (tail past the muzzle) or comes to a
@@ -22,7 +26,7 @@ from typing import NamedTuple
 
 import numpy as np
 
-from pneulaunch.physics import cylinder, gas, robot, tube, valve
+from pneulaunch.physics import ahead, cylinder, environment, gas, heat, robot, tube, valve
 
 STATE_NAMES = (
     "cylinder_mass",
@@ -39,6 +43,13 @@ STATE_NAMES = (
     "friction_loss",
     "back_pressure_work",
     "water_kinetic_energy_out",
+    "heat_into_cylinder",
+    "heat_into_tube",
+    "blowby_mass",
+    "blowby_enthalpy",
+    "work_against_weight",
+    "ahead_mass_out",
+    "ahead_energy_out",
 )
 (
     M_B,
@@ -55,7 +66,15 @@ STATE_NAMES = (
     E_FRICTION,
     W_BACK,
     KE_OUT,
+    Q_CYL,
+    Q_TUBE,
+    M_LEAK,
+    H_LEAK,
+    W_WEIGHT,
+    M_AHEAD_OUT,
+    E_AHEAD_OUT,
 ) = range(len(STATE_NAMES))
+N_BASE = len(STATE_NAMES)  # the gas-dynamic column's cells follow
 
 
 class LaunchParameters(NamedTuple):
@@ -94,6 +113,22 @@ class LaunchParameters(NamedTuple):
     gap_flow_coefficient: float  # [-]
     thrust_efficiency: float  # [-], share of the net pressure force the tail turns into thrust
     tail_seal: float  # 1: a tail seal ring closes the gap (gas on the bore area), 0: the paper's open gap
+    ahead_model: int  # ahead.AHEAD_MODELS code
+    ahead_kappa: float  # [-], of the air ahead (gas_dynamic)
+    heat_model: int  # heat.HEAT_MODELS code
+    heat_coefficient: float  # [W/(m^2 K)], < 0: from the correlations
+    cylinder_wall_area: float  # [m^2]
+    gas_viscosity: float  # [Pa s]
+    gas_conductivity: float  # [W/(m K)]
+    gravity: float  # [m/s^2]
+    blowby_coefficient: float  # [-], 0 in water and with a tail seal
+    sin_elevation: float  # [-], sine of the tube's angle above horizontal
+    resistance_model: int  # 0 paper (eq. 19), 1 refined
+    end_correction: float  # [m], delta of the column's end correction (refined)
+    head_drag_coefficient: float  # [-], open-water C_D of the head (refined)
+    shield_start: float  # [m], head past the muzzle where the drag starts to build (refined)
+    shield_end: float  # [m], ... and where it reaches the open-water C_D
+    open_water_added_mass: float  # [kg], k1 rho V of the whole robot out of the tube (refined)
     table_time: np.ndarray  # [s]
     table_fraction: np.ndarray  # [-]
 
@@ -104,6 +139,7 @@ class Quantities(NamedTuple):
     cylinder_pressure: float
     tube_pressure: float
     tube_temperature: float
+    face_pressure: float
     open_fraction: float
     valve_mass_flow: float
     valve_choked: bool
@@ -131,24 +167,44 @@ def parameters_from_row(
     return LaunchParameters(
         row[0], row[1], row[2], row[3], row[4], row[5], row[6], row[7], row[8], row[9], row[10],
         int(row[11]), row[12], row[13], row[14], row[15], row[16], row[17], row[18], row[19],
-        row[20], row[21], row[22], row[23], row[24], row[25], row[26], row[27], table_time,
-        table_fraction,
+        row[20], row[21], row[22], row[23], row[24], row[25], row[26], row[27], int(row[28]), row[29],
+        int(row[30]), row[31], row[32], row[33], row[34], row[35], row[36], row[37], int(row[38]), row[39],
+        row[40], row[41], row[42], row[43], table_time, table_fraction,
     )  # fmt: skip
 
 
 def _invalid(rates: np.ndarray) -> Quantities:
     nan = math.nan
-    return Quantities(nan, nan, nan, nan, nan, False, nan, nan, nan, nan, nan, nan, rates)
+    return Quantities(nan, nan, nan, nan, nan, nan, False, nan, nan, nan, nan, nan, nan, rates)
+
+
+def gas_dynamic(p: LaunchParameters) -> bool:
+    """Whether the air ahead is solved as 1D compressible flow (its cells follow the states)."""
+    return p.ahead_model == ahead.GAS_DYNAMIC
+
+
+def n_states(p: LaunchParameters) -> int:
+    """Length of the state vector: :data:`STATE_NAMES` and, gas-dynamic, 3 per cell ahead."""
+    return N_BASE + (3 * ahead.N_CELLS if gas_dynamic(p) else 0)
+
+
+def ahead_length(p: LaunchParameters) -> float:
+    """Initial length of the bore ahead of the robot's head [m]."""
+    return max(p.tube_length - p.robot_length, 0.0)
 
 
 def initial_state(p: LaunchParameters) -> np.ndarray:
-    """State at t = 0: full cylinder, dead volume at ambient pressure and T0, robot at rest."""
-    y = np.zeros(len(STATE_NAMES))
+    """State at t = 0: full cylinder, dead volume at ambient pressure and T0, robot at rest,
+    and (gas-dynamic) the air ahead at rest at the ambient pressure and density."""
+    y = np.zeros(n_states(p))
     y[M_B] = gas.mass_from_state(p.cylinder_pressure, p.initial_temperature, p.cylinder_volume, p.R)
     y[T_B] = p.initial_temperature
     y[M_E] = gas.mass_from_state(p.ambient_pressure, p.initial_temperature, p.dead_volume, p.R)
     y[U_E] = y[M_E] * p.cv * p.initial_temperature
     y[V_E] = p.dead_volume
+    if gas_dynamic(p):
+        length = max(ahead_length(p), 1e-9)
+        ahead.initial_cells(y, N_BASE, p.medium_density, p.ambient_pressure, p.ahead_kappa, length)
     return y
 
 
@@ -156,18 +212,82 @@ def state_scales(p: LaunchParameters) -> np.ndarray:
     """Typical magnitude of each state, so that one scalar atol applies to all of them."""
     y0 = initial_state(p)
     energy = p.cylinder_pressure * p.robot_area * p.tube_length  # work of one full stroke
-    scales = np.full(len(STATE_NAMES), energy)
-    scales[M_B] = scales[M_E] = y0[M_B]
+    scales = np.full(y0.size, energy)
+    scales[M_B] = scales[M_E] = scales[M_LEAK] = y0[M_B]
     scales[T_B] = p.initial_temperature
     scales[V_E] = p.dead_volume + p.robot_area * p.tube_length
     scales[X] = p.tube_length
     scales[V] = 10.0
+    if gas_dynamic(p):
+        width = max(ahead_length(p), 1e-9) / ahead.N_CELLS
+        for i in range(ahead.N_CELLS):  # mass, momentum and energy per unit area of a cell
+            scales[N_BASE + 3 * i] = p.medium_density * width
+            scales[N_BASE + 3 * i + 1] = p.medium_density * width * 100.0
+            scales[N_BASE + 3 * i + 2] = p.ambient_pressure * width
+        scales[M_AHEAD_OUT] = p.medium_density * ahead_length(p) * p.bore_area
     return scales
+
+
+def controlled_states(p: LaunchParameters) -> np.ndarray:
+    """1 for each state the batch solver's error control weighs, 0 for the running integrals of
+    a model part that is off in this run (identically zero, they would only dilute the RMS)."""
+    weights = np.ones(n_states(p))
+    if p.heat_model == heat.ADIABATIC:
+        weights[Q_CYL] = weights[Q_TUBE] = 0.0
+    if p.blowby_coefficient == 0.0:
+        weights[M_LEAK] = weights[H_LEAK] = 0.0
+    if p.sin_elevation == 0.0:
+        weights[W_WEIGHT] = 0.0
+    if not gas_dynamic(p):
+        weights[M_AHEAD_OUT] = weights[E_AHEAD_OUT] = 0.0
+    return weights
+
+
+def column_solved(x: float, p: LaunchParameters) -> bool:
+    """Whether the gas-dynamic column ahead is still solved: the head is more than
+    ahead.END_FRACTION of its initial length from the muzzle."""
+    return p.tube_length - p.robot_length - x > ahead.END_FRACTION * ahead_length(p)
+
+
+def face_pressure(y: np.ndarray, p: LaunchParameters, speed: float) -> float:
+    """Pressure ahead of the robot on its face [Pa]: the gas-dynamic column's while it is solved,
+    else the hydrostatic pressure at the head (P_h in a horizontal tube)."""
+    x = y[X]
+    to_muzzle = p.tube_length - p.robot_length - x
+    if gas_dynamic(p) and column_solved(x, p):
+        return ahead.face_pressure(y, N_BASE, to_muzzle, p.ahead_kappa, speed)
+    return environment.static_pressure_along_tube(
+        p.ambient_pressure, p.medium_density, p.gravity, p.sin_elevation, to_muzzle
+    )
+
+
+def entrained_mass(x: float, p: LaunchParameters) -> tuple[float, float]:
+    """The medium moving with the robot beyond the gap water [kg], and its change per metre of
+    travel [kg/m]: the rigid column ahead (ahead_model 'column', eq. 18); refined, also its end
+    correction and the robot's added mass in open water, which builds as the head leaves the
+    slug's shelter (physics.robot.shield_fraction)."""
+    to_muzzle = p.tube_length - p.robot_length - x
+    column = p.ahead_model == ahead.COLUMN
+    mass, slope = 0.0, 0.0
+    if column and to_muzzle > 0.0:
+        mass = p.medium_density * p.bore_area * to_muzzle
+        slope = -p.medium_density * p.bore_area
+    if p.resistance_model == 1:
+        past = -to_muzzle
+        if column:
+            end = robot.end_correction_mass(p.medium_density, p.bore_area, p.end_correction, past)
+            mass += end
+            if past > 0.0:
+                slope -= end / p.end_correction
+        share, rate = robot.shield_fraction(past, p.shield_start, p.shield_end)
+        mass += p.open_water_added_mass * share
+        slope += p.open_water_added_mass * rate
+    return mass, slope
 
 
 def evaluate(t: float, y: np.ndarray, p: LaunchParameters, moving: bool) -> Quantities:
     """All model quantities and the state derivative at time t [s], state y, robot mode."""
-    return evaluate_into(t, y, p, moving, np.empty(len(STATE_NAMES)))
+    return evaluate_into(t, y, p, moving, np.empty(y.size))
 
 
 def evaluate_into(
@@ -196,28 +316,86 @@ def evaluate_into(
     upstream_temperature = t_b if mdot >= 0.0 else t_e
 
     sealed = p.tail_seal > 0.5
-    # a tail seal closes the gap: no leak (eq. 16), the gas on the bore area
-    q_gap = (
-        0.0
-        if sealed
-        else tube.gap_volume_flow(
-            p.gap_flow_coefficient, p.gap_area, p_e, p.ambient_pressure, p.medium_density
-        )
-    )
-    area = robot.drive_area(p.robot_area, p.bore_area, sealed)
     speed = v if moving else 0.0
+    area = robot.drive_area(p.robot_area, p.bore_area, sealed)
+    to_muzzle = p.tube_length - p.robot_length - x  # the head's distance to the muzzle
+
+    # gas blowing by through the gap (air, no tail seal): an orifice on the gap area
+    leak = 0.0
+    if p.blowby_coefficient > 0.0:
+        p_ahead = face_pressure(y, p, speed)
+        leak = valve.valve_mass_flow(
+            p.gap_area, p.blowby_coefficient, p_e, t_e, p_ahead, p.initial_temperature, p.kappa, p.R,
+            p.critical_ratio, p.choked_factor,
+        )  # fmt: skip
+    leak_enthalpy = leak * p.cp * (t_e if leak >= 0.0 else p.initial_temperature)
+
+    # the medium ahead: its pressure on the face, and the gas-dynamic column's own rates
+    mass_out, energy_out = 0.0, 0.0
+    if gas_dynamic(p) and column_solved(x, p):
+        p_face, mass_out, energy_out = ahead.rates_into(
+            y, N_BASE, to_muzzle, p.ahead_kappa, speed, p.ambient_pressure, p.medium_density,
+            leak / area, leak_enthalpy / area, rates,
+        )  # fmt: skip
+        if not (p_face >= 0.0):
+            rates[:] = math.nan
+            return _invalid(rates)
+    else:
+        p_face = environment.static_pressure_along_tube(
+            p.ambient_pressure, p.medium_density, p.gravity, p.sin_elevation, to_muzzle
+        )
+        if gas_dynamic(p):  # the column has left: the face works on, and the leak goes to, the outside
+            ahead.freeze(N_BASE, rates)
+            mass_out = leak / area
+            energy_out = p_face * speed + leak_enthalpy / area
+
+    # a tail seal closes the gap: no leak (eq. 16), the gas on the bore area; the gap water
+    # leaves against the hydrostatic pressure at the tail
+    q_gap = 0.0
+    if not sealed and p.gap_flow_coefficient > 0.0:
+        p_tail = environment.static_pressure_along_tube(
+            p.ambient_pressure, p.medium_density, p.gravity, p.sin_elevation, p.tube_length - x
+        )
+        q_gap = tube.gap_volume_flow(p.gap_flow_coefficient, p.gap_area, p_e, p_tail, p.medium_density)
     dv_e = tube.gas_volume_rate(area, speed, q_gap)
 
-    mass = carried_mass(x, p)
-    force = robot.pressure_force(p_e, p.ambient_pressure, area, p.thrust_efficiency)
-    drag = robot.drag_force(p.drag_coefficient, p.medium_density, p.robot_area, speed)
+    entrained, slope = entrained_mass(x, p)
+    mass = p.robot_mass + entrained
+    if sealed:
+        mass += robot.gap_water_mass(p.medium_density, p.gap_area, p.robot_length, p.tube_length - x)
+    mass_rate = slope * speed  # of the entrained medium [kg/s]
+    force = robot.pressure_force(p_e, p_face, area, p.thrust_efficiency)
+    if p.resistance_model == 1:  # refined: no drag in the tube, shielded by the slug outside
+        cd = p.head_drag_coefficient * robot.shield_fraction(-to_muzzle, p.shield_start, p.shield_end)[0]
+    else:
+        cd = p.drag_coefficient
+    drag = robot.drag_force(cd, p.medium_density, p.robot_area, speed)
+    weight = robot.axial_weight(p.robot_mass, p.gravity, p.sin_elevation)
     # at rest until the solver's breakaway event switches the mode
-    accel = robot.acceleration(force, drag, p.friction, mass, speed) if moving else 0.0
+    accel = robot.acceleration(force - weight, drag, p.friction, mass, speed) if moving else 0.0
+    slug_push = 0.0  # refined: the sheltering slug, free ahead, holds back a slowing head
+    if accel < 0.0 and p.resistance_model == 1 and p.ahead_model == ahead.COLUMN and to_muzzle < 0.0:
+        slug = robot.slug_mass(p.medium_density, p.bore_area, p.shield_start, -to_muzzle, p.shield_end)
+        accel = robot.acceleration(force - weight, drag, p.friction, mass + slug, speed)
+        slug_push = -slug * accel
+
+    # the first laws: adiabatic rates, then the heat
+    cylinder_rate = cylinder.temperature_rate(m_b, t_b, mdot, t_e, p.kappa)
+    tube_rate = tube.internal_energy_rate(mdot, p.cp * upstream_temperature, p_e, dv_e) - leak_enthalpy
+    q_b, q_e = 0.0, 0.0
+    if p.heat_model == heat.ISOTHERMAL:  # the heat that holds both gases at their temperature
+        q_b = -m_b * p.cv * cylinder_rate
+        q_e = p.cv * t_e * (mdot - leak) - tube_rate
+    elif p.heat_model == heat.CONVECTIVE:
+        q_b, q_e = heat.wall_heat_rates(
+            p.heat_coefficient, p.gas_conductivity, p.gas_viscosity, p.cp, p.gravity, p.initial_temperature,
+            p.cylinder_volume, p.cylinder_wall_area, p.bore_area, m_b, t_b, t_e, m_e / v_e, v_e, speed,
+        )  # fmt: skip
 
     rates[M_B] = -mdot
-    rates[T_B] = cylinder.temperature_rate(m_b, t_b, mdot, t_e, p.kappa)
-    rates[M_E] = mdot
-    rates[U_E] = tube.internal_energy_rate(mdot, p.cp * upstream_temperature, p_e, dv_e)
+    rates[T_B] = cylinder_rate + q_b / (m_b * p.cv) if p.heat_model != heat.ISOTHERMAL else 0.0
+    rates[M_E] = mdot - leak
+    rates[U_E] = tube_rate + q_e
     rates[V_E] = dv_e
     rates[X] = speed
     rates[V] = accel
@@ -226,18 +404,27 @@ def evaluate_into(
     rates[W_GAP] = p_e * q_gap
     rates[E_DRAG] = drag * speed
     rates[E_FRICTION] = p.friction * speed
-    rates[W_BACK] = p.ambient_pressure * area * speed
-    # water leaving the muzzle with the robot's speed: the column ahead, and with a tail seal
-    # the gap water once the head is out
-    water_length = p.tube_length - p.robot_length - x
-    column_outflow = p.medium_density * p.bore_area * speed if water_length > 0.0 else 0.0
-    if sealed and water_length < 0.0 and x < p.tube_length:
-        column_outflow += p.medium_density * p.gap_area * speed
-    rates[KE_OUT] = 0.5 * speed * speed * column_outflow
+    rates[W_BACK] = p_face * area * speed
+    # the medium leaving the robot, each with the robot's speed: the column ahead at the muzzle,
+    # the end correction and, with a tail seal, the gap water once the head is out; the water
+    # the head gathers as its added mass comes back from the slug the column became, already
+    # moving with it (so no force: a negative share of what left)
+    shed = -mass_rate
+    if sealed and to_muzzle < 0.0 and x < p.tube_length:
+        shed += p.medium_density * p.gap_area * speed
+    rates[KE_OUT] = 0.5 * speed * speed * shed - slug_push * speed  # the slug gives back
+    rates[Q_CYL] = q_b
+    rates[Q_TUBE] = q_e
+    rates[M_LEAK] = leak
+    rates[H_LEAK] = leak_enthalpy
+    rates[W_WEIGHT] = weight * speed
+    rates[M_AHEAD_OUT] = mass_out * area
+    rates[E_AHEAD_OUT] = energy_out * area
     return Quantities(
         cylinder_pressure=p_b,
         tube_pressure=p_e,
         tube_temperature=t_e,
+        face_pressure=p_face,
         open_fraction=fraction,
         valve_mass_flow=mdot,
         valve_choked=choked,
@@ -245,7 +432,7 @@ def evaluate_into(
         moving_mass=mass,
         pressure_force=force,
         drag_force=drag,
-        friction_force=p.friction if moving else min(p.friction, max(force, 0.0)),
+        friction_force=p.friction if moving else min(p.friction, max(force - weight, 0.0)),
         acceleration=accel,
         rates=rates,
     )
@@ -263,44 +450,18 @@ def tube_pressure(y: np.ndarray, p: LaunchParameters) -> float:
 
 
 def breakaway_margin(t: float, y: np.ndarray, p: LaunchParameters) -> float:
-    """Pressure force minus static friction [N]; the robot starts moving where it turns positive."""
+    """Pressure force less the weight along the tube minus static friction [N]; the robot starts
+    moving where it turns positive."""
     area = robot.drive_area(p.robot_area, p.bore_area, p.tail_seal > 0.5)
-    drive = robot.pressure_force(tube_pressure(y, p), p.ambient_pressure, area, p.thrust_efficiency)
-    return robot.breakaway_margin(drive, p.friction)
-
-
-def gap_band_entry_from_above(t: float, y: np.ndarray, p: LaunchParameters) -> float:
-    """GAP_EVENT_BAND minus (tube - ambient) pressure [Pa]: rises through zero as the tube
-    pressure falls into the band around ambient where the gap flow law is steep."""
-    return tube.GAP_EVENT_BAND - (tube_pressure(y, p) - p.ambient_pressure)
-
-
-def gap_band_entry_from_below(t: float, y: np.ndarray, p: LaunchParameters) -> float:
-    """(tube - ambient) pressure plus GAP_EVENT_BAND [Pa]: rises through zero as the tube
-    pressure climbs into the band around ambient."""
-    return tube_pressure(y, p) - p.ambient_pressure + tube.GAP_EVENT_BAND
-
-
-def exit_margin(t: float, y: np.ndarray, p: LaunchParameters) -> float:
-    """Tail position minus tube length [m]; the robot exits where it turns positive."""
-    return y[X] - p.tube_length
-
-
-def head_margin(t: float, y: np.ndarray, p: LaunchParameters) -> float:
-    """Head position minus tube length [m]; the water column ahead is gone where it turns positive."""
-    return y[X] + p.robot_length - p.tube_length
-
-
-def stop_margin(t: float, y: np.ndarray, p: LaunchParameters) -> float:
-    """Robot velocity [m/s]; a moving robot stops where it falls to zero."""
-    return y[V]
+    drive = robot.pressure_force(tube_pressure(y, p), face_pressure(y, p, 0.0), area, p.thrust_efficiency)
+    weight = robot.axial_weight(p.robot_mass, p.gravity, p.sin_elevation)
+    return robot.breakaway_margin(drive - weight, p.friction)
 
 
 def carried_mass(x: float, p: LaunchParameters) -> float:
     """The robot's mass and the water moving with it at displacement x [m] [kg]: the column
-    ahead (eq. 18) and, with a tail seal, the water in the gap."""
-    water_length = p.tube_length - p.robot_length - x
-    mass = robot.moving_mass(p.robot_mass, p.medium_density, p.bore_area, water_length)
+    ahead (eq. 18), refined its end correction and added mass, with a tail seal the gap water."""
+    mass = p.robot_mass + entrained_mass(x, p)[0]
     if p.tail_seal > 0.5:
         mass += robot.gap_water_mass(p.medium_density, p.gap_area, p.robot_length, p.tube_length - x)
     return mass
@@ -309,59 +470,6 @@ def carried_mass(x: float, p: LaunchParameters) -> float:
 def kinetic_energy(y: np.ndarray, p: LaunchParameters) -> float:
     """Kinetic energy of the robot and the water moving with it [J]."""
     return 0.5 * carried_mass(y[X], p) * y[V] ** 2
-
-
-def budgets(y0: np.ndarray, y: np.ndarray, p: LaunchParameters) -> dict[str, float]:
-    """Mass and energy budgets of a run between its initial state y0 and a later state y.
-
-    Mass: m_B + m_E is conserved (no gas leaves the system); error relative to the total.
-    Energy, three budgets checked separately and relative to the enthalpy carried through the
-    valve H (the energy the launch moves):
-
-    - cylinder: U_B0 - U_B = H (eqs. 1-3);
-    - tube gas: U_E - U_E0 = H - W_robot - W_gap (eq. 11);
-    - robot and water: W_robot = KE + KE_out + drag + friction + back-pressure work + the thrust
-      a non-flat tail does not deliver (eq. 18 x v).
-
-    ``energy_balance_error`` is the largest of the three. Values in kg and J (see
-    ``docs/physics.md``, "Mass and energy balances").
-    """
-    mass0 = y0[M_B] + y0[M_E]
-    mass = y[M_B] + y[M_E]
-    u_b0 = y0[M_B] * p.cv * y0[T_B]
-    u_b = y[M_B] * p.cv * y[T_B]
-    enthalpy = y[H_IN]
-    kinetic = kinetic_energy(y, p)
-    scale = max(abs(enthalpy), 1e-300)
-    cylinder_residual = (u_b0 - u_b) - enthalpy
-    tube_residual = (y[U_E] - y0[U_E]) - (enthalpy - y[W_ROBOT] - y[W_GAP])
-    # the share of the net pressure work a non-flat tail does not turn into thrust: eta is
-    # constant, so it is (1 - eta) of the net work, no state of its own
-    thrust_loss = (1.0 - p.thrust_efficiency) * (y[W_ROBOT] - y[W_BACK])
-    mechanical_residual = y[W_ROBOT] - (
-        kinetic + y[KE_OUT] + y[E_DRAG] + y[E_FRICTION] + y[W_BACK] + thrust_loss
-    )
-    errors = [float(abs(r) / scale) for r in (cylinder_residual, tube_residual, mechanical_residual)]
-    return {
-        "initial_gas_mass_kg": float(mass0),
-        "final_gas_mass_kg": float(mass),
-        "mass_balance_error": float(abs(mass - mass0) / mass0),
-        "enthalpy_through_valve_j": float(enthalpy),
-        "cylinder_internal_energy_change_j": float(u_b - u_b0),
-        "tube_internal_energy_change_j": float(y[U_E] - y0[U_E]),
-        "work_on_robot_j": float(y[W_ROBOT]),
-        "work_on_gap_water_j": float(y[W_GAP]),
-        "kinetic_energy_j": float(kinetic),
-        "water_kinetic_energy_out_j": float(y[KE_OUT]),
-        "drag_loss_j": float(y[E_DRAG]),
-        "friction_loss_j": float(y[E_FRICTION]),
-        "back_pressure_work_j": float(y[W_BACK]),
-        "thrust_loss_j": float(thrust_loss),
-        "cylinder_energy_error": errors[0],
-        "tube_energy_error": errors[1],
-        "mechanical_energy_error": errors[2],
-        "energy_balance_error": max(errors) if enthalpy > 0 else 0.0,
-    }
 
 
 def cylinder_pressure(y: np.ndarray, p: LaunchParameters) -> float:

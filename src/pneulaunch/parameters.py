@@ -15,12 +15,16 @@ import numpy as np
 
 from pneulaunch.config import LaunchConfig
 from pneulaunch.model import LaunchParameters
-from pneulaunch.physics import environment, gas, robot, tube, valve
+from pneulaunch.physics import ahead, environment, gas, heat, robot, tube, valve
 
 # C_D of the robot when the config gives none: an axial cylinder of fineness 4 with a blunt
 # head in water (Hoerner, *Fluid-Dynamic Drag*, ch. 3: 0.8-0.9); in air, drag is negligible
 # at launcher speeds against the pressure force, so none.
 DEFAULT_DRAG_COEFFICIENT = {"water": 0.8, "air": 0.0}
+# The medium ahead when the config names none: water moves as a rigid column (sound crosses the
+# tube in under a millisecond); air is compressed ahead of a fast projectile, which the rigid
+# column cannot show (docs/physics.md, "The gas ahead of the projectile").
+DEFAULT_AHEAD_MODEL = {"water": "column", "air": "gas_dynamic"}
 
 
 def drag_coefficient(config: LaunchConfig) -> float:
@@ -43,13 +47,17 @@ def ambient_pressure(config: LaunchConfig) -> float:
 
 
 def friction(config: LaunchConfig) -> float:
-    """Friction force against the motion [N]: Coulomb on the net weight plus the seals."""
+    """Friction force against the motion [N]: Coulomb on the net weight's component normal to
+    the tube (cos of the elevation; 1 for a horizontal tube) plus the seals."""
     env = config.environment
     density = medium_density(config)
     volume = robot.circle_area(config.robot.diameter) * config.robot.length
     buoyancy = robot.buoyancy_force(density, volume, env.gravity)
     r = config.robot
-    return robot.friction_force(r.friction_coefficient, r.mass, env.gravity, buoyancy, r.seal_friction)
+    normal = math.cos(config.tube.elevation)
+    return robot.friction_force(
+        r.friction_coefficient * normal, r.mass, env.gravity, buoyancy, r.seal_friction
+    )
 
 
 def opening_law(config: LaunchConfig) -> int:
@@ -61,9 +69,27 @@ def opening_law(config: LaunchConfig) -> int:
     return valve.OPENING_LAWS[law]
 
 
+def ahead_model(config: LaunchConfig) -> str:
+    """What the bore ahead holds: the configured ``environment.ahead_model``, else
+    :data:`DEFAULT_AHEAD_MODEL` of the medium (docs/physics.md says why)."""
+    given = config.environment.ahead_model
+    return DEFAULT_AHEAD_MODEL[config.environment.medium] if given is None else given
+
+
 def parameters_from_config(config: LaunchConfig) -> LaunchParameters:
     """Every model input of ``config`` in SI units."""
     species = gas.get_gas(config.cylinder.gas)
+    r, env, bore = config.robot, config.environment, config.tube.diameter
+    water = env.medium == "water"
+    heat_model = config.heat_transfer.model
+    wall_area = config.heat_transfer.cylinder_wall_area or heat.cylinder_wall_area(config.cylinder.volume)
+    density = medium_density(config)
+    shield = robot.slug_shield(config.tube.length, r.length, bore)
+    added_mass = (
+        robot.spheroid_added_mass_coefficient(r.length / r.diameter)
+        * density
+        * (robot.circle_area(r.diameter) * r.length)
+    )
     table = np.asarray(config.valve.table or [(0.0, 1.0), (1.0, 1.0)], dtype=float)
     return LaunchParameters(
         kappa=species.kappa,
@@ -89,14 +115,41 @@ def parameters_from_config(config: LaunchConfig) -> LaunchParameters:
         robot_mass=config.robot.mass,
         drag_coefficient=drag_coefficient(config),
         friction=friction(config),
-        medium_density=medium_density(config),
+        medium_density=density,
         ambient_pressure=ambient_pressure(config),
         gap_flow_coefficient=config.leakage.gap_flow_coefficient,
         thrust_efficiency=config.robot.thrust_efficiency,
         tail_seal=float(config.robot.tail_seal),
+        ahead_model=ahead.AHEAD_MODELS[ahead_model(config)],
+        ahead_kappa=gas.get_gas("air").kappa,
+        heat_model=heat.HEAT_MODELS[heat_model],
+        heat_coefficient=-1.0
+        if config.heat_transfer.coefficient is None
+        else config.heat_transfer.coefficient,
+        cylinder_wall_area=wall_area,
+        gas_viscosity=species.viscosity,
+        gas_conductivity=species.conductivity,
+        gravity=env.gravity,
+        blowby_coefficient=0.0 if water or r.tail_seal else config.leakage.blowby_coefficient,
+        sin_elevation=math.sin(config.tube.elevation),
+        resistance_model=1 if r.resistance_model == "refined" else 0,
+        end_correction=robot.END_CORRECTION * 0.5 * bore,
+        head_drag_coefficient=robot.HEAD_DRAG_COEFFICIENT
+        if r.head_drag_coefficient is None
+        else r.head_drag_coefficient,
+        shield_start=shield[0],
+        shield_end=shield[1],
+        open_water_added_mass=added_mass,
         table_time=np.ascontiguousarray(table[:, 0]),
         table_fraction=np.ascontiguousarray(table[:, 1]),
     )
 
 
-__all__ = ["ambient_pressure", "drag_coefficient", "friction", "medium_density", "parameters_from_config"]
+__all__ = [
+    "ahead_model",
+    "ambient_pressure",
+    "drag_coefficient",
+    "friction",
+    "medium_density",
+    "parameters_from_config",
+]

@@ -88,3 +88,22 @@ def muzzle_pressure(
     if medium == "air":
         return surface_pressure
     return hydrostatic_pressure(surface_pressure, medium_density(medium, density), depth or 0.0, gravity)
+
+
+def static_pressure_along_tube(
+    muzzle_pressure: float, density: float, gravity: float, sin_elevation: float, to_muzzle: float
+) -> float:
+    """Hydrostatic pressure at a point of an inclined tube [Pa]: P_h + rho g sin(theta) d.
+
+    ``to_muzzle`` d [m] is the distance along the axis from the point to the muzzle (negative
+    beyond it); theta is the elevation above horizontal, so a point deeper in an upward tube
+    sees more pressure. Horizontal tubes (sin 0 = 0) see P_h everywhere.
+
+    Examples
+    --------
+    The head of a robot 0.4 m below the muzzle of a vertical tube at 14.2 m:
+
+    >>> round(static_pressure_along_tube(244061.0, 1025.0, 9.80665, 1.0, 0.4))
+    248082
+    """
+    return muzzle_pressure + density * gravity * sin_elevation * to_muzzle

@@ -27,11 +27,16 @@ class Gas:
         [kg/mol].
     kappa
         Ratio of specific heats c_p / c_v [-] near 300 K.
+    viscosity, conductivity
+        Dynamic viscosity [Pa s] and thermal conductivity [W/(m K)] at 300 K and 1 bar, for the
+        heat-transfer correlations of :mod:`pneulaunch.physics.heat`.
     """
 
     name: str
     molar_mass: float
     kappa: float
+    viscosity: float = 1.846e-5
+    conductivity: float = 0.0263
 
     @property
     def R(self) -> float:  # noqa: N802 - the symbol of the paper
@@ -56,12 +61,14 @@ class Gas:
 
 # Molar masses from IUPAC standard atomic weights; kappa at 300 K and 1 bar from
 # NIST Chemistry WebBook / Lemmon et al. (air 1.400, N2 1.400, He 5/3, CO2 1.289).
-# Air's molar mass 28.9647 g/mol gives R = 287.055 J/(kg K) (the errata's 287.05).
+# Air's molar mass 28.9647 g/mol gives R = 287.055 J/(kg K) (the errata's 287.05). Viscosity
+# and conductivity at 300 K: Incropera et al., *Fundamentals of Heat and Mass Transfer*, 6th
+# ed., Table A.4.
 GASES: dict[str, Gas] = {
-    "air": Gas("air", 28.9647e-3, 1.400),
-    "nitrogen": Gas("nitrogen", 28.0134e-3, 1.400),
-    "helium": Gas("helium", 4.002602e-3, 5.0 / 3.0),
-    "carbon_dioxide": Gas("carbon_dioxide", 44.0095e-3, 1.289),
+    "air": Gas("air", 28.9647e-3, 1.400, 1.846e-5, 0.0263),
+    "nitrogen": Gas("nitrogen", 28.0134e-3, 1.400, 1.782e-5, 0.0259),
+    "helium": Gas("helium", 4.002602e-3, 5.0 / 3.0, 1.99e-5, 0.152),
+    "carbon_dioxide": Gas("carbon_dioxide", 44.0095e-3, 1.289, 1.49e-5, 0.01655),
 }
 
 

@@ -226,3 +226,133 @@ def breakaway_margin(drive_force: float, friction: float) -> float:
     40.0
     """
     return drive_force - friction
+
+
+# --- The refined resistance (``robot.resistance_model = "refined"``, docs/physics.md) ---------
+# End correction of the water column at the open muzzle, in bore radii: the outside water the
+# column's front sets moving. Potential flow out of an unflanged pipe gives 0.6133 (Levine &
+# Schwinger 1948), a flanged one 0.8216 (Rayleigh); the coupled CFD of the sealed minirobot
+# (docs/data/cfd-minirobot-sealed/, a jet that separates at the muzzle) shows 0.15-0.21 on its
+# three grids, rising with refinement: calibrated to the fine grid's 0.2.
+END_CORRECTION = 0.2
+# Drag coefficient of a flat-faced cylinder in axial flow (Hoerner, *Fluid-Dynamic Drag*, 1965,
+# Fig. 3-33: 0.8 for fineness 2-5); the CFD's plateau 0.775 on the finest grid.
+HEAD_DRAG_COEFFICIENT = 0.8
+# The head leaving the muzzle rides in the slug of water the column (length l_c = L - l_R) pushed
+# out ahead of it, and its drag builds only once it reaches the slug's front. A slug up to about
+# FORMATION_NUMBER bore diameters long rolls up into one starting vortex ring, which runs slower
+# than the jet; a longer one sheds the ring and leaves a trailing jet that moves with the head
+# (Gharib, Rambod & Shariff 1998, J. Fluid Mech. 360: 121-140, formation number ~4). The head
+# is sheltered for the larger of SLUG_SHARE x l_c (where it catches the ring) and the trailing
+# jet's length l_c - FORMATION_NUMBER x D, then C_D rises to its open-water value over
+# SHIELD_RAMP x D (a smoothstep). SLUG_SHARE and SHIELD_RAMP are calibrated on the coupled CFD of
+# the sealed minirobot (C_D below 0.1 over its first 0.13 m = l_c/3, 0.7 from 0.25 m);
+# docs/physics.md, "A resistance the CFD supports", gives the checks on other designs.
+FORMATION_NUMBER = 4.0
+SLUG_SHARE = 1.0 / 3.0
+SHIELD_RAMP = 1.2
+
+
+def slug_shield(tube_length: float, robot_length: float, bore: float) -> tuple[float, float]:
+    """Where the head's drag starts to build and where it is full, past the muzzle [m]:
+    max(l_c / 3, l_c - 4 D) and SHIELD_RAMP D further, l_c = L - l_R; lengths [m].
+
+    Examples
+    --------
+    >>> [round(s, 4) for s in slug_shield(0.8, 0.4, 0.102)]  # the minirobot: the ring
+    [0.1333, 0.2557]
+    >>> [round(s, 4) for s in slug_shield(1.0, 0.32, 0.082)]  # a long slug: its trailing jet
+    [0.352, 0.4504]
+    """
+    column = max(tube_length - robot_length, 0.0)
+    start = max(SLUG_SHARE * column, column - FORMATION_NUMBER * bore)
+    return start, start + SHIELD_RAMP * bore
+
+
+def slug_mass(
+    density: float, bore_area: float, sheltered_length: float, past_muzzle: float, end: float
+) -> float:
+    """Water of the slug that shelters the head, moving just ahead of it [kg]:
+    rho S_i (L - l_R - SLUG_RING D) (1 - w), w the :func:`shield_fraction` at ``past_muzzle``
+    [m] (``sheltered_length`` [m] where it starts, ``end`` [m] where it is 1).
+
+    Free ahead of the head, the slug does not hold back a head that speeds up (it would run into
+    it, which the CFD does not show); a head that slows down draws it along by the pressure drop
+    behind it, so the model couples it as an added mass to a decelerating robot only.
+
+    Examples
+    --------
+    >>> round(slug_mass(1025.0, circle_area(0.082), 0.4627, 0.1, 0.5611), 3)  # 0.46 m of 82 mm bore
+    2.505
+    """
+    share = shield_fraction(past_muzzle, sheltered_length, end)[0]
+    return density * bore_area * sheltered_length * (1.0 - share)
+
+
+def end_correction_mass(density: float, bore_area: float, length: float, past_muzzle: float) -> float:
+    """Water outside the muzzle moving with the column's front [kg]: rho S_i delta e^(-s/delta).
+
+    delta = END_CORRECTION x bore radius [m]; s [m], how far the head is past the muzzle
+    (negative in the tube, where the whole rho S_i delta moves). Decaying with e^(-s/delta)
+    after the head leaves, the mass sheds at the rate the column did (rho S_i v), so the
+    moving mass has no kink at the head's exit.
+
+    Examples
+    --------
+    >>> round(end_correction_mass(1025.0, circle_area(0.102), 0.0102, -0.1), 4)
+    0.0854
+    """
+    if length <= 0.0:
+        return 0.0
+    return density * bore_area * length * math.exp(-max(past_muzzle, 0.0) / length)
+
+
+def spheroid_added_mass_coefficient(fineness: float) -> float:
+    """Axial added-mass coefficient k1 = alpha0 / (2 - alpha0) of a prolate spheroid of
+    length/diameter ``fineness`` [-] (Lamb, *Hydrodynamics*, 6th ed., sect. 373), used for the
+    robot in open water: added mass k1 rho V.
+
+    Examples
+    --------
+    >>> round(spheroid_added_mass_coefficient(4.0), 4)  # the minirobot's 400 mm x 100 mm
+    0.0816
+    >>> round(spheroid_added_mass_coefficient(1.0), 3)  # a sphere: 1/2
+    0.5
+    """
+    if fineness <= 1.0:
+        return 0.5
+    e = math.sqrt(1.0 - 1.0 / (fineness * fineness))
+    alpha0 = 2.0 * (1.0 - e * e) / e**3 * (0.5 * math.log((1.0 + e) / (1.0 - e)) - e)
+    return alpha0 / (2.0 - alpha0)
+
+
+def shield_fraction(past_muzzle: float, start: float, end: float) -> tuple[float, float]:
+    """How far the head has left the slug's shelter, w in [0, 1] [-], and dw/ds [1/m]: 0 up to
+    ``start`` [m] past the muzzle, 1 from ``end`` [m], a smoothstep 3u^2 - 2u^3 between. The
+    head's drag coefficient and its open-water added mass are w times their open-water values.
+
+    Examples
+    --------
+    >>> shield_fraction(0.05, 0.1, 0.26), shield_fraction(0.3, 0.1, 0.26)
+    ((0.0, 0.0), (1.0, 0.0))
+    >>> [round(w, 4) for w in shield_fraction(0.18, 0.1, 0.26)]
+    [0.5, 9.375]
+    """
+    if past_muzzle <= start:
+        return 0.0, 0.0
+    if past_muzzle >= end:
+        return 1.0, 0.0
+    u = (past_muzzle - start) / (end - start)
+    return u * u * (3.0 - 2.0 * u), 6.0 * u * (1.0 - u) / (end - start)
+
+
+def axial_weight(mass: float, gravity: float, sin_elevation: float) -> float:
+    """Component of the weight along the tube against the motion m g sin(theta) [N]; mass [kg],
+    gravity [m/s^2], theta the elevation above horizontal (negative: a downward shot).
+
+    Examples
+    --------
+    >>> round(axial_weight(3.3, 9.80665, 1.0), 3)  # a vertical shot
+    32.362
+    """
+    return mass * gravity * sin_elevation

@@ -190,13 +190,17 @@ def velocity_dip(v0, a0, v1, a1, h):
     return best_s
 
 
-def error_norm(error, y, y_new, rtol, atol):
-    """RMS of the error scaled by atol + rtol |y| (as scipy's RK45)."""
+def error_norm(error, y, y_new, rtol, atol, weights):
+    """RMS of the error scaled by atol + rtol |y| (as scipy's RK45), over the states with
+    weight 1 (:func:`pneulaunch.model.controlled_states`)."""
     total = 0.0
+    count = 0.0
     for i in range(y.size):
-        scale = atol[i] + rtol * max(abs(y[i]), abs(y_new[i]))
-        total += (error[i] / scale) ** 2
-    return math.sqrt(total / y.size)
+        if weights[i] > 0.0:
+            scale = atol[i] + rtol * max(abs(y[i]), abs(y_new[i]))
+            total += (error[i] / scale) ** 2
+            count += 1.0
+    return math.sqrt(total / count)
 
 
 def log_event(out, kind, t, x):
@@ -213,6 +217,7 @@ def integrate(p, rtol, atol_fraction, max_time, out):
     """Integrate one launch; write its summary row into ``out`` (see the column constants)."""
     y = model.initial_state(p)
     atol = atol_fraction * model.state_scales(p)
+    weights = model.controlled_states(p)
     y0_cylinder_mass = y[model.M_B]
     kinks = valve.law_breakpoints(p.opening_law, p.opening_time, p.closing_time, p.table_time)
     gap_open = p.gap_flow_coefficient > 0.0
@@ -260,7 +265,7 @@ def integrate(p, rtol, atol_fraction, max_time, out):
             last = step >= segment_end - t
             dp_step(t, y, step, K, p, moving, work, y_new, error)
             evaluations += 6
-            norm = error_norm(error, y, y_new, rtol, atol)
+            norm = error_norm(error, y, y_new, rtol, atol, weights)
             if not (norm <= 1.0):  # also rejects NaN from an overshooting trial state
                 factor = 0.2 if not math.isfinite(norm) else max(0.2, 0.9 * norm**-0.2)
                 h = step * factor

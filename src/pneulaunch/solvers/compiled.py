@@ -9,7 +9,8 @@ dictionaries or records stay Python). Compilation is lazy (first call) and cache
 named after a hash of the sources, so that an edit to any physics module invalidates every
 cached function that inlines it (numba's own cache only watches the caller's file).
 
-numba is imported only here, so the reference solver and the CLI never pay for it.
+numba is imported only here, so the reference solver and the CLI never pay for it, except for a
+launch with the gas-dynamic air ahead, whose derivative the reference solver takes from here.
 """
 
 from __future__ import annotations
@@ -23,9 +24,9 @@ from pathlib import Path
 from typing import Any
 
 from pneulaunch import events, model, summary
-from pneulaunch.physics import cylinder, environment, gas, robot, tube, valve
+from pneulaunch.physics import ahead, cylinder, environment, gas, heat, robot, tube, valve
 
-SOURCE_MODULES = (gas, valve, cylinder, tube, robot, environment, model, events, summary)
+SOURCE_MODULES = (gas, valve, cylinder, tube, robot, environment, heat, ahead, model, events, summary)
 KERNEL_MODULE = "pneulaunch.solvers._kernel"
 
 

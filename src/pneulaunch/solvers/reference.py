@@ -25,19 +25,21 @@ from typing import Any
 import numpy as np
 
 from pneulaunch import events
+from pneulaunch.balances import budgets
 from pneulaunch.config import LaunchConfig
 from pneulaunch.model import (
     H_IN,
     M_B,
+    N_BASE,
     STATE_NAMES,
     LaunchParameters,
     V,
     X,
     breakaway_margin,
-    budgets,
     cylinder_pressure,
     derivative,
     evaluate,
+    gas_dynamic,
     initial_state,
     state_scales,
 )
@@ -141,6 +143,7 @@ def _simulate(config: LaunchConfig) -> Result:
 
     started = wallclock.perf_counter()
     params = parameters_from_config(config)
+    rhs = _right_hand_side(params)
     settings = config.solver
     y0 = initial_state(params)
     y = y0.copy()
@@ -182,7 +185,7 @@ def _simulate(config: LaunchConfig) -> Result:
             break
         try:
             solution = solve_ivp(
-                derivative,
+                rhs,
                 (t, segment_end),
                 y,
                 method=settings.method,
@@ -274,6 +277,17 @@ def _simulate(config: LaunchConfig) -> Result:
     )
 
 
+def _right_hand_side(params: LaunchParameters) -> Any:
+    """The state derivative to integrate: the model's, in Python; with the gas-dynamic air ahead
+    (120 more states, whose cell loop costs 250 us a call in Python against 6 us compiled) its
+    numba twin from :mod:`pneulaunch.solvers.compiled`, the same source compiled."""
+    if not gas_dynamic(params):
+        return derivative
+    from pneulaunch.solvers.compiled import compiled_modules
+
+    return compiled_modules()["pneulaunch.model"].derivative
+
+
 def _validity(config: LaunchConfig, params: LaunchParameters, histories: dict[str, np.ndarray]) -> list[str]:
     """The run's :func:`pneulaunch.physics.validity.warnings_for`: the cylinder gas at the start
     and at the end, the projectile against the speed of sound behind it."""
@@ -352,6 +366,7 @@ HISTORY_NAMES = (
     "cylinder_pressure",
     "tube_pressure",
     "tube_temperature",
+    "face_pressure",
     "valve_open_fraction",
     "valve_area",
     "valve_mass_flow",
@@ -381,6 +396,7 @@ def _sample(
                 q.cylinder_pressure,
                 q.tube_pressure,
                 q.tube_temperature,
+                q.face_pressure,
                 q.open_fraction,
                 q.open_fraction * params.valve_area,
                 q.valve_mass_flow,
@@ -392,7 +408,7 @@ def _sample(
                 q.friction_force,
                 q.acceleration,
             )
-            rows.append(np.concatenate(([tk], state, derived)))
+            rows.append(np.concatenate(([tk], state[:N_BASE], derived)))
     table = np.array(rows)
     # segment ends appear twice (end of one, start of the next): keep the later row
     keep = np.append(np.diff(table[:, 0]) > 0, True)

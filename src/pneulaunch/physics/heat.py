@@ -1,0 +1,185 @@
+"""Heat exchange between the gas and the walls of the cylinder and the tube.
+
+The paper's model is adiabatic (Section 2). Three choices (``[heat_transfer] model``):
+
+- ``adiabatic``: no heat (the paper; the default);
+- ``isothermal``: the cylinder and tube gas are held at the initial temperature T0: the heat
+  flow is whatever keeps dT/dt = 0 (the slow limit, the isothermal closed form);
+- ``convective``: Newton's law Q = h A (T_w - T) on each wall at the initial temperature, with
+  a given coefficient h or one from the correlations below.
+
+The heat enters the first law of each control volume (eqs. 1-3 and 11 plus a heat term):
+m_B c_v dT_B/dt = (adiabatic rate) + Q_B and dU_E/dt = (adiabatic rate) + Q_E.
+"""
+
+from __future__ import annotations
+
+import math
+
+ADIABATIC, ISOTHERMAL, CONVECTIVE = 0, 1, 2
+HEAT_MODELS = {"adiabatic": ADIABATIC, "isothermal": ISOTHERMAL, "convective": CONVECTIVE}
+
+# The gas cylinder's wall area when the config gives none: a cylinder of length three times
+# its diameter (industrial 10-50 L bottles are 3-6 diameters long; 3 gives the smaller area).
+CYLINDER_ASPECT_RATIO = 3.0
+
+
+def newton_heat_rate(
+    coefficient: float, area: float, wall_temperature: float, gas_temperature: float
+) -> float:
+    """Heat flow into the gas Q = h A (T_w - T) [W]; h [W/(m^2 K)], A [m^2], temperatures [K].
+
+    Examples
+    --------
+    >>> round(newton_heat_rate(50.0, 0.5, 293.15, 193.15), 6)  # a cold gas warmed by its wall
+    2500.0
+    """
+    return coefficient * area * (wall_temperature - gas_temperature)
+
+
+def cylinder_wall_area(volume: float, aspect_ratio: float = CYLINDER_ASPECT_RATIO) -> float:
+    """Inner wall area of a cylindrical bottle of ``volume`` [m^3] and length/diameter
+    ``aspect_ratio`` [-], ends included [m^2]: pi D (L + D/2) with V = pi D^2 L / 4.
+
+    Examples
+    --------
+    >>> round(cylinder_wall_area(0.03), 4)  # the paper's 30 L bottle
+    0.5995
+    """
+    diameter = (4.0 * volume / (math.pi * aspect_ratio)) ** (1.0 / 3.0)
+    return math.pi * diameter * (aspect_ratio * diameter + 0.5 * diameter)
+
+
+def tube_wall_area(gas_volume: float, bore_area: float, bore_diameter: float) -> float:
+    """Wall area the tube gas touches [m^2]: the bore over the gas column's length V_E / S_i
+    and the two ends (breech and the robot's tail).
+
+    Examples
+    --------
+    >>> round(tube_wall_area(0.0125, 0.25 * math.pi * 0.102**2, 0.102), 4)
+    0.5065
+    """
+    return math.pi * bore_diameter * gas_volume / bore_area + 2.0 * bore_area
+
+
+def natural_convection_coefficient(
+    conductivity: float,
+    viscosity: float,
+    density: float,
+    cp: float,
+    temperature: float,
+    wall_temperature: float,
+    gravity: float,
+) -> float:
+    """Turbulent natural convection on the walls of a closed vessel h [W/(m^2 K)].
+
+    Nu_L = 0.10 Ra_L^(1/3) (Incropera et al., *Fundamentals of Heat and Mass Transfer*, 6th ed.,
+    eq. 9.27's turbulent limit, McAdams 1954), in which the length cancels:
+    h = 0.10 k (g beta |dT| / (nu alpha))^(1/3), beta = 1/T for an ideal gas, nu = mu/rho,
+    alpha = k/(rho c_p). Properties [SI]: k [W/(m K)], mu [Pa s], rho [kg/m^3], c_p [J/(kg K)].
+
+    Examples
+    --------
+    Air at 2 MPa cooled by 60 K in its bottle:
+
+    >>> round(natural_convection_coefficient(0.0257, 1.81e-5, 23.8, 1005.0, 233.15, 293.15, 9.80665), 1)
+    35.9
+    """
+    delta = abs(wall_temperature - temperature)
+    if delta == 0.0 or gravity == 0.0:
+        return 0.0
+    film = 0.5 * (wall_temperature + temperature)
+    nu = viscosity / density
+    alpha = conductivity / (density * cp)
+    return 0.10 * conductivity * (gravity * delta / (film * nu * alpha)) ** (1.0 / 3.0)
+
+
+def forced_convection_coefficient(
+    conductivity: float, viscosity: float, density: float, cp: float, speed: float, diameter: float
+) -> float:
+    """Turbulent forced convection in a pipe h [W/(m^2 K)]: the Colburn equation
+    Nu_D = 0.023 Re_D^0.8 Pr^(1/3) (Incropera et al., 6th ed., eq. 8.59), Re_D = rho u D / mu.
+
+    In the tube, ``speed`` is the robot's (the gas column moves between 0 at the breech and the
+    robot's speed at its tail, stirred by the valve jet); ``diameter`` the bore [m].
+
+    Examples
+    --------
+    Air at 0.4 MPa (4.76 kg/m^3) moving at 10 m/s in a 102 mm bore:
+
+    >>> round(forced_convection_coefficient(0.0257, 1.81e-5, 4.76, 1005.0, 10.0, 0.102), 1)
+    113.7
+    """
+    if speed == 0.0:
+        return 0.0
+    reynolds = density * abs(speed) * diameter / viscosity
+    prandtl = viscosity * cp / conductivity
+    return 0.023 * reynolds**0.8 * prandtl ** (1.0 / 3.0) * conductivity / diameter
+
+
+def wall_heat_rates(
+    coefficient: float,
+    conductivity: float,
+    viscosity: float,
+    cp: float,
+    gravity: float,
+    wall_temperature: float,
+    cylinder_volume: float,
+    cylinder_area: float,
+    bore_area: float,
+    cylinder_mass: float,
+    cylinder_temperature: float,
+    tube_temperature: float,
+    tube_density: float,
+    tube_volume: float,
+    speed: float,
+) -> tuple[float, float]:
+    """Convective heat into the cylinder gas and the tube gas (Q_B, Q_E) [W], walls at
+    ``wall_temperature`` [K].
+
+    A ``coefficient`` h >= 0 [W/(m^2 K)] applies to both walls; a negative one takes h from
+    the correlations: natural convection in the cylinder, in the tube the larger of natural and
+    forced convection at the robot's ``speed`` [m/s]. Gas properties: ``conductivity``
+    [W/(m K)], ``viscosity`` [Pa s], ``cp`` [J/(kg K)]; the cylinder's ``cylinder_volume``
+    [m^3], wall ``cylinder_area`` [m^2] and gas mass [kg] and temperature [K]; the tube's
+    ``bore_area`` [m^2] and gas temperature [K], density [kg/m^3] and volume [m^3].
+
+    Examples
+    --------
+    >>> q_b, q_e = wall_heat_rates(100.0, 0.0263, 1.846e-5, 1005.0, 9.81, 293.15, 0.03, 0.53,
+    ...                            0.00817, 0.7, 283.15, 303.15, 4.0, 0.0125, 5.0)
+    >>> round(q_b), round(q_e)
+    (530, -507)
+    """
+    bore = math.sqrt(4.0 * bore_area / math.pi)
+    if coefficient >= 0.0:
+        h_b = h_e = coefficient
+    else:
+        h_b = natural_convection_coefficient(
+            conductivity, viscosity, cylinder_mass / cylinder_volume, cp, cylinder_temperature,
+            wall_temperature, gravity,
+        )  # fmt: skip
+        natural = natural_convection_coefficient(
+            conductivity, viscosity, tube_density, cp, tube_temperature, wall_temperature, gravity
+        )
+        forced = forced_convection_coefficient(conductivity, viscosity, tube_density, cp, speed, bore)
+        h_e = max(natural, forced)
+    q_b = newton_heat_rate(h_b, cylinder_area, wall_temperature, cylinder_temperature)
+    q_e = newton_heat_rate(
+        h_e, tube_wall_area(tube_volume, bore_area, bore), wall_temperature, tube_temperature
+    )
+    return q_b, q_e
+
+
+__all__ = [
+    "ADIABATIC",
+    "CONVECTIVE",
+    "HEAT_MODELS",
+    "ISOTHERMAL",
+    "cylinder_wall_area",
+    "forced_convection_coefficient",
+    "natural_convection_coefficient",
+    "newton_heat_rate",
+    "tube_wall_area",
+    "wall_heat_rates",
+]
