@@ -40,8 +40,12 @@ def main(out: str, *cases: str) -> None:
     out_path = Path(out)
     out_path.mkdir(parents=True, exist_ok=True)
     summary: dict[str, dict] = {}
-    fig, axes = plt.subplots(1, len(cases), figsize=(4.2 * len(cases), 3.8), squeeze=False)
-    for ax, spec in zip(axes[0], cases, strict=True):
+    columns_ = min(3, len(cases))
+    rows = -(-len(cases) // columns_)
+    fig, axes = plt.subplots(rows, columns_, figsize=(4.6 * columns_, 3.9 * rows), squeeze=False)
+    for ax in axes.flat[len(cases) :]:
+        ax.set_visible(False)
+    for ax, spec in zip(axes.flat, cases, strict=False):
         folder, _, label = spec.partition("=")
         name, _, role = label.partition(":")
         case = Path(folder)
