@@ -266,3 +266,23 @@ def test_bad_new_keys_are_named(minirobot_data, changes, message):
 def test_gas_dynamic_refuses_an_air_density_far_from_any_temperature():
     with pytest.raises(ConfigError, match=r"environment\.density"):
         pneulaunch.load_config(bench(environment={"density": 1e-9}))
+
+
+def test_init_shows_the_new_keys(tmp_path):
+    from typer.testing import CliRunner
+
+    from pneulaunch.cli import app
+
+    path = tmp_path / "launcher.toml"
+    assert CliRunner().invoke(app, ["init", str(path)]).exit_code == 0
+    text = path.read_text()
+    for key in (
+        "elevation",
+        "resistance_model",
+        "head_drag_coefficient",
+        "ahead_model",
+        "blowby_coefficient",
+    ):
+        assert key in text, key
+    assert "[heat_transfer]" in text and "cylinder_wall_area" in text
+    assert pneulaunch.load_config(path).heat_transfer.model == "adiabatic"
