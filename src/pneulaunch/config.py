@@ -16,7 +16,7 @@ import tomllib
 from pathlib import Path
 from typing import Annotated, Any, Literal
 
-from pydantic import BaseModel, Field, ValidationError, model_validator
+from pydantic import BaseModel, Field, ValidationError, field_validator, model_validator
 
 from pneulaunch.errors import ConfigError
 from pneulaunch.overrides import apply_overrides, parse_override
@@ -96,10 +96,17 @@ class TubeConfig(BaseModel):
     dead_volume: Volume = Field(
         description="gas volume behind the robot at t = 0 (breech chamber and piping) [m^3]"
     )
-    elevation: Annotated[float, quantity("rad", ge=-0.5 * math.pi, le=0.5 * math.pi)] = Field(
+    elevation: Annotated[float, quantity("rad")] = Field(
         0.0,
         description="angle of the tube above horizontal [rad]; '90 deg' vertical upward, negative downward",
     )
+
+    @field_validator("elevation")
+    @classmethod
+    def _check_elevation(cls, value: float) -> float:
+        if not -0.5 * math.pi * (1 + 1e-12) <= value <= 0.5 * math.pi * (1 + 1e-12):
+            raise ValueError(f"must be between -90 deg and 90 deg, got {math.degrees(value):.6g} deg")
+        return max(-0.5 * math.pi, min(0.5 * math.pi, value))
 
 
 class RobotConfig(BaseModel):
