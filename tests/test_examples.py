@@ -61,3 +61,13 @@ def test_optimize_g_limit(tmp_path):
     assert velocity >= 10.0  # and the preset's design velocity
     assert 5.0 <= depth <= 30.0
     assert (tmp_path / "g-limit" / "comparison.png").exists()
+
+
+def test_air_ahead_models(tmp_path):
+    table = rows(run("air_ahead_models.py", tmp_path))
+    column, ambient, gas_dynamic = map(float, table["10g"])
+    assert gas_dynamic < column < ambient  # the compression ahead slows a light projectile
+    assert column / gas_dynamic - 1 > 0.05
+    heavy = list(map(float, table["0.5kg"]))
+    assert heavy[2] == pytest.approx(heavy[0], rel=1e-3)  # a heavy one: the column is right
+    assert (tmp_path / "ahead_models.png").read_bytes()[:4] == b"\x89PNG"
