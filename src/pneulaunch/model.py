@@ -188,6 +188,11 @@ def n_states(p: LaunchParameters) -> int:
     return N_BASE + (3 * ahead.N_CELLS if gas_dynamic(p) else 0)
 
 
+def head_to_muzzle(x: float, p: LaunchParameters) -> float:
+    """Distance from the robot's head to the muzzle at displacement x [m] (negative once out)."""
+    return p.tube_length - p.robot_length - x
+
+
 def ahead_length(p: LaunchParameters) -> float:
     """Initial length of the bore ahead of the robot's head [m]."""
     return max(p.tube_length - p.robot_length, 0.0)
@@ -246,14 +251,14 @@ def controlled_states(p: LaunchParameters) -> np.ndarray:
 def column_solved(x: float, p: LaunchParameters) -> bool:
     """Whether the gas-dynamic column ahead is still solved: the head is more than
     ahead.END_FRACTION of its initial length from the muzzle."""
-    return p.tube_length - p.robot_length - x > ahead.END_FRACTION * ahead_length(p)
+    return head_to_muzzle(x, p) > ahead.END_FRACTION * ahead_length(p)
 
 
 def face_pressure(y: np.ndarray, p: LaunchParameters, speed: float) -> float:
     """Pressure ahead of the robot on its face [Pa]: the gas-dynamic column's while it is solved,
     else the hydrostatic pressure at the head (P_h in a horizontal tube)."""
     x = y[X]
-    to_muzzle = p.tube_length - p.robot_length - x
+    to_muzzle = head_to_muzzle(x, p)
     if gas_dynamic(p) and column_solved(x, p):
         return ahead.face_pressure(y, N_BASE, to_muzzle, p.ahead_kappa, speed)
     return environment.static_pressure_along_tube(
@@ -266,7 +271,7 @@ def entrained_mass(x: float, p: LaunchParameters) -> tuple[float, float]:
     travel [kg/m]: the rigid column ahead (ahead_model 'column', eq. 18); refined, also its end
     correction and the robot's added mass in open water, which builds as the head leaves the
     slug's shelter (physics.robot.shield_fraction)."""
-    to_muzzle = p.tube_length - p.robot_length - x
+    to_muzzle = head_to_muzzle(x, p)
     column = p.ahead_model == ahead.COLUMN
     mass, slope = 0.0, 0.0
     if column and to_muzzle > 0.0:
@@ -318,33 +323,30 @@ def evaluate_into(
     sealed = p.tail_seal > 0.5
     speed = v if moving else 0.0
     area = robot.drive_area(p.robot_area, p.bore_area, sealed)
-    to_muzzle = p.tube_length - p.robot_length - x  # the head's distance to the muzzle
+    to_muzzle = head_to_muzzle(x, p)
+    p_face = face_pressure(y, p, speed)
+    if not (p_face >= 0.0):  # a trial state of the air column ahead that is unphysical
+        rates[:] = math.nan
+        return _invalid(rates)
 
     # gas blowing by through the gap (air, no tail seal): an orifice on the gap area
     leak = 0.0
     if p.blowby_coefficient > 0.0:
-        p_ahead = face_pressure(y, p, speed)
         leak = valve.valve_mass_flow(
-            p.gap_area, p.blowby_coefficient, p_e, t_e, p_ahead, p.initial_temperature, p.kappa, p.R,
+            p.gap_area, p.blowby_coefficient, p_e, t_e, p_face, p.initial_temperature, p.kappa, p.R,
             p.critical_ratio, p.choked_factor,
         )  # fmt: skip
     leak_enthalpy = leak * p.cp * (t_e if leak >= 0.0 else p.initial_temperature)
 
-    # the medium ahead: its pressure on the face, and the gas-dynamic column's own rates
+    # the gas-dynamic column's own rates (its face pressure is p_face)
     mass_out, energy_out = 0.0, 0.0
-    if gas_dynamic(p) and column_solved(x, p):
-        p_face, mass_out, energy_out = ahead.rates_into(
-            y, N_BASE, to_muzzle, p.ahead_kappa, speed, p.ambient_pressure, p.medium_density,
-            leak / area, leak_enthalpy / area, rates,
-        )  # fmt: skip
-        if not (p_face >= 0.0):
-            rates[:] = math.nan
-            return _invalid(rates)
-    else:
-        p_face = environment.static_pressure_along_tube(
-            p.ambient_pressure, p.medium_density, p.gravity, p.sin_elevation, to_muzzle
-        )
-        if gas_dynamic(p):  # the column has left: the face works on, and the leak goes to, the outside
+    if gas_dynamic(p):
+        if column_solved(x, p):
+            _, mass_out, energy_out = ahead.rates_into(
+                y, N_BASE, to_muzzle, p.ahead_kappa, speed, p.ambient_pressure, p.medium_density,
+                leak / area, leak_enthalpy / area, rates,
+            )  # fmt: skip
+        else:  # the column has left: the face works on, and the leak goes to, the outside
             ahead.freeze(N_BASE, rates)
             mass_out = leak / area
             energy_out = p_face * speed + leak_enthalpy / area
