@@ -21,17 +21,18 @@ def test_every_import_points_down_and_there_are_no_cycles(edges):
 def test_the_graph_sees_lazy_and_type_checking_imports(edges):
     assert "pneulaunch.plotting" in edges["pneulaunch.result"]  # imported inside Result.save
     assert "pneulaunch.events" in edges["pneulaunch.plotting"]  # under TYPE_CHECKING
-    assert "pneulaunch.physics.gas" in edges["pneulaunch.model"]  # from pneulaunch.physics import gas
+    assert "pneulaunch.physics.valve" in edges["pneulaunch.model"]  # from pneulaunch.physics import valve
 
 
-def test_the_model_imports_only_physics(edges):
-    assert {arch.group_of(m) for m in edges["pneulaunch.model"]} == {"physics"}
+def test_the_model_imports_only_physics_and_the_gas_states(edges):
+    assert {arch.group_of(m) for m in edges["pneulaunch.model"]} == {"physics", "thermo"}
+    assert {arch.group_of(m) for m in edges["pneulaunch.thermo"]} == {"physics"}
 
 
 def test_an_upward_import_and_a_cycle_are_reported():
     bad = {"pneulaunch.model": {"pneulaunch.config"}, "pneulaunch.config": {"pneulaunch.units"}}
     assert any(
-        "pneulaunch.model (model, layer 1) imports pneulaunch.config" in v for v in arch.violations(bad)
+        "pneulaunch.model (model, layer 2) imports pneulaunch.config" in v for v in arch.violations(bad)
     )
     looped = {"pneulaunch.cfd.a": {"pneulaunch.cfd.b"}, "pneulaunch.cfd.b": {"pneulaunch.cfd.a"}}
     assert arch.cycles(looped) == [["pneulaunch.cfd.a", "pneulaunch.cfd.b", "pneulaunch.cfd.a"]]

@@ -20,6 +20,7 @@ PACKAGE = Path(__file__).resolve().parent
 # The layers, bottom up: a group may import the groups of lower layers only.
 LAYERS: tuple[tuple[str, ...], ...] = (
     ("physics", "errors", "units", "output"),
+    ("gastables", "thermo"),
     ("model",),
     ("events", "summary", "balances"),
     ("presets", "plotting", "overrides", "quantities"),

@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from pneulaunch import model
+from pneulaunch import model, thermo
 from pneulaunch.model import (
     E_AHEAD_OUT,
     E_DRAG,
@@ -40,7 +40,8 @@ from pneulaunch.physics import ahead
 def budgets(y0: np.ndarray, y: np.ndarray, p: LaunchParameters) -> dict[str, float]:
     """Mass and energy budgets of a run between its initial state y0 and a later state y.
 
-    Mass: m_B + m_E + the gas blown by is conserved; error relative to the total.
+    Mass: m_B + m_E + the gas blown by is conserved (``initial_total_gas_mass_kg``: cylinder
+    and dead volume); error relative to the total.
     Energy, checked separately and relative to H:
 
     - cylinder: U_B0 - U_B = H - Q_B (eqs. 1-3 with the heat into the cylinder gas);
@@ -55,8 +56,8 @@ def budgets(y0: np.ndarray, y: np.ndarray, p: LaunchParameters) -> dict[str, flo
     leaked = y[M_LEAK]
     mass0 = y0[M_B] + y0[M_E]
     mass = y[M_B] + y[M_E]
-    u_b0 = y0[M_B] * p.cv * y0[T_B]
-    u_b = y[M_B] * p.cv * y[T_B]
+    u_b0 = thermo.cylinder_internal_energy(y0[M_B], y0[T_B], p)
+    u_b = thermo.cylinder_internal_energy(y[M_B], y[T_B], p)
     enthalpy = y[H_IN]
     kinetic = model.kinetic_energy(y, p)
     scale = max(abs(enthalpy), 1e-300)
@@ -70,8 +71,8 @@ def budgets(y0: np.ndarray, y: np.ndarray, p: LaunchParameters) -> dict[str, flo
     )
     residuals = [cylinder_residual, tube_residual, mechanical_residual]
     out = {
-        "initial_gas_mass_kg": float(mass0),
-        "final_gas_mass_kg": float(mass),
+        "initial_total_gas_mass_kg": float(mass0),
+        "final_total_gas_mass_kg": float(mass),
         "mass_balance_error": float(abs(mass + leaked - mass0) / mass0),
         "enthalpy_through_valve_j": float(enthalpy),
         "cylinder_internal_energy_change_j": float(u_b - u_b0),

@@ -38,12 +38,26 @@ class CylinderConfig(BaseModel):
     """``[cylinder]``: the high-pressure gas source."""
 
     model_config = strict()
-    pressure: Pressure = Field(description="initial absolute pressure P_B0 [Pa]")
+    pressure: Annotated[float | None, quantity("Pa", gt=0)] = Field(
+        None, description="initial absolute pressure P_B0 [Pa] (a single-phase state); or give fill_mass"
+    )
     volume: Volume = Field(description="internal volume V_B [m^3]")
     temperature: Annotated[float, quantity("K", gt=0)] = Field(
         STANDARD_TEMPERATURE, description="initial gas temperature T_B0 [K], also the tube's"
     )
     gas: GasName = Field("air", description="gas species")
+    gas_model: Literal["ideal", "real"] = Field(
+        "ideal", description="'ideal' (the paper) or 'real' (CoolProp)"
+    )
+    fill_mass: Annotated[float | None, quantity("kg", gt=0)] = Field(
+        None, description="mass of the charge [kg] instead of pressure (real: any phase, e.g. liquid CO2)"
+    )
+
+    @model_validator(mode="after")
+    def _check_state(self) -> CylinderConfig:
+        if (self.pressure is None) == (self.fill_mass is None):
+            raise ValueError("pressure: give the cylinder's pressure or its fill_mass (one of them)")
+        return self
 
 
 class ValveConfig(BaseModel):
@@ -284,7 +298,7 @@ class LaunchConfig(BaseModel):
         ambient = muzzle_pressure(
             env.medium, env.surface_pressure, env.density, env.gravity, env.depth, env.ambient_pressure
         )
-        if self.cylinder.pressure <= ambient:
+        if self.cylinder.pressure is not None and self.cylinder.pressure <= ambient:
             raise ValueError(
                 f"cylinder.pressure: must exceed the ambient pressure at the muzzle ({ambient:g} Pa), "
                 f"got {self.cylinder.pressure:g} Pa"

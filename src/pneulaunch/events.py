@@ -26,8 +26,9 @@ from typing import Any
 
 import numpy as np
 
-from pneulaunch import model
-from pneulaunch.physics import ahead, tube, valve
+from pneulaunch import model, thermo
+from pneulaunch.physics import ahead, realgas, tube, valve
+from pneulaunch.thermo import LIMIT_NAMES, TABLE_RANGE, TRIPLE_POINT, TUBE_CONDENSATION  # noqa: F401 - the limits
 
 # Located events (integer codes: the compiled kernel branches on them).
 EXIT = 0  # the tail passes the muzzle: the run ends
@@ -36,12 +37,13 @@ HEAD_OUT = 2  # the head reaches the muzzle: the water column ahead is gone (a k
 START = 3  # the pressure force beats the static friction: the robot starts moving
 GAP_BAND_ABOVE = 4  # the tube pressure falls into the band around ambient where the gap law is steep
 GAP_BAND_BELOW = 5  # ... or climbs into it: both only end a step, so the next one starts small
-N_LOCATED = 6
+GAS_LIMIT = 6  # the real gas reaches a limit of its model (gas_limit): the run ends
+N_LOCATED = 7
 # Scheduled events of the valve law.
-VALVE_FULLY_OPEN = 6
-VALVE_CLOSING = 7
-VALVE_CLOSED = 8
-VALVE_LARGEST_OPENING = 9  # a valve that starts to close before it is fully open
+VALVE_FULLY_OPEN = 7
+VALVE_CLOSING = 8
+VALVE_CLOSED = 9
+VALVE_LARGEST_OPENING = 10  # a valve that starts to close before it is fully open
 
 NAMES = (
     "exit",
@@ -50,6 +52,7 @@ NAMES = (
     "start",
     "gap_band_above",
     "gap_band_below",
+    "gas_limit",
     "valve_fully_open",
     "valve_closing",
     "valve_closed",
@@ -62,6 +65,7 @@ DESCRIPTIONS = (
     "robot starts moving",
     "tube pressure falls to near ambient",
     "tube pressure rises to near ambient",
+    "the real gas reaches a limit of its model",
     "valve fully open",
     "valve starts to close",
     "valve closed",
@@ -80,6 +84,7 @@ class EventKind(IntEnum):
     START = START
     GAP_BAND_ABOVE = GAP_BAND_ABOVE
     GAP_BAND_BELOW = GAP_BAND_BELOW
+    GAS_LIMIT = GAS_LIMIT
     VALVE_FULLY_OPEN = VALVE_FULLY_OPEN
     VALVE_CLOSING = VALVE_CLOSING
     VALVE_CLOSED = VALVE_CLOSED
@@ -117,7 +122,66 @@ def value(kind: int, t: float, y: np.ndarray, p: model.LaunchParameters) -> floa
         return gap_band_entry_from_above(t, y, p)
     if kind == GAP_BAND_BELOW:
         return gap_band_entry_from_below(t, y, p)
+    if kind == GAS_LIMIT:
+        return gas_limit_margin(t, y, p)
     return model.breakaway_margin(t, y, p)
+
+
+def gas_limit_margins(
+    y: np.ndarray, p: model.LaunchParameters
+) -> tuple[float, float, float, float, float, float]:
+    """Relative distances [-] of the real gas from its limits, positive inside: the cylinder's and
+    the tube's temperature from the table's lowest and highest; the tube's charge gas from
+    condensing or, below the triple point, depositing (1 - rho / rho_v(T), rho_v on the
+    saturation or sublimation line; 1 above the critical temperature); and, where the table
+    reaches below the triple point (CO2), the cylinder's charge from dry ice: above the triple
+    temperature, or a vapour thinner than the sublimation line's.
+    """
+    grid = p.gas_grid
+    low, high = grid[realgas.G_T0], realgas.highest_temperature(grid)
+    t_b, t_e = y[model.T_B], model.tube_temperature(y, p)
+    condensation = 1.0
+    if t_e < grid[realgas.G_TC]:
+        rho_v = realgas.saturation(t_e, grid, p.gas_sat)[2]
+        condensation = 1.0 - (y[model.M_E] - y[model.M_AIR]) / y[model.V_E] / rho_v
+    dry_ice = 1.0
+    triple = grid[realgas.G_TTRIPLE]
+    if low < triple and t_b < grid[realgas.G_TC]:
+        rho_v = realgas.saturation(t_b, grid, p.gas_sat)[2]
+        dry_ice = max((t_b - triple) / triple, 1.0 - y[model.M_B] / p.cylinder_volume / rho_v)
+    return (
+        (t_b - low) / low,
+        (high - t_b) / high,
+        (t_e - low) / low,
+        (high - t_e) / high,
+        condensation,
+        dry_ice,
+    )
+
+
+def gas_limit_margin(t: float, y: np.ndarray, p: model.LaunchParameters) -> float:
+    """Minus the smallest of :func:`gas_limit_margins` [-]: rises through zero where the real gas
+    reaches a limit of its model; -1 for the ideal gas, which has none."""
+    if not thermo.is_real(p):
+        return -1.0
+    return -min(gas_limit_margins(y, p))
+
+
+def gas_limit(y: np.ndarray, p: model.LaunchParameters) -> int:
+    """The limit (:data:`LIMIT_NAMES` code) the real gas is nearest to at state y, 0 if none is
+    reached (all margins above 1e-6)."""
+    if not thermo.is_real(p):
+        return 0
+    margins = gas_limit_margins(y, p)
+    nearest = 0
+    for k in range(6):
+        if margins[k] < margins[nearest]:
+            nearest = k
+    if margins[nearest] > 1e-6:
+        return 0
+    if nearest == 4:
+        return TUBE_CONDENSATION
+    return TRIPLE_POINT if nearest == 5 else TABLE_RANGE
 
 
 def gap_band_entry_from_above(t: float, y: np.ndarray, p: model.LaunchParameters) -> float:
@@ -149,14 +213,40 @@ def stop_margin(t: float, y: np.ndarray, p: model.LaunchParameters) -> float:
     return y[model.V]
 
 
+def limit_reason(y: np.ndarray, p: model.LaunchParameters, gas: str) -> str:
+    """The one-line reason of a run that ended at a real-gas limit (state y there)."""
+    code = gas_limit(y, p)
+    t_b, t_e = y[model.T_B], model.tube_temperature(y, p)
+    grid = p.gas_grid
+    if code == TRIPLE_POINT:
+        return (
+            f"the {gas} in the cylinder reached its triple point ({grid[realgas.G_TTRIPLE]:.5g} K) at "
+            f"{t_b:.4g} K: dry ice would form, which the model does not follow"
+        )
+    if code == TUBE_CONDENSATION:
+        what = "condense" if t_e >= grid[realgas.G_TTRIPLE] else "deposit dry ice"
+        return (
+            f"the {gas} in the tube began to {what} at {t_e:.4g} K (its partial pressure reached "
+            "saturation): the tube gas is modelled as a gas only"
+        )
+    low, high = grid[realgas.G_T0], realgas.highest_temperature(grid)
+    return (
+        f"the {gas} left its real-gas table ({low:g}-{high:g} K): cylinder at {t_b:.4g} K, "
+        f"tube at {t_e:.4g} K"
+    )
+
+
 def watched(kind: int, moving: bool, head_out: bool, gap_open: bool) -> bool:
     """Whether event ``kind`` is located in the present mode.
 
     Moving: exit, stop and (until it has happened) head out; at rest: start; with an open gap
-    (``gap_open``: a gap flow coefficient > 0) the two gap bands in either mode.
+    (``gap_open``: a gap flow coefficient > 0) the two gap bands in either mode; the gas limit
+    always (its event function is constant for the ideal gas).
     """
     if kind == EXIT or kind == STOP:  # noqa: SIM109 - compiled by numba, kept scalar
         return moving
+    if kind == GAS_LIMIT:
+        return True
     if kind == HEAD_OUT:
         return moving and not head_out
     if kind == START:

@@ -10,9 +10,10 @@ valve, work on the robot (eq. 20), work on the gap water (eq. 21), energy dissip
 friction, work against the ambient back pressure, and kinetic energy carried out of the muzzle
 by the water column ahead of the robot; then (issue 13) the heat into the cylinder and tube gas,
 the gas mass and enthalpy blown by, the work against the weight along an inclined tube, and the
-mass and energy of the air ahead leaving the muzzle. With ``environment.ahead_model =
-"gas_dynamic"`` the 3 x :data:`pneulaunch.physics.ahead.N_CELLS` states of the air column
-ahead follow (:func:`n_states`).
+mass and energy of the air ahead leaving the muzzle; then (issue 14) the mass of the dead
+volume's air in the tube gas, where the charge is another gas (:mod:`pneulaunch.thermo`).
+With ``environment.ahead_model = "gas_dynamic"`` the 3 x :data:`pneulaunch.physics.ahead.N_CELLS`
+states of the air column ahead follow (:func:`n_states`).
 
 The robot has two modes: at rest (``moving=False``) it waits until the pressure force beats the
 static friction; moving, it obeys eq. (18) until it exits (tail past the muzzle) or comes to a
@@ -26,7 +27,8 @@ from typing import NamedTuple
 
 import numpy as np
 
-from pneulaunch.physics import ahead, cylinder, environment, gas, heat, robot, tube, valve
+from pneulaunch import thermo
+from pneulaunch.physics import ahead, environment, heat, robot, tube, valve
 
 STATE_NAMES = (
     "cylinder_mass",
@@ -50,30 +52,12 @@ STATE_NAMES = (
     "work_against_weight",
     "ahead_mass_out",
     "ahead_energy_out",
+    "tube_air_mass",
 )
 (
-    M_B,
-    T_B,
-    M_E,
-    U_E,
-    V_E,
-    X,
-    V,
-    H_IN,
-    W_ROBOT,
-    W_GAP,
-    E_DRAG,
-    E_FRICTION,
-    W_BACK,
-    KE_OUT,
-    Q_CYL,
-    Q_TUBE,
-    M_LEAK,
-    H_LEAK,
-    W_WEIGHT,
-    M_AHEAD_OUT,
-    E_AHEAD_OUT,
-) = range(len(STATE_NAMES))
+    M_B, T_B, M_E, U_E, V_E, X, V, H_IN, W_ROBOT, W_GAP, E_DRAG, E_FRICTION, W_BACK, KE_OUT, Q_CYL, Q_TUBE,
+    M_LEAK, H_LEAK, W_WEIGHT, M_AHEAD_OUT, E_AHEAD_OUT, M_AIR,
+) = range(len(STATE_NAMES))  # fmt: skip
 N_BASE = len(STATE_NAMES)  # the gas-dynamic column's cells follow
 
 
@@ -81,7 +65,8 @@ class LaunchParameters(NamedTuple):
     """Every model input in SI units (made from a config by
     :func:`pneulaunch.parameters.parameters_from_config`).
 
-    A NamedTuple of floats (and the two valve-table arrays, last) so that the compiled batch
+    A NamedTuple of floats (and five arrays, last: the valve table's two, the real gas's
+    three) so that the compiled batch
     solver can take it as it is; :func:`parameters_from_row` rebuilds one from a float row.
     """
 
@@ -129,8 +114,16 @@ class LaunchParameters(NamedTuple):
     shield_start: float  # [m], head past the muzzle where the drag starts to build (refined)
     shield_end: float  # [m], ... and where it reaches the open-water C_D
     open_water_added_mass: float  # [kg], k1 rho V of the whole robot out of the tube (refined)
+    gas_model: int  # thermo.GAS_MODELS code
+    fill_mass: float  # [kg], the charge's mass; 0: from cylinder_pressure and the temperature
+    mixture: float  # 1: the tube's dead-volume air differs from the charge gas (thermo)
+    air_R: float  # [J/(kg K)], of the dead volume's air  # noqa: N815
+    air_cv: float  # [J/(kg K)]
     table_time: np.ndarray  # [s]
     table_fraction: np.ndarray  # [-]
+    gas_grid: np.ndarray  # real gas: the table's grid (physics.realgas), placeholders when ideal
+    gas_props: np.ndarray
+    gas_sat: np.ndarray
 
 
 class Quantities(NamedTuple):
@@ -152,7 +145,7 @@ class Quantities(NamedTuple):
     rates: np.ndarray
 
 
-N_SCALARS = len(LaunchParameters._fields) - 2  # the float fields, before the two table arrays
+N_SCALARS = len(LaunchParameters._fields) - 5  # the float fields, before the five arrays
 
 
 def parameters_to_row(p: LaunchParameters) -> np.ndarray:
@@ -161,7 +154,12 @@ def parameters_to_row(p: LaunchParameters) -> np.ndarray:
 
 
 def parameters_from_row(
-    row: np.ndarray, table_time: np.ndarray, table_fraction: np.ndarray
+    row: np.ndarray,
+    table_time: np.ndarray,
+    table_fraction: np.ndarray,
+    gas_grid: np.ndarray,
+    gas_props: np.ndarray,
+    gas_sat: np.ndarray,
 ) -> LaunchParameters:
     """Inverse of :func:`parameters_to_row`; compiled by the batch solver, hence spelled out."""
     return LaunchParameters(
@@ -169,7 +167,8 @@ def parameters_from_row(
         int(row[11]), row[12], row[13], row[14], row[15], row[16], row[17], row[18], row[19],
         row[20], row[21], row[22], row[23], row[24], row[25], row[26], row[27], int(row[28]), row[29],
         int(row[30]), row[31], row[32], row[33], row[34], row[35], row[36], row[37], int(row[38]), row[39],
-        row[40], row[41], row[42], row[43], table_time, table_fraction,
+        row[40], row[41], row[42], row[43], int(row[44]), row[45], row[46], row[47], row[48], table_time,
+        table_fraction, gas_grid, gas_props, gas_sat,
     )  # fmt: skip
 
 
@@ -199,13 +198,13 @@ def ahead_length(p: LaunchParameters) -> float:
 
 
 def initial_state(p: LaunchParameters) -> np.ndarray:
-    """State at t = 0: full cylinder, dead volume at ambient pressure and T0, robot at rest,
-    and (gas-dynamic) the air ahead at rest at the ambient pressure and density."""
+    """State at t = 0: full cylinder, dead volume at ambient pressure and T0 (air, where the
+    charge is another gas), robot at rest, and (gas-dynamic) the air ahead at rest at the
+    ambient pressure and density."""
     y = np.zeros(n_states(p))
-    y[M_B] = gas.mass_from_state(p.cylinder_pressure, p.initial_temperature, p.cylinder_volume, p.R)
+    y[M_B] = thermo.initial_charge(p)
     y[T_B] = p.initial_temperature
-    y[M_E] = gas.mass_from_state(p.ambient_pressure, p.initial_temperature, p.dead_volume, p.R)
-    y[U_E] = y[M_E] * p.cv * p.initial_temperature
+    y[M_E], y[U_E], y[M_AIR] = thermo.initial_tube_gas(p)
     y[V_E] = p.dead_volume
     if gas_dynamic(p):
         length = max(ahead_length(p), 1e-9)
@@ -216,9 +215,12 @@ def initial_state(p: LaunchParameters) -> np.ndarray:
 def state_scales(p: LaunchParameters) -> np.ndarray:
     """Typical magnitude of each state, so that one scalar atol applies to all of them."""
     y0 = initial_state(p)
-    energy = p.cylinder_pressure * p.robot_area * p.tube_length  # work of one full stroke
+    pressure = p.cylinder_pressure
+    if p.fill_mass > 0.0:
+        pressure = thermo.cylinder_state(y0[M_B], p.initial_temperature, p)[0]
+    energy = pressure * p.robot_area * p.tube_length  # work of one full stroke
     scales = np.full(y0.size, energy)
-    scales[M_B] = scales[M_E] = scales[M_LEAK] = y0[M_B]
+    scales[M_B] = scales[M_E] = scales[M_LEAK] = scales[M_AIR] = y0[M_B]
     scales[T_B] = p.initial_temperature
     scales[V_E] = p.dead_volume + p.robot_area * p.tube_length
     scales[X] = p.tube_length
@@ -245,6 +247,8 @@ def controlled_states(p: LaunchParameters) -> np.ndarray:
         weights[W_WEIGHT] = 0.0
     if not gas_dynamic(p):
         weights[M_AHEAD_OUT] = weights[E_AHEAD_OUT] = 0.0
+    if not thermo.is_mixed(p):
+        weights[M_AIR] = 0.0
     return weights
 
 
@@ -305,20 +309,18 @@ def evaluate_into(
         # so that the step is rejected and retried smaller (never returned to the user).
         rates[:] = math.nan
         return _invalid(rates)
-    t_e = gas.temperature_from_internal_energy(u_e, m_e, p.cv)
-    p_b = gas.pressure(m_b, t_b, p.cylinder_volume, p.R)
-    p_e = gas.pressure(m_e, t_e, v_e, p.R)
+    m_air = y[M_AIR]
+    gas_b = thermo.cylinder_state(m_b, t_b, p)  # P, h drawn, nozzle, u and its derivatives
+    gas_e = thermo.tube_state(m_e, u_e, v_e, m_air, p)  # T, P, h, R and kappa of the mixture
+    p_b, h_b, cv_b = gas_b[0], gas_b[1], gas_b[5]
+    t_e, p_e, h_e = gas_e[0], gas_e[1], gas_e[2]
 
     fraction = valve.opening_fraction(
         t, p.opening_law, p.opening_time, p.closing_time, p.table_time, p.table_fraction
     )
     opening = p.valve_area * fraction
-    mdot = valve.valve_mass_flow(
-        opening, p.discharge_coefficient, p_b, t_b, p_e, t_e, p.kappa, p.R, p.critical_ratio, p.choked_factor
-    )
-    lo, hi = (p_e, p_b) if p_b >= p_e else (p_b, p_e)
-    choked = opening > 0.0 and lo <= hi * p.critical_ratio
-    upstream_temperature = t_b if mdot >= 0.0 else t_e
+    mdot, choked = thermo.valve_flow(opening, gas_b, t_b, gas_e, p)
+    h_up = h_b if mdot >= 0.0 else h_e  # the specific enthalpy crossing the valve
 
     sealed = p.tail_seal > 0.5
     speed = v if moving else 0.0
@@ -330,13 +332,9 @@ def evaluate_into(
         return _invalid(rates)
 
     # gas blowing by through the gap (air, no tail seal): an orifice on the gap area
-    leak = 0.0
+    leak, leak_enthalpy = 0.0, 0.0
     if p.blowby_coefficient > 0.0:
-        leak = valve.valve_mass_flow(
-            p.gap_area, p.blowby_coefficient, p_e, t_e, p_face, p.initial_temperature, p.kappa, p.R,
-            p.critical_ratio, p.choked_factor,
-        )  # fmt: skip
-    leak_enthalpy = leak * p.cp * (t_e if leak >= 0.0 else p.initial_temperature)
+        leak, leak_enthalpy = thermo.blowby(gas_e, p_face, p)
 
     # the gas-dynamic column's own rates (its face pressure is p_face)
     mass_out, energy_out = 0.0, 0.0
@@ -382,12 +380,16 @@ def evaluate_into(
         slug_push = -slug * accel
 
     # the first laws: adiabatic rates, then the heat
-    cylinder_rate = cylinder.temperature_rate(m_b, t_b, mdot, t_e, p.kappa)
-    tube_rate = tube.internal_energy_rate(mdot, p.cp * upstream_temperature, p_e, dv_e) - leak_enthalpy
+    air_rate = thermo.air_rate(m_e, m_air, mdot, leak, p)
+    cylinder_rate = thermo.cylinder_temperature_rate(m_b, t_b, mdot, h_up, gas_b, t_e, p)
+    tube_rate = tube.internal_energy_rate(mdot, h_up, p_e, dv_e) - leak_enthalpy
     q_b, q_e = 0.0, 0.0
     if p.heat_model == heat.ISOTHERMAL:  # the heat that holds both gases at their temperature
-        q_b = -m_b * p.cv * cylinder_rate
-        q_e = p.cv * t_e * (mdot - leak) - tube_rate
+        q_b = -m_b * cv_b * cylinder_rate
+        isothermal_rate = thermo.tube_energy_rate_at_constant_temperature(
+            m_e, m_air, v_e, t_e, mdot - leak, air_rate, dv_e, p
+        )
+        q_e = isothermal_rate - tube_rate
     elif p.heat_model == heat.CONVECTIVE:
         q_b, q_e = heat.wall_heat_rates(
             p.heat_coefficient, p.gas_conductivity, p.gas_viscosity, p.cp, p.gravity, p.initial_temperature,
@@ -395,13 +397,13 @@ def evaluate_into(
         )  # fmt: skip
 
     rates[M_B] = -mdot
-    rates[T_B] = cylinder_rate + q_b / (m_b * p.cv) if p.heat_model != heat.ISOTHERMAL else 0.0
+    rates[T_B] = cylinder_rate + q_b / (m_b * cv_b) if p.heat_model != heat.ISOTHERMAL else 0.0
     rates[M_E] = mdot - leak
     rates[U_E] = tube_rate + q_e
     rates[V_E] = dv_e
     rates[X] = speed
     rates[V] = accel
-    rates[H_IN] = mdot * p.cp * upstream_temperature
+    rates[H_IN] = mdot * h_up
     rates[W_ROBOT] = p_e * area * speed
     rates[W_GAP] = p_e * q_gap
     rates[E_DRAG] = drag * speed
@@ -422,6 +424,7 @@ def evaluate_into(
     rates[W_WEIGHT] = weight * speed
     rates[M_AHEAD_OUT] = mass_out * area
     rates[E_AHEAD_OUT] = energy_out * area
+    rates[M_AIR] = air_rate
     return Quantities(
         cylinder_pressure=p_b,
         tube_pressure=p_e,
@@ -446,9 +449,8 @@ def derivative(t: float, y: np.ndarray, p: LaunchParameters, moving: bool) -> np
 
 
 def tube_pressure(y: np.ndarray, p: LaunchParameters) -> float:
-    """Pressure of the tube gas [Pa] from the state (eqs. 12-13)."""
-    m_e = y[M_E]
-    return gas.pressure(m_e, gas.temperature_from_internal_energy(y[U_E], m_e, p.cv), y[V_E], p.R)
+    """Pressure of the tube gas [Pa] from the state (eqs. 12-13; :func:`thermo.tube_state`)."""
+    return thermo.tube_state(y[M_E], y[U_E], y[V_E], y[M_AIR], p)[1]
 
 
 def breakaway_margin(t: float, y: np.ndarray, p: LaunchParameters) -> float:
@@ -475,10 +477,10 @@ def kinetic_energy(y: np.ndarray, p: LaunchParameters) -> float:
 
 
 def cylinder_pressure(y: np.ndarray, p: LaunchParameters) -> float:
-    """Pressure of the cylinder gas [Pa] from the state (eq. 13 for the cylinder)."""
-    return gas.pressure(y[M_B], y[T_B], p.cylinder_volume, p.R)
+    """Pressure of the cylinder gas [Pa] from the state (eq. 13; :func:`thermo.cylinder_state`)."""
+    return thermo.cylinder_state(y[M_B], y[T_B], p)[0]
 
 
 def tube_temperature(y: np.ndarray, p: LaunchParameters) -> float:
-    """Temperature of the tube gas [K] from the state (eq. 12)."""
-    return gas.temperature_from_internal_energy(y[U_E], y[M_E], p.cv)
+    """Temperature of the tube gas [K] from the state (eq. 12; :func:`thermo.tube_state`)."""
+    return thermo.tube_state(y[M_E], y[U_E], y[V_E], y[M_AIR], p)[0]

@@ -56,8 +56,17 @@ def _key_path(tree: dict[str, Any]) -> list[str]:
     return path
 
 
+# Keys that say the same thing in two ways: setting one replaces the other (a preset's cylinder
+# pressure gives way to a fill mass set on the command line, and back).
+ALTERNATIVES = {
+    ("cylinder", "pressure"): ("cylinder", "fill_mass"),
+    ("cylinder", "fill_mass"): ("cylinder", "pressure"),
+}
+
+
 def apply_overrides(data: dict[str, Any], assignments: list[str]) -> dict[str, Any]:
-    """Return a copy of the config mapping with each ``table.key=value`` override applied."""
+    """Return a copy of the config mapping with each ``table.key=value`` override applied
+    (``cylinder.pressure`` and ``cylinder.fill_mass`` replace each other)."""
     import copy
 
     result = copy.deepcopy(data)
@@ -70,4 +79,7 @@ def apply_overrides(data: dict[str, Any], assignments: list[str]) -> dict[str, A
                 raise ConfigError(f"--set {assignment!r}: {part} is not a table")
             node = child
         node[path[-1]] = value
+        other = ALTERNATIVES.get(tuple(path))
+        if other is not None and isinstance(result.get(other[0]), dict):
+            result[other[0]].pop(other[1], None)
     return result

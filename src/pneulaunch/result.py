@@ -41,6 +41,7 @@ HISTORY_UNITS: dict[str, str] = {
     "work_against_weight": "J",
     "ahead_mass_out": "kg",
     "ahead_energy_out": "J",
+    "tube_air_mass": "kg",
     "cylinder_pressure": "Pa",
     "tube_pressure": "Pa",
     "tube_temperature": "K",
@@ -67,6 +68,7 @@ class Outcome(StrEnum):
     STALLED = "stalled"  # still in the tube at solver.max_time, or stopped for good
     FAILED = "failed"  # the integrator gave up (a numerical failure, not a physical one)
     INCOMPLETE = "incomplete"  # the run was stopped before the launch ended (CFD: --until)
+    GAS_LIMIT = "gas_limit"  # the real gas reached a limit of its model (summary's gas_limit)
 
 
 @dataclass

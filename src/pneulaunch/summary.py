@@ -25,7 +25,8 @@ EXITED = 0
 STALLED = 1
 FAILED = 2
 INCOMPLETE = 3  # a run stopped before the launch ended (a CFD run cut short by --until)
-OUTCOME_NAMES = ("exited", "stalled", "failed", "incomplete")
+GAS_LIMIT = 4  # the real gas reached a limit of its model (the summary's gas_limit says which)
+OUTCOME_NAMES = ("exited", "stalled", "failed", "incomplete", "gas_limit")
 
 # The summary's keys with a label and their unit, in display order (after outcome and reason).
 SUMMARY_FIELDS: dict[str, tuple[str, str]] = {
@@ -40,6 +41,11 @@ SUMMARY_FIELDS: dict[str, tuple[str, str]] = {
     "final_time_s": ("simulated time", "s"),
     "final_displacement_m": ("displacement at end", "m"),
     "gas_used_kg": ("gas used", "kg"),
+    "initial_gas_mass_kg": ("charge in the cylinder at the start", "kg"),
+    "initial_cylinder_pressure_pa": ("cylinder pressure at the start (abs.)", "Pa"),
+    "cylinder_temperature_at_exit_k": ("cylinder temperature at exit", "K"),
+    "final_cylinder_temperature_k": ("cylinder temperature at end", "K"),
+    "cylinder_liquid_at_exit_kg": ("liquid left in the cylinder at exit", "kg"),
     "peak_tube_temperature_k": ("peak tube gas temperature", "K"),
     "robot_kinetic_energy_j": ("robot kinetic energy at end", "J"),
     "muzzle_energy_j": ("muzzle energy (kinetic energy at exit)", "J"),
@@ -72,6 +78,13 @@ class RunRecord(NamedTuple):
     final_cylinder_pressure: Any  # [Pa]
     gas_used: Any  # [kg]
     enthalpy_through_valve: Any  # [J]
+    initial_gas_mass: Any  # [kg], the cylinder's charge
+    initial_cylinder_pressure: Any  # [Pa]
+    final_cylinder_temperature: Any  # [K]
+    final_cylinder_phase: Any  # physics.realgas.PHASE_NAMES code (0, gas, for the ideal gas)
+    final_liquid_mass: Any  # [kg] in the cylinder
+    gas_limit: Any  # events.LIMIT_NAMES code, 0 for none
+    stored_energy: Any  # [J], the charge's adiabatic work to ambient (physics.cylinder, realgas)
 
 
 N_RECORD = len(RunRecord._fields)
@@ -177,14 +190,11 @@ def peak_of_steps(times: np.ndarray, values: np.ndarray) -> tuple[float, float]:
     return float(buffer[6]), float(buffer[7])
 
 
-def summarize(
-    record: RunRecord, robot_mass: Any, ambient_pressure: Any, stored_energy: Any = np.nan
-) -> dict[str, Any]:
+def summarize(record: RunRecord, robot_mass: Any, ambient_pressure: Any) -> dict[str, Any]:
     """The summary figures of one run or of many (elementwise), SI; NaN where a figure does not
     apply (no exit time for a robot still in the tube).
 
-    ``robot_mass`` [kg], ``ambient_pressure`` [Pa] and the charge's ``stored_energy`` [J]
-    (:func:`pneulaunch.physics.cylinder.stored_energy`) are the parameters the figures need
+    ``robot_mass`` [kg] and ``ambient_pressure`` [Pa] are the parameters the figures need
     besides the record. The keys are those of :data:`SUMMARY_FIELDS` before the balances. The
     two efficiencies divide the muzzle energy by the energy stored in the charge (what the gas
     could do at best) and by the enthalpy that passed the valve (what the tube received).
@@ -194,7 +204,7 @@ def summarize(
     kinetic = 0.5 * np.asarray(robot_mass, dtype=float) * np.asarray(record.final_velocity, dtype=float) ** 2
     muzzle = np.where(exited, kinetic, nan)
     enthalpy = np.asarray(record.enthalpy_through_valve, dtype=float)
-    stored = np.asarray(stored_energy, dtype=float)
+    stored = np.asarray(record.stored_energy, dtype=float)
     with np.errstate(divide="ignore", invalid="ignore"):
         of_enthalpy = np.where(enthalpy > 0.0, muzzle / enthalpy, nan)
         of_stored = np.where(stored > 0.0, muzzle / stored, nan)
@@ -210,6 +220,11 @@ def summarize(
         "final_time_s": record.final_time,
         "final_displacement_m": record.final_displacement,
         "gas_used_kg": record.gas_used,
+        "initial_gas_mass_kg": record.initial_gas_mass,
+        "initial_cylinder_pressure_pa": record.initial_cylinder_pressure,
+        "cylinder_temperature_at_exit_k": np.where(exited, record.final_cylinder_temperature, nan),
+        "final_cylinder_temperature_k": record.final_cylinder_temperature,
+        "cylinder_liquid_at_exit_kg": np.where(exited, record.final_liquid_mass, nan),
         "peak_tube_temperature_k": record.peak_tube_temperature,
         "robot_kinetic_energy_j": kinetic,
         "muzzle_energy_j": muzzle,
@@ -244,6 +259,28 @@ def json_safe(data: Any) -> Any:
     return data
 
 
+def phase_names(record: RunRecord) -> np.ndarray:
+    """The cylinder's phase at exit by name (``gas``, ``liquid``, ``two_phase``,
+    ``supercritical``; None where the robot did not exit), elementwise."""
+    from pneulaunch.physics.realgas import PHASE_NAMES
+
+    exited = np.atleast_1d(np.asarray(record.outcome) == EXITED)
+    codes = np.atleast_1d(np.asarray(record.final_cylinder_phase, dtype=float))
+    names = [
+        PHASE_NAMES[int(c)] if ok and math.isfinite(c) else None for c, ok in zip(codes, exited, strict=True)
+    ]
+    return np.array(names, dtype=object)
+
+
+def limit_names(record: RunRecord) -> np.ndarray:
+    """The real-gas limit each run reached by name (``triple_point``, ``tube_condensation``,
+    ``table_range``), None where none was, elementwise."""
+    from pneulaunch.thermo import LIMIT_NAMES
+
+    codes = np.atleast_1d(np.asarray(record.gas_limit, dtype=float))
+    return np.array([LIMIT_NAMES[int(c)] or None if math.isfinite(c) else None for c in codes], dtype=object)
+
+
 def run_summary(
     outcome: str,
     reason: str,
@@ -251,13 +288,15 @@ def run_summary(
     robot_mass: float,
     ambient_pressure: float,
     balances: dict[str, float] | None = None,
-    stored_energy: float = math.nan,
 ) -> dict[str, Any]:
-    """The JSON summary of one run: outcome, whether it exited, the reason, the figures of
-    :func:`summarize` (None where they do not apply) and, given the ``balances`` of
-    :func:`pneulaunch.model.budgets`, their relative errors."""
+    """The JSON summary of one run: outcome, whether it exited, the reason, the real-gas limit
+    reached (``gas_limit``, None if none), the figures of :func:`summarize` (None where they do
+    not apply), the cylinder's phase at exit and, given the ``balances`` of
+    :func:`pneulaunch.balances.budgets`, their relative errors."""
     out: dict[str, Any] = {"outcome": outcome, "exited": outcome == OUTCOME_NAMES[EXITED], "reason": reason}
-    out |= json_ready(summarize(record, robot_mass, ambient_pressure, stored_energy))
+    out["gas_limit"] = limit_names(record)[0]
+    out |= json_ready(summarize(record, robot_mass, ambient_pressure))
+    out["cylinder_phase_at_exit"] = phase_names(record)[0]
     if balances is not None:
         out["mass_balance_error"] = balances["mass_balance_error"]
         out["energy_balance_error"] = balances["energy_balance_error"]

@@ -156,6 +156,13 @@ class CFDLaunch:
             final_cylinder_pressure=math.nan,
             gas_used=math.nan,
             enthalpy_through_valve=math.nan,
+            initial_gas_mass=math.nan,
+            initial_cylinder_pressure=math.nan,
+            final_cylinder_temperature=math.nan,
+            final_cylinder_phase=math.nan,
+            final_liquid_mass=math.nan,
+            gas_limit=0,
+            stored_energy=math.nan,
         )
 
     def summary(self) -> dict[str, Any]:

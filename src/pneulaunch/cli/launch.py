@@ -50,8 +50,12 @@ def print_summary(result: Any) -> None:
     table.add_column("unit")
     table.add_row("outcome", f"[{colour}]{result.outcome}[/{colour}]", "")
     table.add_row("reason", result.reason, "")
+    if s.get("gas_limit"):
+        table.add_row("real-gas limit reached", s["gas_limit"], "")
     for key, (label, unit) in SUMMARY_FIELDS.items():
         table.add_row(label, *format_value(s.get(key), unit))
+        if key == "cylinder_temperature_at_exit_k" and s.get("cylinder_phase_at_exit"):
+            table.add_row("cylinder phase at exit", s["cylinder_phase_at_exit"].replace("_", "-"), "")
     console.print(table)
     events = ", ".join(f"{e.description} at {e.time:.4f} s" for e in result.events)
     console.print(f"events: {events}")

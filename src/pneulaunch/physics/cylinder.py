@@ -128,3 +128,31 @@ def stored_energy(pressure: float, volume: float, ambient_pressure: float, kappa
     ratio = ambient_pressure / pressure
     expansion = pressure * volume / (kappa - 1.0) * (1.0 - ratio ** ((kappa - 1.0) / kappa))
     return expansion - ambient_pressure * volume * (ratio ** (-1.0 / kappa) - 1.0)
+
+
+def temperature_rate_of_fluid(
+    mass: float,
+    density: float,
+    outflow: float,
+    enthalpy: float,
+    internal_energy: float,
+    heat_capacity: float,
+    energy_density_slope: float,
+) -> float:
+    """dT_B/dt [K/s] of any fluid in a rigid, adiabatic vessel, from the first law d(m u) = h dm.
+
+    With u = u(T, rho), rho = m / V: m (u_T dT + u_rho drho) + u dm = h dm, so for the mass
+    leaving at ``outflow`` = -dm/dt [kg/s] with specific enthalpy ``enthalpy`` h [J/kg],
+
+        dT/dt = outflow (u - h + rho u_rho) / (m u_T).
+
+    ``internal_energy`` u [J/kg], ``heat_capacity`` u_T [J/(kg K)], ``energy_density_slope``
+    u_rho [J m^3/kg^2], ``mass`` [kg], ``density`` [kg/m^3]. For an ideal gas (u = c_v T,
+    u_rho = 0, h = c_p T) it is eq. (3): -(kappa - 1) T outflow / m.
+
+    Examples
+    --------
+    >>> round(temperature_rate_of_fluid(0.713, 23.8, 1.0, 1004.7 * 293.15, 717.6 * 293.15, 717.6, 0.0), 1)
+    -164.5
+    """
+    return outflow * (internal_energy - enthalpy + density * energy_density_slope) / (mass * heat_capacity)

@@ -81,26 +81,28 @@ def warnings_for(
 ) -> list[str]:
     """One-line warnings where a run leaves the model's validity.
 
-    ``states``: (what, pressure [Pa], temperature [K]) of the gas to check, e.g. the cylinder at
-    the start and at the end; ``peak_mach``: the largest :func:`projectile_mach` of the run, at
-    ``peak_velocity`` [m/s].
+    ``states``: (what, pressure [Pa], temperature [K]) of the ideal gas to check against the real
+    one, e.g. the cylinder at the start and at the end (none for the real-gas model);
+    ``peak_mach``: the largest :func:`projectile_mach` of the run, at ``peak_velocity`` [m/s].
     """
     found = []
-    worst = max(
-        ((ideal_gas_error(gas, p, t), what, p, t) for what, p, t in states),
-        key=lambda w: -1 if math.isnan(w[0]) else w[0],
-    )
-    error, what, p, t = worst
-    if math.isnan(error):
-        found.append(
-            f"the {gas} of the {what} at {p / 1e6:.4g} MPa and {t:.4g} K is outside the real-gas table "
-            "(0.1-100 MPa, 200-600 K, fluid): the ideal-gas result is unchecked there"
+    if states:  # the ideal gas's check (empty for the real-gas model)
+        worst = max(
+            ((ideal_gas_error(gas, p, t), what, p, t) for what, p, t in states),
+            key=lambda w: -1 if math.isnan(w[0]) else w[0],
         )
-    elif error > IDEAL_GAS_TOLERANCE:
-        found.append(
-            f"the ideal gas is off by {error:.1%} for the {gas} of the {what} at {p / 1e6:.4g} MPa and "
-            f"{t:.4g} K (real-gas Z from CoolProp's reference equation); treat the result as an estimate"
-        )
+        error, what, p, t = worst
+        if math.isnan(error):
+            found.append(
+                f"the {gas} of the {what} at {p / 1e6:.4g} MPa and {t:.4g} K is outside the real-gas check "
+                f"(0.1-100 MPa, 200-600 K, fluid; below CO2's triple point it is dry ice): the ideal-gas "
+                f'result is unchecked there; set cylinder.gas_model = "real"'
+            )
+        elif error > IDEAL_GAS_TOLERANCE:
+            found.append(
+                f"the ideal gas is off by {error:.1%} for the {gas} of the {what} at {p / 1e6:.4g} MPa and "
+                f'{t:.4g} K (|Z - 1|, CoolProp\'s reference equation): set cylinder.gas_model = "real"'
+            )
     if peak_mach > LUMPED_MACH_LIMIT:
         found.append(
             f"the projectile reaches {peak_velocity:.4g} m/s, Mach {peak_mach:.2f} in the gas behind it: "

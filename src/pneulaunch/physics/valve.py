@@ -295,3 +295,52 @@ def law_breakpoints(law: int, opening_time: float, closing_time: float, table_ti
             points[count] = closing_time + opening_time
             count += 1
     return np.sort(points[:count])
+
+
+def real_gas_mass_flow(
+    area: float,
+    discharge_coefficient: float,
+    upstream_pressure: float,
+    choked_flux: float,
+    real_critical_ratio: float,
+    downstream_pressure: float,
+    kappa: float,
+    R: float,  # noqa: N803
+    critical_ratio: float,
+    choked_factor: float,
+) -> float:
+    """Mass flow [kg/s] of a real fluid through an isentropic nozzle, upstream to downstream.
+
+    Choked (P_down / P_up <= r*): phi A G*, with G* = ``choked_flux`` x P_up the largest flux
+    rho sqrt(2 (h0 - h)) along the fluid's isentrope (from the CoolProp table, homogeneous
+    equilibrium where the expansion condenses) and r* its critical pressure ratio. Subsonic,
+    the flux falls from G* to 0 as the ideal gas's does (``kappa``, ``R`` and its own
+    ``critical_ratio`` and ``choked_factor``), over the interval (r*, 1) mapped onto
+    (beta, 1): exact at both ends, so the real law meets the ideal one where the gas is ideal
+    (r* = beta, G* = C* P / sqrt(T)); between them the shape is the ideal gas's (within 2 % of
+    the isentropic real-gas flux for air at 30 MPa and CO2 vapour, tests/physics/test_realgas.py).
+
+    Examples
+    --------
+    Choked at any ratio below r*, half the choked flux near r = 0.93 for air:
+
+    >>> beta, c_star = 0.528282, choked_flow_function(1.4, 287.055)
+    >>> round(real_gas_mass_flow(1e-4, 1.0, 1e6, 2.3e-3, 0.53, 0.3e6, 1.4, 287.055, beta, c_star), 4)
+    0.23
+    """
+    if area <= 0.0 or upstream_pressure <= 0.0:
+        return 0.0
+    ratio = downstream_pressure / upstream_pressure
+    if ratio >= 1.0:
+        return 0.0
+    choked = discharge_coefficient * area * upstream_pressure * choked_flux
+    if ratio <= real_critical_ratio:
+        return choked
+    mapped = critical_ratio + (ratio - real_critical_ratio) / (1.0 - real_critical_ratio) * (
+        1.0 - critical_ratio
+    )
+    # the ideal gas's subsonic share of its choked flux at the mapped ratio (T cancels)
+    share = (
+        orifice_mass_flow(1.0, 1.0, 1.0, 1.0, mapped, kappa, R, critical_ratio, choked_factor) / choked_factor
+    )
+    return choked * share

@@ -23,7 +23,7 @@ import math
 import numpy as np
 from numba import prange
 
-from pneulaunch import events, model, summary
+from pneulaunch import events, model, summary, thermo
 from pneulaunch.physics import valve
 
 # A summary row: the run's record (the fields of summary.RunRecord), then the right-hand-side
@@ -315,9 +315,9 @@ def integrate(p, rtol, atol_fraction, max_time, out):
             summary.track_peak(peak_acceleration, t, K[0, model.V])
             summary.track_peak(peak_pressure, t, model.tube_pressure(y, p))
             summary.track_peak(peak_temperature, t, model.tube_temperature(y, p))
-            if kind == events.EXIT:
+            if kind == events.EXIT or kind == events.GAS_LIMIT:
                 log_event(out, kind, t, y[model.X])
-                outcome = summary.EXITED
+                outcome = summary.EXITED if kind == events.EXIT else summary.GAS_LIMIT
                 steps = MAX_STEPS + 1
                 break
             last_kind = kind
@@ -360,15 +360,23 @@ def integrate(p, rtol, atol_fraction, max_time, out):
     out[10] = model.cylinder_pressure(y, p)
     out[11] = y0_cylinder_mass - y[model.M_B]
     out[12] = y[model.H_IN]
+    out[13] = y0_cylinder_mass
+    out[14] = thermo.cylinder_state(y0_cylinder_mass, p.initial_temperature, p)[0]
+    out[15] = y[model.T_B]
+    out[16], out[17] = thermo.cylinder_phase(y[model.M_B], y[model.T_B], p)
+    out[18] = events.gas_limit(y, p) if outcome == summary.GAS_LIMIT else 0
+    out[19] = thermo.stored_energy(y0_cylinder_mass, p)
     out[RHS_EVALUATIONS] = evaluations
 
 
-def integrate_rows(rows, table_time, table_fraction, rtol, atol, max_time):
-    """Summaries of many designs, one per row of parameters, in parallel (prange)."""
+def integrate_rows(rows, tables, rtol, atol, max_time):
+    """Summaries of many designs, one per row of parameters, in parallel (prange); ``tables``:
+    the valve table's two arrays and the real gas's three, shared by all rows."""
     n = rows.shape[0]
     out = np.empty((n, N_COLUMNS))
+    table_time, table_fraction, gas_grid, gas_props, gas_sat = tables
     for i in prange(n):
-        p = model.parameters_from_row(rows[i], table_time, table_fraction)
+        p = model.parameters_from_row(rows[i], table_time, table_fraction, gas_grid, gas_props, gas_sat)
         integrate(p, rtol, atol, max_time, out[i])
     return out
 

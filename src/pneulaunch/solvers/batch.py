@@ -30,8 +30,7 @@ from pneulaunch.errors import ConfigError
 from pneulaunch.events import Event
 from pneulaunch.model import LaunchParameters, parameters_from_row, parameters_to_row
 from pneulaunch.parameters import parameters_from_config
-from pneulaunch.physics import cylinder
-from pneulaunch.summary import OUTCOME_NAMES, RunRecord, summarize
+from pneulaunch.summary import OUTCOME_NAMES, RunRecord, limit_names, phase_names, summarize
 
 if TYPE_CHECKING:
     import pandas as pd
@@ -41,6 +40,7 @@ DIRECT_KEYS: dict[str, str] = {
     "cylinder.pressure": "cylinder_pressure",
     "cylinder.volume": "cylinder_volume",
     "cylinder.temperature": "initial_temperature",
+    "cylinder.fill_mass": "fill_mass",
     "valve.area": "valve_area",
     "valve.opening_time": "opening_time",
     "valve.discharge_coefficient": "discharge_coefficient",
@@ -93,7 +93,7 @@ class BatchResult:
     """
 
     designs: dict[str, np.ndarray]
-    outcome: np.ndarray  # str: exited | stalled | failed | invalid
+    outcome: np.ndarray  # str: exited | stalled | failed | gas_limit | invalid
     exit_time_s: np.ndarray
     exit_velocity_m_s: np.ndarray
     peak_acceleration_m_s2: np.ndarray
@@ -110,7 +110,9 @@ class BatchResult:
     figures: dict[str, np.ndarray] = field(default_factory=dict, repr=False)  # every summarize key
     raw: np.ndarray | None = field(default=None, repr=False)  # the kernel's rows (events)
     parameters: np.ndarray | None = field(default=None, repr=False)  # the designs' parameter rows
-    tables: tuple[np.ndarray, np.ndarray] | None = field(default=None, repr=False)
+    tables: tuple[np.ndarray, ...] | None = field(default=None, repr=False)
+    gas_limit: np.ndarray | None = None  # str or None: the real-gas limit a design reached
+    cylinder_phase_at_exit: np.ndarray | None = None  # str or None (did not exit)
 
     @property
     def exited(self) -> np.ndarray:
@@ -143,6 +145,8 @@ class BatchResult:
         columns: dict[str, Any] = dict(self.designs)
         for name in SUMMARY_COLUMNS:
             columns[name] = getattr(self, name)
+        columns["gas_limit"] = self.gas_limit
+        columns["cylinder_phase_at_exit"] = self.cylinder_phase_at_exit
         for name, values in self.figures.items():
             columns.setdefault(name, values)
         return pd.DataFrame(columns)
@@ -225,7 +229,9 @@ def parameter_rows(
     valid = np.ones(n, dtype=bool)
     errors: dict[int, str] = {}
     fields = list(LaunchParameters._fields)
-    indirect = [k for k in columns if k not in DIRECT_KEYS or _table_closing(config, k)]
+    indirect = [
+        k for k in columns if k not in DIRECT_KEYS or _table_closing(config, k) or _real_state(config, k)
+    ]
     base_data = config.to_dict() if indirect or check_ranges else {}
     for key, values in columns.items():
         if key not in indirect:
@@ -247,6 +253,12 @@ def parameter_rows(
                 continue
             rows[i] = parameters_to_row(parameters_from_config(design))
     return rows, valid, base, errors
+
+
+def _real_state(config: LaunchConfig, key: str) -> bool:
+    """A real gas's cylinder state is checked against its table (parameters_from_config), so it
+    takes the validated path."""
+    return config.cylinder.gas_model == "real" and key.startswith("cylinder.")
 
 
 def _table_closing(config: LaunchConfig, key: str) -> bool:
@@ -286,20 +298,14 @@ def simulate_batch(
     if valid.any():
         kernel = _kernel()
         raw[valid] = kernel.integrate_rows(
-            np.ascontiguousarray(rows[valid]), base.table_time, base.table_fraction, rtol, atol, horizon
+            np.ascontiguousarray(rows[valid]), _tables(base), rtol, atol, horizon
         )
     codes = np.where(valid, np.nan_to_num(raw[:, 0], nan=INVALID), INVALID).astype(int)
     record = RunRecord(*(raw[:, i] for i in range(len(RunRecord._fields))))
     fields = LaunchParameters._fields
     column = {name: rows[:, fields.index(name)] for name in fields[: len(rows[0])]}
     with np.errstate(all="ignore"):  # invalid rows hold NaN
-        stored = cylinder.stored_energy(
-            column["cylinder_pressure"],
-            column["cylinder_volume"],
-            column["ambient_pressure"],
-            column["kappa"],
-        )
-    figures = summarize(record, column["robot_mass"], column["ambient_pressure"], stored)
+        figures = summarize(record, column["robot_mass"], column["ambient_pressure"])
     n = len(rows)
     designs_out = {k: np.broadcast_to(np.asarray(v, dtype=float), (n,)).copy() for k, v in designs.items()}
     return BatchResult(
@@ -321,8 +327,15 @@ def simulate_batch(
         figures=figures,
         raw=raw,
         parameters=rows,
-        tables=(base.table_time, base.table_fraction),
+        tables=_tables(base),
+        gas_limit=limit_names(record),
+        cylinder_phase_at_exit=phase_names(record),
     )
+
+
+def _tables(p: LaunchParameters) -> tuple[np.ndarray, ...]:
+    """The arrays the designs share: the valve table's two and the real gas's three."""
+    return (p.table_time, p.table_fraction, p.gas_grid, p.gas_props, p.gas_sat)
 
 
 def compare_with_reference(config: LaunchConfig, designs: Mapping[str, np.ndarray]) -> dict[str, Any]:

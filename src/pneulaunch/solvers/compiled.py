@@ -23,10 +23,12 @@ from functools import lru_cache
 from pathlib import Path
 from typing import Any
 
-from pneulaunch import events, model, summary
-from pneulaunch.physics import ahead, cylinder, environment, gas, heat, robot, tube, valve
+from pneulaunch import events, model, summary, thermo
+from pneulaunch.physics import ahead, cylinder, environment, gas, heat, realgas, robot, tube, valve
 
-SOURCE_MODULES = (gas, valve, cylinder, tube, robot, environment, heat, ahead, model, events, summary)
+SOURCE_MODULES = (
+    gas, realgas, valve, cylinder, tube, robot, environment, heat, ahead, thermo, model, events, summary
+)  # fmt: skip
 KERNEL_MODULE = "pneulaunch.solvers._kernel"
 
 

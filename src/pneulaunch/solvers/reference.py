@@ -24,7 +24,7 @@ from typing import Any
 
 import numpy as np
 
-from pneulaunch import events
+from pneulaunch import events, thermo
 from pneulaunch.balances import budgets
 from pneulaunch.config import LaunchConfig
 from pneulaunch.model import (
@@ -32,6 +32,7 @@ from pneulaunch.model import (
     M_B,
     N_BASE,
     STATE_NAMES,
+    T_B,
     LaunchParameters,
     V,
     X,
@@ -44,7 +45,7 @@ from pneulaunch.model import (
     state_scales,
 )
 from pneulaunch.parameters import parameters_from_config
-from pneulaunch.physics import cylinder, valve
+from pneulaunch.physics import valve
 from pneulaunch.result import Outcome, Result
 from pneulaunch.summary import (
     OUTCOME_NAMES,
@@ -222,6 +223,10 @@ def _simulate(config: LaunchConfig) -> Result:
             located.append((kind, float(t), float(y[X])))
             outcome, reason = Outcome.EXITED, "robot left the tube"
             break
+        if kind == events.GAS_LIMIT:
+            located.append((kind, float(t), float(y[X])))
+            outcome, reason = Outcome.GAS_LIMIT, events.limit_reason(y, params, config.cylinder.gas)
+            break
         if kind in events.BOUNDARY_ONLY:
             just_fired = kind
             continue
@@ -261,7 +266,6 @@ def _simulate(config: LaunchConfig) -> Result:
             params.robot_mass,
             params.ambient_pressure,
             balances,
-            stored_energy(params),
         ),
         events=run_events,
         balances=balances,
@@ -299,6 +303,8 @@ def _validity(config: LaunchConfig, params: LaunchParameters, histories: dict[st
     velocity = histories["velocity"][finite]
     mach = velocity / np.sqrt(params.kappa * params.R * histories["tube_temperature"][finite])
     k = int(np.argmax(mach))
+    if thermo.is_real(params):  # no ideal-gas check, only the lumped tube's
+        return validity.warnings_for(config.cylinder.gas, [], float(mach[k]), float(velocity[k]))
     states = [("cylinder at the start", params.cylinder_pressure, params.initial_temperature)]
     end = histories["cylinder_pressure"][finite][-1], histories["cylinder_temperature"][finite][-1]
     states.append(("cylinder at the end", float(end[0]), float(end[1])))
@@ -306,10 +312,14 @@ def _validity(config: LaunchConfig, params: LaunchParameters, histories: dict[st
 
 
 def stored_energy(params: LaunchParameters) -> float:
-    """The energy stored in the charge [J] (:func:`pneulaunch.physics.cylinder.stored_energy`)."""
-    return cylinder.stored_energy(
-        params.cylinder_pressure, params.cylinder_volume, params.ambient_pressure, params.kappa
-    )
+    """The energy stored in the charge [J] (:func:`pneulaunch.thermo.stored_energy`; for a real
+    gas its compiled twin: the isentrope's two nested bisections cost 0.1 s in Python)."""
+    mass = thermo.initial_charge(params)
+    if not thermo.is_real(params):
+        return thermo.stored_energy(mass, params)
+    from pneulaunch.solvers.compiled import compiled_modules
+
+    return float(compiled_modules()["pneulaunch.thermo"].stored_energy(mass, params))
 
 
 def _record(
@@ -325,6 +335,7 @@ def _record(
     start = next((time for kind, time, _ in located if kind == events.START), math.nan)
     code = OUTCOME_NAMES.index(outcome.value)
     found = peaks.refine()
+    phase = thermo.cylinder_phase(y[M_B], y[T_B], params)
     return RunRecord(
         outcome=code,
         final_time=t,
@@ -339,6 +350,13 @@ def _record(
         final_cylinder_pressure=cylinder_pressure(y, params),
         gas_used=y0[M_B] - y[M_B],
         enthalpy_through_valve=y[H_IN],
+        initial_gas_mass=y0[M_B],
+        initial_cylinder_pressure=cylinder_pressure(y0, params),
+        final_cylinder_temperature=y[T_B],
+        final_cylinder_phase=phase[0],
+        final_liquid_mass=phase[1],
+        gas_limit=events.gas_limit(y, params) if outcome is Outcome.GAS_LIMIT else 0,
+        stored_energy=stored_energy(params),
     )
 
 

@@ -1,0 +1,282 @@
+"""Real-gas property tables made with CoolProp, once per gas, for the real-gas model.
+
+CoolProp's reference equations of state (Span-Wagner for CO2, Lemmon et al. for air, Span et
+al. for nitrogen, Ortiz-Vega for helium) cost microseconds a call: far too much inside an ODE
+right-hand side that a batch of ten thousand designs evaluates millions of times. So each gas
+is tabulated once on a grid uniform in temperature and in the logarithm of density, and the
+compiled model interpolates (:mod:`pneulaunch.physics.realgas`). The table holds, at every node:
+
+- Z = P / (rho R T), the compressibility (smooth and near 1 where the gas is dilute);
+- u, the specific internal energy [J/kg], shifted so that the dilute gas at 293.15 K has the
+  ideal model's c_v T (energies of the two models are then comparable), and the specific
+  entropy s [J/(kg K)] (for the energy stored in a charge);
+- the choked (critical) mass flux per unit stagnation pressure G*/P0 [s/m] of an isentropic
+  nozzle fed from that node, and its critical pressure ratio r* = P*/P0, found by maximising
+  rho sqrt(2 (h0 - h)) along the isentrope (CoolProp's P-s flash, homogeneous equilibrium
+  where the expansion enters the two-phase dome).
+
+Inside the dome the nodes hold the equation of state's metastable continuation (only the nodes
+next to the saturation lines are ever read, by single-phase states near them); a saturation
+table over the same temperatures gives what two-phase states need: the saturation pressure,
+the saturated densities and internal energies (the lever rule), and the saturated vapour's
+enthalpy and nozzle (the vapour an upright cylinder draws from the top). The nozzle is computed
+on every seventh node in each direction and interpolated to the rest (it is smooth, and the
+P-s flash costs 15-100 us).
+
+Tables are cached on disk (``$PNEULAUNCH_CACHE_DIR`` or the user cache folder, ``tables/``),
+keyed by the gas, CoolProp's version and :data:`TABLE_VERSION`; building one takes a few seconds.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+from functools import lru_cache
+from importlib import metadata
+from pathlib import Path
+from typing import NamedTuple
+
+import numpy as np
+
+from pneulaunch.physics import gas, realgas
+
+TABLE_VERSION = 4
+COOLPROP_NAMES = {"air": "Air", "nitrogen": "Nitrogen", "helium": "Helium", "carbon_dioxide": "CarbonDioxide"}
+# Lowest tabulated temperature [K]: the triple point (CO2: below it dry ice forms), or, for
+# the cryogens, well below anything a launcher reaches.
+LOWEST_TEMPERATURE = {"air": 60.0, "nitrogen": 63.2, "helium": 20.0, "carbon_dioxide": 216.592}
+# CO2 vapour also exists below its triple point, at pressures under the sublimation line: the
+# table goes this many temperature steps below it (to about 163 K), where the saturation table
+# holds the sublimation pressure and the vapour's density on it (Span & Wagner 1996, eq. 3.12:
+# ln(p_sub / p_t) = T_t / T sum a_i (1 - T / T_t)^t_i).
+STEPS_BELOW_TRIPLE = {"carbon_dioxide": 40}
+SUBLIMATION = {"carbon_dioxide": ((-14.740846, 1.0), (2.4327015, 1.9), (-5.3061778, 2.9))}
+HIGHEST_TEMPERATURE = 800.0  # [K]
+LOWEST_DENSITY = 1e-2  # [kg/m^3]; below it the gas is dilute (Z = 1 to 1e-5)
+HIGHEST_PRESSURE = 100e6  # [Pa]: the densest node is the liquid 5 % above saturation at the lowest T,
+# or a fluid above its critical temperature there at this pressure
+N_TEMPERATURES = 481
+N_DENSITIES = 361
+NOZZLE_STRIDE = 7
+REFERENCE_TEMPERATURE = 293.15  # [K], where u is aligned with the ideal model's c_v T
+
+
+class GasTable(NamedTuple):
+    """The arrays of one gas's table, as the model takes them (see :mod:`physics.realgas`)."""
+
+    grid: np.ndarray  # realgas.GRID_FIELDS
+    props: np.ndarray  # (realgas.N_PROPS, n_T, n_rho)
+    sat: np.ndarray  # (realgas.N_SAT, n_T)
+
+
+def _cache_folder() -> Path:
+    root = os.environ.get("PNEULAUNCH_CACHE_DIR")
+    if root:
+        return Path(root) / "tables"
+    base = os.environ.get("XDG_CACHE_HOME") or str(Path.home() / ".cache")
+    return Path(base) / "pneulaunch" / "tables"
+
+
+def _nozzle(state, h0: float, s0: float, p0: float) -> tuple[float, float]:
+    """(G*/P0 [s/m], r*) of the isentropic nozzle from the stagnation state (h0, s0, p0)."""
+    import CoolProp
+    from scipy.optimize import minimize_scalar
+
+    def minus_flux(r: float) -> float:
+        try:
+            state.update(CoolProp.PSmass_INPUTS, r * p0, s0)
+            drop = h0 - state.hmass()
+            return -state.rhomass() * math.sqrt(2.0 * max(drop, 0.0))
+        except ValueError:  # the isentrope left the fluid (dry ice): no flow through there
+            return 0.0
+
+    found = minimize_scalar(minus_flux, bounds=(0.05, 0.999), method="bounded", options={"xatol": 1e-5})
+    if not (math.isfinite(found.fun) and found.fun < 0.0) or found.x > 0.998:
+        return math.nan, math.nan
+    return -found.fun / p0, float(found.x)
+
+
+def build(name: str) -> GasTable:
+    """Build the table of gas ``name`` (a key of :data:`pneulaunch.physics.gas.GASES`) with CoolProp."""
+    import CoolProp
+
+    species = gas.get_gas(name)
+    state = CoolProp.AbstractState("HEOS", COOLPROP_NAMES[name])
+    t_lo, t_hi = LOWEST_TEMPERATURE[name], HIGHEST_TEMPERATURE
+    if t_lo < state.T_critical():  # the compressed liquid a little above saturation
+        state.update(CoolProp.QT_INPUTS, 0.0, t_lo)
+        rho_hi = 1.05 * state.rhomass()
+    else:
+        state.update(CoolProp.PT_INPUTS, HIGHEST_PRESSURE, t_lo)
+        rho_hi = state.rhomass()
+    below = STEPS_BELOW_TRIPLE.get(name, 0)  # the triple point is a node, the first of the dome
+    step = (t_hi - t_lo) / (N_TEMPERATURES - 1 - below)
+    temperatures = t_lo + step * np.arange(-below, N_TEMPERATURES - below)
+    t_triple_point = t_lo
+    t_lo = float(temperatures[0])
+    log_rho = np.linspace(math.log(LOWEST_DENSITY), math.log(rho_hi), N_DENSITIES)
+    t_c, p_c, rho_c = state.T_critical(), state.p_critical(), state.rhomass_critical()
+    t_triple = state.Ttriple()
+    state.update(CoolProp.DmassT_INPUTS, LOWEST_DENSITY, REFERENCE_TEMPERATURE)
+    offset = species.cv * REFERENCE_TEMPERATURE - state.umass()
+
+    sat = np.full((realgas.N_SAT, N_TEMPERATURES), np.nan)
+    for i, t in enumerate(temperatures):
+        if t < t_triple_point - 1e-9:  # the sublimation line: vapour on it, no liquid
+            sat[realgas.SAT_P, i] = _sublimation_pressure(name, t, t_triple_point, state.p_triple())
+            state.specify_phase(CoolProp.iphase_gas)
+            state.update(CoolProp.PT_INPUTS, sat[realgas.SAT_P, i], t)
+            state.unspecify_phase()
+            sat[realgas.SAT_RHO_L, i] = sat[realgas.SAT_RHO_V, i] = state.rhomass()
+            continue
+        if t >= t_c:
+            sat[realgas.SAT_RHO_L, i] = sat[realgas.SAT_RHO_V, i] = rho_c
+            sat[realgas.SAT_P, i] = p_c
+            continue
+        state.update(CoolProp.QT_INPUTS, 0.0, t)
+        sat[realgas.SAT_RHO_L, i] = state.rhomass()
+        sat[realgas.SAT_U_L, i] = state.umass() + offset
+        sat[realgas.SAT_H_L, i] = state.hmass() + offset
+        sat[realgas.SAT_S_L, i] = state.smass()
+        state.update(CoolProp.QT_INPUTS, 1.0, t)
+        sat[realgas.SAT_P, i] = state.p()
+        sat[realgas.SAT_RHO_V, i] = state.rhomass()
+        sat[realgas.SAT_U_V, i] = state.umass() + offset
+        sat[realgas.SAT_H_V, i] = state.hmass() + offset
+        sat[realgas.SAT_S_V, i] = state.smass()
+        sat[realgas.SAT_FLUX, i], sat[realgas.SAT_RSTAR, i] = _nozzle(
+            state, state.hmass(), state.smass(), state.p()
+        )
+    sub = np.flatnonzero(temperatures < t_triple_point - 1e-9)
+    if sub.size:  # below the triple point: the triple point's liquid side, so that a lookup in the
+        # cell below it stays finite (states there are past the dry-ice limit, where runs end)
+        for k in (realgas.SAT_RHO_L, realgas.SAT_U_L, realgas.SAT_U_V, realgas.SAT_H_L, realgas.SAT_H_V,
+                  realgas.SAT_S_L, realgas.SAT_S_V, realgas.SAT_FLUX, realgas.SAT_RSTAR):  # fmt: skip
+            sat[k, sub] = sat[k, sub[-1] + 1]
+    above = np.flatnonzero(temperatures >= t_c)
+    if above.size and above[0] > 0:  # the cell that holds the critical point: its saturated side
+        for k in (realgas.SAT_U_L, realgas.SAT_U_V, realgas.SAT_H_L, realgas.SAT_H_V, realgas.SAT_S_L,
+                  realgas.SAT_S_V, realgas.SAT_FLUX, realgas.SAT_RSTAR):  # fmt: skip
+            sat[k, above[0]] = sat[k, above[0] - 1]
+
+    # single-phase nodes; inside the dome the equation of state's metastable continuation (the
+    # nodes next to the saturation lines, so that a single-phase state near them interpolates
+    # smoothly; the model reads two-phase states from the saturation table)
+    props = np.full((realgas.N_PROPS, N_TEMPERATURES, N_DENSITIES), np.nan)
+    h = np.full((N_TEMPERATURES, N_DENSITIES), np.nan)
+    s = np.full((N_TEMPERATURES, N_DENSITIES), np.nan)
+    p = np.full((N_TEMPERATURES, N_DENSITIES), np.nan)
+    for i, t in enumerate(temperatures):
+        for j, lr in enumerate(log_rho):
+            rho = math.exp(lr)
+            inside = t < t_c and sat[realgas.SAT_RHO_V, i] < rho < sat[realgas.SAT_RHO_L, i]
+            try:
+                if inside:
+                    state.specify_phase(CoolProp.iphase_gas if rho < rho_c else CoolProp.iphase_liquid)
+                state.update(CoolProp.DmassT_INPUTS, rho, t)
+                pressure = state.p()  # a metastable liquid may be under tension (P < 0)
+                if (inside or pressure > 0.0) and abs(pressure) <= 2.0 * HIGHEST_PRESSURE:
+                    props[realgas.Z, i, j] = pressure / (rho * species.R * t)
+                    props[realgas.U, i, j] = state.umass() + offset
+                    props[realgas.S, i, j] = state.smass()
+                    if not inside:
+                        h[i, j], s[i, j], p[i, j] = state.hmass(), state.smass(), pressure
+            except ValueError:
+                pass
+            finally:
+                state.unspecify_phase()
+
+    # the nozzle on a coarse sub-grid, then interpolated; dome nodes take their nearer saturated
+    # state's nozzle (the model draws saturated vapour there, and reads this only outside the dome)
+    coarse_i = np.arange(0, N_TEMPERATURES, NOZZLE_STRIDE)
+    coarse_j = np.arange(0, N_DENSITIES, NOZZLE_STRIDE)
+    flux = np.full((coarse_i.size, coarse_j.size), np.nan)
+    ratio = np.full_like(flux, np.nan)
+    for a, i in enumerate(coarse_i):
+        for b, j in enumerate(coarse_j):
+            if not math.isfinite(p[i, j]):  # no fluid, or inside the dome
+                continue
+            flux[a, b], ratio[a, b] = _nozzle(state, h[i, j], s[i, j], p[i, j])
+    _fill_along_density(flux)
+    _fill_along_density(ratio)
+    from scipy.interpolate import RegularGridInterpolator
+
+    points = np.stack(np.meshgrid(temperatures, log_rho, indexing="ij"), axis=-1)
+    for k, values in ((realgas.FLUX, flux), (realgas.RSTAR, ratio)):
+        interpolate = RegularGridInterpolator((temperatures[coarse_i], log_rho[coarse_j]), values)
+        points_inside = points.copy()
+        points_inside[..., 0] = np.minimum(points[..., 0], temperatures[coarse_i[-1]])
+        points_inside[..., 1] = np.minimum(points[..., 1], log_rho[coarse_j[-1]])
+        fine = interpolate(points_inside)
+        _fill_along_density(fine)  # next to the solid, where a coarse node has no fluid
+        props[k] = np.where(np.isfinite(props[realgas.Z]), fine, np.nan)
+
+    grid = np.zeros(realgas.N_GRID)
+    grid[realgas.G_T0] = t_lo
+    grid[realgas.G_DT] = temperatures[1] - temperatures[0]
+    grid[realgas.G_NT] = N_TEMPERATURES
+    grid[realgas.G_LR0] = log_rho[0]
+    grid[realgas.G_DLR] = log_rho[1] - log_rho[0]
+    grid[realgas.G_NR] = N_DENSITIES
+    grid[realgas.G_TC] = t_c
+    grid[realgas.G_PC] = p_c
+    grid[realgas.G_RHOC] = rho_c
+    grid[realgas.G_TTRIPLE] = t_triple
+    grid[realgas.G_R] = species.R
+    return GasTable(grid, np.ascontiguousarray(props), np.ascontiguousarray(sat))
+
+
+def _sublimation_pressure(
+    name: str, temperature: float, triple_temperature: float, triple_pressure: float
+) -> float:
+    """The sublimation pressure [Pa] at ``temperature`` [K] below the triple point (:data:`SUBLIMATION`).
+
+    Examples
+    --------
+    CO2 sublimes at 1 atm at 194.7 K:
+
+    >>> round(_sublimation_pressure("carbon_dioxide", 194.686, 216.592, 517950.0))
+    101329
+    """
+    x = 1.0 - temperature / triple_temperature
+    total = sum(a * x**exponent for a, exponent in SUBLIMATION[name])
+    return triple_pressure * math.exp(triple_temperature / temperature * total)
+
+
+def _fill_along_density(values: np.ndarray) -> None:
+    """Fill the NaN nodes of each row (the dome, and states whose isentrope would leave the
+    fluid) from the nearest finite node along density; fluid-less nodes are NaN again later."""
+    for row in values:
+        finite = np.flatnonzero(np.isfinite(row))
+        if finite.size == 0:
+            continue
+        for j in np.flatnonzero(~np.isfinite(row)):
+            row[j] = row[finite[np.argmin(np.abs(finite - j))]]
+
+
+@lru_cache(maxsize=8)
+def table(name: str) -> GasTable:
+    """The table of gas ``name``: from the disk cache, else built and cached."""
+    folder = _cache_folder()
+    version = metadata.version("CoolProp")  # not CoolProp.__version__: importing it takes seconds
+    path = folder / f"{name}-v{TABLE_VERSION}-coolprop{version}-{N_TEMPERATURES}x{N_DENSITIES}.npz"
+    if path.exists():
+        with np.load(path) as data:
+            return GasTable(data["grid"], data["props"], data["sat"])
+    built = build(name)
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+        temporary = path.with_suffix(f".{os.getpid()}.tmp.npz")
+        np.savez_compressed(temporary, grid=built.grid, props=built.props, sat=built.sat)
+        temporary.replace(path)
+    except OSError:  # no writable cache: build again next time
+        pass
+    return built
+
+
+def empty() -> GasTable:
+    """Placeholder arrays of the right types for the ideal-gas model (never read)."""
+    return GasTable(np.zeros(realgas.N_GRID), np.zeros((realgas.N_PROPS, 2, 2)), np.zeros((realgas.N_SAT, 2)))
+
+
+__all__ = ["GasTable", "build", "empty", "table"]

@@ -1,0 +1,374 @@
+"""Real-gas properties from a CoolProp table: the fluid's state at (temperature, density).
+
+The tables (:mod:`pneulaunch.gastables`) are uniform in temperature T and in ln(density); these
+functions interpolate them bilinearly, and are compiled for the batch solver like the rest of
+the physics. One interpolant of the internal energy u serves every phase, and the model takes
+its derivatives from the same interpolant, so that the first law holds exactly (up to the
+integration error) however coarse the table: the energy budgets close.
+
+- **Single phase** (gas, compressed liquid, supercritical): P = Z rho R T with Z interpolated;
+  the enthalpy that leaves is h = u + P / rho; the valve's choked flux and critical ratio are
+  those of the node's own isentropic nozzle.
+- **Two-phase** (T below the critical temperature and rho between the saturated vapour and
+  liquid densities): P is the saturation pressure at T; the quality is
+  x = (1/rho - 1/rho_l) / (1/rho_v - 1/rho_l) (lever rule); the cylinder draws saturated vapour
+  from the top, so the enthalpy and the nozzle are the saturated vapour's.
+- **Dilute** (below the table's lowest density, e.g. the first charge gas entering a tube
+  full of air): u and Z at the lowest density, which is the ideal-gas limit (Z = 1 to 1e-6).
+
+References: Span & Wagner, J. Phys. Chem. Ref. Data 25 (1996) 1509 (CO2); Lemmon et al.,
+J. Phys. Chem. Ref. Data 29 (2000) 331 (air); Span et al. (2000) (nitrogen); Bell et al.,
+Ind. Eng. Chem. Res. 53 (2014) 2498 (CoolProp).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+# grid fields (a float array)
+G_T0, G_DT, G_NT, G_LR0, G_DLR, G_NR, G_TC, G_PC, G_RHOC, G_TTRIPLE, G_R = range(11)
+N_GRID = 11
+# tabulated properties
+Z, U, FLUX, RSTAR, S = range(5)
+N_PROPS = 5
+# saturation table over the same temperatures
+SAT_P, SAT_RHO_L, SAT_RHO_V, SAT_U_L, SAT_U_V, SAT_H_V, SAT_FLUX, SAT_RSTAR, SAT_H_L, SAT_S_L, SAT_S_V = (
+    range(11)
+)
+N_SAT = 11
+# phases
+GAS = 0
+LIQUID = 1
+TWO_PHASE = 2
+SUPERCRITICAL = 3
+PHASE_NAMES = ("gas", "liquid", "two_phase", "supercritical")
+
+
+def highest_temperature(grid: np.ndarray) -> float:
+    """The table's highest temperature [K]."""
+    return grid[G_T0] + (grid[G_NT] - 1.0) * grid[G_DT]
+
+
+def highest_density(grid: np.ndarray) -> float:
+    """The table's highest density [kg/m^3]."""
+    return math.exp(grid[G_LR0] + (grid[G_NR] - 1.0) * grid[G_DLR])
+
+
+def _cell(temperature: float, density: float, grid: np.ndarray) -> tuple[int, int, float, float, bool]:
+    """(i, j, s, r, dilute): the cell of (T, rho) and the fractions in it; below the lowest
+    density the lowest density's row (dilute: no dependence on density)."""
+    x = (temperature - grid[G_T0]) / grid[G_DT]
+    i = min(max(math.floor(x), 0), int(grid[G_NT]) - 2)
+    dilute = density <= math.exp(grid[G_LR0])
+    y = 0.0 if dilute else (math.log(density) - grid[G_LR0]) / grid[G_DLR]
+    j = min(max(math.floor(y), 0), int(grid[G_NR]) - 2)
+    return i, j, x - i, y - j, dilute
+
+
+def _bilinear(props: np.ndarray, k: int, i: int, j: int, s: float, r: float) -> float:
+    return (1.0 - s) * ((1.0 - r) * props[k, i, j] + r * props[k, i, j + 1]) + s * (
+        (1.0 - r) * props[k, i + 1, j] + r * props[k, i + 1, j + 1]
+    )
+
+
+def _sat_cell(temperature: float, grid: np.ndarray) -> tuple[int, float]:
+    x = (temperature - grid[G_T0]) / grid[G_DT]
+    i = min(max(math.floor(x), 0), int(grid[G_NT]) - 2)
+    return i, x - i
+
+
+def _tangents(sat: np.ndarray, k: int, i: int, n: int) -> tuple[float, float]:
+    """Catmull-Rom node slopes (per node step) at nodes i and i + 1 of saturation row k."""
+    lo = sat[k, i - 1] if i > 0 else 2.0 * sat[k, i] - sat[k, i + 1]
+    hi = sat[k, i + 2] if i + 2 < n else 2.0 * sat[k, i + 1] - sat[k, i]
+    return 0.5 * (sat[k, i + 1] - lo), 0.5 * (hi - sat[k, i])
+
+
+def _linear(sat: np.ndarray, k: int, i: int, s: float) -> float:
+    """Saturation property k at the fraction s of cell i: a cubic Hermite (Catmull-Rom) spline
+    in T, so that a two-phase state's rates have no jumps at the nodes (C1)."""
+    m0, m1 = _tangents(sat, k, i, sat.shape[1])
+    s2, s3 = s * s, s * s * s
+    return (
+        (2.0 * s3 - 3.0 * s2 + 1.0) * sat[k, i]
+        + (s3 - 2.0 * s2 + s) * m0
+        + (-2.0 * s3 + 3.0 * s2) * sat[k, i + 1]
+        + (s3 - s2) * m1
+    )
+
+
+def _slope(sat: np.ndarray, k: int, i: int, s: float, dt: float) -> float:
+    """d/dT [per K] of :func:`_linear`."""
+    m0, m1 = _tangents(sat, k, i, sat.shape[1])
+    s2 = s * s
+    return (
+        (6.0 * s2 - 6.0 * s) * sat[k, i]
+        + (3.0 * s2 - 4.0 * s + 1.0) * m0
+        + (-6.0 * s2 + 6.0 * s) * sat[k, i + 1]
+        + (3.0 * s2 - 2.0 * s) * m1
+    ) / dt
+
+
+def saturation(temperature: float, grid: np.ndarray, sat: np.ndarray) -> tuple[float, float, float]:
+    """(saturation pressure [Pa], saturated liquid and vapour densities [kg/m^3]) at T [K]
+    (a cubic spline in T); at and above the critical temperature all three are critical; below
+    the triple point, the sublimation pressure and the vapour's density on it."""
+    i, s = _sat_cell(temperature, grid)
+    return _linear(sat, SAT_P, i, s), _linear(sat, SAT_RHO_L, i, s), _linear(sat, SAT_RHO_V, i, s)
+
+
+def in_dome(temperature: float, density: float, grid: np.ndarray, sat: np.ndarray) -> bool:
+    """Whether (T [K], rho [kg/m^3]) is a two-phase equilibrium state."""
+    if temperature >= grid[G_TC]:
+        return False
+    _, rho_l, rho_v = saturation(temperature, grid, sat)
+    return rho_v < density < rho_l
+
+
+def _saturated_vapour(temperature: float, grid: np.ndarray, sat: np.ndarray) -> tuple[float, float, float]:
+    """(h_v [J/kg], G*/P [s/m], r*) of the saturated vapour at T (a cubic spline in T)."""
+    i, s = _sat_cell(temperature, grid)
+    return _linear(sat, SAT_H_V, i, s), _linear(sat, SAT_FLUX, i, s), _linear(sat, SAT_RSTAR, i, s)
+
+
+def _lever_energy(
+    temperature: float, density: float, grid: np.ndarray, sat: np.ndarray
+) -> tuple[float, float, float]:
+    """u, du/dT and du/drho of a two-phase state by the lever rule on the saturation table:
+    u = u_l + x (u_v - u_l), x = (v - v_l) / (v_v - v_l), v = 1 / rho."""
+    i, s = _sat_cell(temperature, grid)
+    dt = grid[G_DT]
+    rho_l, rho_v = _linear(sat, SAT_RHO_L, i, s), _linear(sat, SAT_RHO_V, i, s)
+    u_l, u_v = _linear(sat, SAT_U_L, i, s), _linear(sat, SAT_U_V, i, s)
+    d_rho_l, d_rho_v = _slope(sat, SAT_RHO_L, i, s, dt), _slope(sat, SAT_RHO_V, i, s, dt)
+    d_u_l, d_u_v = _slope(sat, SAT_U_L, i, s, dt), _slope(sat, SAT_U_V, i, s, dt)
+    v, v_l, v_v = 1.0 / density, 1.0 / rho_l, 1.0 / rho_v
+    d_v_l, d_v_v = -d_rho_l * v_l * v_l, -d_rho_v * v_v * v_v
+    span = v_v - v_l
+    x = (v - v_l) / span
+    d_x = (-d_v_l * span - (v - v_l) * (d_v_v - d_v_l)) / (span * span)
+    latent = u_v - u_l
+    u = u_l + x * latent
+    u_t = d_u_l + d_x * latent + x * (d_u_v - d_u_l)
+    u_rho = -latent * v * v / span
+    return u, u_t, u_rho
+
+
+def internal_energy(
+    temperature: float, density: float, grid: np.ndarray, props: np.ndarray, sat: np.ndarray
+) -> tuple[float, float, float]:
+    """(u [J/kg], du/dT at constant density [J/(kg K)], du/drho at constant T [J m^3/kg^2]).
+
+    Single phase, the bilinear interpolant and its own derivatives (so that integrating
+    m du = ... reproduces the interpolated u exactly); two-phase, the lever rule.
+    """
+    if in_dome(temperature, density, grid, sat):
+        return _lever_energy(temperature, density, grid, sat)
+    i, j, s, r, dilute = _cell(temperature, density, grid)
+    u00, u01 = props[U, i, j], props[U, i, j + 1]
+    u10, u11 = props[U, i + 1, j], props[U, i + 1, j + 1]
+    u = (1.0 - s) * ((1.0 - r) * u00 + r * u01) + s * ((1.0 - r) * u10 + r * u11)
+    u_t = ((1.0 - r) * (u10 - u00) + r * (u11 - u01)) / grid[G_DT]
+    u_rho = 0.0
+    if not dilute:
+        u_rho = ((1.0 - s) * (u01 - u00) + s * (u11 - u10)) / (grid[G_DLR] * density)
+    return u, u_t, u_rho
+
+
+def phase(
+    temperature: float, density: float, grid: np.ndarray, props: np.ndarray, sat: np.ndarray
+) -> tuple[int, float]:
+    """(phase code of :data:`PHASE_NAMES`, vapour quality [-]) at (T [K], rho [kg/m^3]): above
+    the critical temperature a supercritical fluid above the critical pressure, else a gas; below
+    it a gas, a liquid or both. The quality is 1 for a gas, 0 for a liquid, NaN supercritical.
+
+    Examples
+    --------
+    >>> from pneulaunch.gastables import table
+    >>> g = table("carbon_dioxide")
+    >>> code, quality = phase(293.15, 0.012 / 17e-6, *g)  # a 12 g cartridge
+    >>> PHASE_NAMES[code], round(float(quality), 3)
+    ('two_phase', 0.032)
+    """
+    if temperature >= grid[G_TC]:
+        if pressure(temperature, density, grid, props, sat) > grid[G_PC]:
+            return SUPERCRITICAL, math.nan
+        return GAS, 1.0
+    _, rho_l, rho_v = saturation(temperature, grid, sat)
+    if density >= rho_l:
+        return LIQUID, 0.0
+    if density <= rho_v:
+        return GAS, 1.0
+    return TWO_PHASE, (1.0 / density - 1.0 / rho_l) / (1.0 / rho_v - 1.0 / rho_l)
+
+
+def fluid_state(
+    temperature: float, density: float, grid: np.ndarray, props: np.ndarray, sat: np.ndarray
+) -> tuple[float, float, float, float, float, float, float]:
+    """The equilibrium fluid at (T [K], rho [kg/m^3]) as a vessel drawn from the top sees it.
+
+    Returns (P [Pa], h of the fluid that leaves [J/kg], choked flux per stagnation pressure
+    G*/P0 [s/m], critical pressure ratio r* [-], u [J/kg], du/dT [J/(kg K)], du/drho
+    [J m^3/kg^2]); two-phase, the saturated vapour leaves (module docstring).
+
+    Examples
+    --------
+    CO2 at 20 degC and 5 MPa (140.6 kg/m^3 in CoolProp) is a real gas 46 % denser than ideal:
+
+    >>> from pneulaunch.gastables import table
+    >>> g = table("carbon_dioxide")
+    >>> round(float(fluid_state(293.15, 140.648, g.grid, g.props, g.sat)[0]) / 1e6, 3)
+    5.0
+    """
+    u, u_t, u_rho = internal_energy(temperature, density, grid, props, sat)
+    if in_dome(temperature, density, grid, sat):
+        h_v, flux, ratio = _saturated_vapour(temperature, grid, sat)
+        return saturation(temperature, grid, sat)[0], h_v, flux, ratio, u, u_t, u_rho
+    i, j, s, r, _ = _cell(temperature, density, grid)
+    pressure = _bilinear(props, Z, i, j, s, r) * density * grid[G_R] * temperature
+    flux = _bilinear(props, FLUX, i, j, s, r)
+    ratio = _bilinear(props, RSTAR, i, j, s, r)
+    return pressure, u + pressure / density, flux, ratio, u, u_t, u_rho
+
+
+def pressure(
+    temperature: float, density: float, grid: np.ndarray, props: np.ndarray, sat: np.ndarray
+) -> float:
+    """P [Pa] at (T [K], rho [kg/m^3]) (:func:`fluid_state`)."""
+    if in_dome(temperature, density, grid, sat):
+        return saturation(temperature, grid, sat)[0]
+    i, j, s, r, _ = _cell(temperature, density, grid)
+    return _bilinear(props, Z, i, j, s, r) * density * grid[G_R] * temperature
+
+
+def density_from_pressure(
+    target: float, temperature: float, grid: np.ndarray, props: np.ndarray, sat: np.ndarray
+) -> float:
+    """The density [kg/m^3] at which the fluid at T [K] has the pressure ``target`` [Pa]
+    (bisection in ln rho: P rises with density at constant T, flat across the dome, where the
+    vapour side is returned). NaN above the table's densest state."""
+    lo = grid[G_LR0] - 30.0  # far into the dilute gas
+    hi = grid[G_LR0] + (grid[G_NR] - 1.0) * grid[G_DLR]
+    if pressure(temperature, math.exp(hi), grid, props, sat) < target:
+        return math.nan
+    for _ in range(200):
+        mid = 0.5 * (lo + hi)
+        if pressure(temperature, math.exp(mid), grid, props, sat) < target:
+            lo = mid
+        else:
+            hi = mid
+        if hi - lo < 1e-13:
+            break
+    return math.exp(hi)
+
+
+def temperature_from_energy(
+    target: float,
+    density: float,
+    heat_capacity_rest: float,
+    energy_rest: float,
+    mass: float,
+    guess: float,
+    grid: np.ndarray,
+    props: np.ndarray,
+    sat: np.ndarray,
+) -> float:
+    """The temperature [K] at which ``energy_rest + heat_capacity_rest T + mass u(T, rho)``
+    equals ``target`` [J] (a mixture of an ideal gas, heat capacity ``heat_capacity_rest`` [J/K],
+    with ``mass`` [kg] of the real gas at ``density`` [kg/m^3]); Newton from ``guess`` [K].
+
+    Newton is exact within one cell of the piecewise-bilinear u; a few steps find the cell.
+    """
+    t = guess
+    for _ in range(50):
+        u, u_t, _ = internal_energy(t, density, grid, props, sat)
+        residual = energy_rest + heat_capacity_rest * t + mass * u - target
+        slope = heat_capacity_rest + mass * u_t
+        step = residual / slope
+        t -= step
+        if abs(step) <= 1e-11 * t:
+            break
+    return t
+
+
+def entropy(
+    temperature: float, density: float, grid: np.ndarray, props: np.ndarray, sat: np.ndarray
+) -> float:
+    """Specific entropy s [J/(kg K)] at (T [K], rho [kg/m^3]); two-phase by the lever rule."""
+    if in_dome(temperature, density, grid, sat):
+        i, f = _sat_cell(temperature, grid)
+        rho_l, rho_v = _linear(sat, SAT_RHO_L, i, f), _linear(sat, SAT_RHO_V, i, f)
+        x = (1.0 / density - 1.0 / rho_l) / (1.0 / rho_v - 1.0 / rho_l)
+        return _linear(sat, SAT_S_L, i, f) + x * (_linear(sat, SAT_S_V, i, f) - _linear(sat, SAT_S_L, i, f))
+    i, j, s, r, _ = _cell(temperature, density, grid)
+    return _bilinear(props, S, i, j, s, r)
+
+
+def _isentrope_at(
+    target_pressure: float, s0: float, grid: np.ndarray, props: np.ndarray, sat: np.ndarray
+) -> tuple[float, float]:
+    """(T [K], rho [kg/m^3]) on the isentrope s0 at ``target_pressure`` [Pa], bisecting in T
+    (s rises with T at constant P); NaN where it lies below the lowest fluid temperature (the
+    table's lowest, or the triple point where the table reaches below it)."""
+    lo, hi = max(grid[G_T0], grid[G_TTRIPLE]), highest_temperature(grid)
+    rho_lo = density_from_pressure(target_pressure, lo, grid, props, sat)
+    if entropy(lo, rho_lo, grid, props, sat) > s0:
+        return math.nan, math.nan
+    for _ in range(100):
+        mid = 0.5 * (lo + hi)
+        rho = density_from_pressure(target_pressure, mid, grid, props, sat)
+        if entropy(mid, rho, grid, props, sat) < s0:
+            lo = mid
+        else:
+            hi = mid
+        if hi - lo < 1e-9:
+            break
+    t = 0.5 * (lo + hi)
+    if t < grid[G_TC]:  # a wet end state: on the saturation line, by the lever rule in s
+        p_sat, rho_l, rho_v = saturation(t, grid, sat)
+        i, f = _sat_cell(t, grid)
+        s_l, s_v = _linear(sat, SAT_S_L, i, f), _linear(sat, SAT_S_V, i, f)
+        if abs(p_sat - target_pressure) <= 1e-6 * target_pressure and s_l < s0 < s_v:
+            x = (s0 - s_l) / (s_v - s_l)
+            return t, 1.0 / (1.0 / rho_l + x * (1.0 / rho_v - 1.0 / rho_l))
+    return t, density_from_pressure(target_pressure, t, grid, props, sat)
+
+
+def stored_energy(
+    mass: float,
+    temperature: float,
+    volume: float,
+    ambient_pressure: float,
+    grid: np.ndarray,
+    props: np.ndarray,
+    sat: np.ndarray,
+) -> float:
+    """The work [J] a real-gas charge does expanding isentropically to the ambient pressure,
+    net of pushing the ambient back: m (u0 - u1) - P_a (V1 - V0).
+
+    The real-gas counterpart of :func:`pneulaunch.physics.cylinder.stored_energy` (the charge
+    ``mass`` [kg] at ``temperature`` [K] in ``volume`` [m^3], any phase; ``ambient_pressure``
+    [Pa]). Where the isentrope reaches the table's lowest temperature before the ambient
+    pressure (CO2: the triple point, below which it would form dry ice), the expansion is
+    taken to there: the most the modelled launcher can deliver (the model stops there too).
+    """
+    rho0 = mass / volume
+    s0 = entropy(temperature, rho0, grid, props, sat)
+    u0 = internal_energy(temperature, rho0, grid, props, sat)[0]
+    t1, rho1 = _isentrope_at(ambient_pressure, s0, grid, props, sat)
+    if not math.isfinite(t1):  # stop at the lowest fluid temperature: the density with entropy s0 there
+        t1 = max(grid[G_T0], grid[G_TTRIPLE])
+        lo, hi = grid[G_LR0] - 30.0, grid[G_LR0] + (grid[G_NR] - 1.0) * grid[G_DLR]
+        for _ in range(200):  # s falls with density at constant T
+            mid = 0.5 * (lo + hi)
+            if entropy(t1, math.exp(mid), grid, props, sat) > s0:
+                lo = mid
+            else:
+                hi = mid
+            if hi - lo < 1e-12:
+                break
+        rho1 = math.exp(0.5 * (lo + hi))
+    u1 = internal_energy(t1, rho1, grid, props, sat)[0]
+    return mass * (u0 - u1) - ambient_pressure * (mass / rho1 - volume)

@@ -1,0 +1,290 @@
+"""The thermodynamic state of the model's two gas volumes: ideal or real, pure or mixed.
+
+The cylinder holds the charge gas alone, described by its mass and temperature (any phase, with
+``cylinder.gas_model = "real"``). The tube's dead volume starts with air at the ambient
+pressure, so where the charge is another gas the tube holds a mixture: the dead volume's air
+(an ideal gas: it never leaves the low pressures where air's Z is within 1e-3 of 1, except
+under a 30 MPa charge, where it is a few per cent of the tube gas) and the charge gas that came
+through the valve, ideal or real. Dalton's law adds their partial pressures at the common
+temperature, and the mixture's internal energy is the sum of theirs (an ideal mixture: no heat
+of mixing, no cross-virial terms; at the tube's pressures both are below 1e-3).
+
+Where the charge is air, the tube gas is one gas and ``tube_air_mass`` stays 0. With
+``gas_model = "ideal"`` and an air charge these functions are the paper's eqs. (12)-(13)
+exactly, operation for operation (the presets' results do not move by one bit).
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+from pneulaunch.physics import cylinder, gas, realgas, valve
+
+# The model's parameters, a pneulaunch.model.LaunchParameters (that module builds on this one).
+LaunchParameters = Any
+
+IDEAL = 0
+REAL = 1
+GAS_MODELS: dict[str, int] = {"ideal": IDEAL, "real": REAL}
+
+# The real-gas model's limits, the codes of a run's ``gas_limit`` (0: none reached); the events
+# that find them are in pneulaunch.events.
+TRIPLE_POINT = 1  # the cylinder's CO2 at its triple point (or vapour on the sublimation line): dry ice
+TUBE_CONDENSATION = 2  # the charge gas in the tube reaches saturation: it would condense (or deposit)
+TABLE_RANGE = 3  # a gas at the edge of its property table
+LIMIT_NAMES = ("", "triple_point", "tube_condensation", "table_range")
+
+
+def is_real(p: LaunchParameters) -> bool:
+    """Whether the charge gas is a real fluid from the CoolProp table."""
+    return p.gas_model == REAL
+
+
+def is_mixed(p: LaunchParameters) -> bool:
+    """Whether the tube holds a mixture (the charge gas is not air)."""
+    return p.mixture > 0.5
+
+
+def cylinder_state(
+    mass: float, temperature: float, p: LaunchParameters
+) -> tuple[float, float, float, float, float, float, float]:
+    """The cylinder's fluid: (P [Pa], specific enthalpy of what it gives the valve [J/kg],
+    choked flux per stagnation pressure G*/P0 [s/m] (real) , critical ratio r* [-] (real),
+    u [J/kg], du/dT [J/(kg K)], du/drho [J m^3/kg^2]).
+
+    Ideal: P = m R T / V (eq. 13), h = c_p T, u = c_v T. Real: :func:`realgas.fluid_state`
+    (two-phase, the saturated vapour drawn from the top).
+    """
+    if is_real(p):
+        return realgas.fluid_state(temperature, mass / p.cylinder_volume, p.gas_grid, p.gas_props, p.gas_sat)
+    return (
+        gas.pressure(mass, temperature, p.cylinder_volume, p.R),
+        p.cp * temperature,
+        0.0,
+        0.0,
+        p.cv * temperature,
+        p.cv,
+        0.0,
+    )
+
+
+def cylinder_internal_energy(mass: float, temperature: float, p: LaunchParameters) -> float:
+    """U_B [J] of the cylinder's charge (c_v T per kg, ideal)."""
+    if is_real(p):
+        rho = mass / p.cylinder_volume
+        return mass * realgas.internal_energy(temperature, rho, p.gas_grid, p.gas_props, p.gas_sat)[0]
+    return mass * p.cv * temperature
+
+
+def tube_state(
+    mass: float, energy: float, volume: float, air: float, p: LaunchParameters
+) -> tuple[float, float, float, float, float]:
+    """The tube gas: (T [K], P [Pa], specific enthalpy [J/kg], effective gas constant
+    P V / (m T) [J/(kg K)], ratio of specific heats of the ideal mixture [-]) from its mass
+    ``mass`` [kg] (``air`` [kg] of it the dead volume's air), internal energy ``energy`` [J]
+    and volume [m^3].
+
+    The last two serve the orifice laws of the gas that leaves the tube (back through the valve,
+    by the robot as blow-by), an ideal-gas law on the mixture's own P V / (m T).
+    """
+    if not is_mixed(p) and not is_real(p):  # eqs. (12)-(13)
+        t = gas.temperature_from_internal_energy(energy, mass, p.cv)
+        return t, gas.pressure(mass, t, volume, p.R), p.cp * t, p.R, p.kappa
+    charge = max(mass - air, 0.0)
+    capacity_air = air * p.air_cv
+    if is_real(p):
+        rho = charge / volume
+        guess = energy / (capacity_air + charge * p.cv)
+        t = realgas.temperature_from_energy(
+            energy, rho, capacity_air, 0.0, charge, guess, p.gas_grid, p.gas_props, p.gas_sat
+        )
+        pressure = air * p.air_R * t / volume + realgas.pressure(t, rho, p.gas_grid, p.gas_props, p.gas_sat)
+    else:
+        t = energy / (capacity_air + charge * p.cv)
+        pressure = (air * p.air_R + charge * p.R) * t / volume
+    r_mix = (air * p.air_R + charge * p.R) / mass
+    cv_mix = (capacity_air + charge * p.cv) / mass
+    return (
+        t,
+        pressure,
+        (energy + pressure * volume) / mass,
+        pressure * volume / (mass * t),
+        1.0 + r_mix / cv_mix,
+    )
+
+
+def tube_energy_rate_at_constant_temperature(
+    mass: float,
+    air: float,
+    volume: float,
+    temperature: float,
+    mass_rate: float,
+    air_rate: float,
+    volume_rate: float,
+    p: LaunchParameters,
+) -> float:
+    """dU_E/dt [W] the tube gas would have at constant temperature, given the rates of its
+    mass, its air and its volume [kg/s, kg/s, m^3/s]: the isothermal model's heat balances the
+    first law against it."""
+    charge_rate = mass_rate - air_rate
+    if not is_real(p):  # (air_rate is 0 for pure air: c_v T dm/dt, as the paper's ideal gas)
+        return p.air_cv * temperature * air_rate + p.cv * temperature * charge_rate
+    charge = max(mass - air, 0.0)
+    rho = charge / volume
+    u, _, u_rho = realgas.internal_energy(temperature, rho, p.gas_grid, p.gas_props, p.gas_sat)
+    rho_rate = charge_rate / volume - charge * volume_rate / (volume * volume)
+    return p.air_cv * temperature * air_rate + u * charge_rate + charge * u_rho * rho_rate
+
+
+def backward_flow(
+    area: float,
+    discharge_coefficient: float,
+    upstream_pressure: float,
+    upstream_temperature: float,
+    downstream_pressure: float,
+    gas_constant: float,
+    kappa: float,
+) -> float:
+    """Mass flow [kg/s] from the tube gas (upstream) through an orifice, an ideal-gas law with
+    the mixture's effective R and kappa (:func:`tube_state`); 0 if the downstream side is higher."""
+    if downstream_pressure >= upstream_pressure or area <= 0.0:
+        return 0.0
+    return valve.orifice_mass_flow(
+        area, discharge_coefficient, upstream_pressure, upstream_temperature, downstream_pressure, kappa,
+        gas_constant, gas.critical_pressure_ratio(kappa), valve.choked_flow_function(kappa, gas_constant),
+    )  # fmt: skip
+
+
+def initial_charge(p: LaunchParameters) -> float:
+    """The cylinder's charge at t = 0 [kg]: ``fill_mass`` if given, else the mass at
+    ``cylinder_pressure`` and the initial temperature (ideal: P V / (R T); real: the table's
+    density at that pressure, a gas or a compressed liquid)."""
+    if p.fill_mass > 0.0:
+        return p.fill_mass
+    if is_real(p):
+        rho = realgas.density_from_pressure(
+            p.cylinder_pressure, p.initial_temperature, p.gas_grid, p.gas_props, p.gas_sat
+        )
+        return rho * p.cylinder_volume
+    return gas.mass_from_state(p.cylinder_pressure, p.initial_temperature, p.cylinder_volume, p.R)
+
+
+def initial_tube_gas(p: LaunchParameters) -> tuple[float, float, float]:
+    """(mass [kg], internal energy [J], of it air [kg]) of the tube's dead volume at t = 0: at the
+    ambient pressure and the initial temperature, air where the charge is another gas."""
+    t0 = p.initial_temperature
+    if is_mixed(p):
+        air = gas.mass_from_state(p.ambient_pressure, t0, p.dead_volume, p.air_R)
+        return air, air * p.air_cv * t0, air
+    if is_real(p):
+        rho = realgas.density_from_pressure(p.ambient_pressure, t0, p.gas_grid, p.gas_props, p.gas_sat)
+        mass = rho * p.dead_volume
+        return mass, mass * realgas.internal_energy(t0, rho, p.gas_grid, p.gas_props, p.gas_sat)[0], 0.0
+    mass = gas.mass_from_state(p.ambient_pressure, t0, p.dead_volume, p.R)
+    return mass, mass * p.cv * t0, 0.0
+
+
+def valve_flow(
+    opening: float,
+    cylinder: tuple[float, float, float, float, float, float, float],
+    cylinder_temperature: float,
+    tube: tuple[float, float, float, float, float],
+    p: LaunchParameters,
+) -> tuple[float, bool]:
+    """(signed mass flow through the valve, cylinder to tube [kg/s], whether it is choked) at the
+    open area ``opening`` [m^2], from :func:`cylinder_state` and :func:`tube_state`.
+
+    Ideal pure air: the corrected eqs. (6)-(10) either way. Otherwise forward flow is the
+    charge gas's (real: :func:`pneulaunch.physics.valve.real_gas_mass_flow`), backward flow the
+    tube mixture's (:func:`backward_flow`).
+    """
+    p_b, p_e, t_e = cylinder[0], tube[1], tube[0]
+    phi = p.discharge_coefficient
+    if not is_mixed(p) and not is_real(p):
+        mdot = valve.valve_mass_flow(
+            opening, phi, p_b, cylinder_temperature, p_e, t_e, p.kappa, p.R, p.critical_ratio, p.choked_factor
+        )
+        lo, hi = (p_e, p_b) if p_b >= p_e else (p_b, p_e)
+        return mdot, opening > 0.0 and lo <= hi * p.critical_ratio
+    if p_b >= p_e:
+        if is_real(p):
+            flux, ratio = cylinder[2], cylinder[3]
+            mdot = valve.real_gas_mass_flow(
+                opening, phi, p_b, flux, ratio, p_e, p.kappa, p.R, p.critical_ratio, p.choked_factor
+            )
+            return mdot, opening > 0.0 and p_e <= p_b * ratio
+        mdot = valve.orifice_mass_flow(
+            opening, phi, p_b, cylinder_temperature, p_e, p.kappa, p.R, p.critical_ratio, p.choked_factor
+        )
+        return mdot, opening > 0.0 and p_e <= p_b * p.critical_ratio
+    mdot = -backward_flow(opening, phi, p_e, t_e, p_b, tube[3], tube[4])
+    return mdot, opening > 0.0 and p_b <= p_e * gas.critical_pressure_ratio(tube[4])
+
+
+def blowby(
+    tube: tuple[float, float, float, float, float], face_pressure: float, p: LaunchParameters
+) -> tuple[float, float]:
+    """(mass flow [kg/s], enthalpy flow [W]) of the gas blown by the robot through the gap from
+    the tube gas to the face (negative: the air ahead flowing in, at the initial temperature)."""
+    t_e, p_e = tube[0], tube[1]
+    t0 = p.initial_temperature
+    if not is_mixed(p) and not is_real(p):
+        leak = valve.valve_mass_flow(
+            p.gap_area, p.blowby_coefficient, p_e, t_e, face_pressure, t0, p.kappa, p.R,
+            p.critical_ratio, p.choked_factor,
+        )  # fmt: skip
+        return leak, leak * p.cp * (t_e if leak >= 0.0 else t0)
+    out = backward_flow(p.gap_area, p.blowby_coefficient, p_e, t_e, face_pressure, tube[3], tube[4])
+    kappa_air = 1.0 + p.air_R / p.air_cv
+    into = backward_flow(p.gap_area, p.blowby_coefficient, face_pressure, t0, p_e, p.air_R, kappa_air)
+    return out - into, out * tube[2] - into * (p.air_cv + p.air_R) * t0
+
+
+def air_rate(mass: float, air: float, valve_flow: float, leak: float, p: LaunchParameters) -> float:
+    """d(tube air mass)/dt [kg/s]: the tube gas leaves with its share of air (back through the
+    valve, blown by); air blown in from ahead adds to it. 0 unless the tube holds a mixture."""
+    if not is_mixed(p):
+        return 0.0
+    share = air / mass
+    return -share * (max(leak, 0.0) + max(-valve_flow, 0.0)) + max(-leak, 0.0)
+
+
+def cylinder_temperature_rate(
+    mass: float,
+    temperature: float,
+    valve_flow: float,
+    enthalpy: float,
+    state: tuple[float, float, float, float, float, float, float],
+    tube_temperature: float,
+    p: LaunchParameters,
+) -> float:
+    """dT_B/dt [K/s] of the adiabatic cylinder: eq. (3) for the ideal pure-air model, else the
+    first law on u(T, rho) with the specific ``enthalpy`` [J/kg] crossing the valve
+    (:func:`pneulaunch.physics.cylinder.temperature_rate_of_fluid`)."""
+    if not is_mixed(p) and not is_real(p):
+        return cylinder.temperature_rate(mass, temperature, valve_flow, tube_temperature, p.kappa)
+    return cylinder.temperature_rate_of_fluid(
+        mass, mass / p.cylinder_volume, valve_flow, enthalpy, state[4], state[5], state[6]
+    )
+
+
+def cylinder_phase(mass: float, temperature: float, p: LaunchParameters) -> tuple[int, float]:
+    """(phase code of :data:`pneulaunch.physics.realgas.PHASE_NAMES`, liquid mass [kg]) of the
+    cylinder's charge; the ideal gas is a gas."""
+    if not is_real(p):
+        return realgas.GAS, 0.0
+    code, quality = realgas.phase(temperature, mass / p.cylinder_volume, p.gas_grid, p.gas_props, p.gas_sat)
+    if code == realgas.TWO_PHASE or code == realgas.LIQUID:
+        return code, mass * (1.0 - quality)
+    return code, 0.0
+
+
+def stored_energy(mass: float, p: LaunchParameters) -> float:
+    """The energy stored in a charge of ``mass`` [kg] at the initial temperature [J]: its
+    adiabatic work to the ambient pressure (:func:`pneulaunch.physics.cylinder.stored_energy`;
+    real, :func:`pneulaunch.physics.realgas.stored_energy`)."""
+    t0, volume = p.initial_temperature, p.cylinder_volume
+    if is_real(p):
+        return realgas.stored_energy(mass, t0, volume, p.ambient_pressure, p.gas_grid, p.gas_props, p.gas_sat)
+    pressure = p.cylinder_pressure if p.fill_mass <= 0.0 else gas.pressure(mass, t0, volume, p.R)
+    return cylinder.stored_energy(pressure, volume, p.ambient_pressure, p.kappa)
