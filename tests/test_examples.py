@@ -71,3 +71,14 @@ def test_air_ahead_models(tmp_path):
     heavy = list(map(float, table["0.5kg"]))
     assert heavy[2] == pytest.approx(heavy[0], rel=1e-3)  # a heavy one: the column is right
     assert (tmp_path / "ahead_models.png").read_bytes()[:4] == b"\x89PNG"
+
+
+def test_co2_charges(tmp_path):
+    out = run("co2_charges.py", tmp_path)
+    assert re.search(r"ideal gas model:\s+5\.4 g", out) and re.search(r"real  gas model:\s+39\.1 g", out)
+    bottle = re.search(r"real, 1\.3 kg \(two-phase\)\s+1\.300 kg charge, exit ([\d.]+) m/s.*two_phase", out)
+    assert bottle and 15.0 < float(bottle.group(1)) < 18.0
+    assert 'set cylinder.gas_model = "real"' in out  # the ideal bottle is warned about
+    assert "adiabatic : gas_limit (tube_condensation)" in out and "dry ice" in out
+    assert "isothermal: exited" in out
+    assert (tmp_path / "co2_charges.png").stat().st_size > 20_000

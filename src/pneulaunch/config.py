@@ -18,6 +18,7 @@ from typing import Annotated, Any, Literal
 
 from pydantic import BaseModel, Field, ValidationError, field_validator, model_validator
 
+from pneulaunch import gastables
 from pneulaunch.errors import ConfigError
 from pneulaunch.overrides import apply_overrides, parse_override
 from pneulaunch.physics.environment import (
@@ -298,11 +299,9 @@ class LaunchConfig(BaseModel):
         ambient = muzzle_pressure(
             env.medium, env.surface_pressure, env.density, env.gravity, env.depth, env.ambient_pressure
         )
-        if self.cylinder.pressure is not None and self.cylinder.pressure <= ambient:
-            raise ValueError(
-                f"cylinder.pressure: must exceed the ambient pressure at the muzzle ({ambient:g} Pa), "
-                f"got {self.cylinder.pressure:g} Pa"
-            )
+        c = self.cylinder  # the charge above ambient and, real, inside its property table
+        table = gastables.table(c.gas) if c.gas_model == "real" else None
+        gastables.charge_pressure(c.gas, table, c.pressure, c.fill_mass, c.temperature, c.volume, ambient)
         if self.environment.medium == "air" and self.leakage.gap_flow_coefficient > 0:
             raise ValueError(
                 "leakage.gap_flow_coefficient: must be 0 for medium 'air' (no water in the gap; gas blowing "

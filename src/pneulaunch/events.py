@@ -168,8 +168,8 @@ def gas_limit_margin(t: float, y: np.ndarray, p: model.LaunchParameters) -> floa
 
 
 def gas_limit(y: np.ndarray, p: model.LaunchParameters) -> int:
-    """The limit (:data:`LIMIT_NAMES` code) the real gas is nearest to at state y, 0 if none is
-    reached (all margins above 1e-6)."""
+    """The limit (:data:`LIMIT_NAMES` code) the real gas is nearest to at state y: where a run
+    ended at its gas-limit event, the one it reached; 0 for the ideal gas."""
     if not thermo.is_real(p):
         return 0
     margins = gas_limit_margins(y, p)
@@ -177,8 +177,6 @@ def gas_limit(y: np.ndarray, p: model.LaunchParameters) -> int:
     for k in range(6):
         if margins[k] < margins[nearest]:
             nearest = k
-    if margins[nearest] > 1e-6:
-        return 0
     if nearest == 4:
         return TUBE_CONDENSATION
     return TRIPLE_POINT if nearest == 5 else TABLE_RANGE

@@ -13,7 +13,8 @@ compiled model interpolates (:mod:`pneulaunch.physics.realgas`). The table holds
 - the choked (critical) mass flux per unit stagnation pressure G*/P0 [s/m] of an isentropic
   nozzle fed from that node, and its critical pressure ratio r* = P*/P0, found by maximising
   rho sqrt(2 (h0 - h)) along the isentrope (CoolProp's P-s flash, homogeneous equilibrium
-  where the expansion enters the two-phase dome).
+  where the expansion enters the two-phase dome); and the subsonic flux at four pressure
+  ratios between r* and 1, over the ideal gas's shape (C1-C4, 1 where the gas is ideal).
 
 Inside the dome the nodes hold the equation of state's metastable continuation (only the nodes
 next to the saturation lines are ever read, by single-phase states near them); a saturation
@@ -38,9 +39,9 @@ from typing import NamedTuple
 
 import numpy as np
 
-from pneulaunch.physics import gas, realgas
+from pneulaunch.physics import gas, realgas, valve
 
-TABLE_VERSION = 4
+TABLE_VERSION = 6
 COOLPROP_NAMES = {"air": "Air", "nitrogen": "Nitrogen", "helium": "Helium", "carbon_dioxide": "CarbonDioxide"}
 # Lowest tabulated temperature [K]: the triple point (CO2: below it dry ice forms), or, for
 # the cryogens, well below anything a launcher reaches.
@@ -77,23 +78,35 @@ def _cache_folder() -> Path:
     return Path(base) / "pneulaunch" / "tables"
 
 
-def _nozzle(state, h0: float, s0: float, p0: float) -> tuple[float, float]:
-    """(G*/P0 [s/m], r*) of the isentropic nozzle from the stagnation state (h0, s0, p0)."""
+def _nozzle(state, h0: float, s0: float, p0: float, species: gas.Gas) -> tuple[float, ...]:
+    """(G*/P0 [s/m], r*, C1-C4) of the isentropic nozzle from the stagnation state (h0, s0, p0):
+    the largest flux rho sqrt(2 (h0 - h)) along the isentrope and where it is, then the flux at
+    the subsonic points over the ideal gas's shape (:data:`realgas.SUBSONIC_POINTS`)."""
     import CoolProp
     from scipy.optimize import minimize_scalar
 
-    def minus_flux(r: float) -> float:
+    def flux(r: float) -> float:
         try:
             state.update(CoolProp.PSmass_INPUTS, r * p0, s0)
-            drop = h0 - state.hmass()
-            return -state.rhomass() * math.sqrt(2.0 * max(drop, 0.0))
+            return state.rhomass() * math.sqrt(2.0 * max(h0 - state.hmass(), 0.0))
         except ValueError:  # the isentrope left the fluid (dry ice): no flow through there
             return 0.0
 
-    found = minimize_scalar(minus_flux, bounds=(0.05, 0.999), method="bounded", options={"xatol": 1e-5})
+    found = minimize_scalar(
+        lambda r: -flux(r), bounds=(0.05, 0.999), method="bounded", options={"xatol": 1e-5}
+    )
     if not (math.isfinite(found.fun) and found.fun < 0.0) or found.x > 0.998:
-        return math.nan, math.nan
-    return -found.fun / p0, float(found.x)
+        return (math.nan,) * 6
+    choked, ratio = -found.fun, float(found.x)
+    beta, c_star = species.critical_pressure_ratio, valve.choked_flow_function(species.kappa, species.R)
+    corrections = []
+    for xi in realgas.SUBSONIC_POINTS:
+        ideal = valve.real_gas_mass_flow(
+            1.0, 1.0, 1.0, 1.0, ratio, 1.0, 1.0, 1.0, 1.0, ratio + xi * (1.0 - ratio), species.kappa,
+            species.R, beta, c_star,
+        )  # fmt: skip
+        corrections.append(flux(ratio + xi * (1.0 - ratio)) / choked / ideal)
+    return (choked / p0, ratio, *corrections)
 
 
 def build(name: str) -> GasTable:
@@ -144,19 +157,17 @@ def build(name: str) -> GasTable:
         sat[realgas.SAT_U_V, i] = state.umass() + offset
         sat[realgas.SAT_H_V, i] = state.hmass() + offset
         sat[realgas.SAT_S_V, i] = state.smass()
-        sat[realgas.SAT_FLUX, i], sat[realgas.SAT_RSTAR, i] = _nozzle(
-            state, state.hmass(), state.smass(), state.p()
-        )
+        sat[list(realgas.SAT_NOZZLE), i] = _nozzle(state, state.hmass(), state.smass(), state.p(), species)
     sub = np.flatnonzero(temperatures < t_triple_point - 1e-9)
     if sub.size:  # below the triple point: the triple point's liquid side, so that a lookup in the
         # cell below it stays finite (states there are past the dry-ice limit, where runs end)
         for k in (realgas.SAT_RHO_L, realgas.SAT_U_L, realgas.SAT_U_V, realgas.SAT_H_L, realgas.SAT_H_V,
-                  realgas.SAT_S_L, realgas.SAT_S_V, realgas.SAT_FLUX, realgas.SAT_RSTAR):  # fmt: skip
+                  realgas.SAT_S_L, realgas.SAT_S_V, *realgas.SAT_NOZZLE):  # fmt: skip
             sat[k, sub] = sat[k, sub[-1] + 1]
     above = np.flatnonzero(temperatures >= t_c)
     if above.size and above[0] > 0:  # the cell that holds the critical point: its saturated side
         for k in (realgas.SAT_U_L, realgas.SAT_U_V, realgas.SAT_H_L, realgas.SAT_H_V, realgas.SAT_S_L,
-                  realgas.SAT_S_V, realgas.SAT_FLUX, realgas.SAT_RSTAR):  # fmt: skip
+                  realgas.SAT_S_V, *realgas.SAT_NOZZLE):  # fmt: skip
             sat[k, above[0]] = sat[k, above[0] - 1]
 
     # single-phase nodes; inside the dome the equation of state's metastable continuation (the
@@ -190,19 +201,17 @@ def build(name: str) -> GasTable:
     # state's nozzle (the model draws saturated vapour there, and reads this only outside the dome)
     coarse_i = np.arange(0, N_TEMPERATURES, NOZZLE_STRIDE)
     coarse_j = np.arange(0, N_DENSITIES, NOZZLE_STRIDE)
-    flux = np.full((coarse_i.size, coarse_j.size), np.nan)
-    ratio = np.full_like(flux, np.nan)
+    nozzle = np.full((len(realgas.NOZZLE_PROPS), coarse_i.size, coarse_j.size), np.nan)
     for a, i in enumerate(coarse_i):
         for b, j in enumerate(coarse_j):
             if not math.isfinite(p[i, j]):  # no fluid, or inside the dome
                 continue
-            flux[a, b], ratio[a, b] = _nozzle(state, h[i, j], s[i, j], p[i, j])
-    _fill_along_density(flux)
-    _fill_along_density(ratio)
+            nozzle[:, a, b] = _nozzle(state, h[i, j], s[i, j], p[i, j], species)
     from scipy.interpolate import RegularGridInterpolator
 
     points = np.stack(np.meshgrid(temperatures, log_rho, indexing="ij"), axis=-1)
-    for k, values in ((realgas.FLUX, flux), (realgas.RSTAR, ratio)):
+    for k, values in zip(realgas.NOZZLE_PROPS, nozzle, strict=True):
+        _fill_along_density(values)
         interpolate = RegularGridInterpolator((temperatures[coarse_i], log_rho[coarse_j]), values)
         points_inside = points.copy()
         points_inside[..., 0] = np.minimum(points[..., 0], temperatures[coarse_i[-1]])
@@ -274,9 +283,74 @@ def table(name: str) -> GasTable:
     return built
 
 
+def charge_pressure(
+    name: str,
+    table: GasTable | None,
+    pressure: float | None,
+    fill_mass: float | None,
+    temperature: float,
+    volume: float,
+    ambient_pressure: float,
+) -> float:
+    """The cylinder's initial pressure [Pa]: ``pressure`` itself, or that of ``fill_mass`` [kg]
+    in ``volume`` [m^3] at ``temperature`` [K] (ideal gas where ``table`` is None; real, the
+    saturation pressure of a two-phase charge).
+
+    Raises ValueError (``cylinder.KEY: what is allowed``) where the charge is not above
+    ``ambient_pressure`` [Pa], or a real one is outside its table, below CO2's triple point, or
+    two-phase but given by its pressure (which leaves its liquid share open).
+    """
+    if table is None:
+        found = (
+            pressure
+            if pressure is not None
+            else gas.pressure(fill_mass, temperature, volume, gas.get_gas(name).R)
+        )
+    else:
+        found = _real_charge_pressure(name, table, pressure, fill_mass, temperature, volume)
+    if found <= ambient_pressure:
+        key = "pressure" if pressure is not None else "fill_mass"
+        raise ValueError(
+            f"cylinder.{key}: must exceed the ambient pressure at the muzzle ({ambient_pressure:g} Pa), "
+            f"got a charge at {found:g} Pa"
+        )
+    return found
+
+
+def _real_charge_pressure(
+    name: str, g: GasTable, pressure: float | None, fill_mass: float | None, temperature: float, volume: float
+) -> float:
+    low, high = max(g.grid[realgas.G_T0], g.grid[realgas.G_TTRIPLE]), realgas.highest_temperature(g.grid)
+    if not low <= temperature <= high:
+        why = " (its triple point: dry ice below)" if name == "carbon_dioxide" else ""
+        raise ValueError(
+            f"cylinder.temperature: must be within {low:g}-{high:g} K for {name} with gas_model 'real'{why}, "
+            f"got {temperature:g} K"
+        )
+    if pressure is not None:
+        p_sat = realgas.saturation(temperature, g.grid, g.sat)[0]
+        if temperature < g.grid[realgas.G_TC] and abs(pressure - p_sat) <= 1e-4 * p_sat:
+            raise ValueError(
+                f"cylinder.pressure: {pressure:g} Pa is the saturation pressure of {name} at "
+                f"{temperature:g} K, a two-phase state: give cylinder.fill_mass instead"
+            )
+        if not math.isfinite(realgas.density_from_pressure(pressure, temperature, *g)):
+            raise ValueError(
+                f"cylinder.pressure: {pressure:g} Pa is beyond the {name} table at {temperature:g} K"
+            )
+        return pressure
+    density = fill_mass / volume
+    if density > realgas.highest_density(g.grid):
+        raise ValueError(
+            f"cylinder.fill_mass: {fill_mass:g} kg in {volume:g} m^3 is denser than the {name} table's "
+            f"{realgas.highest_density(g.grid):.4g} kg/m^3"
+        )
+    return realgas.pressure(temperature, density, g.grid, g.props, g.sat)
+
+
 def empty() -> GasTable:
     """Placeholder arrays of the right types for the ideal-gas model (never read)."""
     return GasTable(np.zeros(realgas.N_GRID), np.zeros((realgas.N_PROPS, 2, 2)), np.zeros((realgas.N_SAT, 2)))
 
 
-__all__ = ["GasTable", "build", "empty", "table"]
+__all__ = ["GasTable", "build", "charge_pressure", "empty", "table"]

@@ -15,9 +15,8 @@ import numpy as np
 
 from pneulaunch import gastables, thermo
 from pneulaunch.config import LaunchConfig
-from pneulaunch.errors import ConfigError
 from pneulaunch.model import LaunchParameters
-from pneulaunch.physics import ahead, environment, gas, heat, realgas, robot, tube, valve
+from pneulaunch.physics import ahead, environment, gas, heat, robot, tube, valve
 
 # C_D of the robot when the config gives none: an axial cylinder of fineness 4 with a blunt
 # head in water (Hoerner, *Fluid-Dynamic Drag*, ch. 3: 0.8-0.9); in air, drag is negligible
@@ -87,41 +86,13 @@ def gas_table(config: LaunchConfig) -> gastables.GasTable:
 
 def initial_cylinder_pressure(config: LaunchConfig, table: gastables.GasTable | None = None) -> float:
     """P_B0 [Pa]: the configured pressure, or that of ``fill_mass`` at the temperature (the
-    saturation pressure for a two-phase charge). Raises :class:`ConfigError` where the real-gas
-    state is outside its table or two-phase but given by its pressure."""
+    saturation pressure for a two-phase charge); :func:`pneulaunch.gastables.charge_pressure`."""
     c = config.cylinder
-    species = gas.get_gas(c.gas)
-    if c.gas_model == "ideal":
-        if c.pressure is not None:
-            return c.pressure
-        return gas.pressure(c.fill_mass, c.temperature, c.volume, species.R)
-    g = table if table is not None else gas_table(config)
-    low, high = g.grid[realgas.G_T0], realgas.highest_temperature(g.grid)
-    if not low <= c.temperature <= high:
-        why = " (its triple point: dry ice below)" if c.gas == "carbon_dioxide" else ""
-        raise ConfigError(
-            f"cylinder.temperature: must be within {low:g}-{high:g} K for {c.gas} with gas_model "
-            f"'real'{why}, got {c.temperature:g} K"
-        )
-    if c.pressure is not None:
-        p_sat = realgas.saturation(c.temperature, g.grid, g.sat)[0]
-        if c.temperature < g.grid[realgas.G_TC] and abs(c.pressure - p_sat) <= 1e-4 * p_sat:
-            raise ConfigError(
-                f"cylinder.pressure: {c.pressure:g} Pa is the saturation pressure of {c.gas} at "
-                f"{c.temperature:g} K, a two-phase state: give cylinder.fill_mass instead"
-            )
-        if not math.isfinite(realgas.density_from_pressure(c.pressure, c.temperature, *g)):
-            raise ConfigError(
-                f"cylinder.pressure: {c.pressure:g} Pa is beyond the {c.gas} table at {c.temperature:g} K"
-            )
-        return c.pressure
-    density = c.fill_mass / c.volume
-    if density > realgas.highest_density(g.grid):
-        raise ConfigError(
-            f"cylinder.fill_mass: {c.fill_mass:g} kg in {c.volume:g} m^3 is denser than the {c.gas} table's "
-            f"{realgas.highest_density(g.grid):.4g} kg/m^3"
-        )
-    return realgas.pressure(c.temperature, density, g.grid, g.props, g.sat)
+    if c.gas_model == "real" and table is None:
+        table = gas_table(config)
+    return gastables.charge_pressure(
+        c.gas, table, c.pressure, c.fill_mass, c.temperature, c.volume, ambient_pressure(config)
+    )
 
 
 def parameters_from_config(config: LaunchConfig) -> LaunchParameters:
@@ -129,12 +100,7 @@ def parameters_from_config(config: LaunchConfig) -> LaunchParameters:
     species = gas.get_gas(config.cylinder.gas)
     air = gas.get_gas("air")
     table = gas_table(config)
-    pressure = initial_cylinder_pressure(config, table)
-    if pressure <= ambient_pressure(config):
-        raise ConfigError(
-            f"cylinder.fill_mass: the charge is at {pressure:g} Pa, not above the ambient pressure at the "
-            f"muzzle ({ambient_pressure(config):g} Pa)"
-        )
+    pressure = initial_cylinder_pressure(config, table if config.cylinder.gas_model == "real" else None)
     r, env, bore = config.robot, config.environment, config.tube.diameter
     water = env.medium == "water"
     heat_model = config.heat_transfer.model

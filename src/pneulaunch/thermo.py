@@ -47,10 +47,10 @@ def is_mixed(p: LaunchParameters) -> bool:
 
 def cylinder_state(
     mass: float, temperature: float, p: LaunchParameters
-) -> tuple[float, float, float, float, float, float, float]:
+) -> tuple[float, float, float, float, float, float, float, float, float, float, float]:
     """The cylinder's fluid: (P [Pa], specific enthalpy of what it gives the valve [J/kg],
-    choked flux per stagnation pressure G*/P0 [s/m] (real) , critical ratio r* [-] (real),
-    u [J/kg], du/dT [J/(kg K)], du/drho [J m^3/kg^2]).
+    choked flux per stagnation pressure G*/P0 [s/m] (real), critical ratio r* [-] (real),
+    u [J/kg], du/dT [J/(kg K)], du/drho [J m^3/kg^2], the subsonic nozzle's C1-C4 (real)).
 
     Ideal: P = m R T / V (eq. 13), h = c_p T, u = c_v T. Real: :func:`realgas.fluid_state`
     (two-phase, the saturated vapour drawn from the top).
@@ -65,6 +65,10 @@ def cylinder_state(
         p.cv * temperature,
         p.cv,
         0.0,
+        1.0,
+        1.0,
+        1.0,
+        1.0,
     )
 
 
@@ -186,7 +190,7 @@ def initial_tube_gas(p: LaunchParameters) -> tuple[float, float, float]:
 
 def valve_flow(
     opening: float,
-    cylinder: tuple[float, float, float, float, float, float, float],
+    cylinder: tuple[float, float, float, float, float, float, float, float, float, float, float],
     cylinder_temperature: float,
     tube: tuple[float, float, float, float, float],
     p: LaunchParameters,
@@ -210,8 +214,9 @@ def valve_flow(
         if is_real(p):
             flux, ratio = cylinder[2], cylinder[3]
             mdot = valve.real_gas_mass_flow(
-                opening, phi, p_b, flux, ratio, p_e, p.kappa, p.R, p.critical_ratio, p.choked_factor
-            )
+                opening, phi, p_b, flux, ratio, cylinder[7], cylinder[8], cylinder[9], cylinder[10], p_e,
+                p.kappa, p.R, p.critical_ratio, p.choked_factor,
+            )  # fmt: skip
             return mdot, opening > 0.0 and p_e <= p_b * ratio
         mdot = valve.orifice_mass_flow(
             opening, phi, p_b, cylinder_temperature, p_e, p.kappa, p.R, p.critical_ratio, p.choked_factor
@@ -254,7 +259,7 @@ def cylinder_temperature_rate(
     temperature: float,
     valve_flow: float,
     enthalpy: float,
-    state: tuple[float, float, float, float, float, float, float],
+    state: tuple[float, float, float, float, float, float, float, float, float, float, float],
     tube_temperature: float,
     p: LaunchParameters,
 ) -> float:

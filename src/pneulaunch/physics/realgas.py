@@ -31,13 +31,19 @@ import numpy as np
 G_T0, G_DT, G_NT, G_LR0, G_DLR, G_NR, G_TC, G_PC, G_RHOC, G_TTRIPLE, G_R = range(11)
 N_GRID = 11
 # tabulated properties
-Z, U, FLUX, RSTAR, S = range(5)
-N_PROPS = 5
+Z, U, FLUX, RSTAR, S, C1, C2, C3, C4 = range(9)
+N_PROPS = 9
+NOZZLE_PROPS = (FLUX, RSTAR, C1, C2, C3, C4)
 # saturation table over the same temperatures
 SAT_P, SAT_RHO_L, SAT_RHO_V, SAT_U_L, SAT_U_V, SAT_H_V, SAT_FLUX, SAT_RSTAR, SAT_H_L, SAT_S_L, SAT_S_V = (
     range(11)
 )
-N_SAT = 11
+SAT_C1, SAT_C2, SAT_C3, SAT_C4 = range(11, 15)
+N_SAT = 15
+SAT_NOZZLE = (SAT_FLUX, SAT_RSTAR, SAT_C1, SAT_C2, SAT_C3, SAT_C4)
+# The subsonic nozzle: at xi = (r - r*) / (1 - r*) of these, the real isentropic flux over the
+# ideal gas's shape (physics.valve.real_gas_mass_flow), C1-C4 (1 at xi = 0, choking).
+SUBSONIC_POINTS = (0.25, 0.5, 0.75, 0.95)  # beyond 0.95, C4 (the ideal law turns linear at r = 0.999)
 # phases
 GAS = 0
 LIQUID = 1
@@ -127,10 +133,20 @@ def in_dome(temperature: float, density: float, grid: np.ndarray, sat: np.ndarra
     return rho_v < density < rho_l
 
 
-def _saturated_vapour(temperature: float, grid: np.ndarray, sat: np.ndarray) -> tuple[float, float, float]:
-    """(h_v [J/kg], G*/P [s/m], r*) of the saturated vapour at T (a cubic spline in T)."""
+def _saturated_vapour(
+    temperature: float, grid: np.ndarray, sat: np.ndarray
+) -> tuple[float, float, float, float, float, float, float]:
+    """(h_v [J/kg], G*/P [s/m], r*, C1-C4) of the saturated vapour at T (a cubic spline in T)."""
     i, s = _sat_cell(temperature, grid)
-    return _linear(sat, SAT_H_V, i, s), _linear(sat, SAT_FLUX, i, s), _linear(sat, SAT_RSTAR, i, s)
+    return (
+        _linear(sat, SAT_H_V, i, s),
+        _linear(sat, SAT_FLUX, i, s),
+        _linear(sat, SAT_RSTAR, i, s),
+        _linear(sat, SAT_C1, i, s),
+        _linear(sat, SAT_C2, i, s),
+        _linear(sat, SAT_C3, i, s),
+        _linear(sat, SAT_C4, i, s),
+    )
 
 
 def _lever_energy(
@@ -206,12 +222,13 @@ def phase(
 
 def fluid_state(
     temperature: float, density: float, grid: np.ndarray, props: np.ndarray, sat: np.ndarray
-) -> tuple[float, float, float, float, float, float, float]:
+) -> tuple[float, float, float, float, float, float, float, float, float, float, float]:
     """The equilibrium fluid at (T [K], rho [kg/m^3]) as a vessel drawn from the top sees it.
 
     Returns (P [Pa], h of the fluid that leaves [J/kg], choked flux per stagnation pressure
     G*/P0 [s/m], critical pressure ratio r* [-], u [J/kg], du/dT [J/(kg K)], du/drho
-    [J m^3/kg^2]); two-phase, the saturated vapour leaves (module docstring).
+    [J m^3/kg^2], and the subsonic nozzle's corrections C1-C4 [-]); two-phase, the saturated
+    vapour leaves (module docstring).
 
     Examples
     --------
@@ -224,13 +241,23 @@ def fluid_state(
     """
     u, u_t, u_rho = internal_energy(temperature, density, grid, props, sat)
     if in_dome(temperature, density, grid, sat):
-        h_v, flux, ratio = _saturated_vapour(temperature, grid, sat)
-        return saturation(temperature, grid, sat)[0], h_v, flux, ratio, u, u_t, u_rho
+        h_v, flux, ratio, c1, c2, c3, c4 = _saturated_vapour(temperature, grid, sat)
+        return saturation(temperature, grid, sat)[0], h_v, flux, ratio, u, u_t, u_rho, c1, c2, c3, c4
     i, j, s, r, _ = _cell(temperature, density, grid)
     pressure = _bilinear(props, Z, i, j, s, r) * density * grid[G_R] * temperature
-    flux = _bilinear(props, FLUX, i, j, s, r)
-    ratio = _bilinear(props, RSTAR, i, j, s, r)
-    return pressure, u + pressure / density, flux, ratio, u, u_t, u_rho
+    return (
+        pressure,
+        u + pressure / density,
+        _bilinear(props, FLUX, i, j, s, r),
+        _bilinear(props, RSTAR, i, j, s, r),
+        u,
+        u_t,
+        u_rho,
+        _bilinear(props, C1, i, j, s, r),
+        _bilinear(props, C2, i, j, s, r),
+        _bilinear(props, C3, i, j, s, r),
+        _bilinear(props, C4, i, j, s, r),
+    )
 
 
 def pressure(

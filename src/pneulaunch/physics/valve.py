@@ -303,6 +303,10 @@ def real_gas_mass_flow(
     upstream_pressure: float,
     choked_flux: float,
     real_critical_ratio: float,
+    c1: float,
+    c2: float,
+    c3: float,
+    c4: float,
     downstream_pressure: float,
     kappa: float,
     R: float,  # noqa: N803
@@ -313,19 +317,21 @@ def real_gas_mass_flow(
 
     Choked (P_down / P_up <= r*): phi A G*, with G* = ``choked_flux`` x P_up the largest flux
     rho sqrt(2 (h0 - h)) along the fluid's isentrope (from the CoolProp table, homogeneous
-    equilibrium where the expansion condenses) and r* its critical pressure ratio. Subsonic,
-    the flux falls from G* to 0 as the ideal gas's does (``kappa``, ``R`` and its own
-    ``critical_ratio`` and ``choked_factor``), over the interval (r*, 1) mapped onto
-    (beta, 1): exact at both ends, so the real law meets the ideal one where the gas is ideal
-    (r* = beta, G* = C* P / sqrt(T)); between them the shape is the ideal gas's (within 2 % of
-    the isentropic real-gas flux for air at 30 MPa and CO2 vapour, tests/physics/test_realgas.py).
+    equilibrium where the expansion condenses) and r* its critical pressure ratio. Subsonic, at
+    xi = (r - r*) / (1 - r*), the flux is G* times the ideal gas's share of its own choked flux
+    at the ratio beta + xi (1 - beta) (``kappa``, ``R``, its ``critical_ratio`` beta and
+    ``choked_factor``) times a correction C(xi), linear between C = 1 at xi = 0 and the table's
+    c1-c4 at xi = 0.25, 0.5, 0.75, 0.95 and c4 beyond (the real isentropic flux there over that
+    shape). Where
+    the gas is ideal, r* = beta, G* = C* P / sqrt(T) and C = 1: the ideal law exactly.
 
     Examples
     --------
-    Choked at any ratio below r*, half the choked flux near r = 0.93 for air:
+    Choked at any ratio below r*:
 
     >>> beta, c_star = 0.528282, choked_flow_function(1.4, 287.055)
-    >>> round(real_gas_mass_flow(1e-4, 1.0, 1e6, 2.3e-3, 0.53, 0.3e6, 1.4, 287.055, beta, c_star), 4)
+    >>> args = (1.0, 1.0, 1.0, 1.0, 1.4, 287.055, beta, c_star)
+    >>> round(real_gas_mass_flow(1e-4, 1.0, 1e6, 2.3e-3, 0.53, *args[:4], 0.3e6, *args[4:]), 4)
     0.23
     """
     if area <= 0.0 or upstream_pressure <= 0.0:
@@ -336,11 +342,20 @@ def real_gas_mass_flow(
     choked = discharge_coefficient * area * upstream_pressure * choked_flux
     if ratio <= real_critical_ratio:
         return choked
-    mapped = critical_ratio + (ratio - real_critical_ratio) / (1.0 - real_critical_ratio) * (
-        1.0 - critical_ratio
-    )
+    xi = (ratio - real_critical_ratio) / (1.0 - real_critical_ratio)
     # the ideal gas's subsonic share of its choked flux at the mapped ratio (T cancels)
+    mapped = critical_ratio + xi * (1.0 - critical_ratio)
     share = (
         orifice_mass_flow(1.0, 1.0, 1.0, 1.0, mapped, kappa, R, critical_ratio, choked_factor) / choked_factor
     )
-    return choked * share
+    if xi < 0.25:
+        correction = 1.0 + (c1 - 1.0) * xi / 0.25
+    elif xi < 0.5:
+        correction = c1 + (c2 - c1) * (xi - 0.25) / 0.25
+    elif xi < 0.75:
+        correction = c2 + (c3 - c2) * (xi - 0.5) / 0.25
+    elif xi < 0.95:
+        correction = c3 + (c4 - c3) * (xi - 0.75) / 0.2
+    else:
+        correction = c4
+    return choked * share * correction
