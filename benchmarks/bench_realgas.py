@@ -27,35 +27,47 @@ CASES = {
 }
 
 
-def median(function, repeat: int) -> float:
-    times = []
-    for _ in range(repeat):
-        start = time.perf_counter()
-        function()
-        times.append(time.perf_counter() - start)
-    return statistics.median(times)
+def timed(function) -> float:
+    start = time.perf_counter()
+    function()
+    return time.perf_counter() - start
 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__)
     parser.add_argument("--designs", type=int, default=1000)
-    parser.add_argument("--repeat", type=int, default=5)
+    parser.add_argument("--repeat", type=int, default=7)
     args = parser.parse_args()
     designs = {"valve.area": np.linspace(5e-5, 2e-4, args.designs)}
-    print(f"{args.designs} designs, median of {args.repeat}; batch per design, reference per run")
-    print(f"{'case':15s} {'ideal [ms]':>11s} {'real [ms]':>10s} {'ratio':>6s} {'ref ideal [s]':>14s} {'ref real [s]':>13s}")
+    print(
+        f"{args.designs} designs; ideal and real alternate, medians of {args.repeat} (the ratio's: of pairs)"
+    )
+    header = ("ideal [ms]", "real [ms]", "ratio", "ref ideal [s]", "ref real [s]")
+    print(f"{'case':15s} " + " ".join(f"{h:>13s}" for h in header))
     for name, overrides in CASES.items():
-        row = []
-        for model in ("ideal", "real"):
-            config = pneulaunch.load_config(preset="minirobot", overrides=[*overrides, f"cylinder.gas_model={model}"])
-            simulate_batch(config, designs)  # compile, and load the table
-            row.append(median(lambda config=config: simulate_batch(config, designs), args.repeat) / args.designs)
+        configs = [
+            pneulaunch.load_config(preset="minirobot", overrides=[*overrides, f"cylinder.gas_model={model}"])
+            for model in ("ideal", "real")
+        ]
+        for config in configs:  # compile, and load the table
+            simulate_batch(config, designs)
             pneulaunch.simulate(config)
-            row.append(median(lambda config=config: pneulaunch.simulate(config), max(1, args.repeat // 2)))
-        ideal, ref_ideal, real, ref_real = row
-        print(
-            f"{name:15s} {ideal * 1e3:11.3f} {real * 1e3:10.3f} {real / ideal:6.2f} {ref_ideal:14.3f} {ref_real:13.3f}"
+        pairs = [
+            [timed(lambda c=c: simulate_batch(c, designs)) / args.designs for c in configs]
+            for _ in range(args.repeat)
+        ]
+        reference = [[timed(lambda c=c: pneulaunch.simulate(c)) for c in configs] for _ in range(3)]
+        ideal, real = (statistics.median(p[k] for p in pairs) for k in (0, 1))
+        ratio = statistics.median(p[1] / p[0] for p in pairs)
+        ref_ideal, ref_real = (statistics.median(r[k] for r in reference) for k in (0, 1))
+        figures = (
+            f"{ideal * 1e3:.3f}",
+            f"{real * 1e3:.3f}",
+            f"{ratio:.2f}",
+            f"{ref_ideal:.3f}",
+            f"{ref_real:.3f}",
         )
+        print(f"{name:15s} " + " ".join(f"{f:>13s}" for f in figures))
 
 
 if __name__ == "__main__":

@@ -354,3 +354,10 @@ def sequence(
         )
         events.append(record(kind, time, fraction=fraction))
     return sorted(events, key=lambda e: e.time)
+
+
+# Inlined into their callers by the compiled solver (numba's IR inlining, see thermo.INLINED).
+INLINED = (
+    "gas_limit_margin", "gap_band_entry_from_above", "gap_band_entry_from_below", "exit_margin",
+    "head_margin", "stop_margin",
+)  # fmt: skip

@@ -484,3 +484,10 @@ def cylinder_pressure(y: np.ndarray, p: LaunchParameters) -> float:
 def tube_temperature(y: np.ndarray, p: LaunchParameters) -> float:
     """Temperature of the tube gas [K] from the state (eq. 12; :func:`thermo.tube_state`)."""
     return thermo.tube_state(y[M_E], y[U_E], y[V_E], y[M_AIR], p)[0]
+
+
+# Inlined into their callers by the compiled solver (numba's IR inlining, see thermo.INLINED).
+INLINED = (
+    "gas_dynamic", "head_to_muzzle", "ahead_length", "column_solved", "face_pressure", "entrained_mass",
+    "tube_pressure", "breakaway_margin", "carried_mass", "cylinder_pressure", "tube_temperature",
+)  # fmt: skip

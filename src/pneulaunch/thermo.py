@@ -97,12 +97,11 @@ def tube_state(
     charge = max(mass - air, 0.0)
     capacity_air = air * p.air_cv
     if is_real(p):
-        rho = charge / volume
         guess = energy / (capacity_air + charge * p.cv)
-        t = realgas.temperature_from_energy(
-            energy, rho, capacity_air, 0.0, charge, guess, p.gas_grid, p.gas_props, p.gas_sat
+        t, partial = realgas.gas_from_energy(
+            energy, charge / volume, capacity_air, charge, guess, p.gas_grid, p.gas_props
         )
-        pressure = air * p.air_R * t / volume + realgas.pressure(t, rho, p.gas_grid, p.gas_props, p.gas_sat)
+        pressure = air * p.air_R * t / volume + partial
     else:
         t = energy / (capacity_air + charge * p.cv)
         pressure = (air * p.air_R + charge * p.R) * t / volume
@@ -293,3 +292,12 @@ def stored_energy(mass: float, p: LaunchParameters) -> float:
         return realgas.stored_energy(mass, t0, volume, p.ambient_pressure, p.gas_grid, p.gas_props, p.gas_sat)
     pressure = p.cylinder_pressure if p.fill_mass <= 0.0 else gas.pressure(mass, t0, volume, p.R)
     return cylinder.stored_energy(pressure, volume, p.ambient_pressure, p.kappa)
+
+
+# Inlined into their callers by the compiled solver (numba's IR inlining): each takes the
+# parameters, whose five arrays a call would otherwise pass by value and reference-count.
+INLINED = (
+    "is_real", "is_mixed", "cylinder_state", "cylinder_internal_energy", "tube_state",
+    "tube_energy_rate_at_constant_temperature", "valve_flow", "blowby", "air_rate",
+    "cylinder_temperature_rate", "cylinder_phase",
+)  # fmt: skip

@@ -183,6 +183,13 @@ def internal_energy(
     if in_dome(temperature, density, grid, sat):
         return _lever_energy(temperature, density, grid, sat)
     i, j, s, r, dilute = _cell(temperature, density, grid)
+    return _single_phase_energy(props, grid, density, i, j, s, r, dilute)
+
+
+def _single_phase_energy(
+    props: np.ndarray, grid: np.ndarray, density: float, i: int, j: int, s: float, r: float, dilute: bool
+) -> tuple[float, float, float]:
+    """u, du/dT and du/drho of the bilinear interpolant in cell (i, j) at fractions (s, r)."""
     u00, u01 = props[U, i, j], props[U, i, j + 1]
     u10, u11 = props[U, i + 1, j], props[U, i + 1, j + 1]
     u = (1.0 - s) * ((1.0 - r) * u00 + r * u01) + s * ((1.0 - r) * u10 + r * u11)
@@ -239,11 +246,12 @@ def fluid_state(
     >>> round(float(fluid_state(293.15, 140.648, g.grid, g.props, g.sat)[0]) / 1e6, 3)
     5.0
     """
-    u, u_t, u_rho = internal_energy(temperature, density, grid, props, sat)
     if in_dome(temperature, density, grid, sat):
+        u, u_t, u_rho = _lever_energy(temperature, density, grid, sat)
         h_v, flux, ratio, c1, c2, c3, c4 = _saturated_vapour(temperature, grid, sat)
         return saturation(temperature, grid, sat)[0], h_v, flux, ratio, u, u_t, u_rho, c1, c2, c3, c4
-    i, j, s, r, _ = _cell(temperature, density, grid)
+    i, j, s, r, dilute = _cell(temperature, density, grid)
+    u, u_t, u_rho = _single_phase_energy(props, grid, density, i, j, s, r, dilute)
     pressure = _bilinear(props, Z, i, j, s, r) * density * grid[G_R] * temperature
     return (
         pressure,
@@ -289,35 +297,6 @@ def density_from_pressure(
         if hi - lo < 1e-13:
             break
     return math.exp(hi)
-
-
-def temperature_from_energy(
-    target: float,
-    density: float,
-    heat_capacity_rest: float,
-    energy_rest: float,
-    mass: float,
-    guess: float,
-    grid: np.ndarray,
-    props: np.ndarray,
-    sat: np.ndarray,
-) -> float:
-    """The temperature [K] at which ``energy_rest + heat_capacity_rest T + mass u(T, rho)``
-    equals ``target`` [J] (a mixture of an ideal gas, heat capacity ``heat_capacity_rest`` [J/K],
-    with ``mass`` [kg] of the real gas at ``density`` [kg/m^3]); Newton from ``guess`` [K].
-
-    Newton is exact within one cell of the piecewise-bilinear u; a few steps find the cell.
-    """
-    t = guess
-    for _ in range(50):
-        u, u_t, _ = internal_energy(t, density, grid, props, sat)
-        residual = energy_rest + heat_capacity_rest * t + mass * u - target
-        slope = heat_capacity_rest + mass * u_t
-        step = residual / slope
-        t -= step
-        if abs(step) <= 1e-11 * t:
-            break
-    return t
 
 
 def entropy(
@@ -399,3 +378,42 @@ def stored_energy(
         rho1 = math.exp(0.5 * (lo + hi))
     u1 = internal_energy(t1, rho1, grid, props, sat)[0]
     return mass * (u0 - u1) - ambient_pressure * (mass / rho1 - volume)
+
+
+def gas_from_energy(
+    target: float,
+    density: float,
+    heat_capacity_rest: float,
+    mass: float,
+    guess: float,
+    grid: np.ndarray,
+    props: np.ndarray,
+) -> tuple[float, float]:
+    """(T [K], P [Pa]) of a single-phase gas of ``mass`` [kg] at
+    ``density`` [kg/m^3] mixed with an ideal gas of heat capacity ``heat_capacity_rest`` [J/K]
+    whose internal energy together is ``target`` [J]: the tube gas.
+
+    The single-phase interpolant only (the tube gas is a gas: a run ends where it would
+    condense), the density's cell found once, then Newton in T from ``guess`` [K], exact once in
+    the right cell (two to four steps).
+    """
+    dilute = density <= math.exp(grid[G_LR0])
+    y = 0.0 if dilute else (math.log(density) - grid[G_LR0]) / grid[G_DLR]
+    j = min(max(math.floor(y), 0), int(grid[G_NR]) - 2)
+    r = y - j
+    t = guess
+    i, s = 0, 0.0
+    top = int(grid[G_NT]) - 2
+    for _ in range(50):
+        x = (t - grid[G_T0]) / grid[G_DT]
+        i = min(max(math.floor(x), 0), top)
+        s = x - i
+        u, u_t, _ = _single_phase_energy(props, grid, density, i, j, s, r, dilute)
+        step = (heat_capacity_rest * t + mass * u - target) / (heat_capacity_rest + mass * u_t)
+        t -= step
+        x = (t - grid[G_T0]) / grid[G_DT]
+        landed = min(max(math.floor(x), 0), top)
+        if landed == i or abs(step) <= 1e-11 * t:  # linear in T within a cell: exact there
+            i, s = landed, x - landed
+            break
+    return t, _bilinear(props, Z, i, j, s, r) * density * grid[G_R] * t

@@ -25,6 +25,7 @@ from numba import prange
 
 from pneulaunch import events, model, summary, thermo
 from pneulaunch.physics import valve
+from pneulaunch.solvers._unowned import unowned
 
 # A summary row: the run's record (the fields of summary.RunRecord), then the right-hand-side
 # evaluations, the number of located events and the first MAX_LOGGED of them as
@@ -247,7 +248,14 @@ def integrate(p, rtol, atol_fraction, max_time, out):
     steps = 0
     k = 0
     last_kind = -1  # the event of the last accepted step, if any
+    # the event functions at the start of the step (known: computed as the last accepted step's
+    # end values, which the state has not changed since) and at the end of the trial step
+    g_start = np.empty(events.N_LOCATED)
+    g_end = np.empty(events.N_LOCATED)
+    known = np.zeros(events.N_LOCATED, dtype=np.bool_)
+    computed = np.zeros(events.N_LOCATED, dtype=np.bool_)
     while t < max_time and steps < MAX_STEPS:
+        known[:] = False  # a new segment: the state may have been moved to its start
         while k < kinks.size and kinks[k] <= t:
             k += 1
         segment_end = kinks[k] if k < kinks.size and kinks[k] < max_time else max_time
@@ -276,13 +284,15 @@ def integrate(p, rtol, atol_fraction, max_time, out):
             # which watched events cross zero in this step, and the earliest of them
             kind = -1
             s_event = 2.0
+            computed[:] = False
             for candidate in range(events.N_LOCATED):
                 if candidate == events.START or not events.watched(candidate, moving, head_out, gap_open):
                     continue
                 if candidate == last_kind and candidate >= events.GAP_BAND_ABOVE:
                     continue  # a gap band just fired: the state sits on it
-                g_old = events.value(candidate, t, y, p)
+                g_old = g_start[candidate] if known[candidate] else events.value(candidate, t, y, p)
                 g_new = events.value(candidate, t + step, y_new, p)
+                g_end[candidate], computed[candidate] = g_new, True
                 s_hi = 1.0
                 if candidate == events.STOP:
                     # the velocity starts at zero, so a stop right after a start is g_old == 0
@@ -298,8 +308,9 @@ def integrate(p, rtol, atol_fraction, max_time, out):
                         kind, s_event = candidate, s
             if events.watched(events.START, moving, head_out, gap_open):
                 # at rest the breakaway decides the step: it ends it wherever it falls
-                g_old = events.value(events.START, t, y, p)
+                g_old = g_start[events.START] if known[events.START] else events.value(events.START, t, y, p)
                 g_new = events.value(events.START, t + step, y_new, p)
+                g_end[events.START], computed[events.START] = g_new, True
                 if g_old < 0.0 < g_new:
                     kind = events.START
                     s_event = locate(kind, t, y, K[0], y_new, K[6], step, p, 1.0)
@@ -311,10 +322,14 @@ def integrate(p, rtol, atol_fraction, max_time, out):
             t = t + step
             y[:] = y_new
             K[0] = K[6]
+            for candidate in range(events.N_LOCATED):  # an event moved the state: recompute
+                known[candidate] = computed[candidate] and kind < 0
+                g_start[candidate] = g_end[candidate]
             # K[0] is the slope at the new point: its velocity rate is the acceleration
             summary.track_peak(peak_acceleration, t, K[0, model.V])
-            summary.track_peak(peak_pressure, t, model.tube_pressure(y, p))
-            summary.track_peak(peak_temperature, t, model.tube_temperature(y, p))
+            tube_gas = thermo.tube_state(y[model.M_E], y[model.U_E], y[model.V_E], y[model.M_AIR], p)
+            summary.track_peak(peak_pressure, t, tube_gas[1])
+            summary.track_peak(peak_temperature, t, tube_gas[0])
             if kind == events.EXIT or kind == events.GAS_LIMIT:
                 log_event(out, kind, t, y[model.X])
                 outcome = summary.EXITED if kind == events.EXIT else summary.GAS_LIMIT
@@ -374,7 +389,9 @@ def integrate_rows(rows, tables, rtol, atol, max_time):
     the valve table's two arrays and the real gas's three, shared by all rows."""
     n = rows.shape[0]
     out = np.empty((n, N_COLUMNS))
-    table_time, table_fraction, gas_grid, gas_props, gas_sat = tables
+    # views without reference counts, shared by every design (solvers/_unowned.py says why)
+    table_time, table_fraction = unowned(tables[0]), unowned(tables[1])
+    gas_grid, gas_props, gas_sat = unowned(tables[2]), unowned(tables[3]), unowned(tables[4])
     for i in prange(n):
         p = model.parameters_from_row(rows[i], table_time, table_fraction, gas_grid, gas_props, gas_sat)
         integrate(p, rtol, atol, max_time, out[i])

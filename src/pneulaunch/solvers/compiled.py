@@ -62,7 +62,7 @@ def compiled_modules() -> dict[str, types.ModuleType]:
 
     kernel = importlib.import_module(KERNEL_MODULE)
     modules = (*SOURCE_MODULES, kernel)
-    folder = cache_folder() / source_hash((kernel,))
+    folder = cache_folder() / source_hash((kernel, importlib.import_module("pneulaunch.solvers._unowned")))
     try:
         folder.mkdir(parents=True, exist_ok=True)
         numba.config.CACHE_DIR = str(folder)
@@ -87,7 +87,8 @@ def compiled_modules() -> dict[str, types.ModuleType]:
                 copy.__qualname__ = value.__qualname__
                 copy.__module__ = module.__name__
                 parallel = bool(getattr(value, "parallel", False))
-                compiled = numba.njit(cache=cache, parallel=parallel)(copy)
+                inline = "always" if name in getattr(module, "INLINED", ()) else "never"
+                compiled = numba.njit(cache=cache, parallel=parallel, inline=inline)(copy)
                 setattr(twin, name, compiled)
                 jitted[id(value)] = compiled
         twins[module.__name__] = twin
