@@ -41,7 +41,7 @@ import numpy as np
 
 from pneulaunch.physics import gas, realgas, valve
 
-TABLE_VERSION = 6
+TABLE_VERSION = 7
 COOLPROP_NAMES = {"air": "Air", "nitrogen": "Nitrogen", "helium": "Helium", "carbon_dioxide": "CarbonDioxide"}
 # Lowest tabulated temperature [K]: the triple point (CO2: below it dry ice forms), or, for
 # the cryogens, well below anything a launcher reaches.
@@ -158,6 +158,13 @@ def build(name: str) -> GasTable:
         sat[realgas.SAT_H_V, i] = state.hmass() + offset
         sat[realgas.SAT_S_V, i] = state.smass()
         sat[list(realgas.SAT_NOZZLE), i] = _nozzle(state, state.hmass(), state.smass(), state.p(), species)
+    # next to the triple point the vapour's isentrope meets dry ice at once: its nozzle is that
+    # of the nearest saturated vapour whose expansion stays fluid
+    subcritical = np.flatnonzero((temperatures >= t_triple_point - 1e-9) & (temperatures < t_c))
+    for k in realgas.SAT_NOZZLE:
+        row = sat[k, subcritical][None, :]  # one row, along temperature
+        _fill_along_density(row)
+        sat[k, subcritical] = row[0]
     sub = np.flatnonzero(temperatures < t_triple_point - 1e-9)
     if sub.size:  # below the triple point: the triple point's liquid side, so that a lookup in the
         # cell below it stays finite (states there are past the dry-ice limit, where runs end)
@@ -218,6 +225,7 @@ def build(name: str) -> GasTable:
         points_inside[..., 1] = np.minimum(points[..., 1], log_rho[coarse_j[-1]])
         fine = interpolate(points_inside)
         _fill_along_density(fine)  # next to the solid, where a coarse node has no fluid
+        _fill_along_density(fine.T)  # rows without any (the lowest temperatures): along T
         props[k] = np.where(np.isfinite(props[realgas.Z]), fine, np.nan)
 
     grid = np.zeros(realgas.N_GRID)
@@ -254,7 +262,8 @@ def _sublimation_pressure(
 
 def _fill_along_density(values: np.ndarray) -> None:
     """Fill the NaN nodes of each row (the dome, and states whose isentrope would leave the
-    fluid) from the nearest finite node along density; fluid-less nodes are NaN again later."""
+    fluid) from the nearest finite node along it (density, or temperature for a transposed
+    table); fluid-less nodes are NaN again later."""
     for row in values:
         finite = np.flatnonzero(np.isfinite(row))
         if finite.size == 0:

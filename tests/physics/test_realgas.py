@@ -407,3 +407,23 @@ def test_the_json_summary_names_the_phase_and_the_limit():
     assert summary["initial_cylinder_pressure_pa"] == pytest.approx(5.729e6, rel=1e-3)
     assert 1.0 < summary["cylinder_liquid_at_exit_kg"] < 1.3
     assert 270.0 < summary["cylinder_temperature_at_exit_k"] < 293.15  # evaporation cooled it
+
+
+def test_a_small_bottle_emptied_fast_stops_at_the_triple_point_in_both_solvers():
+    """20 g of two-phase CO2 in 0.1 L behind a 1 cm^2 valve: evaporation cools the bottle to the
+    triple point within 30 ms; the run ends there (dry ice), the same in both solvers."""
+    from pneulaunch.solvers.batch import simulate_batch
+
+    config = pneulaunch.load_config(
+        "examples/air_bench_launcher.toml",
+        overrides=[*CO2_BOTTLE, "cylinder.volume=0.1 L", "cylinder.fill_mass=20 g", "valve.area=1 cm^2",
+                   "robot.mass=5 kg", "tube.length=3 m", "tube.dead_volume=5 L",
+                   "environment.ahead_model=column"],
+    )  # fmt: skip
+    result = pneulaunch.simulate(config)
+    assert (result.outcome, result.summary["gas_limit"]) == ("gas_limit", "triple_point")
+    assert result.summary["final_cylinder_temperature_k"] == pytest.approx(216.592, abs=0.05)
+    assert "dry ice" in result.reason and "\n" not in result.reason
+    batch = simulate_batch(config)
+    assert (batch.outcome[0], batch.gas_limit[0]) == ("gas_limit", "triple_point")
+    assert batch.final_time_s[0] == pytest.approx(result.summary["final_time_s"], rel=1e-4)

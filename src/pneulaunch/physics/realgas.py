@@ -62,14 +62,22 @@ def highest_density(grid: np.ndarray) -> float:
     return math.exp(grid[G_LR0] + (grid[G_NR] - 1.0) * grid[G_DLR])
 
 
+def _index(x: float, top: int) -> int:
+    """The cell of the fractional node index x, clamped to 0..top; 0 for NaN (a trial state of
+    the integrator that is not a state: its values come out NaN, and the step is rejected)."""
+    if not x >= 0.0:
+        return 0
+    return min(math.floor(x), top)
+
+
 def _cell(temperature: float, density: float, grid: np.ndarray) -> tuple[int, int, float, float, bool]:
     """(i, j, s, r, dilute): the cell of (T, rho) and the fractions in it; below the lowest
     density the lowest density's row (dilute: no dependence on density)."""
     x = (temperature - grid[G_T0]) / grid[G_DT]
-    i = min(max(math.floor(x), 0), int(grid[G_NT]) - 2)
+    i = _index(x, int(grid[G_NT]) - 2)
     dilute = density <= math.exp(grid[G_LR0])
     y = 0.0 if dilute else (math.log(density) - grid[G_LR0]) / grid[G_DLR]
-    j = min(max(math.floor(y), 0), int(grid[G_NR]) - 2)
+    j = _index(y, int(grid[G_NR]) - 2)
     return i, j, x - i, y - j, dilute
 
 
@@ -81,7 +89,7 @@ def _bilinear(props: np.ndarray, k: int, i: int, j: int, s: float, r: float) -> 
 
 def _sat_cell(temperature: float, grid: np.ndarray) -> tuple[int, float]:
     x = (temperature - grid[G_T0]) / grid[G_DT]
-    i = min(max(math.floor(x), 0), int(grid[G_NT]) - 2)
+    i = _index(x, int(grid[G_NT]) - 2)
     return i, x - i
 
 
@@ -399,20 +407,20 @@ def gas_from_energy(
     """
     dilute = density <= math.exp(grid[G_LR0])
     y = 0.0 if dilute else (math.log(density) - grid[G_LR0]) / grid[G_DLR]
-    j = min(max(math.floor(y), 0), int(grid[G_NR]) - 2)
+    j = _index(y, int(grid[G_NR]) - 2)
     r = y - j
     t = guess
     i, s = 0, 0.0
     top = int(grid[G_NT]) - 2
     for _ in range(50):
         x = (t - grid[G_T0]) / grid[G_DT]
-        i = min(max(math.floor(x), 0), top)
+        i = _index(x, top)
         s = x - i
         u, u_t, _ = _single_phase_energy(props, grid, density, i, j, s, r, dilute)
         step = (heat_capacity_rest * t + mass * u - target) / (heat_capacity_rest + mass * u_t)
         t -= step
         x = (t - grid[G_T0]) / grid[G_DT]
-        landed = min(max(math.floor(x), 0), top)
+        landed = _index(x, top)
         if landed == i or abs(step) <= 1e-11 * t:  # linear in T within a cell: exact there
             i, s = landed, x - landed
             break
