@@ -23,7 +23,7 @@ import numpy as np
 from matplotlib.ticker import ScalarFormatter
 
 import pneulaunch
-from pneulaunch import gastables
+from pneulaunch import gastables, model
 from pneulaunch.parameters import parameters_from_config
 from pneulaunch.physics import realgas
 
@@ -31,13 +31,18 @@ HERE = Path(__file__).resolve().parent
 CO2 = ["cylinder.gas=carbon_dioxide"]
 
 print("1. 50 mL of CO2 at 6 MPa and 20 degC")
-for model in ("ideal", "real"):
+for gas_model in ("ideal", "real"):
     config = pneulaunch.load_config(
         preset="minirobot",
-        overrides=[*CO2, f"cylinder.gas_model={model}", "cylinder.pressure=6 MPa", "cylinder.volume=50 mL"],
+        overrides=[
+            *CO2,
+            f"cylinder.gas_model={gas_model}",
+            "cylinder.pressure=6 MPa",
+            "cylinder.volume=50 mL",
+        ],
     )
-    mass = pneulaunch.model.initial_state(parameters_from_config(config))[pneulaunch.model.M_B]
-    print(f"   {model:5s} gas model: {mass * 1e3:5.1f} g")
+    mass = model.initial_state(parameters_from_config(config))[model.M_B]
+    print(f"   {gas_model:5s} gas model: {mass * 1e3:5.1f} g")
 
 print("\n2. The minirobot from a 2 L bottle at 20 degC")
 bottle = [*CO2, "cylinder.volume=2 L"]
