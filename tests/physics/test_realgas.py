@@ -427,3 +427,15 @@ def test_a_small_bottle_emptied_fast_stops_at_the_triple_point_in_both_solvers()
     batch = simulate_batch(config)
     assert (batch.outcome[0], batch.gas_limit[0]) == ("gas_limit", "triple_point")
     assert batch.final_time_s[0] == pytest.approx(result.summary["final_time_s"], rel=1e-4)
+
+
+def test_a_batch_pressure_replaces_the_base_fill_mass():
+    """Varying cylinder.pressure on a config given by fill_mass: the pressure decides the charge,
+    as on the command line (the two keys replace each other)."""
+    from pneulaunch.solvers.batch import simulate_batch
+
+    config = minirobot("cylinder.fill_mass=0.5 kg")
+    batch = simulate_batch(config, {"cylinder.pressure": [2e6]})
+    single = pneulaunch.simulate(minirobot("cylinder.pressure=2 MPa"))
+    assert batch.figures["initial_gas_mass_kg"][0] == pytest.approx(single.summary["initial_gas_mass_kg"])
+    assert batch.exit_velocity_m_s[0] == pytest.approx(single.summary["exit_velocity_m_s"], rel=1e-5)

@@ -240,6 +240,8 @@ def parameter_rows(
                     valid[i] = False
                     errors.setdefault(i, message)
             rows[:, fields.index(DIRECT_KEYS[key])] = values
+            if key == "cylinder.pressure":  # it replaces a base fill mass (overrides.ALTERNATIVES)
+                rows[:, fields.index("fill_mass")] = 0.0
     if indirect:
         _check_keys_exist(indirect)
         for i in range(n):
@@ -256,8 +258,8 @@ def parameter_rows(
 
 
 def _real_state(config: LaunchConfig, key: str) -> bool:
-    """A real gas's cylinder state is checked against its table (parameters_from_config), so it
-    takes the validated path."""
+    """A real gas's allowed charges are not an interval (a pressure range can hold the saturation
+    pressure, which is refused), so its cylinder keys take the validated path, row by row."""
     return config.cylinder.gas_model == "real" and key.startswith("cylinder.")
 
 
