@@ -35,11 +35,15 @@ import os
 from functools import lru_cache
 from importlib import metadata
 from pathlib import Path
-from typing import NamedTuple
+from typing import TYPE_CHECKING, NamedTuple
 
-import numpy as np
+from pneulaunch.physics import gas
 
-from pneulaunch.physics import gas, realgas, valve
+if TYPE_CHECKING:
+    import numpy as np
+
+# numpy, the real-gas physics and CoolProp are imported where they are used: `import pneulaunch`
+# (the config loads this module to check a charge) stays free of them for the ideal gas.
 
 TABLE_VERSION = 7
 COOLPROP_NAMES = {"air": "Air", "nitrogen": "Nitrogen", "helium": "Helium", "carbon_dioxide": "CarbonDioxide"}
@@ -82,8 +86,11 @@ def _nozzle(state, h0: float, s0: float, p0: float, species: gas.Gas) -> tuple[f
     """(G*/P0 [s/m], r*, C1-C4) of the isentropic nozzle from the stagnation state (h0, s0, p0):
     the largest flux rho sqrt(2 (h0 - h)) along the isentrope and where it is, then the flux at
     the subsonic points over the ideal gas's shape (:data:`realgas.SUBSONIC_POINTS`)."""
+
     import CoolProp
     from scipy.optimize import minimize_scalar
+
+    from pneulaunch.physics import realgas, valve
 
     def flux(r: float) -> float:
         try:
@@ -112,6 +119,9 @@ def _nozzle(state, h0: float, s0: float, p0: float, species: gas.Gas) -> tuple[f
 def build(name: str) -> GasTable:
     """Build the table of gas ``name`` (a key of :data:`pneulaunch.physics.gas.GASES`) with CoolProp."""
     import CoolProp
+    import numpy as np
+
+    from pneulaunch.physics import realgas
 
     species = gas.get_gas(name)
     state = CoolProp.AbstractState("HEOS", COOLPROP_NAMES[name])
@@ -264,6 +274,8 @@ def _fill_along_density(values: np.ndarray) -> None:
     """Fill the NaN nodes of each row (the dome, and states whose isentrope would leave the
     fluid) from the nearest finite node along it (density, or temperature for a transposed
     table); fluid-less nodes are NaN again later."""
+    import numpy as np
+
     for row in values:
         finite = np.flatnonzero(np.isfinite(row))
         if finite.size == 0:
@@ -275,6 +287,8 @@ def _fill_along_density(values: np.ndarray) -> None:
 @lru_cache(maxsize=8)
 def table(name: str) -> GasTable:
     """The table of gas ``name``: from the disk cache, else built and cached."""
+    import numpy as np
+
     folder = _cache_folder()
     version = metadata.version("CoolProp")  # not CoolProp.__version__: importing it takes seconds
     path = folder / f"{name}-v{TABLE_VERSION}-coolprop{version}-{N_TEMPERATURES}x{N_DENSITIES}.npz"
@@ -329,6 +343,8 @@ def charge_pressure(
 def _real_charge_pressure(
     name: str, g: GasTable, pressure: float | None, fill_mass: float | None, temperature: float, volume: float
 ) -> float:
+    from pneulaunch.physics import realgas
+
     low, high = max(g.grid[realgas.G_T0], g.grid[realgas.G_TTRIPLE]), realgas.highest_temperature(g.grid)
     if not low <= temperature <= high:
         why = " (its triple point: dry ice below)" if name == "carbon_dioxide" else ""
@@ -359,6 +375,10 @@ def _real_charge_pressure(
 
 def empty() -> GasTable:
     """Placeholder arrays of the right types for the ideal-gas model (never read)."""
+    import numpy as np
+
+    from pneulaunch.physics import realgas
+
     return GasTable(np.zeros(realgas.N_GRID), np.zeros((realgas.N_PROPS, 2, 2)), np.zeros((realgas.N_SAT, 2)))
 
 
