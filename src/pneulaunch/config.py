@@ -229,6 +229,7 @@ from pneulaunch.settings import (  # noqa: E402, F401 - the run-settings tables,
     MAX_SAMPLES,
     OBJECTIVES,
     TABLE_1_VARIABLES,
+    CoastConfig,
     ConstraintsConfig,
     OptimizeConfig,
     SolverConfig,
@@ -252,6 +253,7 @@ class LaunchConfig(BaseModel):
     leakage: LeakageConfig = Field(default_factory=LeakageConfig)
     heat_transfer: HeatTransferConfig = Field(default_factory=HeatTransferConfig)
     solver: SolverConfig = Field(default_factory=SolverConfig)
+    coast: CoastConfig = Field(default_factory=CoastConfig)
     optimize: OptimizeConfig = Field(default_factory=OptimizeConfig)
 
     @model_validator(mode="before")

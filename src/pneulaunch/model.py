@@ -119,6 +119,7 @@ class LaunchParameters(NamedTuple):
     mixture: float  # 1: the tube's dead-volume air differs from the charge gas (thermo)
     air_R: float  # [J/(kg K)], of the dead volume's air  # noqa: N815
     air_cv: float  # [J/(kg K)]
+    coast_stop_speed: float  # [m/s], of the coast after exit (summary, not the integration)
     table_time: np.ndarray  # [s]
     table_fraction: np.ndarray  # [-]
     gas_grid: np.ndarray  # real gas: the table's grid (physics.realgas), placeholders when ideal
@@ -167,7 +168,8 @@ def parameters_from_row(
         int(row[11]), row[12], row[13], row[14], row[15], row[16], row[17], row[18], row[19],
         row[20], row[21], row[22], row[23], row[24], row[25], row[26], row[27], int(row[28]), row[29],
         int(row[30]), row[31], row[32], row[33], row[34], row[35], row[36], row[37], int(row[38]), row[39],
-        row[40], row[41], row[42], row[43], int(row[44]), row[45], row[46], row[47], row[48], table_time,
+        row[40], row[41], row[42], row[43], int(row[44]), row[45], row[46], row[47], row[48], row[49],
+        table_time,
         table_fraction, gas_grid, gas_props, gas_sat,
     )  # fmt: skip
 

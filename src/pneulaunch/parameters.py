@@ -167,6 +167,7 @@ def parameters_from_config(config: LaunchConfig) -> LaunchParameters:
         mixture=0.0 if config.cylinder.gas == "air" else 1.0,
         air_R=air.R,
         air_cv=air.cv,
+        coast_stop_speed=config.coast.stop_speed,
         table_time=np.ascontiguousarray(valve_table[:, 0]),
         table_fraction=np.ascontiguousarray(valve_table[:, 1]),
         gas_grid=table.grid,

@@ -1,4 +1,4 @@
-"""The run-settings tables of the config: ``[solver]`` and ``[optimize]`` (re-exported by
+"""The run-settings tables of the config: ``[solver]``, ``[coast]`` and ``[optimize]`` (re-exported by
 :mod:`pneulaunch.config`, which holds the launcher's own tables)."""
 
 from __future__ import annotations
@@ -36,6 +36,15 @@ class SolverConfig(BaseModel):
                 f"{self.max_time / MAX_SAMPLES:.3g} s)"
             )
         return self
+
+
+class CoastConfig(BaseModel):
+    """``[coast]``: the robot's glide after exit (:mod:`pneulaunch.physics.coast`)."""
+
+    model_config = strict()
+    stop_speed: Annotated[float, quantity("m/s", gt=0)] = Field(
+        0.5, description="the summary's coast_distance_to_stop_m runs until the robot is this slow [m/s]"
+    )
 
 
 # The paper's Table 1: the design variables and their bounds, the default of [optimize.variables].

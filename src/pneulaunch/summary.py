@@ -20,6 +20,8 @@ from typing import Any, NamedTuple
 
 import numpy as np
 
+from pneulaunch.physics import coast
+
 # How a run ended (the codes of a record; Result.outcome holds the names).
 EXITED = 0
 STALLED = 1
@@ -47,12 +49,18 @@ SUMMARY_FIELDS: dict[str, tuple[str, str]] = {
     "final_cylinder_temperature_k": ("cylinder temperature at end", "K"),
     "cylinder_liquid_at_exit_kg": ("liquid left in the cylinder at exit", "kg"),
     "peak_tube_temperature_k": ("peak tube gas temperature", "K"),
+    "peak_velocity_m_s": ("peak velocity in the tube", "m/s"),
+    "peak_velocity_displacement_m": ("displacement at the peak velocity", "m"),
     "robot_kinetic_energy_j": ("robot kinetic energy at end", "J"),
     "muzzle_energy_j": ("muzzle energy (kinetic energy at exit)", "J"),
     "stored_energy_j": ("energy stored in the charge (adiabatic work to ambient)", "J"),
     "efficiency_of_stored_energy": ("muzzle energy / stored energy", "-"),
     "efficiency_of_valve_enthalpy": ("muzzle energy / enthalpy through the valve", "-"),
     "ambient_pressure_pa": ("ambient pressure at muzzle", "Pa"),
+    "coast_velocity_1s_m_s": ("coast: velocity 1 s after exit", "m/s"),
+    "coast_distance_1s_m": ("coast: distance 1 s after exit", "m"),
+    "coast_distance_to_stop_m": ("coast: distance to the stop speed", "m"),
+    "coast_time_to_stop_s": ("coast: time to the stop speed", "s"),
     "mass_balance_error": ("mass balance error (relative)", "-"),
     "energy_balance_error": ("energy balance error (relative)", "-"),
 }
@@ -85,6 +93,8 @@ class RunRecord(NamedTuple):
     final_liquid_mass: Any  # [kg] in the cylinder
     gas_limit: Any  # events.LIMIT_NAMES code, 0 for none
     stored_energy: Any  # [J], the charge's adiabatic work to ambient (physics.cylinder, realgas)
+    peak_velocity: Any  # [m/s], the fastest accepted step in the tube (exit included)
+    peak_velocity_displacement: Any  # [m], the robot's displacement there
 
 
 N_RECORD = len(RunRecord._fields)
@@ -190,12 +200,70 @@ def peak_of_steps(times: np.ndarray, values: np.ndarray) -> tuple[float, float]:
     return float(buffer[6]), float(buffer[7])
 
 
-def summarize(record: RunRecord, robot_mass: Any, ambient_pressure: Any) -> dict[str, Any]:
+class CoastInputs(NamedTuple):
+    """What the coast after exit needs besides the exit velocity (:mod:`pneulaunch.physics.coast`);
+    floats or arrays."""
+
+    k: Any  # [1/m], drag over the inertia with added mass
+    a: Any  # [m/s^2], axial net weight over the inertia
+    stop_speed: Any  # [m/s]
+
+
+def coast_inputs(p: Any) -> CoastInputs:
+    """The coast's inputs from model parameters: a :class:`~pneulaunch.model.LaunchParameters`,
+    or a mapping of its field names to arrays (a batch). The open-water drag coefficient is the
+    head's under the refined resistance model, C_D under the paper's."""
+    get = p.__getitem__ if isinstance(p, dict) else lambda name: getattr(p, name)
+    refined = np.asarray(get("resistance_model")) == 1
+    drag = np.where(refined, get("head_drag_coefficient"), get("drag_coefficient"))
+    k, a = coast.coast_coefficients(
+        get("robot_mass"),
+        get("open_water_added_mass"),
+        drag,
+        get("medium_density"),
+        get("robot_area"),
+        np.asarray(get("robot_area")) * np.asarray(get("robot_length")),
+        get("gravity"),
+        get("sin_elevation"),
+    )
+    return CoastInputs(k, a, np.asarray(get("coast_stop_speed"), dtype=float))
+
+
+def coast_figures(exit_velocity: Any, inputs: CoastInputs | None) -> dict[str, np.ndarray]:
+    """The coast's summary keys (NaN without an exit, without inputs, or where the robot never
+    slows to the stop speed)."""
+    v0 = np.asarray(exit_velocity, dtype=float)
+    if inputs is None:
+        nan = np.full(v0.shape, np.nan)
+        return {key: nan for key in COAST_KEYS}
+    k, a, stop = inputs
+    with np.errstate(invalid="ignore"):
+        figures = {
+            "coast_velocity_1s_m_s": coast.coast_velocity(v0, k, a, 1.0),
+            "coast_distance_1s_m": coast.coast_distance(v0, k, a, 1.0),
+            "coast_distance_to_stop_m": coast.distance_to_speed(v0, k, a, stop),
+            "coast_time_to_stop_s": coast.time_to_speed(v0, k, a, stop),
+        }
+    return {key: np.where(np.isfinite(value), value, np.nan) for key, value in figures.items()}
+
+
+COAST_KEYS = (
+    "coast_velocity_1s_m_s",
+    "coast_distance_1s_m",
+    "coast_distance_to_stop_m",
+    "coast_time_to_stop_s",
+)
+
+
+def summarize(
+    record: RunRecord, robot_mass: Any, ambient_pressure: Any, coast_of: CoastInputs | None = None
+) -> dict[str, Any]:
     """The summary figures of one run or of many (elementwise), SI; NaN where a figure does not
     apply (no exit time for a robot still in the tube).
 
     ``robot_mass`` [kg] and ``ambient_pressure`` [Pa] are the parameters the figures need
-    besides the record. The keys are those of :data:`SUMMARY_FIELDS` before the balances. The
+    besides the record, ``coast_of`` those of the coast after exit (:func:`coast_inputs`; its
+    keys are NaN without). The keys are those of :data:`SUMMARY_FIELDS` before the balances. The
     two efficiencies divide the muzzle energy by the energy stored in the charge (what the gas
     could do at best) and by the enthalpy that passed the valve (what the tube received).
     """
@@ -226,6 +294,8 @@ def summarize(record: RunRecord, robot_mass: Any, ambient_pressure: Any) -> dict
         "final_cylinder_temperature_k": record.final_cylinder_temperature,
         "cylinder_liquid_at_exit_kg": np.where(exited, record.final_liquid_mass, nan),
         "peak_tube_temperature_k": record.peak_tube_temperature,
+        "peak_velocity_m_s": record.peak_velocity,
+        "peak_velocity_displacement_m": record.peak_velocity_displacement,
         "robot_kinetic_energy_j": kinetic,
         "muzzle_energy_j": muzzle,
         "stored_energy_j": stored,
@@ -233,7 +303,20 @@ def summarize(record: RunRecord, robot_mass: Any, ambient_pressure: Any) -> dict
         "efficiency_of_valve_enthalpy": of_enthalpy,
         "ambient_pressure_pa": ambient_pressure,
     }
+    figures |= coast_figures(figures["exit_velocity_m_s"], coast_of)
     return {key: np.asarray(value, dtype=float) for key, value in figures.items()}
+
+
+PEAK_MARGIN = 1e-2  # relative: a peak 1 % above the exit velocity is a barrel worth shortening
+
+
+def velocity_peaks_in_tube(exit_velocity: Any, peak_velocity: Any) -> np.ndarray:
+    """Whether the robot was faster inside the tube than at its exit (by more than
+    :data:`PEAK_MARGIN`): the barrel is longer than the gas can push it, elementwise; False
+    where it did not exit."""
+    v_exit = np.asarray(np.nan if exit_velocity is None else exit_velocity, dtype=float)
+    with np.errstate(invalid="ignore"):
+        return np.asarray(peak_velocity, dtype=float) > v_exit * (1.0 + PEAK_MARGIN)
 
 
 def json_ready(figures: dict[str, Any]) -> dict[str, float | None]:
@@ -288,6 +371,7 @@ def run_summary(
     robot_mass: float,
     ambient_pressure: float,
     balances: dict[str, float] | None = None,
+    coast_of: CoastInputs | None = None,
 ) -> dict[str, Any]:
     """The JSON summary of one run: outcome, whether it exited, the reason, the real-gas limit
     reached (``gas_limit``, None if none), the figures of :func:`summarize` (None where they do
@@ -295,8 +379,11 @@ def run_summary(
     :func:`pneulaunch.balances.budgets`, their relative errors."""
     out: dict[str, Any] = {"outcome": outcome, "exited": outcome == OUTCOME_NAMES[EXITED], "reason": reason}
     out["gas_limit"] = limit_names(record)[0]
-    out |= json_ready(summarize(record, robot_mass, ambient_pressure))
+    out |= json_ready(summarize(record, robot_mass, ambient_pressure, coast_of))
     out["cylinder_phase_at_exit"] = phase_names(record)[0]
+    out["velocity_peaks_in_tube"] = bool(
+        velocity_peaks_in_tube(out["exit_velocity_m_s"], record.peak_velocity)
+    )
     if balances is not None:
         out["mass_balance_error"] = balances["mass_balance_error"]
         out["energy_balance_error"] = balances["energy_balance_error"]
@@ -305,7 +392,9 @@ def run_summary(
 
 __all__ = [
     "SUMMARY_FIELDS",
+    "CoastInputs",
     "RunRecord",
+    "coast_inputs",
     "json_ready",
     "peak_of_steps",
     "run_summary",

@@ -28,6 +28,7 @@ from pneulaunch.summary import (
     OUTCOME_NAMES,
     STALLED,
     RunRecord,
+    coast_inputs,
     peak_of_steps,
     run_summary,
 )
@@ -163,6 +164,10 @@ class CFDLaunch:
             final_liquid_mass=math.nan,
             gas_limit=0,
             stored_energy=math.nan,
+            peak_velocity=float(self.velocity[keep].max()) if keep.any() else math.nan,
+            peak_velocity_displacement=float(self.displacement[keep][np.argmax(self.velocity[keep])])
+            if keep.any()
+            else math.nan,
         )
 
     def summary(self) -> dict[str, Any]:
@@ -239,7 +244,12 @@ class CFDLaunch:
             )
         record = self.record()
         outcome = Outcome(OUTCOME_NAMES[record.outcome])
-        summary = run_summary(outcome.value, reason, record, config.robot.mass, self.info.ambient_pressure)
+        from pneulaunch.parameters import parameters_from_config
+
+        coast_of = coast_inputs(parameters_from_config(config))
+        summary = run_summary(
+            outcome.value, reason, record, config.robot.mass, self.info.ambient_pressure, coast_of=coast_of
+        )
         solver = {
             "solver": f"OpenFOAM {SOLVER}",
             "motion": self.motion,

@@ -57,6 +57,12 @@ def print_summary(result: Any) -> None:
         if key == "cylinder_temperature_at_exit_k" and s.get("cylinder_phase_at_exit"):
             table.add_row("cylinder phase at exit", s["cylinder_phase_at_exit"].replace("_", "-"), "")
     console.print(table)
+    if s.get("velocity_peaks_in_tube"):
+        console.print(
+            f"[yellow]note: the robot was fastest at {s['peak_velocity_displacement_m']:.4g} m of travel "
+            f"({s['peak_velocity_m_s']:.4g} m/s) and slowed before the muzzle: the tube is longer than "
+            "the gas can push it[/yellow]"
+        )
     events = ", ".join(f"{e.description} at {e.time:.4f} s" for e in result.events)
     console.print(f"events: {events}")
 

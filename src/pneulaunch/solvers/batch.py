@@ -30,7 +30,14 @@ from pneulaunch.errors import ConfigError
 from pneulaunch.events import Event
 from pneulaunch.model import LaunchParameters, parameters_from_row, parameters_to_row
 from pneulaunch.parameters import parameters_from_config
-from pneulaunch.summary import OUTCOME_NAMES, RunRecord, limit_names, phase_names, summarize
+from pneulaunch.summary import (
+    OUTCOME_NAMES,
+    RunRecord,
+    coast_inputs,
+    limit_names,
+    phase_names,
+    summarize,
+)
 
 if TYPE_CHECKING:
     import pandas as pd
@@ -307,7 +314,7 @@ def simulate_batch(
     fields = LaunchParameters._fields
     column = {name: rows[:, fields.index(name)] for name in fields[: len(rows[0])]}
     with np.errstate(all="ignore"):  # invalid rows hold NaN
-        figures = summarize(record, column["robot_mass"], column["ambient_pressure"])
+        figures = summarize(record, column["robot_mass"], column["ambient_pressure"], coast_inputs(column))
     n = len(rows)
     designs_out = {k: np.broadcast_to(np.asarray(v, dtype=float), (n,)).copy() for k, v in designs.items()}
     return BatchResult(

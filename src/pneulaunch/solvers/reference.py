@@ -51,6 +51,7 @@ from pneulaunch.summary import (
     OUTCOME_NAMES,
     PEAK_BUFFER,
     RunRecord,
+    coast_inputs,
     restart_peak,
     run_summary,
     start_peak,
@@ -86,6 +87,8 @@ class _Peaks:
         q = evaluate(0.0, y, params, False)
         for name, buffer in self.buffers.items():
             start_peak(buffer, 0.0, getattr(q, name))
+        # the fastest accepted step and where it was (the kernel's rule: no refinement)
+        self.velocity, self.velocity_displacement = float(y[V]), float(y[X])
 
     def restart(self, t: float, y: np.ndarray, moving: bool) -> None:
         """The robot changed mode at t: its acceleration jumps (no parabola across it)."""
@@ -98,6 +101,8 @@ class _Peaks:
             q = evaluate(float(times[k]), states[:, k], self.params, moving)
             for name, buffer in self.buffers.items():
                 track_peak(buffer, float(times[k]), getattr(q, name))
+            if states[V, k] > self.velocity:
+                self.velocity, self.velocity_displacement = float(states[V, k]), float(states[X, k])
 
     def refine(self) -> dict[str, tuple[float, float]]:
         """(peak, time [s]) of each quantity, from the dense output around the steps' peak."""
@@ -266,6 +271,7 @@ def _simulate(config: LaunchConfig) -> Result:
             params.robot_mass,
             params.ambient_pressure,
             balances,
+            coast_inputs(params),
         ),
         events=run_events,
         balances=balances,
@@ -357,6 +363,8 @@ def _record(
         final_liquid_mass=phase[1],
         gas_limit=events.gas_limit(y, params) if outcome is Outcome.GAS_LIMIT else 0,
         stored_energy=stored_energy(params),
+        peak_velocity=peaks.velocity,
+        peak_velocity_displacement=peaks.velocity_displacement,
     )
 
 
