@@ -30,6 +30,7 @@ LAYERS: tuple[tuple[str, ...], ...] = (
     ("result",),
     ("solvers",),
     ("optimize", "cfd", "experiment"),
+    ("studies",),
     ("compare",),
     ("cli",),
     ("facade",),  # pneulaunch/__init__.py and __main__.py

@@ -14,6 +14,7 @@ import os
 import tempfile
 from collections.abc import Callable, Iterator
 from pathlib import Path
+from typing import Any
 
 LOCK_NAME = ".pneulaunch.lock"
 _LOCKS: dict[Path, object] = {}  # one FileLock per folder in this process: it is reentrant
@@ -75,4 +76,17 @@ def write_text(path: str | Path, text: str) -> Path:
     return write_with(path, lambda temporary: temporary.write_text(text, encoding="utf-8"))
 
 
-__all__ = ["LOCK_NAME", "OutputBusyError", "write_text", "write_with", "writing"]
+def write_json(path: str | Path, data: Any) -> Path:
+    """Write JSON-ready ``data`` (no NaN: see :func:`pneulaunch.summary.json_safe`) indented,
+    atomically."""
+    import json
+
+    return write_text(path, json.dumps(data, indent=2, allow_nan=False) + "\n")
+
+
+def write_csv(path: str | Path, frame: Any) -> Path:
+    """A pandas table as CSV (10 significant digits, no index), atomically."""
+    return write_with(path, lambda temporary: frame.to_csv(temporary, index=False, float_format="%.10g"))
+
+
+__all__ = ["LOCK_NAME", "OutputBusyError", "write_csv", "write_json", "write_text", "write_with", "writing"]

@@ -4,6 +4,7 @@
 - :mod:`.optimize`: ``optimize``, ``pareto``;
 - :mod:`.cfd`: ``cfd setup``, ``cfd run``, ``cfd post``;
 - :mod:`.experiment`: ``track``, ``calibrate``;
+- :mod:`.studies`: ``sweep``, ``sensitivity``, ``uncertainty``, ``salvo``, ``report``;
 - :mod:`.options` and :mod:`.common`: the shared option aliases, loading, errors and output.
 
 Exit codes: 0 for a completed simulation whatever its outcome (exited or stalled), 2 for invalid
@@ -18,7 +19,7 @@ import sys
 
 import typer
 
-from pneulaunch.cli import cfd, experiment, launch, optimize
+from pneulaunch.cli import cfd, experiment, launch, optimize, studies
 from pneulaunch.cli.common import INVALID_INPUT, SOLVER_FAILED
 from pneulaunch.errors import ConfigError
 
@@ -52,6 +53,10 @@ app.command()(launch.simulate)
 app.command("compare")(launch.compare)
 app.command()(optimize.optimize)
 app.command()(optimize.pareto)
+app.command()(studies.sweep)
+app.command()(studies.sensitivity)
+app.command()(studies.uncertainty)
+app.command()(studies.salvo)
 app.add_typer(cfd.app, name="cfd")
 app.command()(experiment.track)
 app.command()(experiment.calibrate)

@@ -15,12 +15,13 @@ non-exiting designs are closer to exiting.
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 
-from pneulaunch.config import LaunchConfig, apply_overrides, parse_config, resolve_bounds
+from pneulaunch.config import ConstraintsConfig, LaunchConfig, apply_overrides, parse_config, resolve_bounds
 from pneulaunch.solvers.batch import BatchResult, simulate_batch
 
 INVALID_VIOLATION = 10.0  # a design the config validation rejects: worse than any other
@@ -49,6 +50,42 @@ def objective_values(name: str, batch: BatchResult, alpha: float) -> np.ndarray:
     if name == "min_peak_acceleration":
         return np.where(batch.exited, batch.peak_acceleration_m_s2, np.nan)
     raise ValueError(f"unknown objective {name!r}")
+
+
+def constraint_violations(
+    figures: Mapping[str, Any], exited: Any, constraints: ConstraintsConfig, tube_length: Any
+) -> dict[str, np.ndarray]:
+    """Each constraint's violation (>= 0, normalised by its limit; 0 where met) by name, from
+    summary figures (a batch's ``figures`` or a study's table) of designs whose ``exited`` mask
+    is given, for tubes of ``tube_length`` [m] (a scalar or one per design).
+
+    ``exit`` is always there: 1 + the share of the tube left to travel where the robot did not
+    leave it (module docstring); the others are those of ``[optimize.constraints]`` that are set.
+    """
+
+    def column(key: str) -> np.ndarray:
+        return np.nan_to_num(np.asarray(figures[key], dtype=float), nan=0.0)
+
+    exited = np.asarray(exited, dtype=bool)
+    travel = column("final_displacement_m")
+    out = {"exit": np.where(exited, 0.0, 1.0 + np.clip(1.0 - travel / np.asarray(tube_length), 0.0, 1.0))}
+    c = constraints
+    if c.min_exit_velocity is not None:
+        out["min_exit_velocity"] = np.maximum(0.0, c.min_exit_velocity - column("exit_velocity_m_s")) / (
+            c.min_exit_velocity
+        )
+    if c.max_acceleration is not None:
+        a = column("peak_acceleration_m_s2")
+        out["max_acceleration"] = np.maximum(0.0, a - c.max_acceleration) / c.max_acceleration
+    if c.max_tube_pressure is not None:
+        p = column("peak_tube_pressure_pa")
+        out["max_tube_pressure"] = np.maximum(0.0, p - c.max_tube_pressure) / c.max_tube_pressure
+    if c.min_cylinder_pressure is not None:
+        left = np.asarray(figures["final_cylinder_pressure_pa"], dtype=float)
+        out["min_cylinder_pressure"] = (
+            np.maximum(0.0, c.min_cylinder_pressure - left) / c.min_cylinder_pressure
+        )
+    return out
 
 
 @dataclass
@@ -141,26 +178,7 @@ class DesignProblem:
         )
 
     def _violations(self, batch: BatchResult) -> dict[str, np.ndarray]:
-        exited = batch.exited
-        length = self.config.tube.length
-        travel = np.nan_to_num(batch.final_displacement_m, nan=0.0)
-        out = {"exit": np.where(exited, 0.0, 1.0 + np.clip(1.0 - travel / length, 0.0, 1.0))}
-        c = self.constraints
-        if c.min_exit_velocity is not None:
-            v = np.nan_to_num(batch.exit_velocity_m_s, nan=0.0)
-            out["min_exit_velocity"] = np.maximum(0.0, c.min_exit_velocity - v) / c.min_exit_velocity
-        if c.max_acceleration is not None:
-            a = np.nan_to_num(batch.peak_acceleration_m_s2, nan=0.0)
-            out["max_acceleration"] = np.maximum(0.0, a - c.max_acceleration) / c.max_acceleration
-        if c.max_tube_pressure is not None:
-            p = np.nan_to_num(batch.peak_tube_pressure_pa, nan=0.0)
-            out["max_tube_pressure"] = np.maximum(0.0, p - c.max_tube_pressure) / c.max_tube_pressure
-        if c.min_cylinder_pressure is not None:
-            left = batch.final_cylinder_pressure_pa
-            out["min_cylinder_pressure"] = (
-                np.maximum(0.0, c.min_cylinder_pressure - left) / c.min_cylinder_pressure
-            )
-        return out
+        return constraint_violations(batch.figures, batch.exited, self.constraints, self.config.tube.length)
 
     def config_for(self, x: np.ndarray) -> LaunchConfig:
         """The full, validated config of one design (a row of the variables)."""

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import json
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -53,14 +52,13 @@ class RunResult:
 
     def _write_summary(self, path: Path) -> Path:
         """Write :meth:`to_dict` as indented JSON (no NaN: a design that did not exit is null)."""
-        from pneulaunch.output import write_text
+        from pneulaunch.output import write_json
 
-        text = json.dumps(json_safe(self.to_dict()), indent=2, allow_nan=False) + "\n"
-        return write_text(path, text)
+        return write_json(path, json_safe(self.to_dict()))
 
     @staticmethod
     def _write_csv(frame: Any, path: Path) -> Path:
         """A table as CSV (10 significant digits), atomically."""
-        from pneulaunch.output import write_with
+        from pneulaunch.output import write_csv
 
-        return write_with(path, lambda temporary: frame.to_csv(temporary, index=False, float_format="%.10g"))
+        return write_csv(path, frame)
