@@ -176,6 +176,79 @@ def post(
     print_post(case, summary)
 
 
+@app.command("sweep")
+def sweep(
+    config: ConfigArg = None,
+    cases: Annotated[
+        Path, typer.Option("--cases", help="folder to write the cases into (case_000, ...)")
+    ] = Path("ensemble"),
+    preset: PresetOpt = None,
+    set_: SetOpt = None,
+    vary: Annotated[list[str], typer.Option("--vary", help="KEY=LO:HI:N, units allowed (repeatable)")] = ...,  # type: ignore[assignment]
+    resolution: Annotated[str, typer.Option(help="coarse | medium | fine")] = "coarse",
+    motion: Annotated[str, typer.Option(help="coupled | prescribed")] = "coupled",
+    np_: Annotated[int, typer.Option("--np", help="MPI processes of each case", min=1)] = 1,
+    slurm: Annotated[
+        bool, typer.Option("--slurm", help="each case a Slurm job (salloc); local without it")
+    ] = False,
+    max_cpus: Annotated[
+        int | None,
+        typer.Option("--max-cpus", help="CPUs all running cases may use at once (default: cores)", min=1),
+    ] = None,
+    until: Annotated[float | None, typer.Option(help="stop every case at this simulated time [s]")] = None,
+    setup_only: Annotated[
+        bool, typer.Option("--setup-only", help="write the cases, do not run them")
+    ] = False,
+    force: Annotated[bool, typer.Option("--force", help="empty case folders that hold earlier runs")] = False,
+    as_json: JsonOpt = False,
+) -> None:
+    """A CFD ensemble: one case per grid design, run concurrently by foamlib (locally or on Slurm)."""
+    from pneulaunch.cfd.run import openfoam_available
+    from pneulaunch.errors import ConfigError
+    from pneulaunch.output import write_csv, write_json
+    from pneulaunch.studies.ensemble import collect, run_ensemble, write_ensemble
+    from pneulaunch.studies.spec import parse_range
+
+    launch = load(config, preset, set_)
+    try:
+        ranges = [parse_range("--vary", text, launch, grid=True) for text in vary]
+        written = write_ensemble(launch, ranges, cases, force=force, resolution=resolution, motion=motion)
+    except (ValueError, OutputBusyError) as error:  # ConfigError is a ValueError
+        fail(str(error))
+    except OSError as error:
+        fail(f"--cases {cases}: cannot write ({error.strerror or error})")
+    if not as_json:
+        typer.echo(f"wrote {len(written)} cases in {cases}")
+    if setup_only:
+        return
+    if not slurm and not openfoam_available():
+        fail("OpenFOAM not found: install it with `apt-get install openfoam` (Debian), or give --setup-only")
+    with progress_bar() as bar:
+        task = bar.add_task("CFD cases", total=len(written), status="")
+        statuses = run_ensemble(
+            written,
+            processes=np_,
+            slurm=slurm,
+            max_cpus=max_cpus,
+            until=until,
+            done=lambda case, status: bar.update(task, advance=1, status=f"{case.name}: {status[:40]}"),
+        )
+    try:
+        table = collect(cases, statuses)
+    except ConfigError as error:
+        fail(str(error))
+    write_csv(cases / "cfd_sweep.csv", table)
+    write_json(cases / "cfd_sweep.json", json_safe({"cases": table.to_dict(orient="records")}))
+    failed = sum(1 for s in statuses.values() if s != "done")
+    if as_json:
+        typer.echo(json.dumps(json_safe({"cases": table.to_dict(orient="records"), "failed": failed})))
+    else:
+        typer.echo(table.to_string(index=False))
+        typer.echo(f"wrote {cases / 'cfd_sweep.csv'}; {failed} of {len(written)} cases failed")
+    if failed:
+        raise typer.Exit(1)
+
+
 # The unit of a `cfd post` figure, by the end of its key.
 POST_UNITS = (
     ("_cpu_s_per_ms", "s/ms"),

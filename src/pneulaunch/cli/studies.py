@@ -394,4 +394,49 @@ def print_salvo(result: Any) -> None:
     )
 
 
-__all__ = ["salvo", "sensitivity", "sweep", "uncertainty"]
+def report(
+    config: ConfigArg = None,
+    preset: PresetOpt = None,
+    set_: SetOpt = None,
+    out: Annotated[Path, typer.Option("--out", "-o", help="the HTML file to write")] = ...,  # type: ignore[assignment]
+    optimize: Annotated[bool, typer.Option("--optimize", help="add the optimum of [optimize]")] = False,
+    sensitivity: Annotated[
+        bool, typer.Option("--sensitivity", help="add Sobol' indices over [optimize.variables]")
+    ] = False,
+    samples: Annotated[
+        int, typer.Option(help="Sobol' base samples of --sensitivity (a power of two)")
+    ] = 1024,
+    executor: ExecutorOpt = "local",
+    scheduler: SchedulerOpt = None,
+    workers: WorkersOpt = None,
+    as_json: JsonOpt = False,
+    units: UnitsOpt = "si",
+) -> None:
+    """One self-contained HTML design report: inputs, the launch, and the studies asked for."""
+    import json
+
+    from pneulaunch.studies.report import report as build
+    from pneulaunch.studies.sensitivity import check_samples
+
+    use_units(units)
+    launch = load(config, preset, set_)
+    if out.suffix.lower() not in (".html", ".htm"):
+        fail(f"--out: give a file ending in .html, got {str(out)!r}")
+    if not out.parent.is_dir():
+        fail(f"--out: the folder {str(out.parent)!r} does not exist")
+    if sensitivity:
+        _study(lambda: check_samples("sobol", samples))
+    with running(launch, executor, scheduler, workers, "report") as (ex, _):
+        page = _study(lambda: build(launch, optimize=optimize, sensitivity=sensitivity, samples=samples,
+                                    units=units, executor=ex))  # fmt: skip
+    try:
+        page.save(out)
+    except OSError as error:
+        fail(f"--out {out}: cannot write ({error.strerror or error})")
+    if as_json:
+        typer.echo(json.dumps({**page.to_dict(), "path": str(out)}))
+    else:
+        typer.echo(f"wrote {out} ({', '.join(page.sections)}; {len(page.html) / 1e3:.0f} kB)")
+
+
+__all__ = ["report", "salvo", "sensitivity", "sweep", "uncertainty"]

@@ -108,6 +108,7 @@ class DaskExecutor:
         self.n_workers = workers
         self.client: Any = None
         self.cluster: Any = None
+        self._threads = 0
 
     def __enter__(self) -> DaskExecutor:
         import os
@@ -130,6 +131,9 @@ class DaskExecutor:
                 raise ConfigError(
                     f"--scheduler: cannot reach a dask scheduler at {self.scheduler!r} ({error})"
                 ) from None
+        if self.scheduler is None:
+            self.client.wait_for_workers(len(self.cluster.workers))
+        self._threads = sum(self.client.nthreads().values())
         return self
 
     def __exit__(self, *exc: object) -> None:
@@ -140,7 +144,8 @@ class DaskExecutor:
 
     @property
     def workers(self) -> int:
-        return sum(self.client.nthreads().values())
+        """Worker threads of the cluster (counted when it opened)."""
+        return self._threads
 
     def warm(self, config_data: dict[str, Any]) -> None:
         """On one worker first, so that the others load what it compiled (a shared cache)."""

@@ -18,8 +18,10 @@ of each output it mapped (``mapped`` in the JSON).
 
 from __future__ import annotations
 
+import os
 import time
 from collections.abc import Sequence
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -48,13 +50,10 @@ def problem_of(ranges: Sequence[Range]) -> dict[str, Any]:
     }
 
 
-def check(method: str, samples: int, ranges: Sequence[Range], outputs: Sequence[str]) -> None:
-    """One-line errors for what SALib would refuse or warn about."""
+def check_samples(method: str, samples: int) -> None:
+    """The method is known and its sample count valid: Sobol' base samples a power of two."""
     if method not in METHODS:
         raise ConfigError(f"--method: must be one of {', '.join(METHODS)}, got {method!r}")
-    if not ranges:
-        raise ConfigError("--vary: give at least one KEY=LO:HI")
-    unique("--vary", [r.key for r in ranges])
     if method == "sobol" and (samples < 2 or samples & (samples - 1)):
         power = 1 << max(1, round(np.log2(max(samples, 2))))
         raise ConfigError(
@@ -63,6 +62,14 @@ def check(method: str, samples: int, ranges: Sequence[Range], outputs: Sequence[
         )
     if method == "morris" and samples < 2:
         raise ConfigError(f"--samples: Morris needs at least 2 trajectories, got {samples}")
+
+
+def check(method: str, samples: int, ranges: Sequence[Range], outputs: Sequence[str]) -> None:
+    """One-line errors for what SALib would refuse or warn about."""
+    check_samples(method, samples)
+    if not ranges:
+        raise ConfigError("--vary: give at least one KEY=LO:HI")
+    unique("--vary", [r.key for r in ranges])
     for key in outputs:
         if key not in FIGURE_KEYS:
             raise ConfigError(f"--output: must be a summary key such as exit_velocity_m_s, got {key!r}")
@@ -180,19 +187,21 @@ def sensitivity(
 ) -> SensitivityResult:
     """Sample the ranges as ``method`` asks, evaluate every design, and analyse each output."""
     check(method, samples, ranges, outputs)
-    x = sample(method, ranges, samples, seed)
     start = time.perf_counter()
+    x = sample(method, ranges, samples, seed)
     table = evaluate(config, {r.key: x[:, j] for j, r in enumerate(ranges)}, executor, progress)
-    wall = time.perf_counter() - start
     indices, second, mapped, constant = {}, {}, {}, []
-    for key in outputs:
-        y, counts = finite_output(table, key, config)
-        found = analyze(method, ranges, x, y, seed)
-        indices[key], mapped[key] = found["indices"], counts
+    finite = {key: finite_output(table, key, config) for key in outputs}
+    # the bootstraps spend their time in numpy, which lets go of the GIL: threads share them out
+    with ThreadPoolExecutor(max_workers=os.cpu_count() or 1) as pool:
+        analyses = list(pool.map(lambda key: analyze(method, ranges, x, finite[key][0], seed), outputs))
+    for key, found in zip(outputs, analyses, strict=True):
+        indices[key], mapped[key] = found["indices"], finite[key][1]
         if found["second_order"]:
             second[key] = found["second_order"]
         if found["constant"]:
             constant.append(key)
+    wall = time.perf_counter() - start  # sampling, evaluation and analysis
     return SensitivityResult(
         **common(config, table, wall, executor),
         method=method,

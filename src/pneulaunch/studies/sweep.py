@@ -176,12 +176,10 @@ def sweep(
     size = int(np.prod([r.count for r in ranges]))
     if size > MAX_DESIGNS:
         raise ConfigError(f"--vary: the grid has {size:,} designs; at most {MAX_DESIGNS:,}")
-    designs = grid(ranges)
     start = time.perf_counter()
-    table = evaluate(config, designs, executor, progress)
-    wall = time.perf_counter() - start
+    table = mark_feasibility(config, evaluate(config, grid(ranges), executor, progress))
     return SweepResult(
-        **common(config, mark_feasibility(config, table), wall, executor),
+        **common(config, table, time.perf_counter() - start, executor),
         ranges=tuple(ranges),
         goal=goal,
         maximize=maximize,

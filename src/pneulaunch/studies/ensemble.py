@@ -1,0 +1,149 @@
+"""CFD ensembles: one OpenFOAM case per design of a grid, run at once through foamlib's
+asynchronous runner, locally or on Slurm.
+
+``write_ensemble`` writes ``ROOT/case_000``, ``ROOT/case_001``, ... (each ``cfd setup`` of one
+design) and ``ROOT/ensemble.json`` (which design each case is). ``run_ensemble`` runs every case
+with ``pneulaunch cfd run CASE --np P`` (the staged driver of :func:`pneulaunch.cfd.run.run`)
+as a command of a foamlib case:
+
+- locally (``foamlib.AsyncFoamCase``), foamlib starts as many cases as its CPU cap allows
+  (``max_cpus``, default: the machine's cores; each case takes ``processes`` of them) and queues
+  the rest;
+- on Slurm (``foamlib.AsyncSlurmFoamCase``), each case is one ``salloc -n P`` job; foamlib's own
+  cap still applies, so raise it (``max_cpus``, ``--max-cpus``) to the jobs the cluster may run
+  at once. Without ``salloc`` on the machine it falls back to the local runner.
+
+``collect`` reads every case back (``cfd post``'s figures) beside the lumped model's launch of
+the same design.
+"""
+
+from __future__ import annotations
+
+import asyncio
+import json
+import sys
+from collections.abc import Callable, Sequence
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from pneulaunch.config import LaunchConfig, apply_overrides, parse_config
+from pneulaunch.errors import ConfigError
+from pneulaunch.studies.spec import Range, unique
+from pneulaunch.studies.sweep import grid
+
+INDEX = "ensemble.json"
+FIGURES = ("outcome", "simulated_time_s", "exit_time_s", "exit_velocity_m_s", "peak_acceleration_m_s2")
+
+
+def write_ensemble(
+    config: LaunchConfig, ranges: Sequence[Range], root: str | Path, *, force: bool = False, **setup: Any
+) -> list[Path]:
+    """Write one case per design of the grid of ``ranges`` under ``root`` (``setup``: the
+    options of :func:`pneulaunch.cfd.case.write_case`, e.g. ``resolution``), and the index."""
+    from pneulaunch.cfd.case import write_case
+    from pneulaunch.output import write_json
+
+    unique("--vary", [r.key for r in ranges])
+    root = Path(root)
+    root.mkdir(parents=True, exist_ok=True)
+    designs = grid(ranges)
+    n = len(next(iter(designs.values())))
+    base = config.to_dict()
+    cases, index = [], []
+    for i in range(n):
+        design = {key: float(values[i]) for key, values in designs.items()}
+        launch = parse_config(apply_overrides(base, [f"{k}={v!r}" for k, v in design.items()]))
+        case = root / f"case_{i:03d}"
+        write_case(launch, case, force=force, **setup)
+        cases.append(case)
+        index.append({"case": case.name, "design": design})
+    write_json(root / INDEX, {"config": config.name, "varied": [r.key for r in ranges], "cases": index})
+    return cases
+
+
+def read_index(root: str | Path) -> list[dict[str, Any]]:
+    """The cases of an ensemble and their designs."""
+    path = Path(root) / INDEX
+    if not path.exists():
+        raise ConfigError(f"{root}: no {INDEX}; write the ensemble with `pneulaunch cfd sweep`")
+    return json.loads(path.read_text())["cases"]
+
+
+def command(case: Path, processes: int, until: float | None) -> list[str]:
+    """The command a case runs: this Python's ``pneulaunch cfd run``."""
+    cmd = [sys.executable, "-m", "pneulaunch", "cfd", "run", str(case.resolve()), "--np", str(processes)]
+    return cmd + (["--until", repr(until)] if until is not None else [])
+
+
+def run_ensemble(
+    cases: Sequence[Path],
+    *,
+    processes: int = 1,
+    slurm: bool = False,
+    max_cpus: int | None = None,
+    until: float | None = None,
+    done: Callable[[Path, str], None] | None = None,
+) -> dict[str, str]:
+    """Run every case concurrently (module docstring); returns each case's status (``done``, or
+    ``failed: ...`` with the end of its log), calling ``done(case, status)`` as each ends."""
+    import foamlib
+
+    runner = foamlib.AsyncSlurmFoamCase if slurm else foamlib.AsyncFoamCase
+    if max_cpus is not None:
+        runner.max_cpus = max_cpus  # foamlib's cap on the CPUs its cases use at once
+    statuses: dict[str, str] = {}
+
+    async def one(case: Path) -> None:
+        options: dict[str, Any] = {"cpus": processes, "log": "log.ensemble"}
+        if slurm:
+            options["fallback"] = True
+        try:
+            await runner(case).run(command(case, processes, until), **options)
+            status = "done"
+        except Exception as error:  # a failed case is reported; the others go on
+            log = case / "log.ensemble"
+            tail = log.read_text(errors="replace").strip().splitlines()[-3:] if log.exists() else []
+            status = f"failed: {type(error).__name__}; " + " | ".join(tail)
+        statuses[case.name] = status
+        if done is not None:
+            done(case, status)
+
+    async def every() -> None:
+        await asyncio.gather(*(one(Path(c)) for c in cases))
+
+    asyncio.run(every())
+    return statuses
+
+
+def collect(root: str | Path, statuses: dict[str, str] | None = None) -> Any:
+    """One row a case: its design, run status, the CFD's figures and the lumped model's exit
+    velocity and time for the same design (a pandas DataFrame)."""
+    import pandas as pd
+
+    from pneulaunch.cfd.metadata import CONFIG_FILE
+    from pneulaunch.cfd.post import read_launch
+    from pneulaunch.config import load_config
+    from pneulaunch.solvers.batch import simulate_batch
+
+    rows = []
+    for entry in read_index(root):
+        case = Path(root) / entry["case"]
+        row: dict[str, Any] = {"case": entry["case"], **entry["design"]}
+        row["status"] = (statuses or {}).get(entry["case"], "")
+        try:
+            summary = read_launch(case).summary()
+            row |= {f"cfd_{key}": summary.get(key) for key in FIGURES}
+        except (OSError, KeyError, ValueError) as error:
+            row |= {f"cfd_{key}": None for key in FIGURES}
+            row["status"] = row["status"] or f"unreadable: {error}"
+        lumped = simulate_batch(load_config(case / CONFIG_FILE))
+        row["lumped_exit_time_s"] = float(lumped.exit_time_s[0])
+        row["lumped_exit_velocity_m_s"] = float(lumped.exit_velocity_m_s[0])
+        rows.append(row)
+    frame = pd.DataFrame(rows)
+    return frame.replace({np.nan: None})
+
+
+__all__ = ["collect", "read_index", "run_ensemble", "write_ensemble"]
