@@ -48,7 +48,7 @@ def load(page_path: Path, screenshot: Path | None = None) -> dict[str, Any]:
         page.goto(url, wait_until="load")
         images = page.eval_on_selector_all(
             "img",
-            "els => els.map(e => ({complete: e.complete, width: e.naturalWidth, height: e.naturalHeight, alt: e.alt}))",
+            "els => els.map(e => ({complete: e.complete, width: e.naturalWidth, height: e.naturalHeight}))",
         )
         title = page.title()
         text = page.inner_text("body")

@@ -1,0 +1,69 @@
+"""CFD ensembles: cases written per design and run at once by foamlib's asynchronous runner."""
+
+import json
+
+import pytest
+from typer.testing import CliRunner
+
+from pneulaunch.cfd.run import latest_time, openfoam_available
+from pneulaunch.cli import app
+from pneulaunch.config import load_config
+
+runner = CliRunner()
+# the short coupled case of tests/cfd: a tail seal, an instant valve and a 1 L chamber
+SHORT = [
+    "--set",
+    "robot.tail_seal=true",
+    "--set",
+    "valve.opening_law=instant",
+    "--set",
+    "tube.dead_volume=1 L",
+]
+
+
+def test_setup_writes_a_case_per_design_with_its_config(tmp_path):
+    root = tmp_path / "ens"
+    args = [
+        "cfd",
+        "sweep",
+        "--cases",
+        str(root),
+        "--vary",
+        "robot.mass=3 kg:4 kg:2",
+        "--vary",
+        "environment.depth=5:10:2",
+    ]
+    result = runner.invoke(app, [*args, "--setup-only"])
+    assert result.exit_code == 0, result.output
+    index = json.loads((root / "ensemble.json").read_text())
+    assert [c["case"] for c in index["cases"]] == ["case_000", "case_001", "case_002", "case_003"]
+    assert index["cases"][3]["design"] == {"robot.mass": 4.0, "environment.depth": 10.0}
+    written = load_config(root / "case_003" / "pneulaunch-config.toml")
+    assert (written.robot.mass, written.environment.depth) == (4.0, 10.0)
+
+
+@pytest.mark.skipif(not openfoam_available(), reason="OpenFOAM is not installed")
+def test_the_cases_run_concurrently_and_are_collected(tmp_path):
+    root = tmp_path / "ens"
+    args = [
+        "cfd",
+        "sweep",
+        "--cases",
+        str(root),
+        "--vary",
+        "robot.mass=3 kg:4 kg:2",
+        *SHORT,
+        "--until",
+        "0.002",
+    ]
+    result = runner.invoke(app, [*args, "--json"])
+    assert result.exit_code == 0, result.output
+    data = json.loads(result.output.strip().splitlines()[-1])
+    assert data["failed"] == 0 and [c["status"] for c in data["cases"]] == ["done", "done"]
+    for entry in data["cases"]:
+        assert latest_time(root / entry["case"]) == pytest.approx(0.002)
+        assert entry["cfd_simulated_time_s"] == pytest.approx(0.002)
+        assert entry["lumped_exit_velocity_m_s"] > 0
+    assert (root / "cfd_sweep.csv").exists()
+    again = runner.invoke(app, [*args, "--setup-only"])
+    assert again.exit_code == 2 and "--force" in again.output  # a case that holds a run is kept
