@@ -82,3 +82,23 @@ def test_co2_charges(tmp_path):
     assert "adiabatic : gas_limit (tube_condensation)" in out and "dry ice" in out
     assert "isothermal: exited" in out
     assert (tmp_path / "co2_charges.png").stat().st_size > 20_000
+
+
+def test_launcher_studies(tmp_path):
+    text = run("launcher_studies.py", tmp_path, str(tmp_path / "studies"))
+    best = re.search(r"best barrel: ([\d.]+) m \(([\d.]+) m/s\); too long from ([\d.]+) m", text)
+    assert best is not None, text
+    assert float(best.group(1)) == pytest.approx(0.8) and float(best.group(2)) == pytest.approx(
+        11.99, abs=0.01
+    )
+    assert float(best.group(3)) > 0.8
+    area = re.search(r"S1\s+([\d.]+)\s+ST\s+([\d.]+)\s+valve.area", text)
+    assert area is not None and float(area.group(1)) > 0.5
+    assert "exits 100%" in text and "launches reach 10 m/s" in text
+    for name in (
+        "barrel/sweep.png",
+        "sensitivity/sensitivity.png",
+        "uncertainty/uncertainty_bands.png",
+        "salvo/salvo.png",
+    ):
+        assert (tmp_path / "studies" / name).exists(), name
