@@ -81,8 +81,10 @@ def sweep(
     out: Annotated[Path | None, out_option("sweep.csv, sweep.json and sweep.png")] = None,
     units: UnitsOpt = "si",
 ) -> None:
-    """A full grid over one or more keys: the optimum along each, designs that do not exit or
-    break a constraint, and a velocity that peaks inside the tube (a barrel too long)."""
+    """A full grid over one or more keys: the optimum along each, failures, barrels too long.
+
+    Designs that do not exit or break a constraint are marked, and so is a velocity that peaks
+    inside the tube (a barrel longer than the gas can push the robot)."""
     from pneulaunch.studies.spec import parse_range
     from pneulaunch.studies.sweep import check_goal
     from pneulaunch.studies.sweep import sweep as run
