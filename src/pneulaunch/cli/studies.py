@@ -48,8 +48,9 @@ def running(
         with executing(config, executor, scheduler, workers) as ex, progress_bar() as bar:
             task = bar.add_task(what, total=None, status=f"{ex.name}, {ex.workers} workers")
 
-            def progress(done: int, total: int) -> None:
-                bar.update(task, completed=done, total=total)
+            def progress(done: int, total: int | None, status: str | None = None) -> None:
+                fields = {} if status is None else {"status": status}
+                bar.update(task, completed=done, total=total, **fields)
 
             yield ex, progress
     except ConfigError as error:
@@ -356,11 +357,11 @@ def salvo(
         except UnitError as error:
             fail(f"--design-velocity: {error}")
     with holding(out):
-        with running(launch, executor, scheduler, workers, "salvo") as (ex, _):
+        with running(launch, executor, scheduler, workers, "launches") as (ex, progress):
             result = _study(
                 lambda: run(
                     launch, launches, close_time=when, close_position=where, warm_up=warm_up,
-                    design_velocity=floor, executor=ex,
+                    design_velocity=floor, executor=ex, progress=progress,
                 )
             )  # fmt: skip
         emit(result, out, as_json, print_salvo)
@@ -428,9 +429,15 @@ def report(
         fail(f"--out: the folder {str(out.parent)!r} does not exist")
     if sensitivity:
         _study(lambda: check_samples("sobol", samples))
-    with running(launch, executor, scheduler, workers, "report") as (ex, _):
+    steps = 1 + optimize + sensitivity
+    with running(launch, executor, scheduler, workers, "report") as (ex, progress):
+        done = iter(range(steps + 1))
+
+        def step(name: str) -> None:
+            progress(next(done), steps, name)
+
         page = _study(lambda: build(launch, optimize=optimize, sensitivity=sensitivity, samples=samples,
-                                    units=units, executor=ex))  # fmt: skip
+                                    units=units, executor=ex, progress=step))  # fmt: skip
     try:
         page.save(out)
     except OSError as error:

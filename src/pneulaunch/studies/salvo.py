@@ -115,9 +115,11 @@ def salvo_task(
     close_time: float | None,
     close_position: float | None,
     warm_up: bool,
+    progress: Any = None,
 ) -> tuple[list[dict[str, Any]], str]:
     """The launches one after another (one task: each starts from the last); returns their
-    summaries and why the salvo stopped early ("" if it did not)."""
+    summaries and why the salvo stopped early ("" if it did not). ``progress(done, total)``
+    after each launch, where the task runs in this process."""
     summaries: list[dict[str, Any]] = []
     data = config_data
     if close_time is not None:
@@ -126,6 +128,8 @@ def salvo_task(
     for k in range(launches):
         result = _launch(config, close_position)
         summaries.append({"launch": k + 1, **result.summary})
+        if progress is not None:
+            progress(k + 1, launches)
         if not result.exited:
             return summaries, f"launch {k + 1} did not leave the tube: {result.reason}"
         try:
@@ -146,6 +150,7 @@ def salvo(
     warm_up: bool = False,
     design_velocity: float | None = None,
     executor: Any = None,
+    progress: Any = None,
 ) -> SalvoResult:
     """Up to ``launches`` launches from ``config``'s cylinder (module docstring). The design
     velocity [m/s] defaults to ``[optimize.constraints] min_exit_velocity``."""
@@ -164,7 +169,10 @@ def salvo(
     executor = executor or LocalExecutor()
     start = time.perf_counter()
     task = (config.to_dict(), launches, close_time, close_position, warm_up)
-    ((summaries, stopped),) = executor.map(salvo_task, [task], lambda i: None)
+    if executor.name == "local":  # here: a bar that moves launch by launch
+        summaries, stopped = salvo_task(*task, progress=progress)
+    else:
+        ((summaries, stopped),) = executor.map(salvo_task, [task], lambda i: None)
     wall = time.perf_counter() - start
     rows = [{k: v for k, v in s.items() if not isinstance(v, dict | list)} for s in summaries]
     rule = {"close_time_s": close_time, "close_position_m": close_position, "warm_up": warm_up}
