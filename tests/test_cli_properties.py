@@ -78,3 +78,59 @@ def test_a_batch_marks_bad_designs_row_by_row(pressures, areas):
         assert (outcome == "invalid") == (i in batch.errors)
         if outcome == "exited":
             assert np.isfinite(batch.exit_velocity_m_s[i])
+
+
+STUDY_KEYS = (
+    "tube.length",
+    "cylinder.pressure",
+    "robot.mass",
+    "valve.opening_law",
+    "robot.tail_seal",
+    "nope.key",
+)
+BOUNDS = ("0", "-1", "1e308", "nan", "inf", "2 MPa", "0.5 m", "3 kg", "abc", "", "1e-9", "2")
+SHAPES = (
+    "normal({a}, {b})",
+    "uniform({a}, {b})",
+    "triangular({a}, {b}, {b})",
+    "normal({a})",
+    "gamma({a}, {b})",
+)
+
+
+@settings(max_examples=40, deadline=None, derandomize=True, suppress_health_check=[HealthCheck.too_slow])
+@given(
+    key=st.sampled_from(STUDY_KEYS),
+    low=st.sampled_from(BOUNDS),
+    high=st.sampled_from(BOUNDS),
+    count=st.sampled_from(("0", "1", "3", "x", "-2")),
+    shape=st.sampled_from(SHAPES),
+)
+def test_study_options_end_in_a_result_or_one_line(key, low, high, count, shape):
+    runs = (
+        ["sweep", "--json", "--vary", f"{key}={low}:{high}:{count}"],
+        ["sensitivity", "--json", "--samples", "8", "--vary", f"{key}={low}:{high}"],
+        [
+            "uncertainty",
+            "--json",
+            "--samples",
+            "8",
+            "--histories",
+            "0",
+            "--dist",
+            f"{key}=" + shape.format(a=low, b=high),
+        ],
+    )
+    for args in runs:
+        result = runner.invoke(app, [*args, "--set", "solver.max_time=0.5 s"])
+        assert result.exception is None or isinstance(result.exception, SystemExit), (
+            args,
+            repr(result.exception),
+        )
+        assert result.exit_code in (0, 2), (args, result.output)
+        if result.exit_code == 2:
+            assert result.output.startswith("error: ") and len(result.output.strip().splitlines()) == 1, (
+                result.output
+            )
+        else:
+            strict_json(result.stdout.strip().splitlines()[-1])

@@ -103,3 +103,12 @@ def test_the_command_gives_percentiles_histograms_and_bands(tmp_path):
     ):
         assert (tmp_path / "u" / name).exists(), name
     assert "p95" in result.output
+
+
+def test_a_distribution_must_centre_on_a_valid_numeric_value(config):
+    with pytest.raises(ConfigError, match=r"--dist cylinder.pressure: cylinder.pressure: must exceed"):
+        parse_distribution("--dist", "cylinder.pressure=normal(0.1 MPa, 0.01 MPa)", config)
+    with pytest.raises(ConfigError, match=r"--dist valve.opening_law"):
+        parse_distribution("--dist", "valve.opening_law=uniform(0, 1)", config)
+    with pytest.raises(ConfigError, match=r"--dist valve.discharge_coefficient: '2 MPa' is not"):
+        parse_distribution("--dist", "valve.discharge_coefficient=normal(0.6, 2 MPa)", config)

@@ -277,7 +277,7 @@ def uncertainty(
 
     use_units(units)
     launch = load(config, preset, set_)
-    distributions = _study(lambda: [parse_distribution("--dist", text) for text in dist])
+    distributions = _study(lambda: [parse_distribution("--dist", text, launch) for text in dist])
     outputs = tuple(output or OUTPUTS)
     with holding(out):
         with running(launch, executor, scheduler, workers, "Monte Carlo samples") as (ex, progress):

@@ -89,15 +89,33 @@ def parse_range(option: str, text: str, config: LaunchConfig, grid: bool) -> Ran
 def _quantity(option: str, key: str, text: str) -> float:
     from pneulaunch.units import UnitError, to_si
 
+    unit = unit_of(key)
     try:
-        return to_si(text.strip(), unit_of(key))
+        return to_si(text.strip(), "" if unit == "-" else unit)
     except UnitError as error:
         raise ConfigError(f"{option} {key}: {error}") from None
 
 
-def parse_distribution(option: str, text: str) -> Distribution:
+def _check_numeric(option: str, key: str, value: float, config: LaunchConfig) -> None:
+    """``key`` is a numeric key of ``config`` and takes ``value`` (a distribution's centre)."""
+    from pneulaunch.config import apply_overrides, parse_config
+
+    data = config.to_dict()
+    data.pop("optimize", None)
+    try:
+        resolved = parse_config(apply_overrides(data, [f"{key}={value!r}"]))
+    except ConfigError as error:
+        raise ConfigError(f"{option} {key}: {error}") from None
+    table, _, name = key.partition(".")
+    held = getattr(getattr(resolved, table), name)
+    if isinstance(held, bool) or not isinstance(held, int | float):
+        raise ConfigError(f"{option} {key}: not a numeric config key")
+
+
+def parse_distribution(option: str, text: str, config: LaunchConfig | None = None) -> Distribution:
     """``KEY=normal(mean,sd)``, ``KEY=uniform(lo,hi)`` or ``KEY=triangular(lo,mode,hi)``, units
-    allowed in each number (a spread in the key's unit: "0.05 MPa")."""
+    allowed in each number (a spread in the key's unit: "0.05 MPa"). Given ``config``, KEY must
+    be one of its numeric keys and take the distribution's centre (mean, mode, midpoint)."""
     key, rest = _split_key(option, text)
     match = re.fullmatch(r"([a-z]+)\s*\((.*)\)", rest)
     if match is None or match.group(1) not in DISTRIBUTIONS:
@@ -117,6 +135,9 @@ def parse_distribution(option: str, text: str) -> Distribution:
         raise ConfigError(f"{option} {key}: hi must exceed lo, got {rest!r}")
     if kind == "triangular" and not (params[0] <= params[1] <= params[2] and params[2] > params[0]):
         raise ConfigError(f"{option} {key}: need lo <= mode <= hi and lo < hi, got {rest!r}")
+    if config is not None:
+        centre = {"normal": params[0], "uniform": 0.5 * (params[0] + params[1])}.get(kind, params[1])
+        _check_numeric(option, key, centre, config)
     return Distribution(key, kind, params)
 
 
