@@ -67,3 +67,28 @@ def test_the_cases_run_concurrently_and_are_collected(tmp_path):
     assert (root / "cfd_sweep.csv").exists()
     again = runner.invoke(app, [*args, "--setup-only"])
     assert again.exit_code == 2 and "--force" in again.output  # a case that holds a run is kept
+
+
+def test_the_runner_runs_again_caps_the_cpus_and_reports_a_failed_case(tmp_path, monkeypatch):
+    """foamlib's runner with stand-in commands: cases at once under the cap, twice in one
+    process (its CPU condition binds to an event loop), a failure with the end of its log."""
+    import foamlib
+
+    from pneulaunch.studies import ensemble
+
+    cases = [tmp_path / f"case_{i}" for i in range(3)]
+    for case in cases:
+        case.mkdir()
+    script = "echo start >> ../order; sleep 0.3; echo end >> ../order; test $(basename $PWD) != case_2"
+    monkeypatch.setattr(ensemble, "command", lambda case, processes, until: ["sh", "-c", script])
+    default = foamlib.AsyncFoamCase.max_cpus
+    for _ in range(2):
+        (tmp_path / "order").unlink(missing_ok=True)
+        statuses = ensemble.run_ensemble(cases, processes=1, max_cpus=1)
+        assert statuses["case_0"] == statuses["case_1"] == "done"
+        assert statuses["case_2"].startswith("failed:")
+        # one CPU: the cases ran one after another, never two at once
+        assert (tmp_path / "order").read_text().split() == ["start", "end"] * 3
+    assert foamlib.AsyncFoamCase.max_cpus == default  # the cap is given back
+    statuses = ensemble.run_ensemble(cases[:2], processes=1, max_cpus=2)
+    assert set(statuses.values()) == {"done"}

@@ -91,8 +91,12 @@ def run_ensemble(
     import foamlib
 
     runner = foamlib.AsyncSlurmFoamCase if slurm else foamlib.AsyncFoamCase
+    # foamlib keeps its CPU cap and the condition that enforces it on AsyncFoamCase itself (the
+    # Slurm subclass reads them there too); the condition binds to the first event loop that
+    # waits on it, so each run gets a fresh one (a second asyncio.run would fail otherwise)
+    cap = foamlib.AsyncFoamCase.max_cpus
     if max_cpus is not None:
-        runner.max_cpus = max_cpus  # foamlib's cap on the CPUs its cases use at once
+        foamlib.AsyncFoamCase.max_cpus = max_cpus
     statuses: dict[str, str] = {}
 
     async def one(case: Path) -> None:
@@ -111,9 +115,13 @@ def run_ensemble(
             done(case, status)
 
     async def every() -> None:
+        foamlib.AsyncFoamCase._cpus_cond = asyncio.Condition()
         await asyncio.gather(*(one(Path(c)) for c in cases))
 
-    asyncio.run(every())
+    try:
+        asyncio.run(every())
+    finally:
+        foamlib.AsyncFoamCase.max_cpus = cap
     return statuses
 
 
