@@ -92,3 +92,6 @@ def test_the_runner_runs_again_caps_the_cpus_and_reports_a_failed_case(tmp_path,
     assert foamlib.AsyncFoamCase.max_cpus == default  # the cap is given back
     statuses = ensemble.run_ensemble(cases[:2], processes=1, max_cpus=2)
     assert set(statuses.values()) == {"done"}
+    # Slurm's runner without salloc on the machine falls back to the local one
+    statuses = ensemble.run_ensemble(cases[:2], processes=1, slurm=True)
+    assert set(statuses.values()) == {"done"}

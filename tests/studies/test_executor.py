@@ -43,6 +43,10 @@ def test_the_dask_executor_equals_the_local_one(config, designs):
 def test_bad_executors_are_one_line_errors():
     with pytest.raises(ConfigError, match="--executor: must be one of local, dask"):
         open_executor("ray")
+    with pytest.raises(ConfigError, match="--workers: needs --executor dask"):
+        open_executor("local", workers=2)
+    with pytest.raises(ConfigError, match="--workers: only for the embedded LocalCluster"):
+        open_executor("dask", "tcp://127.0.0.1:8786", workers=2)
     result = runner.invoke(
         app,
         ["sweep", "--vary", "tube.length=1:2:2", "--executor", "dask", "--scheduler", "tcp://127.0.0.1:9"],

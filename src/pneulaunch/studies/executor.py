@@ -173,7 +173,13 @@ def open_executor(name: str = "local", scheduler: str | None = None, workers: in
     if name == "local":
         if scheduler is not None:
             raise ConfigError("--scheduler: needs --executor dask")
+        if workers is not None:
+            raise ConfigError("--workers: needs --executor dask (the local kernel uses every core)")
         return LocalExecutor()
+    if scheduler is not None and workers is not None:
+        raise ConfigError(
+            "--workers: only for the embedded LocalCluster; a running scheduler has its own workers"
+        )
     return DaskExecutor(scheduler, workers)
 
 
