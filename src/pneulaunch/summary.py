@@ -93,8 +93,8 @@ class RunRecord(NamedTuple):
     final_liquid_mass: Any  # [kg] in the cylinder
     gas_limit: Any  # events.LIMIT_NAMES code, 0 for none
     stored_energy: Any  # [J], the charge's adiabatic work to ambient (physics.cylinder, realgas)
-    peak_velocity: Any  # [m/s], the fastest accepted step in the tube (exit included)
-    peak_velocity_displacement: Any  # [m], the robot's displacement there
+    peak_velocity: Any  # [m/s], in the tube (exit included), by the peak rule (track_peak_where)
+    peak_velocity_displacement: Any  # [m], the robot's displacement at that peak
 
 
 N_RECORD = len(RunRecord._fields)
@@ -182,6 +182,21 @@ def track_peak(buffer: np.ndarray, t: float, value: float) -> None:
                 buffer[6], buffer[7] = top, vertex
 
 
+def track_peak_where(buffer: np.ndarray, where: np.ndarray, t: float, value: float, x: float) -> None:
+    """:func:`track_peak`, and where the peak is: ``where[1]`` the displacement x [m] at the
+    peak's time, ``where[0]`` the last step's x (start both at the first step's x).
+
+    At a vertex between steps, x is carried from the middle step at the peak value: near a
+    maximum the value changes to second order only, so the error is of the order
+    (value'' dt^3), far below the step's own.
+    """
+    before, middle = buffer[6], buffer[2]  # the last step becomes the middle one
+    track_peak(buffer, t, value)
+    if buffer[6] != before:
+        where[1] = x if buffer[7] == t else where[0] + buffer[6] * (buffer[7] - middle)
+    where[0] = x
+
+
 def peak_of_steps(times: np.ndarray, values: np.ndarray) -> tuple[float, float]:
     """(peak, its time [s]) of a series of accepted steps by :func:`track_peak`; NaN if empty.
 
@@ -198,6 +213,27 @@ def peak_of_steps(times: np.ndarray, values: np.ndarray) -> tuple[float, float]:
     for t, v in zip(times[1:], values[1:], strict=True):
         track_peak(buffer, float(t), float(v))
     return float(buffer[6]), float(buffer[7])
+
+
+def peak_where_of_steps(times: np.ndarray, values: np.ndarray, xs: np.ndarray) -> tuple[float, float]:
+    """(peak, displacement [m] there) of a series of steps by :func:`track_peak_where`; NaN if
+    empty.
+
+    A velocity 4 - (t - 1.4)^2 and its displacement, peak 4 at t = 1.4 where x = 4.68533:
+
+    >>> t = np.linspace(0.0, 3.0, 7)
+    >>> x = 4.0 * t - ((t - 1.4) ** 3 + 1.4**3) / 3.0
+    >>> peak, where = peak_where_of_steps(t, 4.0 - (t - 1.4) ** 2, x)
+    >>> round(peak, 6), round(where, 3)
+    (4.0, 4.685)
+    """
+    if len(times) == 0:
+        return math.nan, math.nan
+    buffer, where = np.empty(PEAK_BUFFER), np.full(2, float(xs[0]))
+    start_peak(buffer, float(times[0]), float(values[0]))
+    for t, v, x in zip(times[1:], values[1:], xs[1:], strict=True):
+        track_peak_where(buffer, where, float(t), float(v), float(x))
+    return float(buffer[6]), float(where[1])
 
 
 class CoastInputs(NamedTuple):

@@ -30,6 +30,7 @@ from pneulaunch.summary import (
     RunRecord,
     coast_inputs,
     peak_of_steps,
+    peak_where_of_steps,
     run_summary,
 )
 
@@ -139,6 +140,7 @@ class CFDLaunch:
         in_run = self.chamber_time <= (exit_[0] if exit_ is not None else math.inf)
         peak_a, peak_a_time = peak_of_steps(t, a)
         peak_p, peak_p_time = peak_of_steps(self.chamber_time[in_run], self.chamber_pressure[in_run])
+        peak_v, peak_x = peak_where_of_steps(t, self.velocity[keep], self.displacement[keep])
         has = len(self.time) > 0
         start = self.start_time()
         return RunRecord(
@@ -164,10 +166,8 @@ class CFDLaunch:
             final_liquid_mass=math.nan,
             gas_limit=0,
             stored_energy=math.nan,
-            peak_velocity=float(self.velocity[keep].max()) if keep.any() else math.nan,
-            peak_velocity_displacement=float(self.displacement[keep][np.argmax(self.velocity[keep])])
-            if keep.any()
-            else math.nan,
+            peak_velocity=peak_v,
+            peak_velocity_displacement=peak_x,
         )
 
     def summary(self) -> dict[str, Any]:

@@ -245,7 +245,9 @@ def integrate(p, rtol, atol_fraction, max_time, out):
     summary.start_peak(peak_acceleration, t, q.acceleration)
     summary.start_peak(peak_pressure, t, q.tube_pressure)
     summary.start_peak(peak_temperature, t, q.tube_temperature)
-    v_peak, x_peak = y[model.V], y[model.X]  # the fastest accepted step (no refinement)
+    peak_velocity = np.empty(summary.PEAK_BUFFER)
+    summary.start_peak(peak_velocity, t, y[model.V])
+    where = np.full(2, y[model.X])  # the last step's displacement, and the peak velocity's
     steps = 0
     k = 0
     last_kind = -1  # the event of the last accepted step, if any
@@ -331,8 +333,7 @@ def integrate(p, rtol, atol_fraction, max_time, out):
             tube_gas = thermo.tube_state(y[model.M_E], y[model.U_E], y[model.V_E], y[model.M_AIR], p)
             summary.track_peak(peak_pressure, t, tube_gas[1])
             summary.track_peak(peak_temperature, t, tube_gas[0])
-            if y[model.V] > v_peak:
-                v_peak, x_peak = y[model.V], y[model.X]
+            summary.track_peak_where(peak_velocity, where, t, y[model.V], y[model.X])
             if kind == events.EXIT or kind == events.GAS_LIMIT:
                 log_event(out, kind, t, y[model.X])
                 outcome = summary.EXITED if kind == events.EXIT else summary.GAS_LIMIT
@@ -384,8 +385,8 @@ def integrate(p, rtol, atol_fraction, max_time, out):
     out[16], out[17] = thermo.cylinder_phase(y[model.M_B], y[model.T_B], p)
     out[18] = events.gas_limit(y, p) if outcome == summary.GAS_LIMIT else 0
     out[19] = thermo.stored_energy(y0_cylinder_mass, p)
-    out[20] = v_peak
-    out[21] = x_peak
+    out[20] = peak_velocity[6]
+    out[21] = where[1]
     out[RHS_EVALUATIONS] = evaluations
 
 

@@ -56,6 +56,7 @@ from pneulaunch.summary import (
     run_summary,
     start_peak,
     track_peak,
+    track_peak_where,
 )
 
 MAX_SEGMENTS = 2_000  # a robot that sticks and slips more often than this is reported stalled
@@ -87,8 +88,10 @@ class _Peaks:
         q = evaluate(0.0, y, params, False)
         for name, buffer in self.buffers.items():
             start_peak(buffer, 0.0, getattr(q, name))
-        # the fastest accepted step and where it was (the kernel's rule: no refinement)
-        self.velocity, self.velocity_displacement = float(y[V]), float(y[X])
+        # the peak velocity by the kernel's rule over the steps, and where it was
+        self.velocity = np.empty(PEAK_BUFFER)
+        start_peak(self.velocity, 0.0, float(y[V]))
+        self.where = np.full(2, float(y[X]))
 
     def restart(self, t: float, y: np.ndarray, moving: bool) -> None:
         """The robot changed mode at t: its acceleration jumps (no parabola across it)."""
@@ -101,8 +104,9 @@ class _Peaks:
             q = evaluate(float(times[k]), states[:, k], self.params, moving)
             for name, buffer in self.buffers.items():
                 track_peak(buffer, float(times[k]), getattr(q, name))
-            if states[V, k] > self.velocity:
-                self.velocity, self.velocity_displacement = float(states[V, k]), float(states[X, k])
+            track_peak_where(
+                self.velocity, self.where, float(times[k]), float(states[V, k]), float(states[X, k])
+            )
 
     def refine(self) -> dict[str, tuple[float, float]]:
         """(peak, time [s]) of each quantity, from the dense output around the steps' peak."""
@@ -363,8 +367,8 @@ def _record(
         final_liquid_mass=phase[1],
         gas_limit=events.gas_limit(y, params) if outcome is Outcome.GAS_LIMIT else 0,
         stored_energy=stored_energy(params),
-        peak_velocity=peaks.velocity,
-        peak_velocity_displacement=peaks.velocity_displacement,
+        peak_velocity=float(peaks.velocity[6]),
+        peak_velocity_displacement=float(peaks.where[1]),
     )
 
 
