@@ -14,3 +14,18 @@ from pneulaunch.presets import preset_data
 def minirobot_data() -> dict[str, Any]:
     """The minirobot preset as a mutable mapping."""
     return copy.deepcopy(preset_data("minirobot"))
+
+
+@pytest.fixture(scope="session")
+def short_cfd() -> list[str]:
+    """The --set options of the short coupled CFD case: the sealed robot (a tail seal ring), an
+    instant valve and a 1 L chamber, so that the pressure builds up and the robot breaks away
+    and moves within the few ms a CI run can afford."""
+    return [
+        "--set",
+        "robot.tail_seal=true",
+        "--set",
+        "valve.opening_law=instant",
+        "--set",
+        "tube.dead_volume=1 L",
+    ]

@@ -16,6 +16,7 @@ peak means the same thing everywhere, and does not depend on ``solver.output_int
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 from typing import Any, NamedTuple
 
 import numpy as np
@@ -197,6 +198,17 @@ def track_peak_where(buffer: np.ndarray, where: np.ndarray, t: float, value: flo
     where[0] = x
 
 
+def _peak_of_series(times: np.ndarray, values: np.ndarray, xs: np.ndarray) -> tuple[float, float, float]:
+    """(peak, its time [s], x there) of a series of steps by :func:`track_peak_where`."""
+    if len(times) == 0:
+        return math.nan, math.nan, math.nan
+    buffer, where = np.empty(PEAK_BUFFER), np.full(2, float(xs[0]))
+    start_peak(buffer, float(times[0]), float(values[0]))
+    for t, v, x in zip(times[1:], values[1:], xs[1:], strict=True):
+        track_peak_where(buffer, where, float(t), float(v), float(x))
+    return float(buffer[6]), float(buffer[7]), float(where[1])
+
+
 def peak_of_steps(times: np.ndarray, values: np.ndarray) -> tuple[float, float]:
     """(peak, its time [s]) of a series of accepted steps by :func:`track_peak`; NaN if empty.
 
@@ -206,13 +218,8 @@ def peak_of_steps(times: np.ndarray, values: np.ndarray) -> tuple[float, float]:
     >>> peak_of_steps(t, 4.0 - (t - 1.4) ** 2)  # doctest: +ELLIPSIS
     (4.0..., 1.4...)
     """
-    if len(times) == 0:
-        return math.nan, math.nan
-    buffer = np.empty(PEAK_BUFFER)
-    start_peak(buffer, float(times[0]), float(values[0]))
-    for t, v in zip(times[1:], values[1:], strict=True):
-        track_peak(buffer, float(t), float(v))
-    return float(buffer[6]), float(buffer[7])
+    peak, time, _ = _peak_of_series(times, values, np.zeros(len(times)))
+    return peak, time
 
 
 def peak_where_of_steps(times: np.ndarray, values: np.ndarray, xs: np.ndarray) -> tuple[float, float]:
@@ -227,13 +234,8 @@ def peak_where_of_steps(times: np.ndarray, values: np.ndarray, xs: np.ndarray) -
     >>> round(peak, 6), round(where, 3)
     (4.0, 4.685)
     """
-    if len(times) == 0:
-        return math.nan, math.nan
-    buffer, where = np.empty(PEAK_BUFFER), np.full(2, float(xs[0]))
-    start_peak(buffer, float(times[0]), float(values[0]))
-    for t, v, x in zip(times[1:], values[1:], xs[1:], strict=True):
-        track_peak_where(buffer, where, float(t), float(v), float(x))
-    return float(buffer[6]), float(where[1])
+    peak, _, where = _peak_of_series(times, values, xs)
+    return peak, where
 
 
 class CoastInputs(NamedTuple):
@@ -245,11 +247,11 @@ class CoastInputs(NamedTuple):
     stop_speed: Any  # [m/s]
 
 
-def coast_inputs(p: Any) -> CoastInputs:
-    """The coast's inputs from model parameters: a :class:`~pneulaunch.model.LaunchParameters`,
-    or a mapping of its field names to arrays (a batch). The open-water drag coefficient is the
-    head's under the refined resistance model, C_D under the paper's."""
-    get = p.__getitem__ if isinstance(p, dict) else lambda name: getattr(p, name)
+def coast_inputs(p: Mapping[str, Any]) -> CoastInputs:
+    """The coast's inputs from model parameters by field name (``LaunchParameters._asdict()``,
+    or a batch's columns of arrays). The open-water drag coefficient is the head's under the
+    refined resistance model, C_D under the paper's."""
+    get = p.__getitem__
     refined = np.asarray(get("resistance_model")) == 1
     drag = np.where(refined, get("head_drag_coefficient"), get("drag_coefficient"))
     k, a = coast.coast_coefficients(

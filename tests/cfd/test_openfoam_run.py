@@ -15,24 +15,15 @@ from pneulaunch.parameters import ambient_pressure, medium_density
 pytestmark = pytest.mark.skipif(not openfoam_available(), reason="OpenFOAM is not installed")
 runner = CliRunner()
 UNTIL = 0.008
-# the sealed robot (a tail seal ring), an instant valve and a 1 L chamber
-OVERRIDES = [
-    "--set",
-    "robot.tail_seal=true",
-    "--set",
-    "valve.opening_law=instant",
-    "--set",
-    "tube.dead_volume=1 L",
-]
 
 
 @pytest.fixture(scope="module")
-def coupled_case(tmp_path_factory):
+def coupled_case(tmp_path_factory, short_cfd):
     """Coarse minirobot case with a tail seal, 6-DOF motion, an instant valve and a 1 L chamber
     so that the pressure builds up, the robot breaks away and moves within the 8 ms a CI run
     can afford."""
     case = tmp_path_factory.mktemp("cfd") / "coupled"
-    result = runner.invoke(app, ["cfd", "setup", "--case", str(case), "--motion", "coupled", *OVERRIDES])
+    result = runner.invoke(app, ["cfd", "setup", "--case", str(case), "--motion", "coupled", *short_cfd])
     assert result.exit_code == 0, result.output
     result = runner.invoke(app, ["cfd", "run", str(case), "--until", str(UNTIL)])
     assert result.exit_code == 0, result.output
@@ -190,7 +181,7 @@ def test_friction_is_dropped_when_the_tail_leaves_the_tube(coupled_case, tmp_pat
     assert {entry: body(entry) for entry in before} == before
 
 
-def test_a_parallel_run_matches_the_serial_one(launch, tmp_path):
+def test_a_parallel_run_matches_the_serial_one(launch, tmp_path, short_cfd):
     """--np 2: decomposePar (hierarchical), mpirun, reconstructPar; the same breakaway and
     the same motion as the serial run (the ACMI pair and the layered motion across the
     processor boundary)."""
@@ -198,7 +189,7 @@ def test_a_parallel_run_matches_the_serial_one(launch, tmp_path):
     from pneulaunch.cfd.run import latest_time
 
     case = tmp_path / "parallel"
-    assert runner.invoke(app, ["cfd", "setup", "--case", str(case), *OVERRIDES]).exit_code == 0
+    assert runner.invoke(app, ["cfd", "setup", "--case", str(case), *short_cfd]).exit_code == 0
     until = UNTIL  # the same written times as the serial run, so both restart at the same one
     result = runner.invoke(app, ["cfd", "run", str(case), "--np", "2", "--until", str(until)])
     assert result.exit_code == 0, result.output

@@ -10,29 +10,16 @@ from pneulaunch.cli import app
 from pneulaunch.config import load_config
 
 runner = CliRunner()
-# the short coupled case of tests/cfd: a tail seal, an instant valve and a 1 L chamber
-SHORT = [
-    "--set",
-    "robot.tail_seal=true",
-    "--set",
-    "valve.opening_law=instant",
-    "--set",
-    "tube.dead_volume=1 L",
-]
+
+
+def sweep(root, *options):
+    """The arguments of ``cfd sweep`` into ``root`` with ``options``."""
+    return ["cfd", "sweep", "--cases", str(root), *options]
 
 
 def test_setup_writes_a_case_per_design_with_its_config(tmp_path):
     root = tmp_path / "ens"
-    args = [
-        "cfd",
-        "sweep",
-        "--cases",
-        str(root),
-        "--vary",
-        "robot.mass=3 kg:4 kg:2",
-        "--vary",
-        "environment.depth=5:10:2",
-    ]
+    args = sweep(root, "--vary", "robot.mass=3 kg:4 kg:2", "--vary", "environment.depth=5:10:2")
     result = runner.invoke(app, [*args, "--setup-only"])
     assert result.exit_code == 0, result.output
     index = json.loads((root / "ensemble.json").read_text())
@@ -43,19 +30,10 @@ def test_setup_writes_a_case_per_design_with_its_config(tmp_path):
 
 
 @pytest.mark.skipif(not openfoam_available(), reason="OpenFOAM is not installed")
-def test_the_cases_run_concurrently_and_are_collected(tmp_path):
+def test_the_cases_run_concurrently_and_are_collected(tmp_path, short_cfd):
+    """The short coupled case of tests/cfd, two robot masses."""
     root = tmp_path / "ens"
-    args = [
-        "cfd",
-        "sweep",
-        "--cases",
-        str(root),
-        "--vary",
-        "robot.mass=3 kg:4 kg:2",
-        *SHORT,
-        "--until",
-        "0.002",
-    ]
+    args = sweep(root, "--vary", "robot.mass=3 kg:4 kg:2", *short_cfd, "--until", "0.002")
     result = runner.invoke(app, [*args, "--json"])
     assert result.exit_code == 0, result.output
     data = json.loads(result.output.strip().splitlines()[-1])

@@ -246,7 +246,7 @@ class CFDLaunch:
         outcome = Outcome(OUTCOME_NAMES[record.outcome])
         from pneulaunch.parameters import parameters_from_config
 
-        coast_of = coast_inputs(parameters_from_config(config))
+        coast_of = coast_inputs(parameters_from_config(config)._asdict())
         summary = run_summary(
             outcome.value, reason, record, config.robot.mass, self.info.ambient_pressure, coast_of=coast_of
         )

@@ -20,6 +20,7 @@ COSINE = 2
 TABLE = 3
 # Pressure ratio above which the subsonic flow is continued linearly to zero at ratio 1.
 LINEAR_RATIO = 0.999
+INLINED = ("flow_ratio",)  # inlined by numba into both orifice laws (solvers/compiled.py)
 
 OPENING_LAWS: dict[str, int] = {"instant": INSTANT, "linear": LINEAR, "cosine": COSINE, "table": TABLE}
 
@@ -52,6 +53,18 @@ def choked_flow_function(kappa: float, R: float) -> float:  # noqa: N803
     0.040415
     """
     return math.sqrt(kappa / R * (2.0 / (kappa + 1.0)) ** ((kappa + 1.0) / (kappa - 1.0)))
+
+
+def flow_ratio(area: float, upstream_pressure: float, downstream_pressure: float) -> float:
+    """The pressure ratio P_down / P_up across an orifice [-], or 1 where nothing can flow (no
+    opening, or no pressure upstream): the guard every orifice law here begins with.
+
+    >>> flow_ratio(1e-4, 2e6, 0.5e6), flow_ratio(0.0, 2e6, 0.5e6)
+    (0.25, 1.0)
+    """
+    if area <= 0.0 or upstream_pressure <= 0.0:
+        return 1.0
+    return downstream_pressure / upstream_pressure
 
 
 def orifice_mass_flow(
@@ -118,9 +131,7 @@ def orifice_mass_flow(
     >>> round(orifice_mass_flow(1e-4, 0.6, 1e6, 300.0, 0.8e6, 1.4, 287.055, beta, c_star), 5)
     0.11463
     """
-    if area <= 0.0 or upstream_pressure <= 0.0:
-        return 0.0
-    ratio = downstream_pressure / upstream_pressure
+    ratio = flow_ratio(area, upstream_pressure, downstream_pressure)
     if ratio >= 1.0:
         return 0.0
     if ratio <= critical_ratio:
@@ -334,9 +345,7 @@ def real_gas_mass_flow(
     >>> round(real_gas_mass_flow(1e-4, 1.0, 1e6, 2.3e-3, 0.53, *args[:4], 0.3e6, *args[4:]), 4)
     0.23
     """
-    if area <= 0.0 or upstream_pressure <= 0.0:
-        return 0.0
-    ratio = downstream_pressure / upstream_pressure
+    ratio = flow_ratio(area, upstream_pressure, downstream_pressure)
     if ratio >= 1.0:
         return 0.0
     choked = discharge_coefficient * area * upstream_pressure * choked_flux

@@ -275,7 +275,7 @@ def _simulate(config: LaunchConfig) -> Result:
             params.robot_mass,
             params.ambient_pressure,
             balances,
-            coast_inputs(params),
+            coast_inputs(params._asdict()),
         ),
         events=run_events,
         balances=balances,

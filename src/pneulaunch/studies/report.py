@@ -97,10 +97,7 @@ def inputs_section(config: LaunchConfig, units: str) -> str:
         rows = []
         for name, value in values.items():
             key = f"{section}.{name}"
-            try:
-                unit = unit_of(key)
-            except Exception:  # a table the unit lookup does not know: shown as it is
-                unit = "-"
+            unit = unit_of(key)
             if isinstance(value, list):
                 shown, shown_unit = html.escape(str(value)), html.escape(unit)
             else:

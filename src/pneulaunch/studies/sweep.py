@@ -79,26 +79,25 @@ class SweepResult(StudyResult):
         ``lower``, ``upper`` or None inside), and the profile (the best over the other keys at
         each value of this one) as values and goals."""
         best = self.optimum_index()
-        score = self._score()
+        # the table is the grid in order (the first key slowest): one axis per key
+        shape = tuple(r.count for r in self.ranges)
+        score = self._score().reshape(shape)
+        at = np.unravel_index(best, shape) if best is not None else None
         out = {}
-        for r in self.ranges:
+        for j, r in enumerate(self.ranges):
+            others = tuple(i for i in range(len(shape)) if i != j)
+            top = score.max(axis=others) if others else score
+            profile = [float(v if self.maximize else -v) if np.isfinite(v) else None for v in top]
             values = np.linspace(r.low, r.high, r.count)
-            column = self.table[r.key].to_numpy()
-            profile = []
-            for v in values:
-                s = score[np.isclose(column, v, rtol=1e-12, atol=0.0)]
-                top = s.max() if s.size else -np.inf
-                profile.append(float(top if self.maximize else -top) if np.isfinite(top) else None)
             entry: dict[str, Any] = {
                 "values": values.tolist(),
                 "profile": profile,
                 "best": None,
                 "at_bound": None,
             }
-            if best is not None:
-                at = float(column[best])
-                entry["best"] = at
-                place = int(np.argmin(np.abs(values - at)))
+            if at is not None:
+                place = int(at[j])
+                entry["best"] = float(values[place])
                 entry["at_bound"] = "lower" if place == 0 else ("upper" if place == r.count - 1 else None)
             out[r.key] = entry
         return out

@@ -174,15 +174,12 @@ def bands_of(runs: dict[str, np.ndarray]) -> dict[str, dict[str, np.ndarray]]:
     """Percentiles at each time over the runs still going, NaN where fewer than half are."""
     out = {}
     for name, values in runs.items():
-        going = np.isfinite(values).sum(axis=0)
-        with np.errstate(all="ignore"):
-            import warnings
-
-            with warnings.catch_warnings():
-                warnings.simplefilter("ignore", RuntimeWarning)  # all-NaN columns after the exits
-                found = {p: np.nanpercentile(values, q, axis=0) for p, q in PERCENTILES.items()}
-        half = going >= max(1, values.shape[0] // 2)
-        out[name] = {p: np.where(half, v, np.nan) for p, v in found.items()}
+        half = np.isfinite(values).sum(axis=0) >= max(1, values.shape[0] // 2)
+        out[name] = {}
+        for p, q in PERCENTILES.items():
+            band = np.full(values.shape[1], np.nan)
+            band[half] = np.nanpercentile(values[:, half], q, axis=0)
+            out[name][p] = band
     return out
 
 
