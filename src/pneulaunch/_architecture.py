@@ -19,6 +19,7 @@ PACKAGE = Path(__file__).resolve().parent
 
 # The layers, bottom up: a group may import the groups of lower layers only.
 LAYERS: tuple[tuple[str, ...], ...] = (
+    ("parts",),  # the declaration of the model's parts: read by the physics, imports none of it
     ("physics", "errors", "units", "output"),
     ("gastables", "thermo"),
     ("model",),

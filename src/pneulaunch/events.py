@@ -21,12 +21,12 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from enum import IntEnum
-from typing import Any
+from typing import Any, NamedTuple
 
 import numpy as np
 
 from pneulaunch import model, thermo
+from pneulaunch.parts import GAS_DYNAMICS, REAL_GAS
 from pneulaunch.physics import ahead, realgas, tube, valve
 from pneulaunch.thermo import LIMIT_NAMES, TABLE_RANGE, TRIPLE_POINT, TUBE_CONDENSATION  # noqa: F401 - the limits
 
@@ -75,22 +75,6 @@ DESCRIPTIONS = (
 BOUNDARY_ONLY = (GAP_BAND_ABOVE, GAP_BAND_BELOW)
 
 
-class EventKind(IntEnum):
-    """The event codes by name (``EventKind.EXIT == EXIT``), for Python callers."""
-
-    EXIT = EXIT
-    STOP = STOP
-    HEAD_OUT = HEAD_OUT
-    START = START
-    GAP_BAND_ABOVE = GAP_BAND_ABOVE
-    GAP_BAND_BELOW = GAP_BAND_BELOW
-    GAS_LIMIT = GAS_LIMIT
-    VALVE_FULLY_OPEN = VALVE_FULLY_OPEN
-    VALVE_CLOSING = VALVE_CLOSING
-    VALVE_CLOSED = VALVE_CLOSED
-    VALVE_LARGEST_OPENING = VALVE_LARGEST_OPENING
-
-
 @dataclass(frozen=True)
 class Event:
     """Something that happened during a launch at ``time`` [s]; ``name`` is one of :data:`NAMES`."""
@@ -127,15 +111,28 @@ def value(kind: int, t: float, y: np.ndarray, p: model.LaunchParameters) -> floa
     return model.breakaway_margin(t, y, p)
 
 
-def gas_limit_margins(
-    y: np.ndarray, p: model.LaunchParameters
-) -> tuple[float, float, float, float, float, float]:
-    """Relative distances [-] of the real gas from its limits, positive inside: the cylinder's and
-    the tube's temperature from the table's lowest and highest; the tube's charge gas from
-    condensing or, below the triple point, depositing (1 - rho / rho_v(T), rho_v on the
-    saturation or sublimation line; 1 above the critical temperature); and, where the table
-    reaches below the triple point (CO2), the cylinder's charge from dry ice: above the triple
-    temperature, or a vapour thinner than the sublimation line's.
+class GasMargins(NamedTuple):
+    """Relative distances [-] of the real gas from its limits, positive inside (:func:`gas_limit_margins`)."""
+
+    cylinder_above_table: float  # the cylinder's temperature above the table's lowest
+    cylinder_below_table: float  # ... below its highest
+    tube_above_table: float  # the tube's temperature above the table's lowest
+    tube_below_table: float  # ... below its highest
+    tube_condensation: float  # the tube's charge gas from condensing or depositing
+    cylinder_dry_ice: float  # the cylinder's charge from dry ice
+
+
+# the limit each margin guards (a LIMIT_NAMES code), in the order of GasMargins
+MARGIN_LIMITS = (TABLE_RANGE, TABLE_RANGE, TABLE_RANGE, TABLE_RANGE, TUBE_CONDENSATION, TRIPLE_POINT)
+
+
+def gas_limit_margins(y: np.ndarray, p: model.LaunchParameters) -> GasMargins:
+    """The real gas's :class:`GasMargins` at state y: the cylinder's and the tube's temperature
+    from the table's lowest and highest; the tube's charge gas from condensing or, below the
+    triple point, depositing (1 - rho / rho_v(T), rho_v on the saturation or sublimation line; 1
+    above the critical temperature); and, where the table reaches below the triple point (CO2),
+    the cylinder's charge from dry ice: above the triple temperature, or a vapour thinner than the
+    sublimation line's.
     """
     grid = p.gas_grid
     low, high = grid[realgas.G_T0], realgas.highest_temperature(grid)
@@ -149,7 +146,7 @@ def gas_limit_margins(
     if low < triple and t_b < grid[realgas.G_TC]:
         rho_v = realgas.saturation(t_b, grid, p.gas_sat)[2]
         dry_ice = max((t_b - triple) / triple, 1.0 - y[model.M_B] / p.cylinder_volume / rho_v)
-    return (
+    return GasMargins(
         (t_b - low) / low,
         (high - t_b) / high,
         (t_e - low) / low,
@@ -162,24 +159,22 @@ def gas_limit_margins(
 def gas_limit_margin(t: float, y: np.ndarray, p: model.LaunchParameters) -> float:
     """Minus the smallest of :func:`gas_limit_margins` [-]: rises through zero where the real gas
     reaches a limit of its model; -1 for the ideal gas, which has none."""
-    if not thermo.is_real(p):
-        return -1.0
-    return -min(gas_limit_margins(y, p))
+    if REAL_GAS and thermo.is_real(p):
+        return -min(gas_limit_margins(y, p))
+    return -1.0
 
 
 def gas_limit(y: np.ndarray, p: model.LaunchParameters) -> int:
     """The limit (:data:`LIMIT_NAMES` code) the real gas is nearest to at state y: where a run
     ended at its gas-limit event, the one it reached; 0 for the ideal gas."""
-    if not thermo.is_real(p):
-        return 0
-    margins = gas_limit_margins(y, p)
-    nearest = 0
-    for k in range(6):
-        if margins[k] < margins[nearest]:
-            nearest = k
-    if nearest == 4:
-        return TUBE_CONDENSATION
-    return TRIPLE_POINT if nearest == 5 else TABLE_RANGE
+    if REAL_GAS and thermo.is_real(p):
+        margins = gas_limit_margins(y, p)
+        nearest = 0
+        for k in range(len(MARGIN_LIMITS)):
+            if margins[k] < margins[nearest]:
+                nearest = k
+        return MARGIN_LIMITS[nearest]
+    return 0
 
 
 def gap_band_entry_from_above(t: float, y: np.ndarray, p: model.LaunchParameters) -> float:
@@ -202,7 +197,7 @@ def exit_margin(t: float, y: np.ndarray, p: model.LaunchParameters) -> float:
 def head_margin(t: float, y: np.ndarray, p: model.LaunchParameters) -> float:
     """Head position minus tube length [m]; the water column ahead is gone where it turns
     positive (gas-dynamic: where the column is no longer solved, just before)."""
-    end = ahead.END_FRACTION * model.ahead_length(p) if model.gas_dynamic(p) else 0.0
+    end = ahead.END_FRACTION * ahead.ahead_length(p) if GAS_DYNAMICS and model.gas_dynamic(p) else 0.0
     return y[model.X] + p.robot_length - p.tube_length + end
 
 
@@ -311,12 +306,15 @@ def _largest_opening_time(p: model.LaunchParameters) -> float:
     from scipy.optimize import minimize_scalar
 
     found = minimize_scalar(
-        lambda t: -valve.opening_fraction(t, p.opening_law, p.opening_time, p.closing_time, p.table_time,
-                                          p.table_fraction),
+        lambda t: (
+            -valve.opening_fraction(
+                t, p.opening_law, p.opening_time, p.closing_time, p.table_time, p.table_fraction
+            )
+        ),
         bounds=(p.closing_time, p.opening_time),
         method="bounded",
         options={"xatol": 1e-12 * p.opening_time},
-    )  # fmt: skip
+    )
     return float(found.x)
 
 
@@ -358,6 +356,10 @@ def sequence(
 
 # Inlined into their callers by the compiled solver (numba's IR inlining, see thermo.INLINED).
 INLINED = (
-    "gas_limit_margin", "gap_band_entry_from_above", "gap_band_entry_from_below", "exit_margin",
-    "head_margin", "stop_margin",
-)  # fmt: skip
+    "gas_limit_margin",
+    "gap_band_entry_from_above",
+    "gap_band_entry_from_below",
+    "exit_margin",
+    "head_margin",
+    "stop_margin",
+)

@@ -27,104 +27,35 @@ from typing import NamedTuple
 
 import numpy as np
 
-from pneulaunch import thermo
-from pneulaunch.physics import ahead, environment, heat, robot, tube, valve
+from pneulaunch import parts, thermo
+from pneulaunch.parts import BLOWBY, STATE_INDEX, STATE_NAMES, LaunchParameters
+from pneulaunch.physics import ahead, heat, robot, tube, valve
 
-STATE_NAMES = (
-    "cylinder_mass",
-    "cylinder_temperature",
-    "tube_gas_mass",
-    "tube_internal_energy",
-    "tube_gas_volume",
-    "displacement",
-    "velocity",
-    "enthalpy_through_valve",
-    "work_on_robot",
-    "work_on_gap_water",
-    "drag_loss",
-    "friction_loss",
-    "back_pressure_work",
-    "water_kinetic_energy_out",
-    "heat_into_cylinder",
-    "heat_into_tube",
-    "blowby_mass",
-    "blowby_enthalpy",
-    "work_against_weight",
-    "ahead_mass_out",
-    "ahead_energy_out",
-    "tube_air_mass",
-)
-(
-    M_B, T_B, M_E, U_E, V_E, X, V, H_IN, W_ROBOT, W_GAP, E_DRAG, E_FRICTION, W_BACK, KE_OUT, Q_CYL, Q_TUBE,
-    M_LEAK, H_LEAK, W_WEIGHT, M_AHEAD_OUT, E_AHEAD_OUT, M_AIR,
-) = range(len(STATE_NAMES))  # fmt: skip
+# The state's indices, by the names the parts give their slots (pneulaunch.parts.STATE_INDEX);
+# a test checks that every slot has one.
+M_B = STATE_INDEX["cylinder_mass"]
+T_B = STATE_INDEX["cylinder_temperature"]
+M_E = STATE_INDEX["tube_gas_mass"]
+U_E = STATE_INDEX["tube_internal_energy"]
+V_E = STATE_INDEX["tube_gas_volume"]
+X = STATE_INDEX["displacement"]
+V = STATE_INDEX["velocity"]
+H_IN = STATE_INDEX["enthalpy_through_valve"]
+W_ROBOT = STATE_INDEX["work_on_robot"]
+W_GAP = STATE_INDEX["work_on_gap_water"]
+E_DRAG = STATE_INDEX["drag_loss"]
+E_FRICTION = STATE_INDEX["friction_loss"]
+W_BACK = STATE_INDEX["back_pressure_work"]
+KE_OUT = STATE_INDEX["water_kinetic_energy_out"]
+Q_CYL = STATE_INDEX["heat_into_cylinder"]
+Q_TUBE = STATE_INDEX["heat_into_tube"]
+M_LEAK = STATE_INDEX["blowby_mass"]
+H_LEAK = STATE_INDEX["blowby_enthalpy"]
+W_WEIGHT = STATE_INDEX["work_against_weight"]
+M_AHEAD_OUT = STATE_INDEX["ahead_mass_out"]
+E_AHEAD_OUT = STATE_INDEX["ahead_energy_out"]
+M_AIR = STATE_INDEX["tube_air_mass"]
 N_BASE = len(STATE_NAMES)  # the gas-dynamic column's cells follow
-
-
-class LaunchParameters(NamedTuple):
-    """Every model input in SI units (made from a config by
-    :func:`pneulaunch.parameters.parameters_from_config`).
-
-    A NamedTuple of floats (and five arrays, last: the valve table's two, the real gas's
-    three) so that the compiled batch
-    solver can take it as it is; :func:`parameters_from_row` rebuilds one from a float row.
-    """
-
-    kappa: float  # [-]
-    R: float  # [J/(kg K)]
-    cv: float  # [J/(kg K)]
-    cp: float  # [J/(kg K)]
-    critical_ratio: float  # [-], eq. (9) for kappa
-    choked_factor: float  # [s sqrt(K)/m], valve.choked_flow_function(kappa, R)
-    cylinder_volume: float  # [m^3]
-    cylinder_pressure: float  # [Pa], initial
-    initial_temperature: float  # [K]
-    valve_area: float  # [m^2]
-    discharge_coefficient: float  # [-]
-    opening_law: int  # valve.OPENING_LAWS code
-    opening_time: float  # [s]
-    closing_time: float  # [s], inf for never
-    bore_area: float  # [m^2]
-    robot_area: float  # [m^2]
-    gap_area: float  # [m^2]
-    tube_length: float  # [m]
-    robot_length: float  # [m]
-    dead_volume: float  # [m^3]
-    robot_mass: float  # [kg]
-    drag_coefficient: float  # [-]
-    friction: float  # [N], Coulomb plus seal
-    medium_density: float  # [kg/m^3]
-    ambient_pressure: float  # [Pa]
-    gap_flow_coefficient: float  # [-]
-    thrust_efficiency: float  # [-], share of the net pressure force the tail turns into thrust
-    tail_seal: float  # 1: a tail seal ring closes the gap (gas on the bore area), 0: the paper's open gap
-    ahead_model: int  # ahead.AHEAD_MODELS code
-    ahead_kappa: float  # [-], of the air ahead (gas_dynamic)
-    heat_model: int  # heat.HEAT_MODELS code
-    heat_coefficient: float  # [W/(m^2 K)], < 0: from the correlations
-    cylinder_wall_area: float  # [m^2]
-    gas_viscosity: float  # [Pa s]
-    gas_conductivity: float  # [W/(m K)]
-    gravity: float  # [m/s^2]
-    blowby_coefficient: float  # [-], 0 in water and with a tail seal
-    sin_elevation: float  # [-], sine of the tube's angle above horizontal
-    resistance_model: int  # 0 paper (eq. 19), 1 refined
-    end_correction: float  # [m], delta of the column's end correction (refined)
-    head_drag_coefficient: float  # [-], open-water C_D of the head (refined)
-    shield_start: float  # [m], head past the muzzle where the drag starts to build (refined)
-    shield_end: float  # [m], ... and where it reaches the open-water C_D
-    open_water_added_mass: float  # [kg], k1 rho V of the whole robot out of the tube (refined)
-    gas_model: int  # thermo.GAS_MODELS code
-    fill_mass: float  # [kg], the charge's mass; 0: from cylinder_pressure and the temperature
-    mixture: float  # 1: the tube's dead-volume air differs from the charge gas (thermo)
-    air_R: float  # [J/(kg K)], of the dead volume's air  # noqa: N815
-    air_cv: float  # [J/(kg K)]
-    coast_stop_speed: float  # [m/s], of the coast after exit (summary, not the integration)
-    table_time: np.ndarray  # [s]
-    table_fraction: np.ndarray  # [-]
-    gas_grid: np.ndarray  # real gas: the table's grid (physics.realgas), placeholders when ideal
-    gas_props: np.ndarray
-    gas_sat: np.ndarray
 
 
 class Quantities(NamedTuple):
@@ -146,12 +77,18 @@ class Quantities(NamedTuple):
     rates: np.ndarray
 
 
-N_SCALARS = len(LaunchParameters._fields) - 5  # the float fields, before the five arrays
+N_SCALARS = parts.N_SCALARS  # the float fields, before the arrays
 
 
 def parameters_to_row(p: LaunchParameters) -> np.ndarray:
     """The scalar fields of ``p`` as a float row, in field order (for batches of designs)."""
     return np.array(p[:N_SCALARS], dtype=float)
+
+
+def row_values(row: np.ndarray) -> tuple[float, ...]:
+    """The first :data:`N_SCALARS` values of ``row`` as a tuple (the compiled solver uses
+    numba's ``to_fixed_tuple`` instead: a tuple of a length known when it compiles)."""
+    return tuple(row[:N_SCALARS].tolist())
 
 
 def parameters_from_row(
@@ -162,16 +99,9 @@ def parameters_from_row(
     gas_props: np.ndarray,
     gas_sat: np.ndarray,
 ) -> LaunchParameters:
-    """Inverse of :func:`parameters_to_row`; compiled by the batch solver, hence spelled out."""
-    return LaunchParameters(
-        row[0], row[1], row[2], row[3], row[4], row[5], row[6], row[7], row[8], row[9], row[10],
-        int(row[11]), row[12], row[13], row[14], row[15], row[16], row[17], row[18], row[19],
-        row[20], row[21], row[22], row[23], row[24], row[25], row[26], row[27], int(row[28]), row[29],
-        int(row[30]), row[31], row[32], row[33], row[34], row[35], row[36], row[37], int(row[38]), row[39],
-        row[40], row[41], row[42], row[43], int(row[44]), row[45], row[46], row[47], row[48], row[49],
-        table_time,
-        table_fraction, gas_grid, gas_props, gas_sat,
-    )  # fmt: skip
+    """Inverse of :func:`parameters_to_row`, with the shared arrays (in the order of
+    :data:`pneulaunch.parts.ARRAY_NAMES`); codes and flags come back as floats."""
+    return LaunchParameters(*row_values(row), table_time, table_fraction, gas_grid, gas_props, gas_sat)
 
 
 def _invalid(rates: np.ndarray) -> Quantities:
@@ -181,12 +111,12 @@ def _invalid(rates: np.ndarray) -> Quantities:
 
 def gas_dynamic(p: LaunchParameters) -> bool:
     """Whether the air ahead is solved as 1D compressible flow (its cells follow the states)."""
-    return p.ahead_model == ahead.GAS_DYNAMIC
+    return ahead.is_gas_dynamic(p)
 
 
 def n_states(p: LaunchParameters) -> int:
     """Length of the state vector: :data:`STATE_NAMES` and, gas-dynamic, 3 per cell ahead."""
-    return N_BASE + (3 * ahead.N_CELLS if gas_dynamic(p) else 0)
+    return N_BASE + (3 * ahead.N_CELLS if ahead.is_gas_dynamic(p) else 0)
 
 
 def head_to_muzzle(x: float, p: LaunchParameters) -> float:
@@ -195,8 +125,8 @@ def head_to_muzzle(x: float, p: LaunchParameters) -> float:
 
 
 def ahead_length(p: LaunchParameters) -> float:
-    """Initial length of the bore ahead of the robot's head [m]."""
-    return max(p.tube_length - p.robot_length, 0.0)
+    """Initial length of the bore ahead of the robot's head [m] (:func:`ahead.ahead_length`)."""
+    return ahead.ahead_length(p)
 
 
 def initial_state(p: LaunchParameters) -> np.ndarray:
@@ -208,92 +138,78 @@ def initial_state(p: LaunchParameters) -> np.ndarray:
     y[T_B] = p.initial_temperature
     y[M_E], y[U_E], y[M_AIR] = thermo.initial_tube_gas(p)
     y[V_E] = p.dead_volume
-    if gas_dynamic(p):
-        length = max(ahead_length(p), 1e-9)
+    if ahead.is_gas_dynamic(p):
+        length = max(ahead.ahead_length(p), 1e-9)
         ahead.initial_cells(y, N_BASE, p.medium_density, p.ambient_pressure, p.ahead_kappa, length)
     return y
 
 
+# the error scales of the slots (pneulaunch.parts.Slot.scale), by kind: a code each, so that the
+# compiled solver maps a slot to its scale without strings
+SCALE_KINDS = ("charge", "temperature", "volume", "length", "speed", "energy", "ahead_mass")
+SLOT_SCALES = np.array([SCALE_KINDS.index(slot.scale) for slot in parts.SLOTS], dtype=np.int64)
+
+
 def state_scales(p: LaunchParameters) -> np.ndarray:
-    """Typical magnitude of each state, so that one scalar atol applies to all of them."""
+    """Typical magnitude of each state, so that one scalar atol applies to all of them: each
+    slot's by the kind its part declares (pneulaunch.parts.Slot.scale), the column's cells per
+    unit area by their mass, momentum and energy."""
     y0 = initial_state(p)
     pressure = p.cylinder_pressure
     if p.fill_mass > 0.0:
-        pressure = thermo.cylinder_state(y0[M_B], p.initial_temperature, p)[0]
-    energy = pressure * p.robot_area * p.tube_length  # work of one full stroke
-    scales = np.full(y0.size, energy)
-    scales[M_B] = scales[M_E] = scales[M_LEAK] = scales[M_AIR] = y0[M_B]
-    scales[T_B] = p.initial_temperature
-    scales[V_E] = p.dead_volume + p.robot_area * p.tube_length
-    scales[X] = p.tube_length
-    scales[V] = 10.0
-    if gas_dynamic(p):
-        width = max(ahead_length(p), 1e-9) / ahead.N_CELLS
+        pressure = thermo.cylinder_state(y0[M_B], p.initial_temperature, p).pressure
+    kinds = np.array(
+        [
+            y0[M_B],  # charge
+            p.initial_temperature,  # temperature
+            p.dead_volume + p.robot_area * p.tube_length,  # volume
+            p.tube_length,  # length
+            10.0,  # speed
+            pressure * p.robot_area * p.tube_length,  # energy: the work of one full stroke
+            p.medium_density * ahead.ahead_length(p) * p.bore_area,  # ahead_mass
+        ]
+    )
+    scales = np.full(y0.size, kinds[5])
+    for i in range(N_BASE):
+        scales[i] = kinds[SLOT_SCALES[i]]
+    if ahead.is_gas_dynamic(p):
+        width = max(ahead.ahead_length(p), 1e-9) / ahead.N_CELLS
         for i in range(ahead.N_CELLS):  # mass, momentum and energy per unit area of a cell
             scales[N_BASE + 3 * i] = p.medium_density * width
             scales[N_BASE + 3 * i + 1] = p.medium_density * width * 100.0
             scales[N_BASE + 3 * i + 2] = p.ambient_pressure * width
-        scales[M_AHEAD_OUT] = p.medium_density * ahead_length(p) * p.bore_area
+    else:
+        scales[M_AHEAD_OUT] = kinds[5]
     return scales
+
+
+# the part of each slot, as its index in pneulaunch.parts.PARTS
+SLOT_PARTS = np.array(
+    [[part.name for part in parts.PARTS].index(parts.STATE_PART[name]) for name in STATE_NAMES],
+    dtype=np.int64,
+)
 
 
 def controlled_states(p: LaunchParameters) -> np.ndarray:
     """1 for each state the batch solver's error control weighs, 0 for the running integrals of
-    a model part that is off in this run (identically zero, they would only dilute the RMS)."""
-    weights = np.ones(n_states(p))
-    if p.heat_model == heat.ADIABATIC:
-        weights[Q_CYL] = weights[Q_TUBE] = 0.0
-    if p.blowby_coefficient == 0.0:
-        weights[M_LEAK] = weights[H_LEAK] = 0.0
-    if p.sin_elevation == 0.0:
-        weights[W_WEIGHT] = 0.0
-    if not gas_dynamic(p):
-        weights[M_AHEAD_OUT] = weights[E_AHEAD_OUT] = 0.0
-    if not thermo.is_mixed(p):
-        weights[M_AIR] = 0.0
+    a part that is off in this run (identically zero, they would only dilute the RMS); the
+    column's cells always count."""
+    return state_weights(parts.part_mask(p), n_states(p))
+
+
+def state_weights(mask: np.ndarray, n: int) -> np.ndarray:
+    """:func:`controlled_states` from the run's part mask (:func:`pneulaunch.parts.part_mask`)
+    and the number of states ``n``."""
+    weights = np.ones(n)
+    for i in range(N_BASE):
+        if not mask[SLOT_PARTS[i]]:
+            weights[i] = 0.0
     return weights
 
 
-def column_solved(x: float, p: LaunchParameters) -> bool:
-    """Whether the gas-dynamic column ahead is still solved: the head is more than
-    ahead.END_FRACTION of its initial length from the muzzle."""
-    return head_to_muzzle(x, p) > ahead.END_FRACTION * ahead_length(p)
-
-
 def face_pressure(y: np.ndarray, p: LaunchParameters, speed: float) -> float:
-    """Pressure ahead of the robot on its face [Pa]: the gas-dynamic column's while it is solved,
-    else the hydrostatic pressure at the head (P_h in a horizontal tube)."""
-    x = y[X]
-    to_muzzle = head_to_muzzle(x, p)
-    if gas_dynamic(p) and column_solved(x, p):
-        return ahead.face_pressure(y, N_BASE, to_muzzle, p.ahead_kappa, speed)
-    return environment.static_pressure_along_tube(
-        p.ambient_pressure, p.medium_density, p.gravity, p.sin_elevation, to_muzzle
-    )
-
-
-def entrained_mass(x: float, p: LaunchParameters) -> tuple[float, float]:
-    """The medium moving with the robot beyond the gap water [kg], and its change per metre of
-    travel [kg/m]: the rigid column ahead (ahead_model 'column', eq. 18); refined, also its end
-    correction and the robot's added mass in open water, which builds as the head leaves the
-    slug's shelter (physics.robot.shield_fraction)."""
-    to_muzzle = head_to_muzzle(x, p)
-    column = p.ahead_model == ahead.COLUMN
-    mass, slope = 0.0, 0.0
-    if column and to_muzzle > 0.0:
-        mass = p.medium_density * p.bore_area * to_muzzle
-        slope = -p.medium_density * p.bore_area
-    if p.resistance_model == 1:
-        past = -to_muzzle
-        if column:
-            end = robot.end_correction_mass(p.medium_density, p.bore_area, p.end_correction, past)
-            mass += end
-            if past > 0.0:
-                slope -= end / p.end_correction
-        share, rate = robot.shield_fraction(past, p.shield_start, p.shield_end)
-        mass += p.open_water_added_mass * share
-        slope += p.open_water_added_mass * rate
-    return mass, slope
+    """Pressure ahead of the robot on its face [Pa] (:func:`ahead.face_pressure_on`)."""
+    return ahead.face_pressure_on(y, N_BASE, p, head_to_muzzle(y[X], p), speed)
 
 
 def evaluate(t: float, y: np.ndarray, p: LaunchParameters, moving: bool) -> Quantities:
@@ -304,7 +220,12 @@ def evaluate(t: float, y: np.ndarray, p: LaunchParameters, moving: bool) -> Quan
 def evaluate_into(
     t: float, y: np.ndarray, p: LaunchParameters, moving: bool, rates: np.ndarray
 ) -> Quantities:
-    """:func:`evaluate`, writing the derivative into ``rates`` (no allocation, for the batch solver)."""
+    """:func:`evaluate`, writing the derivative into ``rates`` (no allocation, for the batch solver).
+
+    The assembler of the parts, in order: the two gases (:mod:`pneulaunch.thermo`), the valve,
+    the medium ahead, the blow-by, the gap, the robot's motion, the heat; each part's own switch
+    lives in its physics module.
+    """
     m_b, t_b, m_e, u_e, v_e, x, v = y[M_B], y[T_B], y[M_E], y[U_E], y[V_E], y[X], y[V]
     if not (m_b > 0.0 and t_b > 0.0 and m_e > 0.0 and u_e > 0.0 and v_e > 0.0):
         # An adaptive integrator's trial stage overshot into an unphysical state: answer NaN
@@ -312,94 +233,65 @@ def evaluate_into(
         rates[:] = math.nan
         return _invalid(rates)
     m_air = y[M_AIR]
-    gas_b = thermo.cylinder_state(m_b, t_b, p)  # P, h drawn, nozzle, u and its derivatives
-    gas_e = thermo.tube_state(m_e, u_e, v_e, m_air, p)  # T, P, h, R and kappa of the mixture
-    p_b, h_b, cv_b = gas_b[0], gas_b[1], gas_b[5]
-    t_e, p_e, h_e = gas_e[0], gas_e[1], gas_e[2]
+    gas_b = thermo.cylinder_state(m_b, t_b, p)
+    gas_e = thermo.tube_state(m_e, u_e, v_e, m_air, p)
+    p_e, t_e = gas_e.pressure, gas_e.temperature
 
+    # the valve (eqs. 4-10)
     fraction = valve.opening_fraction(
         t, p.opening_law, p.opening_time, p.closing_time, p.table_time, p.table_fraction
     )
-    opening = p.valve_area * fraction
-    mdot, choked = thermo.valve_flow(opening, gas_b, t_b, gas_e, p)
-    h_up = h_b if mdot >= 0.0 else h_e  # the specific enthalpy crossing the valve
+    mdot, choked = thermo.valve_flow(p.valve_area * fraction, gas_b, t_b, gas_e, p)
+    h_up = gas_b.enthalpy if mdot >= 0.0 else gas_e.enthalpy  # the specific enthalpy crossing it
 
-    sealed = p.tail_seal > 0.5
+    # the medium ahead, the gas blown by into it, the water leaving through the gap
     speed = v if moving else 0.0
-    area = robot.drive_area(p.robot_area, p.bore_area, sealed)
+    area = robot.drive_area(p.robot_area, p.bore_area, robot.sealed(p))
     to_muzzle = head_to_muzzle(x, p)
-    p_face = face_pressure(y, p, speed)
+    p_face = ahead.face_pressure_on(y, N_BASE, p, to_muzzle, speed)
     if not (p_face >= 0.0):  # a trial state of the air column ahead that is unphysical
         rates[:] = math.nan
         return _invalid(rates)
-
-    # gas blowing by through the gap (air, no tail seal): an orifice on the gap area
     leak, leak_enthalpy = 0.0, 0.0
-    if p.blowby_coefficient > 0.0:
+    if BLOWBY and p.blowby_coefficient > 0.0:
         leak, leak_enthalpy = thermo.blowby(gas_e, p_face, p)
-
-    # the gas-dynamic column's own rates (its face pressure is p_face)
-    mass_out, energy_out = 0.0, 0.0
-    if gas_dynamic(p):
-        if column_solved(x, p):
-            _, mass_out, energy_out = ahead.rates_into(
-                y, N_BASE, to_muzzle, p.ahead_kappa, speed, p.ambient_pressure, p.medium_density,
-                leak / area, leak_enthalpy / area, rates,
-            )  # fmt: skip
-        else:  # the column has left: the face works on, and the leak goes to, the outside
-            ahead.freeze(N_BASE, rates)
-            mass_out = leak / area
-            energy_out = p_face * speed + leak_enthalpy / area
-
-    # a tail seal closes the gap: no leak (eq. 16), the gas on the bore area; the gap water
-    # leaves against the hydrostatic pressure at the tail
-    q_gap = 0.0
-    if not sealed and p.gap_flow_coefficient > 0.0:
-        p_tail = environment.static_pressure_along_tube(
-            p.ambient_pressure, p.medium_density, p.gravity, p.sin_elevation, p.tube_length - x
-        )
-        q_gap = tube.gap_volume_flow(p.gap_flow_coefficient, p.gap_area, p_e, p_tail, p.medium_density)
+    mass_out, energy_out = ahead.column_rates(
+        y, N_BASE, p, to_muzzle, speed, p_face, leak, leak_enthalpy, area, rates
+    )
+    q_gap = tube.gap_flow(p, p_e, x)
     dv_e = tube.gas_volume_rate(area, speed, q_gap)
 
-    entrained, slope = entrained_mass(x, p)
-    mass = p.robot_mass + entrained
-    if sealed:
-        mass += robot.gap_water_mass(p.medium_density, p.gap_area, p.robot_length, p.tube_length - x)
-    mass_rate = slope * speed  # of the entrained medium [kg/s]
+    # the robot (eq. 18)
+    mass, slope = robot.carried_mass(p, x, to_muzzle)
     force = robot.pressure_force(p_e, p_face, area, p.thrust_efficiency)
-    if p.resistance_model == 1:  # refined: no drag in the tube, shielded by the slug outside
-        cd = p.head_drag_coefficient * robot.shield_fraction(-to_muzzle, p.shield_start, p.shield_end)[0]
-    else:
-        cd = p.drag_coefficient
-    drag = robot.drag_force(cd, p.medium_density, p.robot_area, speed)
-    weight = robot.axial_weight(p.robot_mass, p.gravity, p.sin_elevation)
+    drag = robot.drag_force(robot.resistance_coefficient(p, to_muzzle), p.medium_density, p.robot_area, speed)
+    weight = robot.weight_along_tube(p)
     # at rest until the solver's breakaway event switches the mode
-    accel = robot.acceleration(force - weight, drag, p.friction, mass, speed) if moving else 0.0
-    slug_push = 0.0  # refined: the sheltering slug, free ahead, holds back a slowing head
-    if accel < 0.0 and p.resistance_model == 1 and p.ahead_model == ahead.COLUMN and to_muzzle < 0.0:
-        slug = robot.slug_mass(p.medium_density, p.bore_area, p.shield_start, -to_muzzle, p.shield_end)
-        accel = robot.acceleration(force - weight, drag, p.friction, mass + slug, speed)
-        slug_push = -slug * accel
+    accel, slug_push = robot.motion(p, force - weight, drag, mass, speed, to_muzzle) if moving else (0.0, 0.0)
 
     # the first laws: adiabatic rates, then the heat
     air_rate = thermo.air_rate(m_e, m_air, mdot, leak, p)
     cylinder_rate = thermo.cylinder_temperature_rate(m_b, t_b, mdot, h_up, gas_b, t_e, p)
     tube_rate = tube.internal_energy_rate(mdot, h_up, p_e, dv_e) - leak_enthalpy
-    q_b, q_e = 0.0, 0.0
-    if p.heat_model == heat.ISOTHERMAL:  # the heat that holds both gases at their temperature
-        q_b = -m_b * cv_b * cylinder_rate
-        isothermal_rate = thermo.tube_energy_rate_at_constant_temperature(
-            m_e, m_air, v_e, t_e, mdot - leak, air_rate, dv_e, p
-        )
-        q_e = isothermal_rate - tube_rate
-    elif p.heat_model == heat.CONVECTIVE:
-        q_b, q_e = heat.wall_heat_rates(
-            p.heat_coefficient, p.gas_conductivity, p.gas_viscosity, p.cp, p.gravity, p.initial_temperature,
-            p.cylinder_volume, p.cylinder_wall_area, p.bore_area, m_b, t_b, t_e, m_e / v_e, v_e, speed,
-        )  # fmt: skip
+    q_b, q_e, temperature_rate = heat.rates(
+        p,
+        m_b,
+        t_b,
+        gas_b.u_temperature,
+        cylinder_rate,
+        m_e,
+        m_air,
+        v_e,
+        t_e,
+        tube_rate,
+        mdot - leak,
+        air_rate,
+        dv_e,
+        speed,
+    )
 
     rates[M_B] = -mdot
-    rates[T_B] = cylinder_rate + q_b / (m_b * cv_b) if p.heat_model != heat.ISOTHERMAL else 0.0
+    rates[T_B] = temperature_rate
     rates[M_E] = mdot - leak
     rates[U_E] = tube_rate + q_e
     rates[V_E] = dv_e
@@ -411,14 +303,7 @@ def evaluate_into(
     rates[E_DRAG] = drag * speed
     rates[E_FRICTION] = p.friction * speed
     rates[W_BACK] = p_face * area * speed
-    # the medium leaving the robot, each with the robot's speed: the column ahead at the muzzle,
-    # the end correction and, with a tail seal, the gap water once the head is out; the water
-    # the head gathers as its added mass comes back from the slug the column became, already
-    # moving with it (so no force: a negative share of what left)
-    shed = -mass_rate
-    if sealed and to_muzzle < 0.0 and x < p.tube_length:
-        shed += p.medium_density * p.gap_area * speed
-    rates[KE_OUT] = 0.5 * speed * speed * shed - slug_push * speed  # the slug gives back
+    rates[KE_OUT] = kinetic_energy_shed(p, x, to_muzzle, speed, slope, slug_push)
     rates[Q_CYL] = q_b
     rates[Q_TUBE] = q_e
     rates[M_LEAK] = leak
@@ -428,7 +313,7 @@ def evaluate_into(
     rates[E_AHEAD_OUT] = energy_out * area
     rates[M_AIR] = air_rate
     return Quantities(
-        cylinder_pressure=p_b,
+        cylinder_pressure=gas_b.pressure,
         tube_pressure=p_e,
         tube_temperature=t_e,
         face_pressure=p_face,
@@ -445,6 +330,20 @@ def evaluate_into(
     )
 
 
+def kinetic_energy_shed(
+    p: LaunchParameters, x: float, to_muzzle: float, speed: float, slope: float, slug_push: float
+) -> float:
+    """Kinetic energy the medium carries away from the robot [W], each with the robot's speed:
+    the column ahead at the muzzle (``slope`` [kg/m] of the entrained mass), the end correction
+    and, with a tail seal, the gap water once the head is out; the water the head gathers as its
+    added mass comes back from the slug the column became, already moving with it (so no force:
+    a negative share of what left), and the slug gives back its push ``slug_push`` [N]."""
+    shed = -slope * speed
+    if robot.sealed(p) and to_muzzle < 0.0 and x < p.tube_length:
+        shed += p.medium_density * p.gap_area * speed
+    return 0.5 * speed * speed * shed - slug_push * speed
+
+
 def derivative(t: float, y: np.ndarray, p: LaunchParameters, moving: bool) -> np.ndarray:
     """dy/dt [SI per second] of the state y at time t [s]."""
     return evaluate(t, y, p, moving).rates
@@ -452,25 +351,22 @@ def derivative(t: float, y: np.ndarray, p: LaunchParameters, moving: bool) -> np
 
 def tube_pressure(y: np.ndarray, p: LaunchParameters) -> float:
     """Pressure of the tube gas [Pa] from the state (eqs. 12-13; :func:`thermo.tube_state`)."""
-    return thermo.tube_state(y[M_E], y[U_E], y[V_E], y[M_AIR], p)[1]
+    return thermo.tube_state(y[M_E], y[U_E], y[V_E], y[M_AIR], p).pressure
 
 
 def breakaway_margin(t: float, y: np.ndarray, p: LaunchParameters) -> float:
     """Pressure force less the weight along the tube minus static friction [N]; the robot starts
     moving where it turns positive."""
-    area = robot.drive_area(p.robot_area, p.bore_area, p.tail_seal > 0.5)
+    area = robot.drive_area(p.robot_area, p.bore_area, robot.sealed(p))
     drive = robot.pressure_force(tube_pressure(y, p), face_pressure(y, p, 0.0), area, p.thrust_efficiency)
-    weight = robot.axial_weight(p.robot_mass, p.gravity, p.sin_elevation)
-    return robot.breakaway_margin(drive - weight, p.friction)
+    return robot.breakaway_margin(drive - robot.weight_along_tube(p), p.friction)
 
 
 def carried_mass(x: float, p: LaunchParameters) -> float:
-    """The robot's mass and the water moving with it at displacement x [m] [kg]: the column
-    ahead (eq. 18), refined its end correction and added mass, with a tail seal the gap water."""
-    mass = p.robot_mass + entrained_mass(x, p)[0]
-    if p.tail_seal > 0.5:
-        mass += robot.gap_water_mass(p.medium_density, p.gap_area, p.robot_length, p.tube_length - x)
-    return mass
+    """The robot's mass and the water moving with it at displacement x [m] [kg]
+    (:func:`pneulaunch.physics.robot.carried_mass`: the column ahead, eq. 18, refined its end
+    correction and added mass, with a tail seal the gap water)."""
+    return robot.carried_mass(p, x, head_to_muzzle(x, p))[0]
 
 
 def kinetic_energy(y: np.ndarray, p: LaunchParameters) -> float:
@@ -480,16 +376,24 @@ def kinetic_energy(y: np.ndarray, p: LaunchParameters) -> float:
 
 def cylinder_pressure(y: np.ndarray, p: LaunchParameters) -> float:
     """Pressure of the cylinder gas [Pa] from the state (eq. 13; :func:`thermo.cylinder_state`)."""
-    return thermo.cylinder_state(y[M_B], y[T_B], p)[0]
+    return thermo.cylinder_state(y[M_B], y[T_B], p).pressure
 
 
 def tube_temperature(y: np.ndarray, p: LaunchParameters) -> float:
     """Temperature of the tube gas [K] from the state (eq. 12; :func:`thermo.tube_state`)."""
-    return thermo.tube_state(y[M_E], y[U_E], y[V_E], y[M_AIR], p)[0]
+    return thermo.tube_state(y[M_E], y[U_E], y[V_E], y[M_AIR], p).temperature
 
 
 # Inlined into their callers by the compiled solver (numba's IR inlining, see thermo.INLINED).
 INLINED = (
-    "gas_dynamic", "head_to_muzzle", "ahead_length", "column_solved", "face_pressure", "entrained_mass",
-    "tube_pressure", "breakaway_margin", "carried_mass", "cylinder_pressure", "tube_temperature",
-)  # fmt: skip
+    "gas_dynamic",
+    "head_to_muzzle",
+    "ahead_length",
+    "face_pressure",
+    "kinetic_energy_shed",
+    "tube_pressure",
+    "breakaway_margin",
+    "carried_mass",
+    "cylinder_pressure",
+    "tube_temperature",
+)

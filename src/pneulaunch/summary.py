@@ -90,16 +90,20 @@ class RunRecord(NamedTuple):
     initial_gas_mass: Any  # [kg], the cylinder's charge
     initial_cylinder_pressure: Any  # [Pa]
     final_cylinder_temperature: Any  # [K]
-    final_cylinder_phase: Any  # physics.realgas.PHASE_NAMES code (0, gas, for the ideal gas)
-    final_liquid_mass: Any  # [kg] in the cylinder
-    gas_limit: Any  # events.LIMIT_NAMES code, 0 for none
     stored_energy: Any  # [J], the charge's adiabatic work to ambient (physics.cylinder, realgas)
     peak_velocity: Any  # [m/s], in the tube (exit included), by the peak rule (track_peak_where)
     peak_velocity_displacement: Any  # [m], the robot's displacement at that peak
+    # the real gas's (pneulaunch.parts: each part names its fields; a test checks the order)
+    final_cylinder_phase: Any  # physics.realgas.PHASE_NAMES code (0, gas, for the ideal gas)
+    final_liquid_mass: Any  # [kg] in the cylinder
+    gas_limit: Any  # events.LIMIT_NAMES code, 0 for none
 
 
 N_RECORD = len(RunRecord._fields)
+# each field's column in a record row (the batch kernel writes its record by name)
+RECORD = RunRecord(*range(N_RECORD))
 PEAK_BUFFER = 8  # t0, t1, t2, v0, v1, v2, peak, time of peak
+PEAK, PEAK_TIME = 6, 7  # where a peak buffer holds its peak and when it was
 
 
 def peak_of_three(t0: float, v0: float, t1: float, v1: float, t2: float, v2: float) -> float:
@@ -149,7 +153,7 @@ def start_peak(buffer: np.ndarray, t: float, value: float) -> None:
     :data:`PEAK_BUFFER`), as if the value had been constant before it."""
     buffer[0], buffer[1], buffer[2] = t - 2.0, t - 1.0, t
     buffer[3] = buffer[4] = buffer[5] = value
-    buffer[6], buffer[7] = value, t
+    buffer[PEAK], buffer[PEAK_TIME] = value, t
 
 
 def restart_peak(buffer: np.ndarray, t: float, value: float) -> None:
@@ -157,21 +161,21 @@ def restart_peak(buffer: np.ndarray, t: float, value: float) -> None:
     quantity jumps (the acceleration when the robot starts or stops), no parabola may span it."""
     buffer[0], buffer[1], buffer[2] = t - 2.0, t - 1.0, t
     buffer[3] = buffer[4] = buffer[5] = value
-    if value > buffer[6]:
-        buffer[6], buffer[7] = value, t
+    if value > buffer[PEAK]:
+        buffer[PEAK], buffer[PEAK_TIME] = value, t
 
 
 def track_peak(buffer: np.ndarray, t: float, value: float) -> None:
     """Take the next accepted step (t [s], value) into the running peak in ``buffer``.
 
-    The peak (``buffer[6]``, at time ``buffer[7]``) is the largest value seen, or the vertex of
+    The peak (``buffer[PEAK]``, at time ``buffer[PEAK_TIME]``) is the largest value seen, or the vertex of
     the parabola through the last three steps where their middle one is the largest (and the
     vertex lies between them).
     """
     buffer[0], buffer[1], buffer[2] = buffer[1], buffer[2], t
     buffer[3], buffer[4], buffer[5] = buffer[4], buffer[5], value
-    if value > buffer[6]:
-        buffer[6], buffer[7] = value, t
+    if value > buffer[PEAK]:
+        buffer[PEAK], buffer[PEAK_TIME] = value, t
     if buffer[4] > buffer[3] and buffer[4] >= buffer[5] and buffer[0] < buffer[1] < buffer[2]:
         vertex = _vertex_time(buffer[0], buffer[3], buffer[1], buffer[4], buffer[2], buffer[5])
         # the vertex of a concave parabola whose middle point is the largest lies between the
@@ -179,8 +183,8 @@ def track_peak(buffer: np.ndarray, t: float, value: float) -> None:
         # quotients (a step that lands a hair before an event): keep the step's value then
         if buffer[0] <= vertex <= buffer[2]:
             top = peak_of_three(buffer[0], buffer[3], buffer[1], buffer[4], buffer[2], buffer[5])
-            if top > buffer[6]:
-                buffer[6], buffer[7] = top, vertex
+            if top > buffer[PEAK]:
+                buffer[PEAK], buffer[PEAK_TIME] = top, vertex
 
 
 def track_peak_where(buffer: np.ndarray, where: np.ndarray, t: float, value: float, x: float) -> None:
@@ -191,10 +195,10 @@ def track_peak_where(buffer: np.ndarray, where: np.ndarray, t: float, value: flo
     maximum the value changes to second order only, so the error is of the order
     (value'' dt^3), far below the step's own.
     """
-    before, middle = buffer[6], buffer[2]  # the last step becomes the middle one
+    before, middle = buffer[PEAK], buffer[2]  # the last step becomes the middle one
     track_peak(buffer, t, value)
-    if buffer[6] != before:
-        where[1] = x if buffer[7] == t else where[0] + buffer[6] * (buffer[7] - middle)
+    if buffer[PEAK] != before:
+        where[1] = x if buffer[PEAK_TIME] == t else where[0] + buffer[PEAK] * (buffer[PEAK_TIME] - middle)
     where[0] = x
 
 
@@ -206,7 +210,7 @@ def _peak_of_series(times: np.ndarray, values: np.ndarray, xs: np.ndarray) -> tu
     start_peak(buffer, float(times[0]), float(values[0]))
     for t, v, x in zip(times[1:], values[1:], xs[1:], strict=True):
         track_peak_where(buffer, where, float(t), float(v), float(x))
-    return float(buffer[6]), float(buffer[7]), float(where[1])
+    return float(buffer[PEAK]), float(buffer[PEAK_TIME]), float(where[1])
 
 
 def peak_of_steps(times: np.ndarray, values: np.ndarray) -> tuple[float, float]:

@@ -16,15 +16,11 @@ exactly, operation for operation (the presets' results do not move by one bit).
 
 from __future__ import annotations
 
-from typing import Any
+from typing import NamedTuple
 
+from pneulaunch.parts import IDEAL, MIXTURE, REAL, REAL_GAS, LaunchParameters
 from pneulaunch.physics import cylinder, gas, realgas, valve
 
-# The model's parameters, a pneulaunch.model.LaunchParameters (that module builds on this one).
-LaunchParameters = Any
-
-IDEAL = 0
-REAL = 1
 GAS_MODELS: dict[str, int] = {"ideal": IDEAL, "real": REAL}
 
 # The real-gas model's limits, the codes of a run's ``gas_limit`` (0: none reached); the events
@@ -42,22 +38,46 @@ def is_real(p: LaunchParameters) -> bool:
 
 def is_mixed(p: LaunchParameters) -> bool:
     """Whether the tube holds a mixture (the charge gas is not air)."""
-    return p.mixture > 0.5
+    return p.mixture != 0.0
 
 
-def cylinder_state(
-    mass: float, temperature: float, p: LaunchParameters
-) -> tuple[float, float, float, float, float, float, float, float, float, float, float]:
-    """The cylinder's fluid: (P [Pa], specific enthalpy of what it gives the valve [J/kg],
-    choked flux per stagnation pressure G*/P0 [s/m] (real), critical ratio r* [-] (real),
-    u [J/kg], du/dT [J/(kg K)], du/drho [J m^3/kg^2], the subsonic nozzle's C1-C4 (real)).
+class CylinderState(NamedTuple):
+    """The cylinder's fluid at one instant (:func:`cylinder_state`)."""
+
+    pressure: float  # P [Pa]
+    enthalpy: float  # specific enthalpy of what it gives the valve [J/kg]
+    choked_flux: float  # choked flux per stagnation pressure G*/P0 [s/m] (real)
+    critical_ratio: float  # r* [-] (real)
+    internal_energy: float  # u [J/kg]
+    u_temperature: float  # du/dT [J/(kg K)]
+    u_density: float  # du/drho [J m^3/kg^2]
+    nozzle_c1: float  # the subsonic nozzle's fit C1-C4 (real; physics.valve.real_gas_mass_flow)
+    nozzle_c2: float
+    nozzle_c3: float
+    nozzle_c4: float
+
+
+class TubeState(NamedTuple):
+    """The tube gas at one instant (:func:`tube_state`)."""
+
+    temperature: float  # T [K]
+    pressure: float  # P [Pa]
+    enthalpy: float  # specific enthalpy [J/kg]
+    gas_constant: float  # effective P V / (m T) [J/(kg K)]
+    kappa: float  # ratio of specific heats of the ideal mixture [-]
+
+
+def cylinder_state(mass: float, temperature: float, p: LaunchParameters) -> CylinderState:
+    """The cylinder's fluid (:class:`CylinderState`).
 
     Ideal: P = m R T / V (eq. 13), h = c_p T, u = c_v T. Real: :func:`realgas.fluid_state`
     (two-phase, the saturated vapour drawn from the top).
     """
-    if is_real(p):
-        return realgas.fluid_state(temperature, mass / p.cylinder_volume, p.gas_grid, p.gas_props, p.gas_sat)
-    return (
+    if REAL_GAS and is_real(p):
+        return CylinderState(
+            *realgas.fluid_state(temperature, mass / p.cylinder_volume, p.gas_grid, p.gas_props, p.gas_sat)
+        )
+    return CylinderState(
         gas.pressure(mass, temperature, p.cylinder_volume, p.R),
         p.cp * temperature,
         0.0,
@@ -74,29 +94,26 @@ def cylinder_state(
 
 def cylinder_internal_energy(mass: float, temperature: float, p: LaunchParameters) -> float:
     """U_B [J] of the cylinder's charge (c_v T per kg, ideal)."""
-    if is_real(p):
+    if REAL_GAS and is_real(p):
         rho = mass / p.cylinder_volume
         return mass * realgas.internal_energy(temperature, rho, p.gas_grid, p.gas_props, p.gas_sat)[0]
     return mass * p.cv * temperature
 
 
-def tube_state(
-    mass: float, energy: float, volume: float, air: float, p: LaunchParameters
-) -> tuple[float, float, float, float, float]:
-    """The tube gas: (T [K], P [Pa], specific enthalpy [J/kg], effective gas constant
-    P V / (m T) [J/(kg K)], ratio of specific heats of the ideal mixture [-]) from its mass
+def tube_state(mass: float, energy: float, volume: float, air: float, p: LaunchParameters) -> TubeState:
+    """The tube gas (:class:`TubeState`) from its mass
     ``mass`` [kg] (``air`` [kg] of it the dead volume's air), internal energy ``energy`` [J]
     and volume [m^3].
 
     The last two serve the orifice laws of the gas that leaves the tube (back through the valve,
     by the robot as blow-by), an ideal-gas law on the mixture's own P V / (m T).
     """
-    if not is_mixed(p) and not is_real(p):  # eqs. (12)-(13)
+    if not ((MIXTURE and is_mixed(p)) or (REAL_GAS and is_real(p))):  # eqs. (12)-(13)
         t = gas.temperature_from_internal_energy(energy, mass, p.cv)
-        return t, gas.pressure(mass, t, volume, p.R), p.cp * t, p.R, p.kappa
+        return TubeState(t, gas.pressure(mass, t, volume, p.R), p.cp * t, p.R, p.kappa)
     charge = max(mass - air, 0.0)
     capacity_air = air * p.air_cv
-    if is_real(p):
+    if REAL_GAS and is_real(p):
         guess = energy / (capacity_air + charge * p.cv)
         t, partial = realgas.gas_from_energy(
             energy, charge / volume, capacity_air, charge, guess, p.gas_grid, p.gas_props
@@ -107,36 +124,9 @@ def tube_state(
         pressure = (air * p.air_R + charge * p.R) * t / volume
     r_mix = (air * p.air_R + charge * p.R) / mass
     cv_mix = (capacity_air + charge * p.cv) / mass
-    return (
-        t,
-        pressure,
-        (energy + pressure * volume) / mass,
-        pressure * volume / (mass * t),
-        1.0 + r_mix / cv_mix,
+    return TubeState(
+        t, pressure, (energy + pressure * volume) / mass, pressure * volume / (mass * t), 1.0 + r_mix / cv_mix
     )
-
-
-def tube_energy_rate_at_constant_temperature(
-    mass: float,
-    air: float,
-    volume: float,
-    temperature: float,
-    mass_rate: float,
-    air_rate: float,
-    volume_rate: float,
-    p: LaunchParameters,
-) -> float:
-    """dU_E/dt [W] the tube gas would have at constant temperature, given the rates of its
-    mass, its air and its volume [kg/s, kg/s, m^3/s]: the isothermal model's heat balances the
-    first law against it."""
-    charge_rate = mass_rate - air_rate
-    if not is_real(p):  # (air_rate is 0 for pure air: c_v T dm/dt, as the paper's ideal gas)
-        return p.air_cv * temperature * air_rate + p.cv * temperature * charge_rate
-    charge = max(mass - air, 0.0)
-    rho = charge / volume
-    u, _, u_rho = realgas.internal_energy(temperature, rho, p.gas_grid, p.gas_props, p.gas_sat)
-    rho_rate = charge_rate / volume - charge * volume_rate / (volume * volume)
-    return p.air_cv * temperature * air_rate + u * charge_rate + charge * u_rho * rho_rate
 
 
 def backward_flow(
@@ -153,9 +143,16 @@ def backward_flow(
     if downstream_pressure >= upstream_pressure or area <= 0.0:
         return 0.0
     return valve.orifice_mass_flow(
-        area, discharge_coefficient, upstream_pressure, upstream_temperature, downstream_pressure, kappa,
-        gas_constant, gas.critical_pressure_ratio(kappa), valve.choked_flow_function(kappa, gas_constant),
-    )  # fmt: skip
+        area,
+        discharge_coefficient,
+        upstream_pressure,
+        upstream_temperature,
+        downstream_pressure,
+        kappa,
+        gas_constant,
+        gas.critical_pressure_ratio(kappa),
+        valve.choked_flow_function(kappa, gas_constant),
+    )
 
 
 def initial_charge(p: LaunchParameters) -> float:
@@ -164,7 +161,7 @@ def initial_charge(p: LaunchParameters) -> float:
     density at that pressure, a gas or a compressed liquid)."""
     if p.fill_mass > 0.0:
         return p.fill_mass
-    if is_real(p):
+    if REAL_GAS and is_real(p):
         rho = realgas.density_from_pressure(
             p.cylinder_pressure, p.initial_temperature, p.gas_grid, p.gas_props, p.gas_sat
         )
@@ -176,10 +173,10 @@ def initial_tube_gas(p: LaunchParameters) -> tuple[float, float, float]:
     """(mass [kg], internal energy [J], of it air [kg]) of the tube's dead volume at t = 0: at the
     ambient pressure and the initial temperature, air where the charge is another gas."""
     t0 = p.initial_temperature
-    if is_mixed(p):
+    if MIXTURE and is_mixed(p):
         air = gas.mass_from_state(p.ambient_pressure, t0, p.dead_volume, p.air_R)
         return air, air * p.air_cv * t0, air
-    if is_real(p):
+    if REAL_GAS and is_real(p):
         rho = realgas.density_from_pressure(p.ambient_pressure, t0, p.gas_grid, p.gas_props, p.gas_sat)
         mass = rho * p.dead_volume
         return mass, mass * realgas.internal_energy(t0, rho, p.gas_grid, p.gas_props, p.gas_sat)[0], 0.0
@@ -189,9 +186,9 @@ def initial_tube_gas(p: LaunchParameters) -> tuple[float, float, float]:
 
 def valve_flow(
     opening: float,
-    cylinder: tuple[float, float, float, float, float, float, float, float, float, float, float],
+    cylinder: CylinderState,
     cylinder_temperature: float,
-    tube: tuple[float, float, float, float, float],
+    tube: TubeState,
     p: LaunchParameters,
 ) -> tuple[float, bool]:
     """(signed mass flow through the valve, cylinder to tube [kg/s], whether it is choked) at the
@@ -201,53 +198,73 @@ def valve_flow(
     charge gas's (real: :func:`pneulaunch.physics.valve.real_gas_mass_flow`), backward flow the
     tube mixture's (:func:`backward_flow`).
     """
-    p_b, p_e, t_e = cylinder[0], tube[1], tube[0]
+    p_b, p_e, t_e = cylinder.pressure, tube.pressure, tube.temperature
     phi = p.discharge_coefficient
-    if not is_mixed(p) and not is_real(p):
+    if not ((MIXTURE and is_mixed(p)) or (REAL_GAS and is_real(p))):
         mdot = valve.valve_mass_flow(
             opening, phi, p_b, cylinder_temperature, p_e, t_e, p.kappa, p.R, p.critical_ratio, p.choked_factor
         )
         lo, hi = (p_e, p_b) if p_b >= p_e else (p_b, p_e)
         return mdot, opening > 0.0 and lo <= hi * p.critical_ratio
     if p_b >= p_e:
-        if is_real(p):
-            flux, ratio = cylinder[2], cylinder[3]
+        if REAL_GAS and is_real(p):
+            ratio = cylinder.critical_ratio
             mdot = valve.real_gas_mass_flow(
-                opening, phi, p_b, flux, ratio, cylinder[7], cylinder[8], cylinder[9], cylinder[10], p_e,
-                p.kappa, p.R, p.critical_ratio, p.choked_factor,
-            )  # fmt: skip
+                opening,
+                phi,
+                p_b,
+                cylinder.choked_flux,
+                ratio,
+                cylinder.nozzle_c1,
+                cylinder.nozzle_c2,
+                cylinder.nozzle_c3,
+                cylinder.nozzle_c4,
+                p_e,
+                p.kappa,
+                p.R,
+                p.critical_ratio,
+                p.choked_factor,
+            )
             return mdot, opening > 0.0 and p_e <= p_b * ratio
         mdot = valve.orifice_mass_flow(
             opening, phi, p_b, cylinder_temperature, p_e, p.kappa, p.R, p.critical_ratio, p.choked_factor
         )
         return mdot, opening > 0.0 and p_e <= p_b * p.critical_ratio
-    mdot = -backward_flow(opening, phi, p_e, t_e, p_b, tube[3], tube[4])
-    return mdot, opening > 0.0 and p_b <= p_e * gas.critical_pressure_ratio(tube[4])
+    mdot = -backward_flow(opening, phi, p_e, t_e, p_b, tube.gas_constant, tube.kappa)
+    return mdot, opening > 0.0 and p_b <= p_e * gas.critical_pressure_ratio(tube.kappa)
 
 
-def blowby(
-    tube: tuple[float, float, float, float, float], face_pressure: float, p: LaunchParameters
-) -> tuple[float, float]:
+def blowby(tube: TubeState, face_pressure: float, p: LaunchParameters) -> tuple[float, float]:
     """(mass flow [kg/s], enthalpy flow [W]) of the gas blown by the robot through the gap from
     the tube gas to the face (negative: the air ahead flowing in, at the initial temperature)."""
-    t_e, p_e = tube[0], tube[1]
+    t_e, p_e = tube.temperature, tube.pressure
     t0 = p.initial_temperature
-    if not is_mixed(p) and not is_real(p):
+    if not ((MIXTURE and is_mixed(p)) or (REAL_GAS and is_real(p))):
         leak = valve.valve_mass_flow(
-            p.gap_area, p.blowby_coefficient, p_e, t_e, face_pressure, t0, p.kappa, p.R,
-            p.critical_ratio, p.choked_factor,
-        )  # fmt: skip
+            p.gap_area,
+            p.blowby_coefficient,
+            p_e,
+            t_e,
+            face_pressure,
+            t0,
+            p.kappa,
+            p.R,
+            p.critical_ratio,
+            p.choked_factor,
+        )
         return leak, leak * p.cp * (t_e if leak >= 0.0 else t0)
-    out = backward_flow(p.gap_area, p.blowby_coefficient, p_e, t_e, face_pressure, tube[3], tube[4])
+    out = backward_flow(
+        p.gap_area, p.blowby_coefficient, p_e, t_e, face_pressure, tube.gas_constant, tube.kappa
+    )
     kappa_air = 1.0 + p.air_R / p.air_cv
     into = backward_flow(p.gap_area, p.blowby_coefficient, face_pressure, t0, p_e, p.air_R, kappa_air)
-    return out - into, out * tube[2] - into * (p.air_cv + p.air_R) * t0
+    return out - into, out * tube.enthalpy - into * (p.air_cv + p.air_R) * t0
 
 
 def air_rate(mass: float, air: float, valve_flow: float, leak: float, p: LaunchParameters) -> float:
     """d(tube air mass)/dt [kg/s]: the tube gas leaves with its share of air (back through the
     valve, blown by); air blown in from ahead adds to it. 0 unless the tube holds a mixture."""
-    if not is_mixed(p):
+    if not (MIXTURE and is_mixed(p)):
         return 0.0
     share = air / mass
     return -share * (max(leak, 0.0) + max(-valve_flow, 0.0)) + max(-leak, 0.0)
@@ -258,24 +275,30 @@ def cylinder_temperature_rate(
     temperature: float,
     valve_flow: float,
     enthalpy: float,
-    state: tuple[float, float, float, float, float, float, float, float, float, float, float],
+    state: CylinderState,
     tube_temperature: float,
     p: LaunchParameters,
 ) -> float:
     """dT_B/dt [K/s] of the adiabatic cylinder: eq. (3) for the ideal pure-air model, else the
     first law on u(T, rho) with the specific ``enthalpy`` [J/kg] crossing the valve
     (:func:`pneulaunch.physics.cylinder.temperature_rate_of_fluid`)."""
-    if not is_mixed(p) and not is_real(p):
+    if not ((MIXTURE and is_mixed(p)) or (REAL_GAS and is_real(p))):
         return cylinder.temperature_rate(mass, temperature, valve_flow, tube_temperature, p.kappa)
     return cylinder.temperature_rate_of_fluid(
-        mass, mass / p.cylinder_volume, valve_flow, enthalpy, state[4], state[5], state[6]
+        mass,
+        mass / p.cylinder_volume,
+        valve_flow,
+        enthalpy,
+        state.internal_energy,
+        state.u_temperature,
+        state.u_density,
     )
 
 
 def cylinder_phase(mass: float, temperature: float, p: LaunchParameters) -> tuple[int, float]:
     """(phase code of :data:`pneulaunch.physics.realgas.PHASE_NAMES`, liquid mass [kg]) of the
     cylinder's charge; the ideal gas is a gas."""
-    if not is_real(p):
+    if not (REAL_GAS and is_real(p)):
         return realgas.GAS, 0.0
     code, quality = realgas.phase(temperature, mass / p.cylinder_volume, p.gas_grid, p.gas_props, p.gas_sat)
     if code == realgas.TWO_PHASE or code == realgas.LIQUID:
@@ -288,7 +311,7 @@ def stored_energy(mass: float, p: LaunchParameters) -> float:
     adiabatic work to the ambient pressure (:func:`pneulaunch.physics.cylinder.stored_energy`;
     real, :func:`pneulaunch.physics.realgas.stored_energy`)."""
     t0, volume = p.initial_temperature, p.cylinder_volume
-    if is_real(p):
+    if REAL_GAS and is_real(p):
         return realgas.stored_energy(mass, t0, volume, p.ambient_pressure, p.gas_grid, p.gas_props, p.gas_sat)
     pressure = p.cylinder_pressure if p.fill_mass <= 0.0 else gas.pressure(mass, t0, volume, p.R)
     return cylinder.stored_energy(pressure, volume, p.ambient_pressure, p.kappa)
@@ -297,7 +320,14 @@ def stored_energy(mass: float, p: LaunchParameters) -> float:
 # Inlined into their callers by the compiled solver (numba's IR inlining): each takes the
 # parameters, whose five arrays a call would otherwise pass by value and reference-count.
 INLINED = (
-    "is_real", "is_mixed", "cylinder_state", "cylinder_internal_energy", "tube_state",
-    "tube_energy_rate_at_constant_temperature", "valve_flow", "blowby", "air_rate",
-    "cylinder_temperature_rate", "cylinder_phase",
-)  # fmt: skip
+    "is_real",
+    "is_mixed",
+    "cylinder_state",
+    "cylinder_internal_energy",
+    "tube_state",
+    "valve_flow",
+    "blowby",
+    "air_rate",
+    "cylinder_temperature_rate",
+    "cylinder_phase",
+)

@@ -25,10 +25,15 @@ Here plain loops: the batch solver compiles them with the model (:mod:`pneulaunc
 from __future__ import annotations
 
 import math
+from typing import TYPE_CHECKING
 
 import numpy as np
 
-COLUMN, AMBIENT, GAS_DYNAMIC = 0, 1, 2
+from pneulaunch.parts import AMBIENT, COLUMN, GAS_DYNAMIC, GAS_DYNAMICS
+from pneulaunch.physics import environment
+
+if TYPE_CHECKING:
+    from pneulaunch.parts import LaunchParameters
 AHEAD_MODELS = {"column": COLUMN, "ambient": AMBIENT, "gas_dynamic": GAS_DYNAMIC}
 # Cells of the gas-dynamic column: 40 resolve the face pressure of the simple wave to 0.3 % and
 # the exit velocity to 0.1 % of a 160-cell run (tests/physics/test_ahead.py).
@@ -175,3 +180,78 @@ def freeze(offset: int, rates: np.ndarray) -> None:
     """Zero rates for the column once it is no longer solved (head at the muzzle)."""
     for i in range(3 * N_CELLS):
         rates[offset + i] = 0.0
+
+
+# ---- the part: what the model asks of the medium ahead ------------------------------------------
+
+
+def is_gas_dynamic(p: LaunchParameters) -> bool:
+    """Whether the air ahead is solved as 1D compressible flow (its cells follow the states)."""
+    return GAS_DYNAMICS and p.ahead_model == GAS_DYNAMIC
+
+
+def ahead_length(p: LaunchParameters) -> float:
+    """Initial length of the bore ahead of the robot's head [m]."""
+    return max(p.tube_length - p.robot_length, 0.0)
+
+
+def column_solved(p: LaunchParameters, to_muzzle: float) -> bool:
+    """Whether the gas-dynamic column ahead is still solved with the head ``to_muzzle`` [m] from
+    the muzzle: more than :data:`END_FRACTION` of its initial length."""
+    return to_muzzle > END_FRACTION * ahead_length(p)
+
+
+def face_pressure_on(
+    y: np.ndarray, offset: int, p: LaunchParameters, to_muzzle: float, speed: float
+) -> float:
+    """Pressure ahead of the robot on its face [Pa]: the gas-dynamic column's while it is solved
+    (cells from ``y[offset]``), else the hydrostatic pressure at the head (P_h in a horizontal
+    tube), the head ``to_muzzle`` [m] from the muzzle, moving at ``speed`` [m/s]."""
+    if GAS_DYNAMICS and p.ahead_model == GAS_DYNAMIC and column_solved(p, to_muzzle):
+        return face_pressure(y, offset, to_muzzle, p.ahead_kappa, speed)
+    return environment.static_pressure_along_tube(
+        p.ambient_pressure, p.medium_density, p.gravity, p.sin_elevation, to_muzzle
+    )
+
+
+def column_rates(
+    y: np.ndarray,
+    offset: int,
+    p: LaunchParameters,
+    to_muzzle: float,
+    speed: float,
+    face: float,
+    leak: float,
+    leak_enthalpy: float,
+    area: float,
+    rates: np.ndarray,
+) -> tuple[float, float]:
+    """The gas-dynamic column's rates into ``rates[offset:]``; returns the mass and energy that
+    leave the bore per unit face area [kg/(m^2 s), W/m^2] (0 for the other models ahead).
+
+    ``face`` [Pa] is the face pressure (:func:`face_pressure_on`); the gas blown by, ``leak``
+    [kg/s] and ``leak_enthalpy`` [W] over the drive ``area`` [m^2], enters the first cell. Once
+    the column has left, the face works on, and the leak goes to, the outside.
+    """
+    if GAS_DYNAMICS and p.ahead_model == GAS_DYNAMIC:
+        if column_solved(p, to_muzzle):
+            _, mass_out, energy_out = rates_into(
+                y,
+                offset,
+                to_muzzle,
+                p.ahead_kappa,
+                speed,
+                p.ambient_pressure,
+                p.medium_density,
+                leak / area,
+                leak_enthalpy / area,
+                rates,
+            )
+            return mass_out, energy_out
+        freeze(offset, rates)
+        return leak / area, face * speed + leak_enthalpy / area
+    return 0.0, 0.0
+
+
+# Inlined into the model by the compiled solver: the column is pruned where it is off.
+INLINED = ("is_gas_dynamic", "ahead_length", "column_solved", "face_pressure_on", "column_rates")

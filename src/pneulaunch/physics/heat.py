@@ -15,8 +15,13 @@ m_B c_v dT_B/dt = (adiabatic rate) + Q_B and dU_E/dt = (adiabatic rate) + Q_E.
 from __future__ import annotations
 
 import math
+from typing import TYPE_CHECKING
 
-ADIABATIC, ISOTHERMAL, CONVECTIVE = 0, 1, 2
+from pneulaunch.parts import ADIABATIC, CONVECTIVE, HEAT, ISOTHERMAL, REAL, REAL_GAS
+from pneulaunch.physics import realgas
+
+if TYPE_CHECKING:
+    from pneulaunch.parts import LaunchParameters
 HEAT_MODELS = {"adiabatic": ADIABATIC, "isothermal": ISOTHERMAL, "convective": CONVECTIVE}
 
 # The gas cylinder's wall area when the config gives none: a cylinder of length three times
@@ -156,9 +161,14 @@ def wall_heat_rates(
         h_b = h_e = coefficient
     else:
         h_b = natural_convection_coefficient(
-            conductivity, viscosity, cylinder_mass / cylinder_volume, cp, cylinder_temperature,
-            wall_temperature, gravity,
-        )  # fmt: skip
+            conductivity,
+            viscosity,
+            cylinder_mass / cylinder_volume,
+            cp,
+            cylinder_temperature,
+            wall_temperature,
+            gravity,
+        )
         natural = natural_convection_coefficient(
             conductivity, viscosity, tube_density, cp, tube_temperature, wall_temperature, gravity
         )
@@ -171,6 +181,83 @@ def wall_heat_rates(
     return q_b, q_e
 
 
+def isothermal_tube_energy_rate(
+    mass: float,
+    air: float,
+    volume: float,
+    temperature: float,
+    mass_rate: float,
+    air_rate: float,
+    volume_rate: float,
+    p: LaunchParameters,
+) -> float:
+    """dU_E/dt [W] the tube gas would have at constant temperature, given the rates of its
+    mass, its air and its volume [kg/s, kg/s, m^3/s]: the isothermal model's heat balances the
+    first law against it."""
+    charge_rate = mass_rate - air_rate
+    if not (
+        REAL_GAS and p.gas_model == REAL
+    ):  # (air_rate is 0 for pure air: c_v T dm/dt, as the paper's ideal gas)
+        return p.air_cv * temperature * air_rate + p.cv * temperature * charge_rate
+    charge = max(mass - air, 0.0)
+    rho = charge / volume
+    u, _, u_rho = realgas.internal_energy(temperature, rho, p.gas_grid, p.gas_props, p.gas_sat)
+    rho_rate = charge_rate / volume - charge * volume_rate / (volume * volume)
+    return p.air_cv * temperature * air_rate + u * charge_rate + charge * u_rho * rho_rate
+
+
+def rates(
+    p: LaunchParameters,
+    cylinder_mass: float,
+    cylinder_temperature: float,
+    cylinder_cv: float,
+    cylinder_rate: float,
+    tube_mass: float,
+    tube_air: float,
+    tube_volume: float,
+    tube_temperature: float,
+    tube_rate: float,
+    tube_mass_rate: float,
+    air_rate: float,
+    volume_rate: float,
+    speed: float,
+) -> tuple[float, float, float]:
+    """The heat part of the model: (Q_B, Q_E [W], dT_B/dt [K/s]) by ``p.heat_model``.
+
+    ``cylinder_rate`` [K/s] and ``tube_rate`` [W] are the adiabatic rates of the cylinder's
+    temperature and the tube gas's internal energy; the tube gas's mass, air and volume change
+    at ``tube_mass_rate``, ``air_rate`` [kg/s] and ``volume_rate`` [m^3/s]. Adiabatic: no heat,
+    the cylinder's rate as it is. Isothermal: the heat that holds both gases at their
+    temperature. Convective: :func:`wall_heat_rates`, walls at the initial temperature.
+    """
+    if HEAT and p.heat_model == ISOTHERMAL:
+        q_b = -cylinder_mass * cylinder_cv * cylinder_rate
+        isothermal = isothermal_tube_energy_rate(
+            tube_mass, tube_air, tube_volume, tube_temperature, tube_mass_rate, air_rate, volume_rate, p
+        )
+        return q_b, isothermal - tube_rate, 0.0
+    if HEAT and p.heat_model == CONVECTIVE:
+        q_b, q_e = wall_heat_rates(
+            p.heat_coefficient,
+            p.gas_conductivity,
+            p.gas_viscosity,
+            p.cp,
+            p.gravity,
+            p.initial_temperature,
+            p.cylinder_volume,
+            p.cylinder_wall_area,
+            p.bore_area,
+            cylinder_mass,
+            cylinder_temperature,
+            tube_temperature,
+            tube_mass / tube_volume,
+            tube_volume,
+            speed,
+        )
+        return q_b, q_e, cylinder_rate + q_b / (cylinder_mass * cylinder_cv)
+    return 0.0, 0.0, cylinder_rate + 0.0 / (cylinder_mass * cylinder_cv)
+
+
 __all__ = [
     "ADIABATIC",
     "CONVECTIVE",
@@ -178,8 +265,13 @@ __all__ = [
     "ISOTHERMAL",
     "cylinder_wall_area",
     "forced_convection_coefficient",
+    "isothermal_tube_energy_rate",
     "natural_convection_coefficient",
     "newton_heat_rate",
+    "rates",
     "tube_wall_area",
     "wall_heat_rates",
 ]
+
+# Inlined into the model by the compiled solver: the heat part is pruned where it is off.
+INLINED = ("rates",)

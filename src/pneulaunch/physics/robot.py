@@ -13,6 +13,12 @@ feels no force, and the work P A v is exactly the P dV of the gas.
 from __future__ import annotations
 
 import math
+from typing import TYPE_CHECKING
+
+from pneulaunch.parts import COLUMN, INCLINE, REFINED, REFINED_RESISTANCE, TAIL_SEAL
+
+if TYPE_CHECKING:
+    from pneulaunch.parts import LaunchParameters
 
 
 def circle_area(diameter: float) -> float:
@@ -356,3 +362,92 @@ def axial_weight(mass: float, gravity: float, sin_elevation: float) -> float:
     32.362
     """
     return mass * gravity * sin_elevation
+
+
+# ---- the parts: what the model asks of the robot --------------------------------------------
+
+
+def sealed(p: LaunchParameters) -> bool:
+    """Whether a tail seal ring closes the gap (``robot.tail_seal``)."""
+    return TAIL_SEAL and p.tail_seal != 0.0
+
+
+def is_refined(p: LaunchParameters) -> bool:
+    """Whether the refined resistance applies (``robot.resistance_model = "refined"``)."""
+    return REFINED and p.resistance_model == REFINED_RESISTANCE
+
+
+def weight_along_tube(p: LaunchParameters) -> float:
+    """The robot's weight along the tube against the motion [N] (0 in a horizontal tube)."""
+    if INCLINE and p.sin_elevation != 0.0:
+        return axial_weight(p.robot_mass, p.gravity, p.sin_elevation)
+    return 0.0
+
+
+def resistance_coefficient(p: LaunchParameters, to_muzzle: float) -> float:
+    """The drag coefficient [-] with the head ``to_muzzle`` [m] from the muzzle: the paper's C_D
+    (eq. 19) or, refined, none in the tube and the head's, as the slug's shelter fades, out of it."""
+    if REFINED and p.resistance_model == REFINED_RESISTANCE:
+        return p.head_drag_coefficient * shield_fraction(-to_muzzle, p.shield_start, p.shield_end)[0]
+    return p.drag_coefficient
+
+
+def entrained_mass(p: LaunchParameters, to_muzzle: float) -> tuple[float, float]:
+    """The medium moving with the robot beyond the gap water [kg], and its change per metre of
+    travel [kg/m], the head ``to_muzzle`` [m] from the muzzle: the rigid column ahead
+    (ahead_model 'column', eq. 18); refined, also its end correction and the robot's added mass
+    in open water, which builds as the head leaves the slug's shelter (:func:`shield_fraction`)."""
+    column = p.ahead_model == COLUMN
+    mass, slope = 0.0, 0.0
+    if column and to_muzzle > 0.0:
+        mass = p.medium_density * p.bore_area * to_muzzle
+        slope = -p.medium_density * p.bore_area
+    if REFINED and p.resistance_model == REFINED_RESISTANCE:
+        past = -to_muzzle
+        if column:
+            end = end_correction_mass(p.medium_density, p.bore_area, p.end_correction, past)
+            mass += end
+            if past > 0.0:
+                slope -= end / p.end_correction
+        share, rate = shield_fraction(past, p.shield_start, p.shield_end)
+        mass += p.open_water_added_mass * share
+        slope += p.open_water_added_mass * rate
+    return mass, slope
+
+
+def carried_mass(p: LaunchParameters, x: float, to_muzzle: float) -> tuple[float, float]:
+    """The robot's mass and the water moving with it at displacement ``x`` [m], the head
+    ``to_muzzle`` [m] from the muzzle [kg], and the change of the entrained part per metre
+    [kg/m]: :func:`entrained_mass`, with a tail seal the gap water (:func:`gap_water_mass`)."""
+    entrained, slope = entrained_mass(p, to_muzzle)
+    mass = p.robot_mass + entrained
+    if TAIL_SEAL and p.tail_seal != 0.0:
+        mass += gap_water_mass(p.medium_density, p.gap_area, p.robot_length, p.tube_length - x)
+    return mass, slope
+
+
+def motion(
+    p: LaunchParameters, drive: float, drag: float, mass: float, speed: float, to_muzzle: float
+) -> tuple[float, float]:
+    """(acceleration [m/s^2], the slug's push [N]) of the moving robot: eq. (18) with ``drive``
+    the pressure force less the weight along the tube [N]; refined, the sheltering slug, free
+    ahead, holds back a slowing head past the muzzle (:func:`slug_mass`), pushing back on it."""
+    accel = acceleration(drive, drag, p.friction, mass, speed)
+    sheltered = p.ahead_model == COLUMN and to_muzzle < 0.0
+    if REFINED and accel < 0.0 and p.resistance_model == REFINED_RESISTANCE and sheltered:
+        slug = slug_mass(p.medium_density, p.bore_area, p.shield_start, -to_muzzle, p.shield_end)
+        accel = acceleration(drive, drag, p.friction, mass + slug, speed)
+        return accel, -slug * accel
+    return accel, 0.0
+
+
+# Inlined into the model by the compiled solver: an unused part is pruned.
+INLINED = (
+    "sealed",
+    "is_refined",
+    "weight_along_tube",
+    "resistance_coefficient",
+    "entrained_mass",
+    "carried_mass",
+    "motion",
+)

@@ -8,6 +8,13 @@ gap water (eq. 21, corrected: P_E times the gap volume flow of eq. 16).
 from __future__ import annotations
 
 import math
+from typing import TYPE_CHECKING
+
+from pneulaunch.parts import GAP_LEAKAGE, TAIL_SEAL
+from pneulaunch.physics import environment
+
+if TYPE_CHECKING:
+    from pneulaunch.parts import LaunchParameters
 
 # Pressure difference [Pa] below which the gap flow law is smoothed: sqrt(|dp|) has an infinite
 # slope at dp = 0, which would stall an implicit or adaptive integrator whenever the tube
@@ -124,3 +131,22 @@ def internal_energy_rate(
     44068
     """
     return inflow * inflow_specific_enthalpy - pressure * volume_rate
+
+
+# ---- the part: the gap leakage as the model asks for it ---------------------------------------
+
+
+def gap_flow(p: LaunchParameters, tube_pressure: float, x: float) -> float:
+    """The water leaving through the gap [m^3/s] (eq. 16, :func:`gap_volume_flow`) against the
+    hydrostatic pressure at the tail, robot at displacement ``x`` [m]; none with a tail seal or
+    a gap flow coefficient of 0."""
+    if GAP_LEAKAGE and p.gap_flow_coefficient > 0.0 and not (TAIL_SEAL and p.tail_seal != 0.0):
+        p_tail = environment.static_pressure_along_tube(
+            p.ambient_pressure, p.medium_density, p.gravity, p.sin_elevation, p.tube_length - x
+        )
+        return gap_volume_flow(p.gap_flow_coefficient, p.gap_area, tube_pressure, p_tail, p.medium_density)
+    return 0.0
+
+
+# Inlined into the model by the compiled solver: an unused part is pruned.
+INLINED = ("gap_flow",)

@@ -13,6 +13,8 @@ import math
 
 import numpy as np
 
+from pneulaunch.parts import VALVE_TABLE
+
 # Opening-law codes; integers so that the compiled batch path can branch on them.
 INSTANT = 0
 LINEAR = 1
@@ -270,7 +272,7 @@ def opening_fraction(
     >>> round(opening_fraction(0.11, LINEAR, 0.02, 0.1, none, none), 12)  # half closed again
     0.5
     """
-    if law == TABLE:
+    if VALVE_TABLE and law == TABLE:
         return float(np.interp(t, table_time, table_fraction))
     if t < 0.0:
         return 0.0

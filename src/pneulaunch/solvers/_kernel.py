@@ -23,9 +23,14 @@ import math
 import numpy as np
 from numba import prange
 
-from pneulaunch import events, model, summary, thermo
+from pneulaunch import events, model, parts, summary, thermo
 from pneulaunch.physics import valve
+from pneulaunch.solvers import steps
 from pneulaunch.solvers._unowned import unowned
+
+# How many leading states the stages integrate (pneulaunch.parts.looped_states; -1: all). The
+# compiled solver sets it per part set; the rest of the state keeps its initial value.
+LOOPED_STATES = parts.looped_states(parts.ALL_PARTS)
 
 # A summary row: the run's record (the fields of summary.RunRecord), then the right-hand-side
 # evaluations, the number of located events and the first MAX_LOGGED of them as
@@ -57,7 +62,7 @@ E1, E3, E4, E5, E6, E7 = (
 )
 
 
-def rates(t: float, y: np.ndarray, p: model.LaunchParameters, moving: bool, out: np.ndarray) -> None:
+def rates(t: float, y: np.ndarray, p: parts.LaunchParameters, moving: bool, out: np.ndarray) -> None:
     """The model's state derivative into ``out`` (the function the reference solver integrates)."""
     model.evaluate_into(t, y, p, moving, out)
 
@@ -70,7 +75,7 @@ def dp_step(t, y, h, K, p, moving, work, y_new, error):  # noqa: N803
     path allocates nothing but the model's rate vectors; each stage reads only the stages it
     needs (a NaN left in K by a rejected trial step must not leak into the next one).
     """
-    n = y.size
+    n = LOOPED_STATES if LOOPED_STATES > 0 else y.size
     for i in range(n):
         work[i] = y[i] + h * (A21 * K[0, i])
     rates(t + C2 * h, work, p, moving, K[1])
@@ -193,10 +198,10 @@ def velocity_dip(v0, a0, v1, a1, h):
 
 def error_norm(error, y, y_new, rtol, atol, weights):
     """RMS of the error scaled by atol + rtol |y| (as scipy's RK45), over the states with
-    weight 1 (:func:`pneulaunch.model.controlled_states`)."""
+    weight 1 (:func:`pneulaunch.model.controlled_states`) among those integrated."""
     total = 0.0
     count = 0.0
-    for i in range(y.size):
+    for i in range(LOOPED_STATES if LOOPED_STATES > 0 else y.size):
         if weights[i] > 0.0:
             scale = atol[i] + rtol * max(abs(y[i]), abs(y_new[i]))
             total += (error[i] / scale) ** 2
@@ -214,11 +219,12 @@ def log_event(out, kind, t, x):
     out[N_EVENTS] = count + 1
 
 
-def integrate(p, rtol, atol_fraction, max_time, out):
-    """Integrate one launch; write its summary row into ``out`` (see the column constants)."""
+def integrate(p, mask, rtol, atol_fraction, max_time, out):
+    """Integrate one launch (parameters ``p``, part mask ``mask``, see
+    :func:`pneulaunch.parts.part_mask`); write its summary row into ``out`` (the column constants)."""
     y = model.initial_state(p)
     atol = atol_fraction * model.state_scales(p)
-    weights = model.controlled_states(p)
+    weights = model.state_weights(mask, y.size)
     y0_cylinder_mass = y[model.M_B]
     kinks = valve.law_breakpoints(p.opening_law, p.opening_time, p.closing_time, p.table_time)
     gap_open = p.gap_flow_coefficient > 0.0
@@ -233,9 +239,9 @@ def integrate(p, rtol, atol_fraction, max_time, out):
     h_max = 0.02 * max_time  # long steps would make event location on the interpolant coarse
     n = y.size
     K = np.zeros((7, n))  # noqa: N806 - the stages of the method
-    work = np.empty(n)
-    y_new = np.empty(n)
-    error = np.empty(n)
+    work = y.copy()  # the states beyond LOOPED_STATES keep their initial values in all three
+    y_new = y.copy()
+    error = np.zeros(n)
     q = model.evaluate_into(t, y, p, moving, K[0])
     evaluations += 1
     # the running peaks of the summary, over the accepted steps
@@ -248,7 +254,7 @@ def integrate(p, rtol, atol_fraction, max_time, out):
     peak_velocity = np.empty(summary.PEAK_BUFFER)
     summary.start_peak(peak_velocity, t, y[model.V])
     where = np.full(2, y[model.X])  # the last step's displacement, and the peak velocity's
-    steps = 0
+    n_steps = 0
     k = 0
     last_kind = -1  # the event of the last accepted step, if any
     # the event functions at the start of the step (known: computed as the last accepted step's
@@ -257,7 +263,7 @@ def integrate(p, rtol, atol_fraction, max_time, out):
     g_end = np.empty(events.N_LOCATED)
     known = np.zeros(events.N_LOCATED, dtype=np.bool_)
     computed = np.zeros(events.N_LOCATED, dtype=np.bool_)
-    while t < max_time and steps < MAX_STEPS:
+    while t < max_time and n_steps < MAX_STEPS:
         known[:] = False  # a new segment: the state may have been moved to its start
         while k < kinks.size and kinks[k] <= t:
             k += 1
@@ -270,8 +276,8 @@ def integrate(p, rtol, atol_fraction, max_time, out):
             rates(t, y, p, moving, K[0])
             evaluations += 1
         reached_end = False
-        while not reached_end and steps < MAX_STEPS:
-            steps += 1
+        while not reached_end and n_steps < MAX_STEPS:
+            n_steps += 1
             step = min(h, h_max, segment_end - t)
             last = step >= segment_end - t
             dp_step(t, y, step, K, p, moving, work, y_new, error)
@@ -282,7 +288,7 @@ def integrate(p, rtol, atol_fraction, max_time, out):
                 h = step * factor
                 if h < 1e-14 * max(1.0, t):
                     outcome = summary.FAILED
-                    steps = MAX_STEPS
+                    n_steps = MAX_STEPS
                 continue
             # which watched events cross zero in this step, and the earliest of them
             kind = -1
@@ -331,68 +337,60 @@ def integrate(p, rtol, atol_fraction, max_time, out):
             # K[0] is the slope at the new point: its velocity rate is the acceleration
             summary.track_peak(peak_acceleration, t, K[0, model.V])
             tube_gas = thermo.tube_state(y[model.M_E], y[model.U_E], y[model.V_E], y[model.M_AIR], p)
-            summary.track_peak(peak_pressure, t, tube_gas[1])
-            summary.track_peak(peak_temperature, t, tube_gas[0])
+            summary.track_peak(peak_pressure, t, tube_gas.pressure)
+            summary.track_peak(peak_temperature, t, tube_gas.temperature)
             summary.track_peak_where(peak_velocity, where, t, y[model.V], y[model.X])
-            if kind == events.EXIT or kind == events.GAS_LIMIT:
-                log_event(out, kind, t, y[model.X])
-                outcome = summary.EXITED if kind == events.EXIT else summary.GAS_LIMIT
-                steps = MAX_STEPS + 1
-                break
             last_kind = kind
-            if kind == events.GAP_BAND_ABOVE or kind == events.GAP_BAND_BELOW:
-                h = 1e-3 * h  # restart small: the gap flow law is steep just ahead
-            elif kind >= 0:
-                if kind == events.HEAD_OUT:
-                    head_out = True
-                if kind == events.STOP:
-                    y[model.V] = 0.0
-                was_moving = moving
-                moving = events.next_mode(kind, moving, model.breakaway_margin(t, y, p))
-                if kind != events.STOP or was_moving != moving:
+            if kind >= 0:
+                rule = steps.after_event(kind, moving, head_out, y, p)
+                if rule.reported:
                     log_event(out, kind, t, y[model.X])
+                if rule.ends:
+                    outcome = summary.EXITED if kind == events.EXIT else summary.GAS_LIMIT
+                    n_steps = MAX_STEPS + 1
+                    break
+                if kind == events.GAP_BAND_ABOVE or kind == events.GAP_BAND_BELOW:
+                    h = 1e-3 * h  # restart small: the gap flow law is steep just ahead
+                moving, head_out = rule.moving, rule.head_out
                 if kind == events.START and started < 0.0:
                     started = t
                 if kind == events.STOP or kind == events.START:
                     rates(t, y, p, moving, K[0])
                     evaluations += 1
-                if was_moving != moving:  # the acceleration jumps here
+                if rule.mode_changed:  # the acceleration jumps here
                     summary.restart_peak(peak_acceleration, t, K[0, model.V])
             if last:
                 t = segment_end
                 reached_end = True
         if outcome != summary.STALLED:
             break
-    if outcome == summary.STALLED and steps >= MAX_STEPS and t < max_time:
+    if outcome == summary.STALLED and n_steps >= MAX_STEPS and t < max_time:
         outcome = summary.FAILED
-    # the record: the fields of summary.RunRecord, in order
-    out[0] = outcome
-    out[1] = t
-    out[2] = started if started >= 0.0 else math.nan
-    out[3] = peak_acceleration[6]
-    out[4] = peak_acceleration[7]
-    out[5] = peak_pressure[6]
-    out[6] = peak_pressure[7]
-    out[7] = peak_temperature[6]
-    out[8] = y[model.X]
-    out[9] = y[model.V]
-    out[10] = model.cylinder_pressure(y, p)
-    out[11] = y0_cylinder_mass - y[model.M_B]
-    out[12] = y[model.H_IN]
-    out[13] = y0_cylinder_mass
-    out[14] = thermo.cylinder_state(y0_cylinder_mass, p.initial_temperature, p)[0]
-    out[15] = y[model.T_B]
-    out[16], out[17] = thermo.cylinder_phase(y[model.M_B], y[model.T_B], p)
-    out[18] = events.gas_limit(y, p) if outcome == summary.GAS_LIMIT else 0
-    out[19] = thermo.stored_energy(y0_cylinder_mass, p)
-    out[20] = peak_velocity[6]
-    out[21] = where[1]
+    record = steps.run_record(
+        outcome,
+        t,
+        started,
+        peak_acceleration[summary.PEAK],
+        peak_acceleration[summary.PEAK_TIME],
+        peak_pressure[summary.PEAK],
+        peak_pressure[summary.PEAK_TIME],
+        peak_temperature[summary.PEAK],
+        peak_velocity[summary.PEAK],
+        where[1],
+        y,
+        y0_cylinder_mass,
+        thermo.stored_energy(y0_cylinder_mass, p),
+        p,
+    )
+    for i in range(summary.N_RECORD):
+        out[i] = record[i]
     out[RHS_EVALUATIONS] = evaluations
 
 
-def integrate_rows(rows, tables, rtol, atol, max_time):
-    """Summaries of many designs, one per row of parameters, in parallel (prange); ``tables``:
-    the valve table's two arrays and the real gas's three, shared by all rows."""
+def integrate_rows(rows, masks, tables, rtol, atol, max_time):
+    """Summaries of many designs, one per row of parameters, in parallel (prange); ``masks``: the
+    part mask of each row (:func:`pneulaunch.parts.masks_of_rows`); ``tables``: the valve table's
+    two arrays and the real gas's three, shared by all rows."""
     n = rows.shape[0]
     out = np.empty((n, N_COLUMNS))
     # views without reference counts, shared by every design (solvers/_unowned.py says why)
@@ -400,8 +398,10 @@ def integrate_rows(rows, tables, rtol, atol, max_time):
     gas_grid, gas_props, gas_sat = unowned(tables[2]), unowned(tables[3]), unowned(tables[4])
     for i in prange(n):
         p = model.parameters_from_row(rows[i], table_time, table_fraction, gas_grid, gas_props, gas_sat)
-        integrate(p, rtol, atol, max_time, out[i])
+        integrate(p, masks[i], rtol, atol, max_time, out[i])
     return out
 
 
 integrate_rows.parallel = True  # compiled with numba's parallel=True (see compiled.py)
+# Inlined into the stages by the compiled solver: one copy of the parameters less a stage.
+INLINED = ("rates",)

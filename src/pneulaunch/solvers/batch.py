@@ -175,10 +175,17 @@ SUMMARY_COLUMNS = (
 )
 
 
-def _kernel() -> Any:
+def run_rows(
+    rows: np.ndarray, tables: tuple[np.ndarray, ...], rtol: float, atol: float, max_time: float
+) -> np.ndarray:
+    """The kernel's rows (record, evaluations, events) of designs given as parameter rows, on
+    the kernel compiled for the parts they use (:func:`pneulaunch.parts.masks_of_rows`)."""
+    from pneulaunch import parts
     from pneulaunch.solvers.compiled import compiled_modules
 
-    return compiled_modules()["pneulaunch.solvers._kernel"]
+    masks = parts.masks_of_rows(rows, tables)
+    kernel = compiled_modules(parts.part_set(masks))["pneulaunch.solvers._kernel"]
+    return kernel.integrate_rows(rows, masks, tables, rtol, atol, max_time)
 
 
 def warm_up(config: LaunchConfig) -> float:
@@ -305,10 +312,7 @@ def simulate_batch(
     horizon = config.solver.max_time if max_time is None else max_time
     raw = np.full((len(rows), N_COLUMNS), np.nan)
     if valid.any():
-        kernel = _kernel()
-        raw[valid] = kernel.integrate_rows(
-            np.ascontiguousarray(rows[valid]), _tables(base), rtol, atol, horizon
-        )
+        raw[valid] = run_rows(np.ascontiguousarray(rows[valid]), _tables(base), rtol, atol, horizon)
     codes = np.where(valid, np.nan_to_num(raw[:, 0], nan=INVALID), INVALID).astype(int)
     record = RunRecord(*(raw[:, i] for i in range(len(RunRecord._fields))))
     fields = LaunchParameters._fields

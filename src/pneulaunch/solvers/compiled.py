@@ -9,6 +9,13 @@ dictionaries or records stay Python). Compilation is lazy (first call) and cache
 named after a hash of the sources, so that an edit to any physics module invalidates every
 cached function that inlines it (numba's own cache only watches the caller's file).
 
+Each **part set** (:class:`pneulaunch.parts.PartSet`) gets its own twins: the switches of the
+parts a launch does not use are set off in their namespaces, so numba prunes those branches
+before it types them (docs/architecture.md, "Parts"). The paper's ideal-air-water launch compiles
+no real gas, gas dynamics, heat or blow-by; its stages loop over the 14 core states only. Each
+set is compiled when first used and cached in a folder of its own (numba's cache key knows
+neither globals nor switches).
+
 numba is imported only here, so the reference solver and the CLI never pay for it, except for a
 launch with the gas-dynamic air ahead, whose derivative the reference solver takes from here.
 """
@@ -19,17 +26,37 @@ import hashlib
 import inspect
 import os
 import types
-from functools import lru_cache
+from functools import cache
 from pathlib import Path
 from typing import Any
 
-from pneulaunch import events, model, summary, thermo
+from numba.np.unsafe.ndarray import to_fixed_tuple
+
+from pneulaunch import events, model, parts, summary, thermo
 from pneulaunch.physics import ahead, cylinder, environment, gas, heat, realgas, robot, tube, valve
 
 SOURCE_MODULES = (
-    gas, realgas, valve, cylinder, tube, robot, environment, heat, ahead, thermo, model, events, summary
-)  # fmt: skip
+    parts,
+    gas,
+    realgas,
+    valve,
+    cylinder,
+    tube,
+    robot,
+    environment,
+    heat,
+    ahead,
+    thermo,
+    model,
+    events,
+    summary,
+)
+N_SCALARS = parts.N_SCALARS
 KERNEL_MODULE = "pneulaunch.solvers._kernel"
+SOLVER_MODULES = ("pneulaunch.solvers.steps", KERNEL_MODULE)  # compiled after the model, in order
+# Options of every compiled function. error_model="numpy": a division by zero gives inf or NaN
+# (which the integrator rejects as a failed step) instead of the cost of Python's zero check.
+JIT_OPTIONS = {"error_model": "numpy"}
 
 
 def source_hash(extra: tuple[types.ModuleType, ...] = ()) -> str:
@@ -49,33 +76,61 @@ def cache_folder() -> Path:
     return Path(base) / "pneulaunch" / "numba"
 
 
-@lru_cache(maxsize=1)
-def compiled_modules() -> dict[str, types.ModuleType]:
-    """Compiled twins of :data:`SOURCE_MODULES` and the batch kernel, by module name.
+def _row_values(row: Any) -> Any:
+    """:func:`pneulaunch.model.row_values` compiled: a tuple whose length numba knows."""
+    return to_fixed_tuple(row, N_SCALARS)
 
-    For example ``compiled_modules()["pneulaunch.model"].evaluate``. A function with the
-    attribute ``parallel = True`` is compiled with numba's ``parallel=True`` (prange).
+
+def compiled_modules(part_set: parts.PartSet = parts.ALL_PARTS) -> dict[str, types.ModuleType]:
+    """Compiled twins of :data:`SOURCE_MODULES` and the solver modules, by module name, with the
+    switches of ``part_set`` (:mod:`pneulaunch.parts`): numba prunes the branches of the parts
+    that are off before it types them, so that a launch compiles and carries only the parts it
+    uses. One set of twins per part set, made when first asked for, cached on disk apart.
+
+    For example ``compiled_modules(parts.in_use(p))["pneulaunch.model"].evaluate``. A function
+    with the attribute ``parallel = True`` is compiled with numba's ``parallel=True`` (prange).
     """
+    return _compiled(part_set)
+
+
+@cache
+def _compiled(part_set: parts.PartSet) -> dict[str, types.ModuleType]:
     import importlib
 
     import numba
 
-    kernel = importlib.import_module(KERNEL_MODULE)
-    modules = (*SOURCE_MODULES, kernel)
-    folder = cache_folder() / source_hash((kernel, importlib.import_module("pneulaunch.solvers._unowned")))
+    solvers = tuple(importlib.import_module(name) for name in SOLVER_MODULES)
+    modules = (*SOURCE_MODULES, *solvers)
+    unowned = importlib.import_module("pneulaunch.solvers._unowned")
+    folder = cache_folder() / source_hash((*solvers, unowned)) / part_set.key
+    previous = numba.config.CACHE_DIR
     try:
         folder.mkdir(parents=True, exist_ok=True)
-        numba.config.CACHE_DIR = str(folder)
+        numba.config.CACHE_DIR = str(folder)  # read as each function below is made
         cache = True
     except OSError:  # no writable cache: compile every time
         cache = False
+    try:
+        return _twins(modules, part_set, cache, numba)
+    finally:
+        numba.config.CACHE_DIR = previous
 
+
+def _twins(
+    modules: tuple[types.ModuleType, ...], part_set: parts.PartSet, cache: bool, numba: Any
+) -> dict[str, types.ModuleType]:
+    """The twins of ``modules``: each function copied with a namespace of its own, in which the
+    part set's switches are set and every reference to another of these functions (or modules)
+    points at its compiled twin."""
+    switches = part_set.switches()
+    switches["LOOPED_STATES"] = parts.looped_states(part_set)
     twins: dict[str, types.ModuleType] = {}
     namespaces: dict[str, dict[str, Any]] = {}
     jitted: dict[int, Any] = {}  # id(original function) -> compiled twin
     for module in modules:
         twin = types.ModuleType(module.__name__ + "._compiled")
         namespace = dict(vars(module))
+        namespace.update({name: value for name, value in switches.items() if name in namespace})
         for name, value in namespace.items():  # constants (M_B, TABLE, ...) read as module.NAME
             if not name.startswith("__"):
                 setattr(twin, name, value)
@@ -88,11 +143,13 @@ def compiled_modules() -> dict[str, types.ModuleType]:
                 copy.__module__ = module.__name__
                 parallel = bool(getattr(value, "parallel", False))
                 inline = "always" if name in getattr(module, "INLINED", ()) else "never"
-                compiled = numba.njit(cache=cache, parallel=parallel, inline=inline)(copy)
+                compiled = numba.njit(cache=cache, parallel=parallel, inline=inline, **JIT_OPTIONS)(copy)
                 setattr(twin, name, compiled)
                 jitted[id(value)] = compiled
         twins[module.__name__] = twin
         namespaces[module.__name__] = namespace
+    jitted[id(model.row_values)] = numba.njit(cache=cache, inline="always", **JIT_OPTIONS)(_row_values)
+    setattr(twins[model.__name__], "row_values", jitted[id(model.row_values)])  # noqa: B010
     # point every reference at the twins: imported functions and module aliases alike
     for namespace in namespaces.values():
         for name, value in list(namespace.items()):

@@ -297,9 +297,10 @@ def _right_hand_side(params: LaunchParameters) -> Any:
     numba twin from :mod:`pneulaunch.solvers.compiled`, the same source compiled."""
     if not gas_dynamic(params):
         return derivative
+    from pneulaunch import parts
     from pneulaunch.solvers.compiled import compiled_modules
 
-    return compiled_modules()["pneulaunch.model"].derivative
+    return compiled_modules(parts.in_use(params))["pneulaunch.model"].derivative
 
 
 def _validity(config: LaunchConfig, params: LaunchParameters, histories: dict[str, np.ndarray]) -> list[str]:
@@ -327,9 +328,10 @@ def stored_energy(params: LaunchParameters) -> float:
     mass = thermo.initial_charge(params)
     if not thermo.is_real(params):
         return thermo.stored_energy(mass, params)
+    from pneulaunch import parts
     from pneulaunch.solvers.compiled import compiled_modules
 
-    return float(compiled_modules()["pneulaunch.thermo"].stored_energy(mass, params))
+    return float(compiled_modules(parts.in_use(params))["pneulaunch.thermo"].stored_energy(mass, params))
 
 
 def _record(

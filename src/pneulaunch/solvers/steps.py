@@ -1,0 +1,99 @@
+"""What both drivers do alike: the rule after a located event, and the record of a run.
+
+The reference solver (:mod:`pneulaunch.solvers.reference`, scipy) and the compiled batch kernel
+(:mod:`pneulaunch.solvers._kernel`, numba) integrate the same model with different integrators;
+what happens at an event and which figures a run reports are decided here, once, so that the
+two cannot drift apart. The kernel compiles this module with the model
+(:mod:`pneulaunch.solvers.compiled`).
+"""
+
+from __future__ import annotations
+
+import math
+from typing import NamedTuple
+
+import numpy as np
+
+from pneulaunch import events, model, summary, thermo
+from pneulaunch.parts import LaunchParameters
+from pneulaunch.summary import RunRecord
+
+
+class AfterEvent(NamedTuple):
+    """What a located event does to the run (:func:`after_event`)."""
+
+    ends: bool  # the run ends here (exit, the real gas's limit)
+    moving: bool  # the robot's mode from here on
+    head_out: bool  # whether the head has reached the muzzle
+    reported: bool  # whether it is one of the run's events (a stop the pressure overrides is not)
+    mode_changed: bool  # the acceleration jumps here (peaks restart)
+
+
+def after_event(kind: int, moving: bool, head_out: bool, y: np.ndarray, p: LaunchParameters) -> AfterEvent:
+    """The rule after event ``kind`` located at state ``y`` (which a stop changes: its velocity
+    is set to exactly zero): :func:`pneulaunch.events.next_mode` for the mode; the exit and the
+    gas limit end the run; the gap bands only end a step."""
+    if kind == events.EXIT or kind == events.GAS_LIMIT:
+        return AfterEvent(True, moving, head_out, True, False)
+    if kind == events.GAP_BAND_ABOVE or kind == events.GAP_BAND_BELOW:
+        return AfterEvent(False, moving, head_out, False, False)
+    if kind == events.HEAD_OUT:
+        head_out = True
+    if kind == events.STOP:
+        y[model.V] = 0.0
+    now_moving = events.next_mode(kind, moving, model.breakaway_margin(0.0, y, p))
+    changed = now_moving != moving
+    return AfterEvent(False, now_moving, head_out, kind != events.STOP or changed, changed)
+
+
+def run_record(
+    outcome: int,
+    final_time: float,
+    start_time: float,
+    peak_acceleration: float,
+    peak_acceleration_time: float,
+    peak_tube_pressure: float,
+    peak_tube_pressure_time: float,
+    peak_tube_temperature: float,
+    peak_velocity: float,
+    peak_velocity_displacement: float,
+    y: np.ndarray,
+    initial_gas_mass: float,
+    stored_energy: float,
+    p: LaunchParameters,
+) -> RunRecord:
+    """The :class:`~pneulaunch.summary.RunRecord` of a run that ended with ``outcome`` (a code of
+    :data:`pneulaunch.summary.OUTCOME_NAMES`) at ``final_time`` [s] in state ``y``, from the
+    peaks its driver measured and the charge it started with [kg] and its ``stored_energy`` [J]
+    (given: the real gas's costs two nested bisections). Every field a float (NaN start time if
+    the robot never moved), so that the kernel writes it as a row."""
+    phase, liquid = thermo.cylinder_phase(y[model.M_B], y[model.T_B], p)
+    limit = events.gas_limit(y, p) if outcome == summary.GAS_LIMIT else 0
+    return RunRecord(
+        float(outcome),
+        final_time,
+        start_time if start_time >= 0.0 else math.nan,
+        peak_acceleration,
+        peak_acceleration_time,
+        peak_tube_pressure,
+        peak_tube_pressure_time,
+        peak_tube_temperature,
+        y[model.X],
+        y[model.V],
+        model.cylinder_pressure(y, p),
+        initial_gas_mass - y[model.M_B],
+        y[model.H_IN],
+        initial_gas_mass,
+        thermo.cylinder_state(initial_gas_mass, p.initial_temperature, p).pressure,
+        y[model.T_B],
+        stored_energy,
+        peak_velocity,
+        peak_velocity_displacement,
+        float(phase),
+        liquid,
+        float(limit),
+    )
+
+
+# Inlined into the kernel by the compiled solver (it takes the parameters by value otherwise).
+INLINED = ("after_event",)
