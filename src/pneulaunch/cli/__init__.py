@@ -11,6 +11,11 @@ Exit codes: 0 for a completed simulation whatever its outcome (exited or stalled
 input, 1 if the integrator failed (outcome ``failed``: a numerical failure, reported with its
 reason in the summary). A new command group (experiment, studies) is a module here with its
 functions registered below; its work belongs in the library.
+
+The command modules import typer, the shared options and light helpers only; everything that
+brings numpy or scipy (the library, the summary's ``json_safe``) is imported inside the command
+that uses it, so that ``pneulaunch --help`` and ``pneulaunch <command> --help`` stay fast
+(``tests/test_cli_imports.py``).
 """
 
 from __future__ import annotations

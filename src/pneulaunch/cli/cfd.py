@@ -12,7 +12,6 @@ import typer
 from pneulaunch.cli.common import duration, fail, format_value, length, load, progress_bar, save, use_units
 from pneulaunch.cli.options import ConfigArg, JsonOpt, PresetOpt, SetOpt, UnitsOpt, out_option
 from pneulaunch.output import OutputBusyError
-from pneulaunch.summary import json_safe
 
 app = typer.Typer(
     help="CFD of the launch with OpenFOAM (2D axisymmetric gas-water VOF).", no_args_is_help=True
@@ -147,6 +146,7 @@ def post(
     use_units(units)
     from pneulaunch.cfd.post import case_result, read_launch
     from pneulaunch.cfd.report import post_summary
+    from pneulaunch.summary import json_safe
 
     try:
         launch = read_launch(case)
@@ -208,6 +208,7 @@ def sweep(
     from pneulaunch.output import write_csv, write_json
     from pneulaunch.studies.ensemble import collect, run_ensemble, write_ensemble
     from pneulaunch.studies.spec import parse_range
+    from pneulaunch.summary import json_safe
 
     launch = load(config, preset, set_)
     try:

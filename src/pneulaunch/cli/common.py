@@ -11,7 +11,6 @@ from typing import Any, NoReturn
 import typer
 
 from pneulaunch.errors import ConfigError
-from pneulaunch.summary import json_safe
 
 INVALID_INPUT = 2
 SOLVER_FAILED = 1  # the integrator gave up: the run did not complete
@@ -131,6 +130,8 @@ def save(result: Any, out: Path) -> dict[str, Path]:
 
 def emit(result: Any, out: Path | None, as_json: bool, show: Any) -> None:
     """Save a result to --out (if given), then print it as one JSON object or with ``show``."""
+    from pneulaunch.summary import json_safe
+
     if out is not None:
         paths = save(result, out)
         if not as_json:

@@ -11,7 +11,6 @@ import typer
 from pneulaunch.cli.common import SOLVER_FAILED, emit, fail, format_value, load, use_units
 from pneulaunch.cli.options import ConfigArg, JsonOpt, OutOpt, PresetOpt, SetOpt, UnitsOpt, out_option
 from pneulaunch.output import OutputBusyError
-from pneulaunch.summary import json_safe
 
 
 def simulate(
@@ -85,6 +84,7 @@ def compare(
     use_units(units)
     from pneulaunch.compare import compare as compare_runs
     from pneulaunch.compare import load_run, save_comparison
+    from pneulaunch.summary import json_safe
 
     labels = list(label or [])
     if labels and len(labels) != len(runs):
