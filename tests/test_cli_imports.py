@@ -84,7 +84,25 @@ def test_help_exits_0_without_numpy_or_scipy(report, index):
 
 
 def test_importing_the_package_loads_no_heavy_library():
-    code = f"import sys, pneulaunch; print([m for m in {HEAVY!r} if m in sys.modules])"
+    """Nor pydantic: the facade's names are imported on first use. (Typer itself imports
+    pydantic to coerce a command's options, so a command's --help loads it.)"""
+    code = f"import sys, pneulaunch; print([m for m in {(*HEAVY, 'pydantic')!r} if m in sys.modules])"
     done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
     assert done.returncode == 0, done.stderr
     assert done.stdout.strip() == "[]"
+
+
+def test_the_facade_imports_its_names_on_first_use():
+    import pneulaunch
+    import pneulaunch.config
+    import pneulaunch.result
+
+    assert pneulaunch.LaunchConfig is pneulaunch.config.LaunchConfig
+    assert pneulaunch.load_config is pneulaunch.config.load_config
+    assert pneulaunch.Result is pneulaunch.result.Result
+    assert set(pneulaunch.__all__) <= set(dir(pneulaunch))
+    namespace: dict = {}
+    exec("from pneulaunch import *", namespace)
+    assert set(pneulaunch.__all__) <= set(namespace)
+    with pytest.raises(AttributeError, match="no attribute 'nothing'"):
+        pneulaunch.nothing  # noqa: B018

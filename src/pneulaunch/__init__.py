@@ -4,7 +4,9 @@
 >>> result = pneulaunch.simulate(pneulaunch.load_config(preset="minirobot"))
 >>> result.summary["exit_velocity_m_s"]  # doctest: +SKIP
 
-Heavy modules (scipy, matplotlib, pandas, pint) are imported only when used.
+Heavy modules (scipy, matplotlib, pandas, pint) are imported only when used, and so are the
+names of this facade (pydantic comes with :mod:`pneulaunch.config`): ``import pneulaunch``, as
+the command line does first, loads no third-party library (``tests/test_cli_imports.py``).
 """
 
 from __future__ import annotations
@@ -14,11 +16,18 @@ from typing import TYPE_CHECKING, Any
 __version__ = "0.1.0"
 
 if TYPE_CHECKING:
-    from pneulaunch.config import LaunchConfig
+    from pneulaunch.config import ConfigError, LaunchConfig, load_config
+    from pneulaunch.presets import list_presets
     from pneulaunch.result import Result
 
-from pneulaunch.config import ConfigError, LaunchConfig, load_config
-from pneulaunch.presets import list_presets
+# The facade's names, imported on first use (PEP 562) from the module that defines them.
+_LAZY = {
+    "ConfigError": "pneulaunch.config",
+    "LaunchConfig": "pneulaunch.config",
+    "load_config": "pneulaunch.config",
+    "list_presets": "pneulaunch.presets",
+    "Result": "pneulaunch.result",
+}
 
 
 def simulate(config: LaunchConfig | Any) -> Result:
@@ -27,6 +36,7 @@ def simulate(config: LaunchConfig | Any) -> Result:
     ``config``: a :class:`LaunchConfig`, or anything :func:`load_config` accepts (a path or
     a mapping). Returns a :class:`~pneulaunch.result.Result`.
     """
+    from pneulaunch.config import LaunchConfig, load_config
     from pneulaunch.solvers.reference import simulate as reference_simulate
 
     if not isinstance(config, LaunchConfig):
@@ -35,11 +45,19 @@ def simulate(config: LaunchConfig | Any) -> Result:
 
 
 def __getattr__(name: str) -> Any:
-    if name == "Result":  # imported on first use, like the solvers
-        from pneulaunch.result import Result
+    """A facade name (``load_config``, ``Result``, ...), imported on first use and kept."""
+    if name not in _LAZY:
+        raise AttributeError(f"module 'pneulaunch' has no attribute {name!r}")
+    from importlib import import_module
 
-        return Result
-    raise AttributeError(f"module 'pneulaunch' has no attribute {name!r}")
+    value = getattr(import_module(_LAZY[name]), name)
+    globals()[name] = value
+    return value
+
+
+def __dir__() -> list[str]:
+    """The module's names with the facade's lazy ones, for completion."""
+    return sorted({*globals(), *_LAZY})
 
 
 __all__ = ["ConfigError", "LaunchConfig", "Result", "__version__", "list_presets", "load_config", "simulate"]
