@@ -58,6 +58,26 @@ M_AIR = STATE_INDEX["tube_air_mass"]
 N_BASE = len(STATE_NAMES)  # the gas-dynamic column's cells follow
 
 
+# The histories a run reports besides time and the states, with their units, in their order
+# (the reference solver samples them from :class:`Quantities`).
+DERIVED_UNITS: dict[str, str] = {
+    "cylinder_pressure": "Pa",
+    "tube_pressure": "Pa",
+    "tube_temperature": "K",
+    "face_pressure": "Pa",
+    "valve_open_fraction": "-",
+    "valve_area": "m^2",
+    "valve_mass_flow": "kg/s",
+    "valve_choked": "-",
+    "gap_volume_flow": "m^3/s",
+    "moving_mass": "kg",
+    "pressure_force": "N",
+    "drag_force": "N",
+    "friction_force": "N",
+    "acceleration": "m/s^2",
+}
+
+
 class Quantities(NamedTuple):
     """Everything the model computes at one instant (SI); the derivative is ``rates``."""
 

@@ -15,7 +15,7 @@ import numpy as np
 
 from pneulaunch import gastables, thermo
 from pneulaunch.config import LaunchConfig
-from pneulaunch.model import LaunchParameters
+from pneulaunch.parts import LaunchParameters
 from pneulaunch.physics import ahead, environment, gas, heat, robot, tube, valve
 
 # C_D of the robot when the config gives none: an axial cylinder of fineness 4 with a blunt
@@ -141,7 +141,7 @@ def parameters_from_config(config: LaunchConfig) -> LaunchParameters:
         ambient_pressure=ambient_pressure(config),
         gap_flow_coefficient=config.leakage.gap_flow_coefficient,
         thrust_efficiency=config.robot.thrust_efficiency,
-        tail_seal=float(config.robot.tail_seal),
+        tail_seal=config.robot.tail_seal,
         ahead_model=ahead.AHEAD_MODELS[ahead_model(config)],
         ahead_kappa=gas.get_gas("air").kappa,
         heat_model=heat.HEAT_MODELS[heat_model],
@@ -154,7 +154,7 @@ def parameters_from_config(config: LaunchConfig) -> LaunchParameters:
         gravity=env.gravity,
         blowby_coefficient=0.0 if water or r.tail_seal else config.leakage.blowby_coefficient,
         sin_elevation=math.sin(config.tube.elevation),
-        resistance_model=1 if r.resistance_model == "refined" else 0,
+        resistance_model=robot.RESISTANCE_MODELS[r.resistance_model],
         end_correction=robot.END_CORRECTION * 0.5 * bore,
         head_drag_coefficient=robot.HEAD_DRAG_COEFFICIENT
         if r.head_drag_coefficient is None
@@ -164,7 +164,7 @@ def parameters_from_config(config: LaunchConfig) -> LaunchParameters:
         open_water_added_mass=added_mass,
         gas_model=thermo.GAS_MODELS[config.cylinder.gas_model],
         fill_mass=config.cylinder.fill_mass or 0.0,
-        mixture=0.0 if config.cylinder.gas == "air" else 1.0,
+        mixture=config.cylinder.gas != "air",
         air_R=air.R,
         air_cv=air.cv,
         coast_stop_speed=config.coast.stop_speed,

@@ -32,6 +32,7 @@ import numpy as np
 
 # Codes of the parameters that choose between laws. They live here, with the parts that read
 # them, so that the physics modules and the model share one definition.
+INSTANT, LINEAR, COSINE, TABLE = 0, 1, 2, 3  # opening_law
 ADIABATIC, ISOTHERMAL, CONVECTIVE = 0, 1, 2  # heat_model
 COLUMN, AMBIENT, GAS_DYNAMIC = 0, 1, 2  # ahead_model
 IDEAL, REAL = 0, 1  # gas_model
@@ -163,7 +164,7 @@ PARTS: tuple[Part, ...] = (
         "valve",
         "VALVE_TABLE",
         "the launch valve opening over time (eqs. 4-10); the switch compiles the table law in",
-        _always,
+        lambda p: p.opening_law == TABLE,
         parameters=(
             P("valve_area", "m^2"),
             P("discharge_coefficient", "-"),

@@ -12,63 +12,28 @@ import numpy as np
 
 from pneulaunch.config import LaunchConfig
 from pneulaunch.events import Event
-from pneulaunch.summary import SUMMARY_FIELDS, json_safe
+from pneulaunch.model import DERIVED_UNITS
+from pneulaunch.parts import STATE_UNITS
+from pneulaunch.summary import OUTCOME_NAMES, SUMMARY_FIELDS, json_safe
 
 if TYPE_CHECKING:
     import pandas as pd
     from matplotlib.figure import Figure
 
+# Units of every history by name: the states' from their parts (pneulaunch.parts), the derived
+# quantities' from the model (pneulaunch.model.DERIVED_UNITS), and the CFD's own.
 HISTORY_UNITS: dict[str, str] = {
     "time": "s",
-    "cylinder_mass": "kg",
-    "cylinder_temperature": "K",
-    "tube_gas_mass": "kg",
-    "tube_internal_energy": "J",
-    "tube_gas_volume": "m^3",
-    "displacement": "m",
-    "velocity": "m/s",
-    "enthalpy_through_valve": "J",
-    "work_on_robot": "J",
-    "work_on_gap_water": "J",
-    "drag_loss": "J",
-    "friction_loss": "J",
-    "back_pressure_work": "J",
-    "water_kinetic_energy_out": "J",
-    "heat_into_cylinder": "J",
-    "heat_into_tube": "J",
-    "blowby_mass": "kg",
-    "blowby_enthalpy": "J",
-    "work_against_weight": "J",
-    "ahead_mass_out": "kg",
-    "ahead_energy_out": "J",
-    "tube_air_mass": "kg",
-    "cylinder_pressure": "Pa",
-    "tube_pressure": "Pa",
-    "tube_temperature": "K",
-    "face_pressure": "Pa",
-    "valve_open_fraction": "-",
-    "valve_area": "m^2",
-    "valve_mass_flow": "kg/s",
-    "valve_choked": "-",
-    "gap_volume_flow": "m^3/s",
-    "moving_mass": "kg",
-    "pressure_force": "N",
-    "drag_force": "N",
-    "friction_force": "N",
-    "acceleration": "m/s^2",
+    **STATE_UNITS,
+    **DERIVED_UNITS,
     "flow_force": "N",  # CFD: axial pressure and viscous force of the flow on the robot
     "seal_force": "N",  # CFD: the tail seal ring's share of flow_force (gas behind less gap water ahead)
 }
 
 
-class Outcome(StrEnum):
-    """How a launch ended. A ``str``: compares and serialises as its value."""
-
-    EXITED = "exited"  # the robot's tail passed the muzzle
-    STALLED = "stalled"  # still in the tube at solver.max_time, or stopped for good
-    FAILED = "failed"  # the integrator gave up (a numerical failure, not a physical one)
-    INCOMPLETE = "incomplete"  # the run was stopped before the launch ended (CFD: --until)
-    GAS_LIMIT = "gas_limit"  # the real gas reached a limit of its model (summary's gas_limit)
+# How a launch ended (pneulaunch.summary.OUTCOME_NAMES says what each means). A ``str``:
+# compares and serialises as its value; ``Outcome.EXITED == "exited"``.
+Outcome = StrEnum("Outcome", {name.upper(): name for name in OUTCOME_NAMES})  # type: ignore[misc]
 
 
 @dataclass

@@ -21,6 +21,7 @@ from typing import Any, NamedTuple
 
 import numpy as np
 
+from pneulaunch.parts import REFINED_RESISTANCE
 from pneulaunch.physics import coast
 
 # How a run ended (the codes of a record; Result.outcome holds the names).
@@ -29,6 +30,7 @@ STALLED = 1
 FAILED = 2
 INCOMPLETE = 3  # a run stopped before the launch ended (a CFD run cut short by --until)
 GAS_LIMIT = 4  # the real gas reached a limit of its model (the summary's gas_limit says which)
+# their names, the one list of outcomes (result.Outcome and the batch's outcomes derive from it)
 OUTCOME_NAMES = ("exited", "stalled", "failed", "incomplete", "gas_limit")
 
 # The summary's keys with a label and their unit, in display order (after outcome and reason).
@@ -256,7 +258,7 @@ def coast_inputs(p: Mapping[str, Any]) -> CoastInputs:
     or a batch's columns of arrays). The open-water drag coefficient is the head's under the
     refined resistance model, C_D under the paper's."""
     get = p.__getitem__
-    refined = np.asarray(get("resistance_model")) == 1
+    refined = np.asarray(get("resistance_model")) == REFINED_RESISTANCE
     drag = np.where(refined, get("head_drag_coefficient"), get("drag_coefficient"))
     k, a = coast.coast_coefficients(
         get("robot_mass"),

@@ -11,7 +11,7 @@ import numpy as np
 
 from pneulaunch.cfd.geometry import HALF_WEDGE, WedgeGeometry, wedge_mass
 from pneulaunch.config import LaunchConfig
-from pneulaunch.parameters import friction, medium_density
+from pneulaunch.parameters import friction
 
 FRICTION_ANCHOR = 1.0e4  # [m] behind the robot: the friction spring's length (see body_motion)
 
@@ -75,17 +75,14 @@ def coupling_relaxation(robot_mass: float, added_mass: float, calls: int = MOTIO
 
 
 def added_mass(config: LaunchConfig) -> float:
-    """The water the robot pushes at breakaway [kg]: the column ahead in the bore and, with a
-    tail seal, the water in the gap (as :func:`pneulaunch.model.carried_mass` counts it)."""
-    from pneulaunch.physics.robot import circle_area, gap_water_mass
+    """The water the robot pushes at breakaway [kg]: :func:`pneulaunch.model.carried_mass` at
+    rest less the robot (the column ahead, refined its end correction, with a tail seal the gap
+    water), the lumped model's own figure."""
+    from pneulaunch.model import carried_mass
+    from pneulaunch.parameters import parameters_from_config
 
-    rho = medium_density(config)
-    bore = circle_area(config.tube.diameter)
-    water = rho * bore * (config.tube.length - config.robot.length)
-    if config.robot.tail_seal:
-        gap = bore - circle_area(config.robot.diameter)
-        water += gap_water_mass(rho, gap, config.robot.length, config.tube.length)
-    return water
+    params = parameters_from_config(config)
+    return carried_mass(0.0, params) - params.robot_mass
 
 
 def body_motion(config: LaunchConfig, geometry: WedgeGeometry) -> str:

@@ -15,7 +15,7 @@ from __future__ import annotations
 import math
 from typing import TYPE_CHECKING
 
-from pneulaunch.parts import COLUMN, INCLINE, REFINED, REFINED_RESISTANCE, TAIL_SEAL
+from pneulaunch.parts import COLUMN, INCLINE, PAPER_RESISTANCE, REFINED, REFINED_RESISTANCE, TAIL_SEAL
 
 if TYPE_CHECKING:
     from pneulaunch.parts import LaunchParameters
@@ -362,6 +362,9 @@ def axial_weight(mass: float, gravity: float, sin_elevation: float) -> float:
     32.362
     """
     return mass * gravity * sin_elevation
+
+
+RESISTANCE_MODELS = {"paper": PAPER_RESISTANCE, "refined": REFINED_RESISTANCE}  # robot.resistance_model
 
 
 # ---- the parts: what the model asks of the robot --------------------------------------------

@@ -13,13 +13,9 @@ import math
 
 import numpy as np
 
-from pneulaunch.parts import VALVE_TABLE
+# Opening-law codes (pneulaunch.parts); integers so that the compiled batch path can branch on them.
+from pneulaunch.parts import COSINE, INSTANT, LINEAR, TABLE, VALVE_TABLE
 
-# Opening-law codes; integers so that the compiled batch path can branch on them.
-INSTANT = 0
-LINEAR = 1
-COSINE = 2
-TABLE = 3
 # Pressure ratio above which the subsonic flow is continued linearly to zero at ratio 1.
 LINEAR_RATIO = 0.999
 INLINED = ("flow_ratio",)  # inlined by numba into both orifice laws (solvers/compiled.py)

@@ -28,6 +28,7 @@ from pneulaunch import events, thermo
 from pneulaunch.balances import budgets
 from pneulaunch.config import LaunchConfig
 from pneulaunch.model import (
+    DERIVED_UNITS,
     H_IN,
     M_B,
     N_BASE,
@@ -392,24 +393,7 @@ def _stall_reason(
     return f"robot still in the tube at x = {y[X]:.4g} m after max_time = {horizon:g} s"
 
 
-HISTORY_NAMES = (
-    "time",
-    *STATE_NAMES,
-    "cylinder_pressure",
-    "tube_pressure",
-    "tube_temperature",
-    "face_pressure",
-    "valve_open_fraction",
-    "valve_area",
-    "valve_mass_flow",
-    "valve_choked",
-    "gap_volume_flow",
-    "moving_mass",
-    "pressure_force",
-    "drag_force",
-    "friction_force",
-    "acceleration",
-)
+HISTORY_NAMES = ("time", *STATE_NAMES, *DERIVED_UNITS)  # the order of _sample's columns
 
 
 def _sample(
