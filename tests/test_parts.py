@@ -44,7 +44,11 @@ CASES = {
     "incline": ["tube.elevation='30 deg'"],
     "refined": ["robot.resistance_model='refined'"],
     "table": ["valve.opening_law='table'", "valve.table=[[0.0, 0.0], [0.03, 1.0]]"],
-    "air": ["environment={medium='air'}", "leakage.gap_flow_coefficient=0.0", "leakage.blowby_coefficient=0.5"],
+    "air": [
+        "environment={medium='air'}",
+        "leakage.gap_flow_coefficient=0.0",
+        "leakage.blowby_coefficient=0.5",
+    ],
     "co2": ["cylinder.gas='carbon_dioxide'", "cylinder.pressure='3 MPa'"],
 }
 

@@ -75,7 +75,7 @@ class ValveConfig(BaseModel):
     discharge_coefficient: Annotated[float, quantity("", gt=0, le=1)] = Field(
         0.6, description="discharge (flow) coefficient phi [-]"
     )
-    opening_law: Literal["instant", "linear", "cosine", "table"] = Field(
+    opening_law: Literal["instant", "linear", "cosine", "gate", "table"] = Field(
         "linear", description="how the area opens over opening_time"
     )
     closing_time: Annotated[float | None, quantity("s", gt=0)] = Field(

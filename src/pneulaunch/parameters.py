@@ -65,7 +65,7 @@ def opening_law(config: LaunchConfig) -> int:
     """The valve law's code (:data:`pneulaunch.physics.valve.OPENING_LAWS`): a ramp of zero
     opening time is the ``instant`` law."""
     law = config.valve.opening_law
-    if law in ("linear", "cosine") and config.valve.opening_time == 0.0:
+    if law not in ("instant", "table") and config.valve.opening_time == 0.0:
         law = "instant"
     return valve.OPENING_LAWS[law]
 

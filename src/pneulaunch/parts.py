@@ -32,7 +32,7 @@ import numpy as np
 
 # Codes of the parameters that choose between laws. They live here, with the parts that read
 # them, so that the physics modules and the model share one definition.
-INSTANT, LINEAR, COSINE, TABLE = 0, 1, 2, 3  # opening_law
+INSTANT, LINEAR, COSINE, TABLE, GATE = 0, 1, 2, 3, 4  # opening_law
 ADIABATIC, ISOTHERMAL, CONVECTIVE = 0, 1, 2  # heat_model
 COLUMN, AMBIENT, GAS_DYNAMIC = 0, 1, 2  # ahead_model
 IDEAL, REAL = 0, 1  # gas_model

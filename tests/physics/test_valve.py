@@ -108,3 +108,39 @@ def test_breakpoints():
     assert list(valve.law_breakpoints(valve.COSINE, 0.02, 0.1, NO_TABLE)) == [0.02, 0.1, pytest.approx(0.12)]
     assert list(valve.law_breakpoints(valve.INSTANT, 0.02, 0.1, NO_TABLE)) == [0.1]
     assert list(valve.law_breakpoints(valve.INSTANT, 0.02, math.inf, NO_TABLE)) == []
+
+
+def test_gate_law_is_the_uncovered_segment_of_a_round_port() -> None:
+    """The gate law (docs/architecture.md's worked example of a new part): the open share equals
+    the area of the circular segment below the gate's edge, integrated numerically."""
+    import math
+
+    from scipy.integrate import quad
+
+    from pneulaunch.physics.valve import GATE, gate_fraction, opening_fraction
+
+    for s in (0.0, 0.1, 0.3, 0.5, 0.8, 1.0):
+        chord = quad(lambda y: 2.0 * math.sqrt(max(0.25 - (y - 0.5) ** 2, 0.0)), 0.0, s)[0]
+        assert gate_fraction(s) == pytest.approx(chord / (math.pi / 4.0), abs=1e-9)
+    none = np.zeros(2)
+    assert opening_fraction(0.005, GATE, 0.02, math.inf, none, none) == pytest.approx(gate_fraction(0.25))
+    assert opening_fraction(0.03, GATE, 0.02, math.inf, none, none) == 1.0
+
+
+def test_gate_law_runs_in_both_solvers() -> None:
+    import pneulaunch
+    from pneulaunch.solvers.batch import simulate_batch
+
+    config = pneulaunch.load_config(preset="minirobot", overrides=["valve.opening_law='gate'"])
+    result = pneulaunch.simulate(config)
+    batch = simulate_batch(config)
+    assert result.exited and batch.exited[0]
+    assert batch.exit_velocity_m_s[0] == pytest.approx(result.summary["exit_velocity_m_s"], rel=1e-5)
+    assert [e.name for e in batch.events(0)] == [e.name for e in result.events]
+    # the histories follow the law: a quarter into the opening, the segment of a quarter depth
+    from pneulaunch.physics.valve import gate_fraction
+
+    h = result.histories
+    k = int(np.argmin(abs(h["time"] - 0.25 * config.valve.opening_time)))
+    s = h["time"][k] / config.valve.opening_time
+    assert h["valve_open_fraction"][k] == pytest.approx(gate_fraction(s), rel=1e-12)

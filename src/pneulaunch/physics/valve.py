@@ -14,13 +14,19 @@ import math
 import numpy as np
 
 # Opening-law codes (pneulaunch.parts); integers so that the compiled batch path can branch on them.
-from pneulaunch.parts import COSINE, INSTANT, LINEAR, TABLE, VALVE_TABLE
+from pneulaunch.parts import COSINE, GATE, INSTANT, LINEAR, TABLE, VALVE_TABLE
 
 # Pressure ratio above which the subsonic flow is continued linearly to zero at ratio 1.
 LINEAR_RATIO = 0.999
 INLINED = ("flow_ratio",)  # inlined by numba into both orifice laws (solvers/compiled.py)
 
-OPENING_LAWS: dict[str, int] = {"instant": INSTANT, "linear": LINEAR, "cosine": COSINE, "table": TABLE}
+OPENING_LAWS: dict[str, int] = {
+    "instant": INSTANT,
+    "linear": LINEAR,
+    "cosine": COSINE,
+    "table": TABLE,
+    "gate": GATE,
+}
 
 
 def choked_flow_function(kappa: float, R: float) -> float:  # noqa: N803
@@ -228,8 +234,27 @@ def _ramp(s: float, law: int) -> float:
         return 1.0
     if law == LINEAR:
         return s
+    if law == GATE:
+        return gate_fraction(s)
     # COSINE: half a cosine wave, an S-curve with zero slope at both ends.
     return 0.5 * (1.0 - math.cos(math.pi * s))
+
+
+def gate_fraction(s: float) -> float:
+    """Open share of a round port [-] that a straight-edged gate uncovers to the depth s of its
+    diameter (0 <= s <= 1): the circular segment, (theta - sin theta) / (2 pi) with
+    theta = 2 arccos(1 - 2 s) the angle it subtends. A gate (knife, slide or guillotine) valve
+    moving at constant speed opens by this law: slowly at first, fastest at half way.
+
+    Examples
+    --------
+    >>> gate_fraction(0.5), gate_fraction(1.0)
+    (0.5, 1.0)
+    >>> round(gate_fraction(0.25), 6)  # theta = 2 pi / 3: (2 pi/3 - sqrt(3)/2) / (2 pi)
+    0.195501
+    """
+    theta = 2.0 * math.acos(1.0 - 2.0 * s)
+    return (theta - math.sin(theta)) / (2.0 * math.pi)
 
 
 def opening_fraction(
@@ -248,7 +273,8 @@ def opening_fraction(
         Time since the launch command [s].
     law : int
         One of :data:`OPENING_LAWS`: ``instant``, ``linear`` (the paper's "opens
-        progressively"), ``cosine`` (an S-curve) or ``table``.
+        progressively"), ``cosine`` (an S-curve), ``gate`` (a gate across a round port,
+        :func:`gate_fraction`) or ``table``.
     opening_time : float
         t_i, from the launch command to full opening [s].
     closing_time : float
