@@ -106,25 +106,58 @@ def _nozzle(state, h0: float, s0: float, p0: float, species: gas.Gas) -> tuple[f
         return (math.nan,) * 6
     choked, ratio = -found.fun, float(found.x)
     beta, c_star = species.critical_pressure_ratio, valve.choked_flow_function(species.kappa, species.R)
+    # the ideal gas's shape: its flux at unit area, coefficient, pressure and choked flux, with
+    # no correction (C1-C4 = 1)
+    unit, uncorrected = (1.0, 1.0, 1.0, 1.0), (1.0, 1.0, 1.0, 1.0)
     corrections = []
     for xi in realgas.SUBSONIC_POINTS:
+        r = ratio + xi * (1.0 - ratio)
         ideal = valve.real_gas_mass_flow(
-            1.0, 1.0, 1.0, 1.0, ratio, 1.0, 1.0, 1.0, 1.0, ratio + xi * (1.0 - ratio), species.kappa,
-            species.R, beta, c_star,
-        )  # fmt: skip
-        corrections.append(flux(ratio + xi * (1.0 - ratio)) / choked / ideal)
+            *unit, ratio, *uncorrected, r, species.kappa, species.R, beta, c_star
+        )
+        corrections.append(flux(r) / choked / ideal)
     return (choked / p0, ratio, *corrections)
 
 
 def build(name: str) -> GasTable:
-    """Build the table of gas ``name`` (a key of :data:`pneulaunch.physics.gas.GASES`) with CoolProp."""
+    """Build the table of gas ``name`` (a key of :data:`pneulaunch.physics.gas.GASES`) with CoolProp.
+
+    The steps share one CoolProp state, updated in turn: the axes, the saturation table, the
+    single-phase nodes, the nozzle."""
     import CoolProp
     import numpy as np
 
-    from pneulaunch.physics import realgas
-
     species = gas.get_gas(name)
     state = CoolProp.AbstractState("HEOS", COOLPROP_NAMES[name])
+    axes = _axes(name, state, species)
+    sat = _saturation_table(name, state, species, axes)
+    props, stagnation = _single_phase_nodes(state, species, axes, sat)
+    _nozzle_nodes(props, state, species, axes, stagnation)
+    return GasTable(_grid(axes, species), np.ascontiguousarray(props), np.ascontiguousarray(sat))
+
+
+class _Axes(NamedTuple):
+    """The table's axes and the gas's fixed points."""
+
+    temperatures: np.ndarray  # [K], uniform; the triple point is a node, the first of the dome
+    log_rho: np.ndarray  # ln of the density [kg/m^3], uniform
+    t_triple_point: float  # [K]: LOWEST_TEMPERATURE, below which the saturation is the sublimation
+    t_c: float  # critical temperature [K]
+    p_c: float  # critical pressure [Pa]
+    rho_c: float  # critical density [kg/m^3]
+    t_triple: float  # CoolProp's triple-point temperature [K]
+    offset: float  # [J/kg] added to CoolProp's u and h: the dilute gas at 293.15 K has c_v T
+
+
+def _axes(name: str, state, species: gas.Gas) -> _Axes:
+    """The temperatures (:data:`STEPS_BELOW_TRIPLE` steps below the lowest temperature, up to
+    :data:`HIGHEST_TEMPERATURE`) and the densities (from :data:`LOWEST_DENSITY` to the
+    compressed liquid 5 % above saturation at the lowest temperature, or the fluid at
+    :data:`HIGHEST_PRESSURE` there) of the table, the critical and triple points, and the
+    energy offset."""
+    import CoolProp
+    import numpy as np
+
     t_lo, t_hi = LOWEST_TEMPERATURE[name], HIGHEST_TEMPERATURE
     if t_lo < state.T_critical():  # the compressed liquid a little above saturation
         state.update(CoolProp.QT_INPUTS, 0.0, t_lo)
@@ -135,26 +168,36 @@ def build(name: str) -> GasTable:
     below = STEPS_BELOW_TRIPLE.get(name, 0)  # the triple point is a node, the first of the dome
     step = (t_hi - t_lo) / (N_TEMPERATURES - 1 - below)
     temperatures = t_lo + step * np.arange(-below, N_TEMPERATURES - below)
-    t_triple_point = t_lo
-    t_lo = float(temperatures[0])
     log_rho = np.linspace(math.log(LOWEST_DENSITY), math.log(rho_hi), N_DENSITIES)
     t_c, p_c, rho_c = state.T_critical(), state.p_critical(), state.rhomass_critical()
     t_triple = state.Ttriple()
     state.update(CoolProp.DmassT_INPUTS, LOWEST_DENSITY, REFERENCE_TEMPERATURE)
     offset = species.cv * REFERENCE_TEMPERATURE - state.umass()
+    return _Axes(temperatures, log_rho, t_lo, t_c, p_c, rho_c, t_triple, offset)
 
+
+def _saturation_table(name: str, state, species: gas.Gas, axes: _Axes) -> np.ndarray:
+    """The saturation table over the temperatures: the sublimation line below the triple
+    point, the saturated liquid and vapour (with the vapour's nozzle) up to the critical
+    point, the critical point above it; then the gaps filled (:func:`_fill_saturation_gaps`)."""
+    import CoolProp
+    import numpy as np
+
+    from pneulaunch.physics import realgas
+
+    offset = axes.offset
     sat = np.full((realgas.N_SAT, N_TEMPERATURES), np.nan)
-    for i, t in enumerate(temperatures):
-        if t < t_triple_point - 1e-9:  # the sublimation line: vapour on it, no liquid
-            sat[realgas.SAT_P, i] = _sublimation_pressure(name, t, t_triple_point, state.p_triple())
+    for i, t in enumerate(axes.temperatures):
+        if t < axes.t_triple_point - 1e-9:  # the sublimation line: vapour on it, no liquid
+            sat[realgas.SAT_P, i] = _sublimation_pressure(name, t, axes.t_triple_point, state.p_triple())
             state.specify_phase(CoolProp.iphase_gas)
             state.update(CoolProp.PT_INPUTS, sat[realgas.SAT_P, i], t)
             state.unspecify_phase()
             sat[realgas.SAT_RHO_L, i] = sat[realgas.SAT_RHO_V, i] = state.rhomass()
             continue
-        if t >= t_c:
-            sat[realgas.SAT_RHO_L, i] = sat[realgas.SAT_RHO_V, i] = rho_c
-            sat[realgas.SAT_P, i] = p_c
+        if t >= axes.t_c:
+            sat[realgas.SAT_RHO_L, i] = sat[realgas.SAT_RHO_V, i] = axes.rho_c
+            sat[realgas.SAT_P, i] = axes.p_c
             continue
         state.update(CoolProp.QT_INPUTS, 0.0, t)
         sat[realgas.SAT_RHO_L, i] = state.rhomass()
@@ -168,6 +211,18 @@ def build(name: str) -> GasTable:
         sat[realgas.SAT_H_V, i] = state.hmass() + offset
         sat[realgas.SAT_S_V, i] = state.smass()
         sat[list(realgas.SAT_NOZZLE), i] = _nozzle(state, state.hmass(), state.smass(), state.p(), species)
+    _fill_saturation_gaps(sat, axes)
+    return sat
+
+
+def _fill_saturation_gaps(sat: np.ndarray, axes: _Axes) -> None:
+    """Fill what the saturation table lacks: the vapour's nozzle next to the triple point, the
+    liquid side below it, and the saturated side of the cell that holds the critical point."""
+    import numpy as np
+
+    from pneulaunch.physics import realgas
+
+    temperatures, t_triple_point, t_c = axes.temperatures, axes.t_triple_point, axes.t_c
     # next to the triple point the vapour's isentrope meets dry ice at once: its nozzle is that
     # of the nearest saturated vapour whose expansion stays fluid
     subcritical = np.flatnonzero((temperatures >= t_triple_point - 1e-9) & (temperatures < t_c))
@@ -175,32 +230,45 @@ def build(name: str) -> GasTable:
         row = sat[k, subcritical][None, :]  # one row, along temperature
         _fill_along_density(row)
         sat[k, subcritical] = row[0]
+    saturated = (realgas.SAT_U_L, realgas.SAT_U_V, realgas.SAT_H_L, realgas.SAT_H_V, realgas.SAT_S_L)
+    saturated += (realgas.SAT_S_V, *realgas.SAT_NOZZLE)
     sub = np.flatnonzero(temperatures < t_triple_point - 1e-9)
     if sub.size:  # below the triple point: the triple point's liquid side, so that a lookup in the
         # cell below it stays finite (states there are past the dry-ice limit, where runs end)
-        for k in (realgas.SAT_RHO_L, realgas.SAT_U_L, realgas.SAT_U_V, realgas.SAT_H_L, realgas.SAT_H_V,
-                  realgas.SAT_S_L, realgas.SAT_S_V, *realgas.SAT_NOZZLE):  # fmt: skip
+        for k in (realgas.SAT_RHO_L, *saturated):
             sat[k, sub] = sat[k, sub[-1] + 1]
     above = np.flatnonzero(temperatures >= t_c)
     if above.size and above[0] > 0:  # the cell that holds the critical point: its saturated side
-        for k in (realgas.SAT_U_L, realgas.SAT_U_V, realgas.SAT_H_L, realgas.SAT_H_V, realgas.SAT_S_L,
-                  realgas.SAT_S_V, *realgas.SAT_NOZZLE):  # fmt: skip
+        for k in saturated:
             sat[k, above[0]] = sat[k, above[0] - 1]
 
-    # single-phase nodes; inside the dome the equation of state's metastable continuation (the
-    # nodes next to the saturation lines, so that a single-phase state near them interpolates
-    # smoothly; the model reads two-phase states from the saturation table)
+
+def _single_phase_nodes(
+    state, species: gas.Gas, axes: _Axes, sat: np.ndarray
+) -> tuple[np.ndarray, tuple[np.ndarray, np.ndarray, np.ndarray]]:
+    """Z, u and s at every node (NaN where there is no fluid), and the (h, s, P) of the
+    single-phase ones, the stagnation states of the nozzle.
+
+    Inside the dome the nodes hold the equation of state's metastable continuation (the nodes
+    next to the saturation lines, so that a single-phase state near them interpolates
+    smoothly; the model reads two-phase states from the saturation table)."""
+    import CoolProp
+    import numpy as np
+
+    from pneulaunch.physics import realgas
+
+    offset = axes.offset
     props = np.full((realgas.N_PROPS, N_TEMPERATURES, N_DENSITIES), np.nan)
     h = np.full((N_TEMPERATURES, N_DENSITIES), np.nan)
     s = np.full((N_TEMPERATURES, N_DENSITIES), np.nan)
     p = np.full((N_TEMPERATURES, N_DENSITIES), np.nan)
-    for i, t in enumerate(temperatures):
-        for j, lr in enumerate(log_rho):
+    for i, t in enumerate(axes.temperatures):
+        for j, lr in enumerate(axes.log_rho):
             rho = math.exp(lr)
-            inside = t < t_c and sat[realgas.SAT_RHO_V, i] < rho < sat[realgas.SAT_RHO_L, i]
+            inside = t < axes.t_c and sat[realgas.SAT_RHO_V, i] < rho < sat[realgas.SAT_RHO_L, i]
             try:
                 if inside:
-                    state.specify_phase(CoolProp.iphase_gas if rho < rho_c else CoolProp.iphase_liquid)
+                    state.specify_phase(CoolProp.iphase_gas if rho < axes.rho_c else CoolProp.iphase_liquid)
                 state.update(CoolProp.DmassT_INPUTS, rho, t)
                 pressure = state.p()  # a metastable liquid may be under tension (P < 0)
                 if (inside or pressure > 0.0) and abs(pressure) <= 2.0 * HIGHEST_PRESSURE:
@@ -213,9 +281,27 @@ def build(name: str) -> GasTable:
                 pass
             finally:
                 state.unspecify_phase()
+    return props, (h, s, p)
 
-    # the nozzle on a coarse sub-grid, then interpolated; dome nodes take their nearer saturated
-    # state's nozzle (the model draws saturated vapour there, and reads this only outside the dome)
+
+def _nozzle_nodes(
+    props: np.ndarray,
+    state,
+    species: gas.Gas,
+    axes: _Axes,
+    stagnation: tuple[np.ndarray, np.ndarray, np.ndarray],
+) -> None:
+    """The nozzle's properties into ``props``: computed on a coarse sub-grid (every
+    :data:`NOZZLE_STRIDE` th node) from the stagnation states (h, s, P), then interpolated;
+    dome nodes take their nearer saturated state's nozzle (the model draws saturated vapour
+    there, and reads this only outside the dome)."""
+    import numpy as np
+    from scipy.interpolate import RegularGridInterpolator
+
+    from pneulaunch.physics import realgas
+
+    h, s, p = stagnation
+    temperatures, log_rho = axes.temperatures, axes.log_rho
     coarse_i = np.arange(0, N_TEMPERATURES, NOZZLE_STRIDE)
     coarse_j = np.arange(0, N_DENSITIES, NOZZLE_STRIDE)
     nozzle = np.full((len(realgas.NOZZLE_PROPS), coarse_i.size, coarse_j.size), np.nan)
@@ -224,8 +310,6 @@ def build(name: str) -> GasTable:
             if not math.isfinite(p[i, j]):  # no fluid, or inside the dome
                 continue
             nozzle[:, a, b] = _nozzle(state, h[i, j], s[i, j], p[i, j], species)
-    from scipy.interpolate import RegularGridInterpolator
-
     points = np.stack(np.meshgrid(temperatures, log_rho, indexing="ij"), axis=-1)
     for k, values in zip(realgas.NOZZLE_PROPS, nozzle, strict=True):
         _fill_along_density(values)
@@ -238,19 +322,27 @@ def build(name: str) -> GasTable:
         _fill_along_density(fine.T)  # rows without any (the lowest temperatures): along T
         props[k] = np.where(np.isfinite(props[realgas.Z]), fine, np.nan)
 
+
+def _grid(axes: _Axes, species: gas.Gas) -> np.ndarray:
+    """The grid fields of the table (:data:`realgas.GRID_FIELDS`): its axes and fixed points."""
+    import numpy as np
+
+    from pneulaunch.physics import realgas
+
+    temperatures, log_rho = axes.temperatures, axes.log_rho
     grid = np.zeros(realgas.N_GRID)
-    grid[realgas.G_T0] = t_lo
+    grid[realgas.G_T0] = float(temperatures[0])
     grid[realgas.G_DT] = temperatures[1] - temperatures[0]
     grid[realgas.G_NT] = N_TEMPERATURES
     grid[realgas.G_LR0] = log_rho[0]
     grid[realgas.G_DLR] = log_rho[1] - log_rho[0]
     grid[realgas.G_NR] = N_DENSITIES
-    grid[realgas.G_TC] = t_c
-    grid[realgas.G_PC] = p_c
-    grid[realgas.G_RHOC] = rho_c
-    grid[realgas.G_TTRIPLE] = t_triple
+    grid[realgas.G_TC] = axes.t_c
+    grid[realgas.G_PC] = axes.p_c
+    grid[realgas.G_RHOC] = axes.rho_c
+    grid[realgas.G_TTRIPLE] = axes.t_triple
     grid[realgas.G_R] = species.R
-    return GasTable(grid, np.ascontiguousarray(props), np.ascontiguousarray(sat))
+    return grid
 
 
 def _sublimation_pressure(

@@ -232,8 +232,12 @@ def plot_comparison(
         for ax, (name, unit, _) in zip(axes, panels, strict=False):
             if name in h:
                 _, factor, offset = _scaled(unit, units)
-                ax.plot(np.asarray(h["time"]) * time_scale, np.asarray(h[name]) * factor + offset,
-                        color=f"C{index}", label=label)  # fmt: skip
+                ax.plot(
+                    np.asarray(h["time"]) * time_scale,
+                    np.asarray(h[name]) * factor + offset,
+                    color=f"C{index}",
+                    label=label,
+                )
     for ax, (_, unit, what) in zip(axes, panels, strict=False):
         ax.set_ylabel(f"{what} [{_scaled(unit, units)[0]}]")
         ax.set_xlabel(time_label)

@@ -21,7 +21,7 @@ from __future__ import annotations
 import shutil
 from dataclasses import dataclass
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, NamedTuple
 
 import numpy as np
 
@@ -45,6 +45,7 @@ if TYPE_CHECKING:
 DEFAULT_PAST = 0.0  # the run stops when the robot's tail is this far past the muzzle [m]: the exit
 MIN_SQUEEZE = 0.3  # the water ahead keeps at least this share of its length at the stop
 COUPLED_END_MARGIN = 1.5  # endTime of a coupled run: the lumped estimate times this
+WEDGE_SHARE = WEDGE_ANGLE_DEG / 360.0  # the wedge's fraction of the full circle
 
 
 @dataclass(frozen=True)
@@ -114,12 +115,58 @@ def write_case(
     ``sixDoFRigidBodyDisplacement`` (``system/bodyMotion``), with the running friction (Coulomb
     plus seal, wedge share) as a constant backward force until the tail leaves the tube.
     """
+    _check_choices(resolution, turbulence, motion)
+    _check_numerics(max_delta_t, max_courant, turbulence_intensity, turbulence_length)
+    _check_domain(config, past, far_lengths, far_radii)
+    case = Path(case)
+    _empty_for_a_new_case(case, force)
+    from pneulaunch.output import write_text, writing
+    from pneulaunch.solvers.reference import simulate
+
+    with writing(case):  # one setup at a time; cfd run holds it too
+        result = lumped if lumped is not None else simulate(config)
+        geometry = write_mesh_dictionaries(
+            config, case, resolution, far_lengths=far_lengths, far_radii=far_radii
+        )
+        stages = _stages(config, result, motion, past)
+        inputs = _turbulence_inputs(config, result, turbulence, turbulence_intensity, turbulence_length)
+        _write_dictionaries(case, config, geometry, result, stages, inputs, turbulence, motion, max_courant)
+        _metadata(
+            config, geometry, result, stages, inputs, resolution, turbulence, motion, max_delta_t
+        ).write(case)
+        write_text(case / CONFIG_FILE, config.to_toml())
+        return CaseInfo(case, geometry, resolution, turbulence, motion, *stages.of_case_info())
+
+
+class _Stages(NamedTuple):
+    """The timeline of a case, from the lumped run: when it ends, where the robot stops, how
+    long the valve is choked, and the rest stage of a coupled run."""
+
+    end_time: float  # [s]
+    stop_displacement: float  # the run stops when the tail is this far from its start [m]
+    choked_until: float | None  # end of the lumped model's choked valve flow [s], None if always
+    motion_start: float  # where the run's first stage ends: the lumped robot starts to move (0: none)
+    hold_until: float  # coupled motion: the robot is held until then [s]
+
+    def of_case_info(self) -> tuple[float, float | None, float, float]:
+        """The stages' fields of :class:`CaseInfo`, in its order."""
+        return self.end_time, self.choked_until, self.hold_until, self.stop_displacement
+
+
+def _check_choices(resolution: str, turbulence: str, motion: str) -> None:
+    """Refuse a resolution, turbulence model or motion :func:`write_case` does not know."""
     if resolution not in RESOLUTIONS:
         raise ValueError(f"resolution: must be one of {', '.join(RESOLUTIONS)}, got {resolution!r}")
     if turbulence not in ("laminar", "realizableKE"):
         raise ValueError(f"turbulence: must be 'laminar' or 'realizableKE', got {turbulence!r}")
     if motion not in ("prescribed", "coupled"):
         raise ValueError(f"motion: must be 'prescribed' or 'coupled', got {motion!r}")
+
+
+def _check_numerics(
+    max_delta_t: float, max_courant: float, turbulence_intensity: float, turbulence_length: float | None
+) -> None:
+    """Refuse a time step, Courant limit or turbulence input out of its range."""
     if not 0.0 < max_delta_t <= 1e-2:
         raise ValueError(f"max_delta_t: must be a time step > 0 s and <= 0.01 s, got {max_delta_t!r}")
     if not 0.0 < max_courant <= 2.0:
@@ -128,6 +175,11 @@ def write_case(
         raise ValueError(f"turbulence_intensity: must be between 0 and 1, got {turbulence_intensity!r}")
     if turbulence_length is not None and not turbulence_length > 0.0:
         raise ValueError(f"turbulence_length: must be a length > 0 m, got {turbulence_length!r}")
+
+
+def _check_domain(config: LaunchConfig, past: float, far_lengths: float, far_radii: float) -> None:
+    """Refuse a stop before the muzzle, a water domain too small for the travel, and a config
+    the case cannot mesh (no gap around the robot) or fill (no water)."""
     if not past >= 0.0:
         raise ValueError(f"past: must be a distance >= 0 m beyond the muzzle, got {past!r}")
     if not far_radii >= 2.0:
@@ -150,9 +202,10 @@ def write_case(
         )
     if config.environment.medium != "water":
         raise ValueError("environment.medium: the CFD case is a gas-water launch; 'air' is not supported")
-    from pneulaunch.solvers.reference import simulate
 
-    case = Path(case)
+
+def _empty_for_a_new_case(case: Path, force: bool) -> None:
+    """Refuse a folder that holds an earlier run unless ``force``, which empties it."""
     earlier = results_in(case)
     if earlier and not force:
         raise ValueError(
@@ -161,84 +214,113 @@ def write_case(
         )
     if force and case.exists():
         shutil.rmtree(case)
-    from pneulaunch.output import write_text, writing
 
-    with writing(case):  # one setup at a time; cfd run holds it too
-        result = lumped if lumped is not None else simulate(config)
-        geometry = write_mesh_dictionaries(
-            config, case, resolution, far_lengths=far_lengths, far_radii=far_radii
-        )
-        share = WEDGE_ANGLE_DEG / 360.0
-        p_h = ambient_pressure(config)
-        t0 = config.cylinder.temperature
-        time = result["time"]
-        stop_displacement = config.tube.length + past
-        end_time = _time_to_reach(result, stop_displacement)
-        if motion == "coupled":
-            end_time *= COUPLED_END_MARGIN  # the CFD robot may be slower; the run stops on position
-        choked = result["valve_choked"].astype(bool) | (result["valve_area"] <= 0)
-        choked_until = None if choked.all() else float(time[np.argmin(choked)])
-        start = result.summary["start_time_s"]
-        # the run's first stage ends where the lumped robot starts to move (0: no such stage)
-        motion_start = float(start) if start and start < end_time else 0.0
-        hold_until = motion_start if motion == "coupled" else 0.0
 
-        speed = result.summary["exit_velocity_m_s"] or float(np.max(result["velocity"])) or 1.0
-        inputs = None
-        if turbulence == "realizableKE":
-            length = turbulence_length if turbulence_length is not None else 0.07 * config.tube.diameter
-            inputs = Turbulence(turbulence_intensity, length, float(speed))
-        spec = FieldSpec(p_h, t0, share, turbulence, motion, end_time, hold_until, inputs)
-        write_fields(case, config, geometry, result, spec)
-        write_constant(case, config, turbulence, at_rest_first=motion_start > 0.0)
-        write_system(
-            case,
-            geometry,
-            end_time,
-            motion_start,
-            sealed=config.robot.tail_seal,
-            turbulence=turbulence,
-            max_courant=max_courant,
-        )
-        write_allrun(case, end_time, motion_start, coupled=motion == "coupled")
-        CaseMetadata(
-            tube_length=config.tube.length,
-            robot_length=config.robot.length,
-            centre_of_mass=0.5 * (geometry.x_tail + geometry.x_head),
-            ambient_pressure=p_h,
-            resolution=resolution,
-            turbulence=turbulence,
-            motion=motion,
-            end_time=end_time,
-            hold_until=hold_until,
-            motion_start=motion_start,
-            stop_displacement=stop_displacement,
-            friction_force=friction(config),
-            wedge_share=share,
-            choked_until=choked_until,
-            lumped_exit_time_s=result.summary["exit_time_s"],
-            lumped_exit_velocity_m_s=result.summary["exit_velocity_m_s"],
-            robot_mass=config.robot.mass,
-            tail_seal=config.robot.tail_seal,
-            turbulence_intensity=inputs.intensity if inputs else None,
-            turbulence_length=inputs.length if inputs else None,
-            turbulence_speed=inputs.speed if inputs else None,
-            initial_k=inputs.k if inputs else None,
-            initial_epsilon=inputs.epsilon if inputs else None,
-            max_delta_t_moving=max_delta_t,
-        ).write(case)
-        write_text(case / CONFIG_FILE, config.to_toml())
-        return CaseInfo(
-            case,
-            geometry,
-            resolution,
-            turbulence,
-            motion,
-            end_time,
-            choked_until,
-            hold_until,
-            stop_displacement,
-        )
+def _stages(config: LaunchConfig, result: Result, motion: str, past: float) -> _Stages:
+    """The case's timeline from the lumped run ``result``: the end is the lumped estimate of the
+    tail's reaching ``past`` beyond the muzzle (with a margin for a coupled run, whose robot
+    may be slower: the run stops on position); a coupled robot is held until the lumped
+    breakaway."""
+    time = result["time"]
+    stop_displacement = config.tube.length + past
+    end_time = _time_to_reach(result, stop_displacement)
+    if motion == "coupled":
+        end_time *= COUPLED_END_MARGIN  # the CFD robot may be slower; the run stops on position
+    choked = result["valve_choked"].astype(bool) | (result["valve_area"] <= 0)
+    choked_until = None if choked.all() else float(time[np.argmin(choked)])
+    start = result.summary["start_time_s"]
+    # the run's first stage ends where the lumped robot starts to move (0: no such stage)
+    motion_start = float(start) if start and start < end_time else 0.0
+    hold_until = motion_start if motion == "coupled" else 0.0
+    return _Stages(end_time, stop_displacement, choked_until, motion_start, hold_until)
+
+
+def _turbulence_inputs(
+    config: LaunchConfig, result: Result, turbulence: str, intensity: float, length: float | None
+) -> Turbulence | None:
+    """The k-epsilon inputs of a realizableKE case (None when laminar): the intensity of the
+    lumped exit velocity (else its peak velocity), the length 0.07 bore diameters by default."""
+    if turbulence != "realizableKE":
+        return None
+    speed = result.summary["exit_velocity_m_s"] or float(np.max(result["velocity"])) or 1.0
+    length = length if length is not None else 0.07 * config.tube.diameter
+    return Turbulence(intensity, length, float(speed))
+
+
+def _write_dictionaries(
+    case: Path,
+    config: LaunchConfig,
+    geometry: WedgeGeometry,
+    result: Result,
+    stages: _Stages,
+    inputs: Turbulence | None,
+    turbulence: str,
+    motion: str,
+    max_courant: float,
+) -> None:
+    """Write the field files, ``constant``, ``system`` and ``Allrun``."""
+    spec = FieldSpec(
+        ambient_pressure(config),
+        config.cylinder.temperature,
+        WEDGE_SHARE,
+        turbulence,
+        motion,
+        stages.end_time,
+        stages.hold_until,
+        inputs,
+    )
+    write_fields(case, config, geometry, result, spec)
+    write_constant(case, config, turbulence, at_rest_first=stages.motion_start > 0.0)
+    write_system(
+        case,
+        geometry,
+        stages.end_time,
+        stages.motion_start,
+        sealed=config.robot.tail_seal,
+        turbulence=turbulence,
+        max_courant=max_courant,
+    )
+    write_allrun(case, stages.end_time, stages.motion_start, coupled=motion == "coupled")
+
+
+def _metadata(
+    config: LaunchConfig,
+    geometry: WedgeGeometry,
+    result: Result,
+    stages: _Stages,
+    inputs: Turbulence | None,
+    resolution: str,
+    turbulence: str,
+    motion: str,
+    max_delta_t: float,
+) -> CaseMetadata:
+    """What ``cfd run`` and ``cfd post`` read back about the case."""
+    return CaseMetadata(
+        tube_length=config.tube.length,
+        robot_length=config.robot.length,
+        centre_of_mass=0.5 * (geometry.x_tail + geometry.x_head),
+        ambient_pressure=ambient_pressure(config),
+        resolution=resolution,
+        turbulence=turbulence,
+        motion=motion,
+        end_time=stages.end_time,
+        hold_until=stages.hold_until,
+        motion_start=stages.motion_start,
+        stop_displacement=stages.stop_displacement,
+        friction_force=friction(config),
+        wedge_share=WEDGE_SHARE,
+        choked_until=stages.choked_until,
+        lumped_exit_time_s=result.summary["exit_time_s"],
+        lumped_exit_velocity_m_s=result.summary["exit_velocity_m_s"],
+        robot_mass=config.robot.mass,
+        tail_seal=config.robot.tail_seal,
+        turbulence_intensity=inputs.intensity if inputs else None,
+        turbulence_length=inputs.length if inputs else None,
+        turbulence_speed=inputs.speed if inputs else None,
+        initial_k=inputs.k if inputs else None,
+        initial_epsilon=inputs.epsilon if inputs else None,
+        max_delta_t_moving=max_delta_t,
+    )
 
 
 def results_in(case: Path) -> list[str]:

@@ -87,41 +87,67 @@ def _cells(length: float, size: float) -> int:
     return max(1, round(length / size))
 
 
+# The patches of the wedge and their types, in the order blockMeshDict lists them
+PATCH_TYPES = {
+    "breech": "wall",
+    "body": "wall",
+    "couple1": "patch",
+    "couple2": "patch",
+    "muzzleWall": "wall",
+    "outlet": "patch",
+    "front": "wedge",
+    "back": "wedge",
+}
+
+
+class _Blocks:
+    """The blocks of a blockMeshDict as they are added, their vertices, and the faces each
+    patch collects; every block puts its back and front faces on the wedge patches."""
+
+    def __init__(self, dx: float) -> None:
+        self.dx = dx
+        self.vertices = _Vertices()
+        self.lines: list[str] = []
+        self.faces: dict[str, list[list[int]]] = {name: [] for name in PATCH_TYPES}
+
+    def add(
+        self, xa: float, xb: float, ra: float, rb: float, region: str, nr: int, grading: str, zone: str
+    ) -> list[int]:
+        """Add the block from (xa, ra) to (xb, rb) with ``nr`` radial cells in cellZone ``zone``:
+        its eight vertices (see :meth:`_Vertices.hex`)."""
+        h = self.vertices.hex(xa, xb, ra, rb, region)
+        nx = _cells(xb - xa, self.dx)
+        self.lines.append(f"    hex ({' '.join(map(str, h))}) {zone} ({nx} {nr} 1) {grading}")
+        self.faces["back"].append([h[0], h[3], h[2], h[1]])
+        self.faces["front"].append([h[4], h[5], h[6], h[7]])
+        return h
+
+
 def block_mesh_dict(geometry: WedgeGeometry, resolution: str = "coarse") -> str:
     """The text of ``system/blockMeshDict`` for the launch wedge (the 1 mm gap open from the
     breech to the muzzle)."""
     dx, n_radial = RESOLUTIONS[resolution]
-    g = geometry
-    v = _Vertices()
-    blocks: list[str] = []
-    faces: dict[str, list[list[int]]] = {
-        name: [] for name in ("breech", "body", "couple1", "couple2", "muzzleWall", "outlet")
-    }
-    faces["front"], faces["back"] = [], []
+    blocks = _Blocks(dx)
+    _column_blocks(blocks, geometry, n_radial)
+    _open_water_block(blocks, geometry, n_radial)
+    return _block_mesh_text(blocks)
+
+
+def _column_blocks(blocks: _Blocks, g: WedgeGeometry, n_radial: int) -> None:
+    """The moving column from the breech to the far end, in four segments (behind the robot,
+    beside it, ahead of it in the tube, beyond the muzzle): a core under the robot radius
+    (absent beside the robot: the robot is there) and the gap strip out to the bore."""
+    faces = blocks.faces
     segments = [
         (g.x_breech, g.x_tail),
         (g.x_tail, g.x_head),
         (g.x_head, g.x_muzzle),
         (g.x_muzzle, g.x_far),
     ]
-    n_far_radial = max(4, round(n_radial * 1.5))
-    far_grading = (g.r_far - g.r_bore) / (g.r_bore - g.r_robot) / n_far_radial  # first cell ~ gap
-
-    def add_block(
-        xa: float, xb: float, ra: float, rb: float, region: str, nr: int, grading: str, zone: str
-    ) -> list[int]:
-        h = v.hex(xa, xb, ra, rb, region)
-        nx = _cells(xb - xa, dx)
-        blocks.append(f"    hex ({' '.join(map(str, h))}) {zone} ({nx} {nr} 1) {grading}")
-        faces["back"].append([h[0], h[3], h[2], h[1]])
-        faces["front"].append([h[4], h[5], h[6], h[7]])
-        return h
-
     zones = ("rear", "beside", "front", "front")  # the moving column's three motion regions
     for k, (xa, xb) in enumerate(segments):
-        # column: core under the robot radius (absent beside the robot: the robot is there)
         if k != 1:
-            core = add_block(xa, xb, 0.0, g.r_robot, "col", n_radial, "simpleGrading (1 1 1)", zones[k])
+            core = blocks.add(xa, xb, 0.0, g.r_robot, "col", n_radial, "simpleGrading (1 1 1)", zones[k])
             if k == 0:
                 faces["breech"].append([core[0], core[4], core[7], core[3]])
                 faces["body"].append([core[1], core[2], core[6], core[5]])  # the robot's tail
@@ -129,7 +155,7 @@ def block_mesh_dict(geometry: WedgeGeometry, resolution: str = "coarse") -> str:
                 faces["body"].append([core[0], core[4], core[7], core[3]])  # the robot's head
             if k == 3:
                 faces["outlet"].append([core[1], core[2], core[6], core[5]])
-        strip = add_block(xa, xb, g.r_robot, g.r_bore, "col", 1, "simpleGrading (1 1 1)", zones[k])
+        strip = blocks.add(xa, xb, g.r_robot, g.r_bore, "col", 1, "simpleGrading (1 1 1)", zones[k])
         faces["couple1"].append([strip[3], strip[7], strip[6], strip[2]])
         if k == 0:
             faces["breech"].append([strip[0], strip[4], strip[7], strip[3]])
@@ -137,45 +163,46 @@ def block_mesh_dict(geometry: WedgeGeometry, resolution: str = "coarse") -> str:
             faces["body"].append([strip[0], strip[1], strip[5], strip[4]])  # the robot's side
         if k == 3:
             faces["outlet"].append([strip[1], strip[2], strip[6], strip[5]])
-            water = add_block(
-                xa,
-                xb,
-                g.r_bore,
-                g.r_far,
-                "out",
-                n_far_radial,
-                f"simpleGrading (1 {far_grading:.6g} 1)",
-                "outer",
-            )
-            faces["couple2"].append([water[0], water[1], water[5], water[4]])
-            faces["muzzleWall"].append([water[0], water[4], water[7], water[3]])
-            faces["outlet"].append([water[1], water[2], water[6], water[5]])
-            faces["outlet"].append([water[3], water[7], water[6], water[2]])
 
-    types = {
-        "breech": "wall",
-        "body": "wall",
-        "couple1": "patch",
-        "couple2": "patch",
-        "muzzleWall": "wall",
-        "outlet": "patch",
-        "front": "wedge",
-        "back": "wedge",
-    }
+
+def _open_water_block(blocks: _Blocks, g: WedgeGeometry, n_radial: int) -> None:
+    """The static open water beyond the muzzle, outside the bore radius (joined to the
+    column's last strip by the ``couple`` pair), graded so that its first cell is about the gap."""
+    n_far_radial = max(4, round(n_radial * 1.5))
+    far_grading = (g.r_far - g.r_bore) / (g.r_bore - g.r_robot) / n_far_radial  # first cell ~ gap
+    water = blocks.add(
+        g.x_muzzle,
+        g.x_far,
+        g.r_bore,
+        g.r_far,
+        "out",
+        n_far_radial,
+        f"simpleGrading (1 {far_grading:.6g} 1)",
+        "outer",
+    )
+    faces = blocks.faces
+    faces["couple2"].append([water[0], water[1], water[5], water[4]])
+    faces["muzzleWall"].append([water[0], water[4], water[7], water[3]])
+    faces["outlet"].append([water[1], water[2], water[6], water[5]])
+    faces["outlet"].append([water[3], water[7], water[6], water[2]])
+
+
+def _block_mesh_text(blocks: _Blocks) -> str:
+    """The blockMeshDict of the blocks: vertices, blocks and the boundary's patches."""
     boundary = []
-    for name, face_list in faces.items():
+    for name, face_list in blocks.faces.items():
         body = "\n".join(f"            ({' '.join(map(str, f))})" for f in face_list)
-        kind = types[name]
+        kind = PATCH_TYPES[name]
         boundary.append(
             f"    {name}\n    {{\n        type {kind};\n        faces\n        (\n{body}\n        );\n    }}"
         )
-    points = "\n".join(f"    ({x:.9g} {y:.9g} {z:.9g})" for x, y, z in v.points)
+    points = "\n".join(f"    ({x:.9g} {y:.9g} {z:.9g})" for x, y, z in blocks.vertices.points)
     return (
         HEADER.format(note="launch wedge", cls="dictionary", location="system", obj="blockMeshDict")
         + "\nscale 1;\n\nvertices\n(\n"
         + points
         + "\n);\n\nblocks\n(\n"
-        + "\n".join(blocks)
+        + "\n".join(blocks.lines)
         + "\n);\n\nedges\n(\n);\n\nboundary\n(\n"
         + "\n".join(boundary)
         + "\n);\n\nmergePatchPairs\n(\n);\n"
@@ -192,28 +219,35 @@ def write_constant(case: Path, config: LaunchConfig, turbulence: str, at_rest_fi
     if turbulence == "laminar":
         write_dictionary(case, "constant/turbulenceProperties", "dictionary", "simulationType laminar;\n")
     else:
-        write_dictionary(case, "constant/turbulenceProperties", "dictionary",
-              "simulationType RAS;\nRAS { RASModel realizableKE; turbulence on; printCoeffs on; }\n")  # fmt: skip
-    write_dictionary(
-        case,
-        "constant/thermophysicalProperties",
-        "dictionary",
-        "phases (water air);\npMin 1000;\nsigma 0.07;\n",
+        text = "simulationType RAS;\nRAS { RASModel realizableKE; turbulence on; printCoeffs on; }\n"
+        write_dictionary(case, "constant/turbulenceProperties", "dictionary", text)
+    text = "phases (water air);\npMin 1000;\nsigma 0.07;\n"
+    write_dictionary(case, "constant/thermophysicalProperties", "dictionary", text)
+    text = (
+        "thermoType { type heRhoThermo; mixture pureMixture; transport const; thermo hConst; "
+        "equationOfState perfectGas; specie specie; energy sensibleInternalEnergy; }\n"
+        f"mixture {{ specie {{ molWeight {species.molar_mass * 1e3:.6g}; }} "
+        f"thermodynamics {{ Cp {species.cp:.6g}; Hf 0; }} transport {{ mu 1.81e-05; Pr 0.71; }} }}\n"
     )
-    write_dictionary(case, "constant/thermophysicalProperties.air", "dictionary",
-          "thermoType { type heRhoThermo; mixture pureMixture; transport const; thermo hConst; "
-          "equationOfState perfectGas; specie specie; energy sensibleInternalEnergy; }\n"
-          f"mixture {{ specie {{ molWeight {species.molar_mass * 1e3:.6g}; }} "
-          f"thermodynamics {{ Cp {species.cp:.6g}; Hf 0; }} transport {{ mu 1.81e-05; Pr 0.71; }} }}\n")  # fmt: skip
-    write_dictionary(case, "constant/thermophysicalProperties.water", "dictionary",
-          "thermoType { type heRhoThermo; mixture pureMixture; transport const; thermo hConst; "
-          "equationOfState rhoConst; specie specie; energy sensibleInternalEnergy; }\n"
-          f"mixture {{ specie {{ molWeight 18.0; }} equationOfState {{ rho {medium_density(config):.6g}; }} "
-          "thermodynamics { Cp 4184; Hf 0; } transport { mu 1.0e-3; Pr 7.0; } }\n")  # fmt: skip
-    write_dictionary(case, "constant/dynamicMeshDict", "dictionary",
-                     DYNAMIC_MESH % (STATIC_MESH if at_rest_first else MOVING_MESH))  # fmt: skip
+    write_dictionary(case, "constant/thermophysicalProperties.air", "dictionary", text)
+    text = (
+        "thermoType { type heRhoThermo; mixture pureMixture; transport const; thermo hConst; "
+        "equationOfState rhoConst; specie specie; energy sensibleInternalEnergy; }\n"
+        f"mixture {{ specie {{ molWeight 18.0; }} equationOfState {{ rho {medium_density(config):.6g}; }} "
+        "thermodynamics { Cp 4184; Hf 0; } transport { mu 1.0e-3; Pr 7.0; } }\n"
+    )
+    write_dictionary(case, "constant/thermophysicalProperties.water", "dictionary", text)
+    text = DYNAMIC_MESH % (STATIC_MESH if at_rest_first else MOVING_MESH)
+    write_dictionary(case, "constant/dynamicMeshDict", "dictionary", text)
 
 
+# The tail seal ring: a baffle across the gap at the tail whose two sides join the robot's
+# `body` patch, so that its net force (gas behind, gap water ahead) acts on the 6-DOF body,
+# which sums the forces over its own patch only
+SEAL_BAFFLE = (
+    "    seal { type faceZone; zoneName sealFaces; patches { master { name body; type wall; } "
+    "slave { name body; type wall; } } }\n"
+)
 WRITE_INTERVAL = 0.005  # [s] of simulated time between written times
 
 # The time step (docs/cfd.md, "Cost"): the Courant limits, and the largest step at rest (the
@@ -247,15 +281,55 @@ def write_system(
     ``max_courant``: the Courant number the time step keeps to (``maxCo``)."""
     stage_end = motion_start if motion_start > 0.0 else end_time  # the first stage: at rest
     interval = write_interval(stage_end)
-    write_dictionary(case, "system/topoSetDict", "dictionary",
-          "actions\n(\n"
-          "    { name c1; type faceSet; action new; source patchToFace; patch couple1; }\n"
-          "    { name couple1Faces; type faceZoneSet; action new; source setToFaceZone; faceSet c1; }\n"
-          "    { name c2; type faceSet; action new; source patchToFace; patch couple2; }\n"
-          "    { name couple2Faces; type faceZoneSet; action new; source setToFaceZone; faceSet c2; }\n"
-          f"    {{ name sealFaces; type faceSet; action new; source boxToFace; box (-1e-4 {geometry.r_robot * math.cos(HALF_WEDGE) + 5e-5:.9g} -1) (1e-4 {geometry.r_bore * math.cos(HALF_WEDGE) - 5e-5:.9g} 1); }}\n"
-          "    { name sealFaces; type faceZoneSet; action new; source setToFaceZone; faceSet sealFaces; }\n"
-          ");\n")  # fmt: skip
+    _write_baffles(case, geometry, sealed)
+    text = (
+        "defaultFieldValues ( volScalarFieldValue alpha.water 1 );\n"
+        f"regions ( boxToCell {{ box ({geometry.x_breech - 1:.6g} -1 -1) (0 {geometry.r_bore:.6g} 1); "
+        "fieldValues ( volScalarFieldValue alpha.water 0 ); } );\n"
+    )
+    write_dictionary(case, "system/setFieldsDict", "dictionary", text)
+    text = (
+        f"application compressibleInterDyMFoam;\nstartFrom latestTime;\nstartTime 0;\nstopAt endTime;\n"
+        f"endTime {stage_end:.10g};\ndeltaT 1e-5;\nwriteControl adjustable;\nwriteInterval {interval:.10g};\n"
+        "purgeWrite 0;\nwriteFormat ascii;\nwritePrecision 10;\nwriteCompression off;\ntimeFormat general;\n"
+        f"timePrecision 8;\nrunTimeModifiable true;\nadjustTimeStep yes;\nmaxCo {max_courant:g};\nmaxAlphaCo {MAX_ALPHA_CO:g};\n"
+        f"maxDeltaT {MAX_DELTA_T_AT_REST if motion_start > 0.0 else MAX_DELTA_T_MOVING:g};\nlibs (sixDoFRigidBodyMotion);\n"
+        "// see edits to this file (stopAt writeNow) at once, not 10 s later\n"
+        "OptimisationSwitches { fileModificationSkew 0; }\n"
+        "functions\n{\n    bodyForces\n    {\n        type forces;\n        libs (forces);\n"
+        "        patches (body);\n        rho rhoInf;\n        rhoInf 1;\n        CofR (0 0 0);\n"
+        "        writeControl timeStep;\n        writeInterval 1;\n    }\n"
+        + (seal_forces(geometry) if sealed else "")
+        + "    chamberPressure\n    {\n        type probes;\n        libs (sampling);\n"
+        "        writeControl timeStep;\n        writeInterval 1;\n        fields (p);\n"
+        f"        probeLocations (({0.5 * geometry.x_breech:.6g} {0.5 * geometry.r_robot:.6g} 0));\n    }}\n"
+        + verification_functions(geometry, turbulence)
+        + "}\n"
+    )
+    write_dictionary(case, "system/controlDict", "dictionary", text)
+    write_dictionary(case, "system/fvSchemes", "dictionary", FV_SCHEMES)
+    write_dictionary(
+        case, "system/fvSolution", "dictionary", FV_SOLUTION % {"p_rgh": P_RGH_AT_REST, "pcorr": PCORR}
+    )
+    text = "numberOfSubdomains 2;\nmethod hierarchical;\nhierarchicalCoeffs { n (2 1 1); order xyz; }\n"
+    write_dictionary(case, "system/decomposeParDict", "dictionary", text)
+
+
+def _write_baffles(case: Path, geometry: WedgeGeometry, sealed: bool) -> None:
+    """The face zones (``topoSetDict``) and the baffles made of them (``createBafflesDict``): the
+    ``cyclicACMI`` pair at the bore radius and, if ``sealed``, the tail seal ring; and the
+    motion zones (``topoSetDict.motion``)."""
+    text = (
+        "actions\n(\n"
+        "    { name c1; type faceSet; action new; source patchToFace; patch couple1; }\n"
+        "    { name couple1Faces; type faceZoneSet; action new; source setToFaceZone; faceSet c1; }\n"
+        "    { name c2; type faceSet; action new; source patchToFace; patch couple2; }\n"
+        "    { name couple2Faces; type faceZoneSet; action new; source setToFaceZone; faceSet c2; }\n"
+        f"    {{ name sealFaces; type faceSet; action new; source boxToFace; box (-1e-4 {geometry.r_robot * math.cos(HALF_WEDGE) + 5e-5:.9g} -1) (1e-4 {geometry.r_bore * math.cos(HALF_WEDGE) - 5e-5:.9g} 1); }}\n"
+        "    { name sealFaces; type faceZoneSet; action new; source setToFaceZone; faceSet sealFaces; }\n"
+        ");\n"
+    )
+    write_dictionary(case, "system/topoSetDict", "dictionary", text)
     write_dictionary(case, "system/topoSetDict.motion", "dictionary", motion_zones(geometry))
     acmi = lambda n, o: (  # noqa: E731
         f"    ACMI{n} {{ type faceZone; zoneName couple{n}Faces; patches {{ "
@@ -263,39 +337,9 @@ def write_system(
         f"nonOverlapPatch ACMI{n}_blockage; transform noOrdering; }} slave {{ name ACMI{n}_couple; type patch; }} "
         f"master2 {{ name ACMI{n}_blockage; type wall; }} slave2 {{ name ACMI{n}_blockage; type wall; }} }} }}\n"
     )
-    # the tail seal ring: a baffle across the gap at the tail whose two sides join the robot's
-    # `body` patch, so that its net force (gas behind, gap water ahead) acts on the 6-DOF body,
-    # which sums the forces over its own patch only
-    seal = ("    seal { type faceZone; zoneName sealFaces; patches { master { name body; type wall; } "
-            "slave { name body; type wall; } } }\n") if sealed else ""  # fmt: skip
-    write_dictionary(case, "system/createBafflesDict", "dictionary",
-          "internalFacesOnly false;\nbaffles\n{\n" + acmi(1, 2) + acmi(2, 1) + seal + "}\n")  # fmt: skip
-    write_dictionary(case, "system/setFieldsDict", "dictionary",
-          "defaultFieldValues ( volScalarFieldValue alpha.water 1 );\n"
-          f"regions ( boxToCell {{ box ({geometry.x_breech - 1:.6g} -1 -1) (0 {geometry.r_bore:.6g} 1); "
-          "fieldValues ( volScalarFieldValue alpha.water 0 ); } );\n")  # fmt: skip
-    write_dictionary(case, "system/controlDict", "dictionary",
-          f"application compressibleInterDyMFoam;\nstartFrom latestTime;\nstartTime 0;\nstopAt endTime;\n"
-          f"endTime {stage_end:.10g};\ndeltaT 1e-5;\nwriteControl adjustable;\nwriteInterval {interval:.10g};\n"
-          "purgeWrite 0;\nwriteFormat ascii;\nwritePrecision 10;\nwriteCompression off;\ntimeFormat general;\n"
-          f"timePrecision 8;\nrunTimeModifiable true;\nadjustTimeStep yes;\nmaxCo {max_courant:g};\nmaxAlphaCo {MAX_ALPHA_CO:g};\n"
-          f"maxDeltaT {MAX_DELTA_T_AT_REST if motion_start > 0.0 else MAX_DELTA_T_MOVING:g};\nlibs (sixDoFRigidBodyMotion);\n"
-          "// see edits to this file (stopAt writeNow) at once, not 10 s later\n"
-          "OptimisationSwitches { fileModificationSkew 0; }\n"
-          "functions\n{\n    bodyForces\n    {\n        type forces;\n        libs (forces);\n"
-          "        patches (body);\n        rho rhoInf;\n        rhoInf 1;\n        CofR (0 0 0);\n"
-          "        writeControl timeStep;\n        writeInterval 1;\n    }\n"
-          + (seal_forces(geometry) if sealed else "") +
-          "    chamberPressure\n    {\n        type probes;\n        libs (sampling);\n"
-          "        writeControl timeStep;\n        writeInterval 1;\n        fields (p);\n"
-          f"        probeLocations (({0.5 * geometry.x_breech:.6g} {0.5 * geometry.r_robot:.6g} 0));\n    }}\n"
-          + verification_functions(geometry, turbulence) + "}\n")  # fmt: skip
-    write_dictionary(case, "system/fvSchemes", "dictionary", FV_SCHEMES)
-    write_dictionary(
-        case, "system/fvSolution", "dictionary", FV_SOLUTION % {"p_rgh": P_RGH_AT_REST, "pcorr": PCORR}
-    )
-    write_dictionary(case, "system/decomposeParDict", "dictionary",
-          "numberOfSubdomains 2;\nmethod hierarchical;\nhierarchicalCoeffs { n (2 1 1); order xyz; }\n")  # fmt: skip
+    seal = SEAL_BAFFLE if sealed else ""
+    text = "internalFacesOnly false;\nbaffles\n{\n" + acmi(1, 2) + acmi(2, 1) + seal + "}\n"
+    write_dictionary(case, "system/createBafflesDict", "dictionary", text)
 
 
 def write_allrun(case: Path, end_time: float, motion_start: float, coupled: bool) -> None:
@@ -316,10 +360,13 @@ def write_allrun(case: Path, end_time: float, motion_start: float, coupled: bool
     ]
     if motion_start > 0.0:
         dictionary = "foamDictionary"
-        lines += [f"# the robot starts to move at {motion_start:.10g} s (lumped model)", "latest=$(foamListTimes -latestTime 2>/dev/null | tail -1)",
-                  "# from the static mesh of the rest stage to the moving one (nothing has moved yet)",
-                  '[ -f "$latest/pointDisplacement" ] || cp 0/pointDisplacement "$latest/"',
-                  f"foamDictionary -entry dynamicFvMesh -set {MOVING_MESH} constant/dynamicMeshDict > log.foamDictionary.mesh 2>&1 || exit 1"]  # fmt: skip
+        lines += [
+            f"# the robot starts to move at {motion_start:.10g} s (lumped model)",
+            "latest=$(foamListTimes -latestTime 2>/dev/null | tail -1)",
+            "# from the static mesh of the rest stage to the moving one (nothing has moved yet)",
+            '[ -f "$latest/pointDisplacement" ] || cp 0/pointDisplacement "$latest/"',
+            f"foamDictionary -entry dynamicFvMesh -set {MOVING_MESH} constant/dynamicMeshDict > log.foamDictionary.mesh 2>&1 || exit 1",
+        ]
         if coupled:
             lines.append(
                 f'{dictionary} -entry boundaryField/body -set "{{ $(cat system/bodyMotion) }}" '

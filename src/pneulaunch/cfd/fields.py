@@ -20,9 +20,17 @@ from pneulaunch.output import write_text
 from pneulaunch.result import Result
 
 PATCHES = (
-    "breech", "body", "ACMI1_couple", "ACMI1_blockage", "ACMI2_couple", "ACMI2_blockage",
-    "muzzleWall", "outlet", "front", "back",
-)  # fmt: skip
+    "breech",
+    "body",
+    "ACMI1_couple",
+    "ACMI1_blockage",
+    "ACMI2_couple",
+    "ACMI2_blockage",
+    "muzzleWall",
+    "outlet",
+    "front",
+    "back",
+)
 WALLS = ("breech", "body", "ACMI1_blockage", "ACMI2_blockage", "muzzleWall")
 TABLE_POINTS = 400  # rows of the time tables taken from the lumped model
 
@@ -137,37 +145,56 @@ def write_fields(
 ) -> None:
     """Write every field file of ``0/`` for the lumped run ``lumped`` (its valve flow, cylinder
     temperature and, for a prescribed motion, displacement)."""
-    result = lumped
-    p_h, t0, share = spec.ambient_pressure, spec.temperature, spec.wedge_share
-    turbulence, motion, end_time, hold_until = spec.turbulence, spec.motion, spec.end_time, spec.hold_until
+    _write_flow_fields(case, lumped, spec)
+    _write_point_displacement(case, config, geometry, lumped, spec)
+    if spec.turbulence == "realizableKE":
+        _write_turbulence_fields(case, config, spec)
+
+
+def _write_flow_fields(case: Path, result: Result, spec: FieldSpec) -> None:
+    """The phase fraction, pressures, temperatures and velocity: the domain at rest at the
+    ambient pressure, the breech's inflow the wedge's share of the lumped valve flow at the
+    lumped cylinder temperature (the gas chamber itself is set by setFields)."""
+    p_h, t0 = spec.ambient_pressure, spec.temperature
     time = result["time"]
-    inflow = _table(time, result["valve_mass_flow"] * share)  # the wedge's share of the flow
+    inflow = _table(time, result["valve_mass_flow"] * spec.wedge_share)  # the wedge's share of the flow
     inflow_temperature = _table(time, result["cylinder_temperature"])
-    _field(case, "alpha.water", "volScalarField", "[0 0 0 0 0 0 0]", "uniform 1", {
+    bcs = {
         "wall": "type zeroGradient;",
         "breech": "type fixedValue; value uniform 0;",
         "outlet": "type inletOutlet; inletValue uniform 1; value uniform 1;",
-    })  # fmt: skip
-    _field(case, "p_rgh", "volScalarField", "[1 -1 -2 0 0 0 0]", f"uniform {p_h:.10g}", {
+    }
+    _field(case, "alpha.water", "volScalarField", "[0 0 0 0 0 0 0]", "uniform 1", bcs)
+    bcs = {
         "wall": f"type fixedFluxPressure; value uniform {p_h:.10g};",
         "outlet": f"type fixedValue; value uniform {p_h:.10g};",
-    })  # fmt: skip
-    _field(case, "p", "volScalarField", "[1 -1 -2 0 0 0 0]", f"uniform {p_h:.10g}", {
-        "wall": f"type calculated; value uniform {p_h:.10g};",
-    })  # fmt: skip
+    }
+    _field(case, "p_rgh", "volScalarField", "[1 -1 -2 0 0 0 0]", f"uniform {p_h:.10g}", bcs)
+    bcs = {"wall": f"type calculated; value uniform {p_h:.10g};"}
+    _field(case, "p", "volScalarField", "[1 -1 -2 0 0 0 0]", f"uniform {p_h:.10g}", bcs)
     outlet_t = f"type inletOutlet; inletValue uniform {t0}; value uniform {t0};"
     for name in ("T", "T.air", "T.water"):
         bcs = {"wall": "type zeroGradient;", "outlet": outlet_t}
         if name == "T":
             bcs["breech"] = f"type uniformFixedValue; uniformValue {inflow_temperature}; value uniform {t0};"
         _field(case, name, "volScalarField", "[0 0 0 1 0 0 0]", f"uniform {t0}", bcs)
-    _field(case, "U", "volVectorField", "[0 1 -1 0 0 0 0]", "uniform (0 0 0)", {
+    bcs = {
         "wall": "type noSlip;",
         "body": "type movingWallVelocity; value uniform (0 0 0);",
         "breech": f"type flowRateInletVelocity; massFlowRate {inflow}; rhoInlet 1; value uniform (0 0 0);",
         "outlet": "type pressureInletOutletVelocity; value uniform (0 0 0);",
-    })  # fmt: skip
-    if motion == "prescribed":
+    }
+    _field(case, "U", "volVectorField", "[0 1 -1 0 0 0 0]", "uniform (0 0 0)", bcs)
+
+
+def _write_point_displacement(
+    case: Path, config: LaunchConfig, geometry: WedgeGeometry, result: Result, spec: FieldSpec
+) -> None:
+    """The mesh motion's ``pointDisplacement``: the robot follows the lumped displacement
+    (prescribed; on at the exit velocity past the muzzle), or is a 6-DOF body (coupled), held
+    at rest until released when ``spec.hold_until`` > 0 (its motion then in ``system/bodyMotion``)."""
+    if spec.motion == "prescribed":
+        time, end_time = result["time"], spec.end_time
         t, x = time, result["displacement"]
         if result.exited and end_time > t[-1]:  # on at the exit velocity past the muzzle
             t = np.append(t, end_time)
@@ -175,40 +202,50 @@ def write_fields(
         body = f"type uniformFixedValue; uniformValue {_table(t, x, vector=True)};"
     else:
         body = body_motion(config, geometry)
-        if hold_until > 0.0:
+        if spec.hold_until > 0.0:
             # held until breakaway; `pneulaunch cfd run` (or Allrun) then sets system/bodyMotion
             write_text(case / "system" / "bodyMotion", body + " value uniform (0 0 0);\n")
             body = "type uniformFixedValue; uniformValue constant (0 0 0);"
-    _field(case, "pointDisplacement", "pointVectorField", "[0 1 0 0 0 0 0]", "uniform (0 0 0)", {
+    bcs = {
         "wall": "type fixedValue; value uniform (0 0 0);",
         "outlet": "type fixedValue; value uniform (0 0 0);",
         "body": body + " value uniform (0 0 0);",
         "ACMI1_blockage": "type calculated; value uniform (0 0 0);",
-    })  # fmt: skip
-    if turbulence == "realizableKE":
-        # from a stated intensity and length scale (not a quiescent 1e-6, a time scale of 1 s
-        # and an eddy viscosity of 9e-8 m^2/s: laminar in effect); the inlet applies them to
-        # its own velocity
-        inputs = spec.turbulence_inputs or Turbulence(0.05, 0.07 * config.tube.diameter, 10.0)
-        k0, eps0 = f"{inputs.k:.6g}", f"{inputs.epsilon:.6g}"
-        wall_k = f"type kqRWallFunction; value uniform {k0};"
-        _field(case, "k", "volScalarField", "[0 2 -2 0 0 0 0]", f"uniform {k0}", {
-            "wall": wall_k,
-            "breech": f"type turbulentIntensityKineticEnergyInlet; intensity {inputs.intensity:.6g}; "
-            f"value uniform {k0};",
-            "outlet": f"type inletOutlet; inletValue uniform {k0}; value uniform {k0};",
-        })  # fmt: skip
-        _field(case, "epsilon", "volScalarField", "[0 2 -3 0 0 0 0]", f"uniform {eps0}", {
-            "wall": f"type epsilonWallFunction; value uniform {eps0};",
-            "breech": f"type turbulentMixingLengthDissipationRateInlet; mixingLength {inputs.length:.6g}; "
-            f"value uniform {eps0};",
-            "outlet": f"type inletOutlet; inletValue uniform {eps0}; value uniform {eps0};",
-        })  # fmt: skip
-        _field(case, "nut", "volScalarField", "[0 2 -1 0 0 0 0]", "uniform 0", {
-            "wall": "type nutkWallFunction; value uniform 0;", "breech": "type calculated; value uniform 0;",
-            "outlet": "type calculated; value uniform 0;",
-        })  # fmt: skip
-        _field(case, "alphat", "volScalarField", "[1 -1 -1 0 0 0 0]", "uniform 0", {
-            "wall": "type compressible::alphatWallFunction; Prt 0.85; value uniform 0;",
-            "breech": "type calculated; value uniform 0;", "outlet": "type calculated; value uniform 0;",
-        })  # fmt: skip
+    }
+    _field(case, "pointDisplacement", "pointVectorField", "[0 1 0 0 0 0 0]", "uniform (0 0 0)", bcs)
+
+
+def _write_turbulence_fields(case: Path, config: LaunchConfig, spec: FieldSpec) -> None:
+    """k, epsilon, nut and alphat of a realizableKE case, with wall functions.
+
+    They start from a stated intensity and length scale (not a quiescent 1e-6, a time scale of
+    1 s and an eddy viscosity of 9e-8 m^2/s: laminar in effect); the inlet applies them to its
+    own velocity."""
+    inputs = spec.turbulence_inputs or Turbulence(0.05, 0.07 * config.tube.diameter, 10.0)
+    k0, eps0 = f"{inputs.k:.6g}", f"{inputs.epsilon:.6g}"
+    bcs = {
+        "wall": f"type kqRWallFunction; value uniform {k0};",
+        "breech": f"type turbulentIntensityKineticEnergyInlet; intensity {inputs.intensity:.6g}; "
+        f"value uniform {k0};",
+        "outlet": f"type inletOutlet; inletValue uniform {k0}; value uniform {k0};",
+    }
+    _field(case, "k", "volScalarField", "[0 2 -2 0 0 0 0]", f"uniform {k0}", bcs)
+    bcs = {
+        "wall": f"type epsilonWallFunction; value uniform {eps0};",
+        "breech": f"type turbulentMixingLengthDissipationRateInlet; mixingLength {inputs.length:.6g}; "
+        f"value uniform {eps0};",
+        "outlet": f"type inletOutlet; inletValue uniform {eps0}; value uniform {eps0};",
+    }
+    _field(case, "epsilon", "volScalarField", "[0 2 -3 0 0 0 0]", f"uniform {eps0}", bcs)
+    bcs = {
+        "wall": "type nutkWallFunction; value uniform 0;",
+        "breech": "type calculated; value uniform 0;",
+        "outlet": "type calculated; value uniform 0;",
+    }
+    _field(case, "nut", "volScalarField", "[0 2 -1 0 0 0 0]", "uniform 0", bcs)
+    bcs = {
+        "wall": "type compressible::alphatWallFunction; Prt 0.85; value uniform 0;",
+        "breech": "type calculated; value uniform 0;",
+        "outlet": "type calculated; value uniform 0;",
+    }
+    _field(case, "alphat", "volScalarField", "[1 -1 -1 0 0 0 0]", "uniform 0", bcs)

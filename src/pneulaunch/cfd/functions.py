@@ -35,13 +35,22 @@ def verification_functions(geometry: WedgeGeometry, turbulence: str) -> str:
     alpha.water at :func:`probe_points`, and with a wall model y+ on the walls."""
     points = " ".join(f"({x:.6g} {r:.6g} 0)" for x, r in probe_points(geometry).values())
     text = function_object(
-        "gasMass", type="volFieldValue", libs="(fieldFunctionObjects)", regionType="all",
-        operation="weightedVolIntegrate", weightField="alpha.air", fields="(thermo:rho.air)",
-        writeFields="false", log="false",
+        "gasMass",
+        type="volFieldValue",
+        libs="(fieldFunctionObjects)",
+        regionType="all",
+        operation="weightedVolIntegrate",
+        weightField="alpha.air",
+        fields="(thermo:rho.air)",
+        writeFields="false",
+        log="false",
     ) + function_object(
-        "flowProbes", type="probes", libs="(sampling)", fields="(p U alpha.water)",
+        "flowProbes",
+        type="probes",
+        libs="(sampling)",
+        fields="(p U alpha.water)",
         probeLocations=f"({points})",
-    )  # fmt: skip
+    )
     if turbulence != "laminar":
         text += function_object(
             "yPlus", type="yPlus", libs="(fieldFunctionObjects)", log="false", writeControl="writeTime"
@@ -56,6 +65,12 @@ def seal_forces(geometry: WedgeGeometry) -> str:
     The bins are narrower than half the gap, so the robot's side (at its radius) falls short."""
     bins = math.ceil(2.0 * geometry.r_bore / (0.5 * (geometry.r_bore - geometry.r_robot)))
     return function_object(
-        "sealForce", type="forces", libs="(forces)", patches="(body)", rho="rhoInf", rhoInf="1",
-        CofR="(0 0 0)", binData=f"{{ nBin {bins}; direction (0 1 0); cumulative no; }}",
-    )  # fmt: skip
+        "sealForce",
+        type="forces",
+        libs="(forces)",
+        patches="(body)",
+        rho="rhoInf",
+        rhoInf="1",
+        CofR="(0 0 0)",
+        binData=f"{{ nBin {bins}; direction (0 1 0); cumulative no; }}",
+    )

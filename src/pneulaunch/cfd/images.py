@@ -58,8 +58,9 @@ def cell_polygons(case: str | Path, time: str) -> tuple[list[np.ndarray], np.nda
     return polygons, owner[start : start + count]
 
 
-def phase_figure(case: str | Path, times: list[str], x_range: tuple[float, float] = (-0.3, 1.6),
-                 r_max: float = 0.3) -> Figure:  # fmt: skip
+def phase_figure(
+    case: str | Path, times: list[str], x_range: tuple[float, float] = (-0.3, 1.6), r_max: float = 0.3
+) -> Figure:
     """Water volume fraction at each of ``times`` (time folder names), mirrored about the axis;
     the robot shows as the hole in the mesh."""
     import matplotlib
@@ -110,8 +111,9 @@ def _cell_values(case: Path, time: str, name: str, cells: np.ndarray) -> np.ndar
     return np.full(len(cells), values[0]) if values.size == 1 else values[cells]
 
 
-def fields_figure(case: str | Path, times: list[str], x_range: tuple[float, float] = (-0.3, 1.6),
-                  r_max: float = 0.15) -> Figure:  # fmt: skip
+def fields_figure(
+    case: str | Path, times: list[str], x_range: tuple[float, float] = (-0.3, 1.6), r_max: float = 0.15
+) -> Figure:
     """The phase field, the pressure and the speed side by side at each of ``times`` (one row
     per time, one column per field, each mirrored about the axis, one colour scale per field
     over all the times)."""

@@ -285,9 +285,20 @@ def read_launch(case: str | Path) -> CFDLaunch:
     from pneulaunch.cfd.records import force_bins
 
     return CFDLaunch(
-        t, x, v, force, chamber_t, chamber_p, info.tube_length, info.motion, info, steps,
-        health=health, force_bins=force_bins(case), released_at=_released(case),
-    )  # fmt: skip
+        t,
+        x,
+        v,
+        force,
+        chamber_t,
+        chamber_p,
+        info.tube_length,
+        info.motion,
+        info,
+        steps,
+        health=health,
+        force_bins=force_bins(case),
+        released_at=_released(case),
+    )
 
 
 def case_result(case: str | Path, launch: CFDLaunch | None = None) -> Result:

@@ -130,8 +130,15 @@ def _time_folders(case: Path, time: float) -> list[Path]:
 def _set_body(case: Path, time: float, entry: str, value: str) -> None:
     """Set ``entry`` of the robot's pointDisplacement condition in written time ``time``."""
     for folder in _time_folders(case, time):
-        _utility(case, "foamDictionary", "-entry", f"boundaryField/{entry}", "-set", value,
-                 str((folder / "pointDisplacement").resolve()))  # fmt: skip
+        _utility(
+            case,
+            "foamDictionary",
+            "-entry",
+            f"boundaryField/{entry}",
+            "-set",
+            value,
+            str((folder / "pointDisplacement").resolve()),
+        )
 
 
 def start_moving_mesh(case: Path, time: float) -> None:
@@ -178,8 +185,10 @@ def foam_entry(path: Path, entry: str, *flags: str) -> str | None:
     ``pointDisplacement`` (its 6-DOF state holds every initial point), foamDictionary 0.05 s."""
     done = subprocess.run(
         ["foamDictionary", "-entry", entry, *(flags or ("-value",)), str(path)],
-        capture_output=True, text=True, env=environment(),
-    )  # fmt: skip
+        capture_output=True,
+        text=True,
+        env=environment(),
+    )
     return done.stdout.strip() if done.returncode == 0 else None
 
 

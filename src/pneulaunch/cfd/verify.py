@@ -222,25 +222,43 @@ def force_decomposition(launch: CFDLaunch, config: LaunchConfig) -> dict[str, An
         "mean_head_resistance_in_tube_n": float(np.mean(resistance[in_tube])) if in_tube.any() else None,
         "mean_column_inertia_in_tube_n": float(np.mean(column[in_tube])) if in_tube.any() else None,
     }
-    if out.sum() > 2:
-        dx = np.gradient(x[out])
-        result["head_out_work_averaged_drag_coefficient"] = float(
+    result |= _drag_out_of_the_tube(x, out, resistance, dynamic, length - config.robot.length)
+    result["histories"] = {
+        "time": t,
+        "displacement": x,
+        "seal_force": seal,
+        "side_force": shear,
+        "tail_force": tail,
+        "head_force": head,
+        "head_resistance": resistance,
+        "column_inertia": column,
+        "dynamic_force": dynamic,
+    }
+    return result
+
+
+def _drag_out_of_the_tube(
+    x: np.ndarray, out: np.ndarray, resistance: np.ndarray, dynamic: np.ndarray, head_out: float
+) -> dict[str, Any]:
+    """The head's drag coefficient where ``out`` (the head out of the tube, moving): averaged
+    by the work over that travel, and per 5 cm of it from ``head_out`` [m] (the displacement at
+    which the head leaves); nothing with fewer than three such samples."""
+    if not out.sum() > 2:
+        return {}
+    dx = np.gradient(x[out])
+    result: dict[str, Any] = {
+        "head_out_work_averaged_drag_coefficient": float(
             np.sum(resistance[out] * dx) / np.sum(dynamic[out] * dx)
         )
-        edges = np.arange(length - config.robot.length, x[out].max() + 0.05, 0.05)
-        windows = []
-        for lo, hi in itertools.pairwise(edges):
-            sel = out & (x >= lo) & (x < hi)
-            if sel.sum() > 1:
-                windows.append(
-                    {"from_m": float(lo), "to_m": float(hi),
-                     "drag_coefficient": float(np.sum(resistance[sel]) / np.sum(dynamic[sel]))}
-                )  # fmt: skip
-        result["drag_coefficient_by_travel"] = windows
-    result["histories"] = {
-        "time": t, "displacement": x, "seal_force": seal, "side_force": shear, "tail_force": tail,
-        "head_force": head, "head_resistance": resistance, "column_inertia": column, "dynamic_force": dynamic,
-    }  # fmt: skip
+    }
+    edges = np.arange(head_out, x[out].max() + 0.05, 0.05)
+    windows = []
+    for lo, hi in itertools.pairwise(edges):
+        sel = out & (x >= lo) & (x < hi)
+        if sel.sum() > 1:
+            drag = float(np.sum(resistance[sel]) / np.sum(dynamic[sel]))
+            windows.append({"from_m": float(lo), "to_m": float(hi), "drag_coefficient": drag})
+    result["drag_coefficient_by_travel"] = windows
     return result
 
 

@@ -275,34 +275,78 @@ def calibrate(
     """Fit the config keys of ``fit`` (key -> [lower, upper], units allowed) to the ``train``
     series (default: all), predict every series, and give 95 % intervals by a bootstrap of
     ``bootstrap`` refits over shots. ``progress(done, total)`` is called per refit."""
-    from scipy.optimize import least_squares
+    names, lower, upper = _bounds(config, fit)
+    train = _training_names(series, train)
+    which = [i for i, s in enumerate(series) if s.name in train]
+    problem = _Fit(_Model(config, series, names), which, lower, upper)
+    start = np.array(
+        [_value_of(config, key, lo, hi) for key, lo, hi in zip(names, lower, upper, strict=True)]
+    )
+    best = problem.solve([_targets(series[i], series[i].velocities, None) for i in which], start)
+    x_best = problem.values(best.x)
+    warnings = _identifiability(names, best.jac / problem.scale, best.x)
+    samples = _bootstrap(problem, series, x_best, bootstrap, seed, progress)
+    intervals, correlation, alike = _spread(names, samples)
+    fitted = {name: float(v) for name, v in zip(names, x_best, strict=True)}
+    calibrated = parse_config(apply_overrides(config.to_dict(), [f"{k}={v!r}" for k, v in fitted.items()]))
+    report = _predictions(problem.model, series, x_best, set(train))
+    return Calibration(
+        names=names,
+        fitted=fitted,
+        interval_95=intervals,
+        correlation=correlation,
+        series=report,
+        cost=float(2.0 * best.cost),
+        warnings=warnings + alike,
+        residuals=[float(r) for r in best.fun],
+        bootstrap=bootstrap,
+        config=calibrated,
+    )
 
+
+def _bounds(config: LaunchConfig, fit: dict[str, Any]) -> tuple[list[str], np.ndarray, np.ndarray]:
+    """The fitted keys and their lower and upper bounds in SI units."""
     if not fit:
         raise ConfigError("--fit: give at least one KEY=[LO, HI]")
     names = list(fit)
     bounds = [resolve_bounds(config, key, fit[key], f"--fit {key}") for key in names]
-    lower = np.array([b[0] for b in bounds])
-    upper = np.array([b[1] for b in bounds])
+    return names, np.array([b[0] for b in bounds]), np.array([b[1] for b in bounds])
+
+
+def _training_names(series: list[Series], train: list[str] | None) -> list[str]:
+    """The names of the training series (default: all); an unknown name is refused."""
     known = [s.name for s in series]
     train = list(train) if train else known
     missing = [n for n in train if n not in known]
     if missing:
         raise ConfigError(f"--train: no series {missing[0]!r} (series: {', '.join(known)})")
-    which = [i for i, s in enumerate(series) if s.name in train]
-    model = _Model(config, series, names)
-    start = np.array(
-        [_value_of(config, key, lo, hi) for key, lo, hi in zip(names, lower, upper, strict=True)]
-    )
-    scale = upper - lower
+    return train
 
-    def solve(targets: list[dict[str, Any]], x0: np.ndarray) -> Any:
+
+class _Fit:
+    """The least-squares problem of a calibration: the fitted keys scaled to [0, 1] between
+    their bounds, the weighted residuals of the training series ``which``."""
+
+    def __init__(self, model: _Model, which: list[int], lower: np.ndarray, upper: np.ndarray) -> None:
+        self.model, self.which, self.lower = model, which, lower
+        self.scale = upper - lower
+
+    def values(self, z: np.ndarray) -> np.ndarray:
+        """The keys' values at the scaled point ``z``."""
+        return self.lower + z * self.scale
+
+    def solve(self, targets: list[dict[str, Any]], x0: np.ndarray) -> Any:
+        """scipy's ``least_squares`` result for ``targets`` (one per training series) from the
+        keys' values ``x0``; its ``x`` is scaled (:meth:`values`)."""
+        from scipy.optimize import least_squares
+
         def residuals(z: np.ndarray) -> np.ndarray:
-            exited, v, t = model.exits(lower + z * scale, which)
+            exited, v, t = self.model.exits(self.values(z), self.which)
             return _residuals(targets, exited, v, t)
 
         return least_squares(
             residuals,
-            (x0 - lower) / scale,
+            (x0 - self.lower) / self.scale,
             bounds=(0.0, 1.0),
             diff_step=1e-4,
             xtol=1e-10,
@@ -310,40 +354,52 @@ def calibrate(
             max_nfev=200,
         )
 
-    targets = [_targets(series[i], series[i].velocities, None) for i in which]
-    best = solve(targets, start)
-    x_best = lower + best.x * scale
-    warnings = _identifiability(names, best.jac / scale, best.x)
+
+def _bootstrap(
+    problem: _Fit, series: list[Series], x_best: np.ndarray, count: int, seed: int, progress: Any
+) -> np.ndarray:
+    """The keys' values of ``count`` refits (one a row), each to resampled training series
+    (:func:`_resampled_targets`), started from the best fit ``x_best``."""
     rng = np.random.default_rng(seed)
     samples = []
-    for b in range(bootstrap):
-        resampled = []
-        for i in which:
-            s = series[i]
-            velocities = _resample(rng, s.velocities)
-            times = _resample(rng, s.times)
-            history = None
-            if s.history is not None and s.history.exited:
-                h = s.history.summary
-                history = (
-                    h["exit_velocity_m_s"] + rng.normal(0.0, h.get("exit_velocity_std_m_s") or 0.0),
-                    h["exit_time_s"] + rng.normal(0.0, h.get("exit_time_std_s") or 0.0),
-                )
-            resampled.append(_targets(s, velocities, history, times))
-        samples.append(lower + solve(resampled, x_best).x * scale)
+    for b in range(count):
+        resampled = [_resampled_targets(rng, series[i]) for i in problem.which]
+        samples.append(problem.values(problem.solve(resampled, x_best).x))
         if progress is not None:
-            progress(b + 1, bootstrap)
-    samples_array = np.asarray(samples) if samples else np.empty((0, len(names)))
-    intervals, correlation = (
-        {},
-        [[1.0 if i == j else math.nan for j in range(len(names))] for i in range(len(names))],
-    )
-    if len(samples_array) > 1:
+            progress(b + 1, count)
+    return np.asarray(samples) if samples else np.empty((0, x_best.size))
+
+
+def _resampled_targets(rng: np.random.Generator, s: Series) -> dict[str, Any]:
+    """The targets of one bootstrap replicate of a series: its shots resampled, a record's exit
+    figures redrawn within their uncertainty."""
+    velocities = _resample(rng, s.velocities)
+    times = _resample(rng, s.times)
+    history = None
+    if s.history is not None and s.history.exited:
+        h = s.history.summary
+        history = (
+            h["exit_velocity_m_s"] + rng.normal(0.0, h.get("exit_velocity_std_m_s") or 0.0),
+            h["exit_time_s"] + rng.normal(0.0, h.get("exit_time_std_s") or 0.0),
+        )
+    return _targets(s, velocities, history, times)
+
+
+def _spread(
+    names: list[str], samples: np.ndarray
+) -> tuple[dict[str, list[float]], list[list[float]], list[str]]:
+    """The 95 % intervals and the correlation matrix of the bootstrap ``samples`` (NaN off the
+    diagonal with fewer than two refits), and a warning for each pair of keys whose
+    correlation is above 0.95 in size."""
+    intervals: dict[str, list[float]] = {}
+    correlation = [[1.0 if i == j else math.nan for j in range(len(names))] for i in range(len(names))]
+    warnings = []
+    if len(samples) > 1:
         for j, name in enumerate(names):
-            intervals[name] = [float(v) for v in np.percentile(samples_array[:, j], [2.5, 97.5])]
+            intervals[name] = [float(v) for v in np.percentile(samples[:, j], [2.5, 97.5])]
         if len(names) > 1:
             with np.errstate(invalid="ignore", divide="ignore"):
-                correlation = np.corrcoef(samples_array.T).tolist()
+                correlation = np.corrcoef(samples.T).tolist()
             for i in range(len(names)):
                 for j in range(i + 1, len(names)):
                     r = correlation[i][j]
@@ -353,21 +409,7 @@ def calibrate(
                             f"(bootstrap correlation {r:+.2f}): fit one of them, or add series that tell "
                             "them apart"
                         )
-    fitted = {name: float(v) for name, v in zip(names, x_best, strict=True)}
-    calibrated = parse_config(apply_overrides(config.to_dict(), [f"{k}={v!r}" for k, v in fitted.items()]))
-    report = _predictions(model, series, x_best, set(train))
-    return Calibration(
-        names=names,
-        fitted=fitted,
-        interval_95=intervals,
-        correlation=correlation,
-        series=report,
-        cost=float(2.0 * best.cost),
-        warnings=warnings,
-        residuals=[float(r) for r in best.fun],
-        bootstrap=bootstrap,
-        config=calibrated,
-    )
+    return intervals, correlation, warnings
 
 
 def _measured_time(series: Series) -> float | None:
