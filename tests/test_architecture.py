@@ -8,6 +8,21 @@ from pneulaunch import _architecture as arch
 
 DOCS = Path(__file__).resolve().parents[1] / "docs"
 
+# TEMPORARY (issue 22, item 5): files and folders of the package being rewritten now, whose long
+# functions are split in that rewrite rather than here. Remove each entry as its rewrite lands;
+# the list is meant to end empty.
+BEING_REWRITTEN = (
+    "model.py",
+    "parameters.py",
+    "thermo.py",
+    "events.py",
+    "summary.py",
+    "physics/",
+    "solvers/",
+    "optimize/",
+    "cli/",
+)
+
 
 @pytest.fixture(scope="module")
 def edges():
@@ -48,3 +63,35 @@ def test_no_source_file_is_over_500_lines():
         name: n for name, path in arch.modules().items() if (n := len(path.read_text().splitlines())) > 500
     }
     assert long == {}
+
+
+def test_every_function_over_80_lines_says_why():
+    """A reader can hold a function of about 80 lines; a longer one states at its top, in a
+    ``# long:`` comment, why it stays whole (the files of BEING_REWRITTEN aside, for now)."""
+    long = {}
+    for path in sorted(arch.PACKAGE.rglob("*.py")):
+        relative = path.relative_to(arch.PACKAGE).as_posix()
+        if not relative.startswith(BEING_REWRITTEN):
+            for name, line, length in arch.long_functions(path.read_text(encoding="utf-8")):
+                long[f"{relative}:{line} {name}"] = length
+    assert long == {}, (
+        f"split these, or give a '# long:' reason at their top (limit {arch.MAX_FUNCTION_LINES})"
+    )
+
+
+def test_a_long_function_is_found_unless_it_says_why_at_its_top():
+    n = arch.MAX_FUNCTION_LINES
+    body = "".join(f"    x{k} = {k}\n" for k in range(n))  # with the def and a docstring: n + 1 lines
+    source = (
+        f'def plain():\n    """Doc."""\n{body}\n'
+        f'class Holder:\n    def method(self):\n        """Doc."""\n{body.replace("    ", "        ")}\n'
+        f'def reasoned():\n    """Doc."""\n    # long: one pass over the state, kept whole\n{body}\n'
+        f'def buried():\n    """Doc."""\n    x = 0\n    # long: too far down to count\n{body}\n'
+        f"def just_short():\n{body}"
+    )
+    found = [(name, length) for name, _, length in arch.long_functions(source)]
+    assert found == [("plain", n + 1), ("Holder.method", n + 1), ("buried", n + 3)]
+
+
+def test_the_files_being_rewritten_exist():
+    assert [entry for entry in BEING_REWRITTEN if not (arch.PACKAGE / entry).exists()] == []

@@ -5,6 +5,10 @@ imports) and under ``TYPE_CHECKING``. ``tests/test_architecture.py`` checks that
 imports only from lower layers (or from its own package, without cycles) and that the picture in
 ``docs/architecture.md`` is the one this module draws.
 
+The same test holds the package to its sizes: a source file within 500 lines, a function within
+:data:`MAX_FUNCTION_LINES` unless a ``# long:`` comment at its top says why
+(:func:`long_functions`).
+
 ``python -m pneulaunch._architecture`` prints the Mermaid graph; with ``--write`` it updates
 ``docs/architecture.md`` between its markers and draws ``docs/architecture.png``.
 """
@@ -12,6 +16,7 @@ imports only from lower layers (or from its own package, without cycles) and tha
 from __future__ import annotations
 
 import ast
+import re
 import sys
 from pathlib import Path
 
@@ -37,6 +42,8 @@ LAYERS: tuple[tuple[str, ...], ...] = (
 )
 RANK = {group: rank for rank, groups in enumerate(LAYERS) for group in groups}
 BEGIN, END = "<!-- module graph: begin -->", "<!-- module graph: end -->"
+MAX_FUNCTION_LINES = 80  # a function's length: the end line of its last statement less its def line
+LONG_REASON = re.compile(r"#\s*long:\s*\S")  # "# long: why this function stays whole"
 
 
 def module_name(path: Path) -> str:
@@ -125,6 +132,31 @@ def cycles(edges: dict[str, set[str]]) -> list[list[str]]:
     return found
 
 
+def long_functions(source: str) -> list[tuple[str, int, int]]:
+    """The functions of ``source`` longer than :data:`MAX_FUNCTION_LINES` with no reason given,
+    as (qualified name, def line, length): the reason is a ``# long: why`` comment at the
+    function's top, from its ``def`` line down to its first statement after the docstring."""
+    lines = source.splitlines()
+    found = []
+
+    def visit(node: ast.AST, prefix: str) -> None:
+        for child in ast.iter_child_nodes(node):
+            name = prefix
+            if isinstance(child, ast.FunctionDef | ast.AsyncFunctionDef | ast.ClassDef):
+                name = f"{prefix}{child.name}."
+            if isinstance(child, ast.FunctionDef | ast.AsyncFunctionDef):
+                length = child.end_lineno - child.lineno
+                body = child.body
+                first = body[1] if ast.get_docstring(child) is not None and len(body) > 1 else body[0]
+                head = lines[child.lineno - 1 : first.lineno]
+                if length > MAX_FUNCTION_LINES and not any(LONG_REASON.search(line) for line in head):
+                    found.append((name[:-1], child.lineno, length))
+            visit(child, name)
+
+    visit(ast.parse(source), "")
+    return found
+
+
 def group_edges(edges: dict[str, set[str]]) -> set[tuple[str, str]]:
     """The imports between layer groups."""
     return {
@@ -162,12 +194,21 @@ def draw(edges: dict[str, set[str]], path: Path) -> Path:
     for a, b in sorted(group_edges(edges)):
         (xa, ya), (xb, yb) = position[a], position[b]
         ax.annotate(
-            "", xy=(xb, yb + 0.18), xytext=(xa, ya - 0.18),
+            "",
+            xy=(xb, yb + 0.18),
+            xytext=(xa, ya - 0.18),
             arrowprops={"arrowstyle": "->", "color": "0.55", "lw": 0.8, "shrinkA": 2, "shrinkB": 2},
-        )  # fmt: skip
+        )
     for group, (x, y) in position.items():
-        ax.text(x, y, group, ha="center", va="center", fontsize=11,
-                bbox={"boxstyle": "round,pad=0.35", "fc": "#dbe9f6", "ec": "#4a7fb5"})  # fmt: skip
+        ax.text(
+            x,
+            y,
+            group,
+            ha="center",
+            va="center",
+            fontsize=11,
+            bbox={"boxstyle": "round,pad=0.35", "fc": "#dbe9f6", "ec": "#4a7fb5"},
+        )
     ax.set_xlim(0, 1)
     ax.set_ylim(-0.6, len(LAYERS) - 0.4)
     ax.set_yticks(range(len(LAYERS)), [f"layer {r}" for r in range(len(LAYERS))])
