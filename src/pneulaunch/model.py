@@ -246,6 +246,8 @@ def evaluate_into(
     the medium ahead, the blow-by, the gap, the robot's motion, the heat; each part's own switch
     lives in its physics module.
     """
+    # long: the assembler writes each state's rate once, in the state's order, and names each
+    # quantity it returns; every law it applies is a physics module's own function.
     m_b, t_b, m_e, u_e, v_e, x, v = y[M_B], y[T_B], y[M_E], y[U_E], y[V_E], y[X], y[V]
     if not (m_b > 0.0 and t_b > 0.0 and m_e > 0.0 and u_e > 0.0 and v_e > 0.0):
         # An adaptive integrator's trial stage overshot into an unphysical state: answer NaN

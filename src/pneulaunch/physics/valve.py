@@ -135,6 +135,7 @@ def orifice_mass_flow(
     >>> round(orifice_mass_flow(1e-4, 0.6, 1e6, 300.0, 0.8e6, 1.4, 287.055, beta, c_star), 5)
     0.11463
     """
+    # long: the docstring carries the corrected eqs. 8-10, their parameters and worked examples.
     ratio = flow_ratio(area, upstream_pressure, downstream_pressure)
     if ratio >= 1.0:
         return 0.0

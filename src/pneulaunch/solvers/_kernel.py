@@ -219,9 +219,90 @@ def log_event(out, kind, t, x):
     out[N_EVENTS] = count + 1
 
 
+def earliest_event(
+    t,
+    y,
+    y_new,
+    K,  # noqa: N803
+    step,
+    p,
+    moving,
+    head_out,
+    gap_open,
+    last_kind,
+    g_start,
+    g_end,
+    known,
+    computed,
+):
+    """(kind, fraction of the step) of the earliest watched event that crosses zero in the
+    accepted step from (t, y) to y_new, or (-1, 2.0) for none; at rest the breakaway decides the
+    step. The event functions at the start come from ``g_start`` where ``known``, those at the end
+    go into ``g_end`` (``computed`` marks them)."""
+    kind = -1
+    s_event = 2.0
+    computed[:] = False
+    for candidate in range(events.N_LOCATED):
+        if candidate == events.START or not events.watched(candidate, moving, head_out, gap_open):
+            continue
+        if candidate == last_kind and candidate >= events.GAP_BAND_ABOVE:
+            continue  # a gap band just fired: the state sits on it
+        g_old = g_start[candidate] if known[candidate] else events.value(candidate, t, y, p)
+        g_new = events.value(candidate, t + step, y_new, p)
+        g_end[candidate], computed[candidate] = g_new, True
+        s_hi = 1.0
+        if candidate == events.STOP:
+            # the velocity starts at zero, so a stop right after a start is g_old == 0
+            crossed = g_old <= 0.0 < g_new
+            if not crossed:  # or it touches zero inside the step
+                s_hi = velocity_dip(y[model.V], K[0, model.V], y_new[model.V], K[6, model.V], step)
+                crossed = s_hi > 0.0
+        else:
+            crossed = g_old < 0.0 <= g_new
+        if crossed:
+            s = locate(candidate, t, y, K[0], y_new, K[6], step, p, s_hi)
+            if s < s_event:
+                kind, s_event = candidate, s
+    if events.watched(events.START, moving, head_out, gap_open):
+        # at rest the breakaway decides the step: it ends it wherever it falls
+        g_old = g_start[events.START] if known[events.START] else events.value(events.START, t, y, p)
+        g_new = events.value(events.START, t + step, y_new, p)
+        g_end[events.START], computed[events.START] = g_new, True
+        if g_old < 0.0 < g_new:
+            kind = events.START
+            s_event = locate(kind, t, y, K[0], y_new, K[6], step, p, 1.0)
+    return kind, s_event
+
+
+# The running peaks of the summary over the accepted steps: one buffer a row (summary.track_peak).
+ACCELERATION, PRESSURE, TEMPERATURE, VELOCITY = 0, 1, 2, 3
+
+
+def start_peaks(peaks, where, t, q, y):
+    """Start the peak buffers at time t from the quantities q and the state y; ``where`` holds
+    the last step's displacement and the peak velocity's."""
+    summary.start_peak(peaks[ACCELERATION], t, q.acceleration)
+    summary.start_peak(peaks[PRESSURE], t, q.tube_pressure)
+    summary.start_peak(peaks[TEMPERATURE], t, q.tube_temperature)
+    summary.start_peak(peaks[VELOCITY], t, y[model.V])
+    where[0] = where[1] = y[model.X]
+
+
+def track_peaks(peaks, where, t, acceleration, y, p):
+    """Take the accepted step ending at (t, y), with its ``acceleration`` [m/s^2], into the peaks."""
+    summary.track_peak(peaks[ACCELERATION], t, acceleration)
+    tube_gas = thermo.tube_state(y[model.M_E], y[model.U_E], y[model.V_E], y[model.M_AIR], p)
+    summary.track_peak(peaks[PRESSURE], t, tube_gas.pressure)
+    summary.track_peak(peaks[TEMPERATURE], t, tube_gas.temperature)
+    summary.track_peak_where(peaks[VELOCITY], where, t, y[model.V], y[model.X])
+
+
 def integrate(p, mask, rtol, atol_fraction, max_time, out):
     """Integrate one launch (parameters ``p``, part mask ``mask``, see
     :func:`pneulaunch.parts.part_mask`); write its summary row into ``out`` (the column constants)."""
+    # long: the driver's state (t, y, h, the mode, the segment, the event functions) lives in
+    # locals, which numba keeps in registers; its two loops (segments, then steps) are the
+    # driver's control flow, and each step's parts are functions of their own above.
     y = model.initial_state(p)
     atol = atol_fraction * model.state_scales(p)
     weights = model.state_weights(mask, y.size)
@@ -244,16 +325,9 @@ def integrate(p, mask, rtol, atol_fraction, max_time, out):
     error = np.zeros(n)
     q = model.evaluate_into(t, y, p, moving, K[0])
     evaluations += 1
-    # the running peaks of the summary, over the accepted steps
-    peak_acceleration = np.empty(summary.PEAK_BUFFER)
-    peak_pressure = np.empty(summary.PEAK_BUFFER)
-    peak_temperature = np.empty(summary.PEAK_BUFFER)
-    summary.start_peak(peak_acceleration, t, q.acceleration)
-    summary.start_peak(peak_pressure, t, q.tube_pressure)
-    summary.start_peak(peak_temperature, t, q.tube_temperature)
-    peak_velocity = np.empty(summary.PEAK_BUFFER)
-    summary.start_peak(peak_velocity, t, y[model.V])
-    where = np.full(2, y[model.X])  # the last step's displacement, and the peak velocity's
+    peaks = np.empty((4, summary.PEAK_BUFFER))
+    where = np.empty(2)
+    start_peaks(peaks, where, t, q, y)
     n_steps = 0
     k = 0
     last_kind = -1  # the event of the last accepted step, if any
@@ -290,39 +364,22 @@ def integrate(p, mask, rtol, atol_fraction, max_time, out):
                     outcome = summary.FAILED
                     n_steps = MAX_STEPS
                 continue
-            # which watched events cross zero in this step, and the earliest of them
-            kind = -1
-            s_event = 2.0
-            computed[:] = False
-            for candidate in range(events.N_LOCATED):
-                if candidate == events.START or not events.watched(candidate, moving, head_out, gap_open):
-                    continue
-                if candidate == last_kind and candidate >= events.GAP_BAND_ABOVE:
-                    continue  # a gap band just fired: the state sits on it
-                g_old = g_start[candidate] if known[candidate] else events.value(candidate, t, y, p)
-                g_new = events.value(candidate, t + step, y_new, p)
-                g_end[candidate], computed[candidate] = g_new, True
-                s_hi = 1.0
-                if candidate == events.STOP:
-                    # the velocity starts at zero, so a stop right after a start is g_old == 0
-                    crossed = g_old <= 0.0 < g_new
-                    if not crossed:  # or it touches zero inside the step
-                        s_hi = velocity_dip(y[model.V], K[0, model.V], y_new[model.V], K[6, model.V], step)
-                        crossed = s_hi > 0.0
-                else:
-                    crossed = g_old < 0.0 <= g_new
-                if crossed:
-                    s = locate(candidate, t, y, K[0], y_new, K[6], step, p, s_hi)
-                    if s < s_event:
-                        kind, s_event = candidate, s
-            if events.watched(events.START, moving, head_out, gap_open):
-                # at rest the breakaway decides the step: it ends it wherever it falls
-                g_old = g_start[events.START] if known[events.START] else events.value(events.START, t, y, p)
-                g_new = events.value(events.START, t + step, y_new, p)
-                g_end[events.START], computed[events.START] = g_new, True
-                if g_old < 0.0 < g_new:
-                    kind = events.START
-                    s_event = locate(kind, t, y, K[0], y_new, K[6], step, p, 1.0)
+            kind, s_event = earliest_event(
+                t,
+                y,
+                y_new,
+                K,
+                step,
+                p,
+                moving,
+                head_out,
+                gap_open,
+                last_kind,
+                g_start,
+                g_end,
+                known,
+                computed,
+            )
             if kind >= 0:
                 step, used = refine_event(kind, t, y, step, s_event, K, p, moving, work, y_new, error)
                 evaluations += used
@@ -334,12 +391,7 @@ def integrate(p, mask, rtol, atol_fraction, max_time, out):
             for candidate in range(events.N_LOCATED):  # an event moved the state: recompute
                 known[candidate] = computed[candidate] and kind < 0
                 g_start[candidate] = g_end[candidate]
-            # K[0] is the slope at the new point: its velocity rate is the acceleration
-            summary.track_peak(peak_acceleration, t, K[0, model.V])
-            tube_gas = thermo.tube_state(y[model.M_E], y[model.U_E], y[model.V_E], y[model.M_AIR], p)
-            summary.track_peak(peak_pressure, t, tube_gas.pressure)
-            summary.track_peak(peak_temperature, t, tube_gas.temperature)
-            summary.track_peak_where(peak_velocity, where, t, y[model.V], y[model.X])
+            track_peaks(peaks, where, t, K[0, model.V], y, p)  # K[0]: the slope at the new point
             last_kind = kind
             if kind >= 0:
                 rule = steps.after_event(kind, moving, head_out, y, p)
@@ -358,7 +410,7 @@ def integrate(p, mask, rtol, atol_fraction, max_time, out):
                     rates(t, y, p, moving, K[0])
                     evaluations += 1
                 if rule.mode_changed:  # the acceleration jumps here
-                    summary.restart_peak(peak_acceleration, t, K[0, model.V])
+                    summary.restart_peak(peaks[ACCELERATION], t, K[0, model.V])
             if last:
                 t = segment_end
                 reached_end = True
@@ -370,12 +422,12 @@ def integrate(p, mask, rtol, atol_fraction, max_time, out):
         outcome,
         t,
         started,
-        peak_acceleration[summary.PEAK],
-        peak_acceleration[summary.PEAK_TIME],
-        peak_pressure[summary.PEAK],
-        peak_pressure[summary.PEAK_TIME],
-        peak_temperature[summary.PEAK],
-        peak_velocity[summary.PEAK],
+        peaks[ACCELERATION, summary.PEAK],
+        peaks[ACCELERATION, summary.PEAK_TIME],
+        peaks[PRESSURE, summary.PEAK],
+        peaks[PRESSURE, summary.PEAK_TIME],
+        peaks[TEMPERATURE, summary.PEAK],
+        peaks[VELOCITY, summary.PEAK],
         where[1],
         y,
         y0_cylinder_mass,
