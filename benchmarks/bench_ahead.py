@@ -15,7 +15,7 @@ from pathlib import Path
 import numpy as np
 
 import pneulaunch
-from pneulaunch.solvers.batch import simulate_batch
+from pneulaunch.designs import simulate_batch
 
 BENCH = Path(__file__).resolve().parents[1] / "examples" / "air_bench_launcher.toml"
 

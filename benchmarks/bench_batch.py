@@ -12,9 +12,10 @@ import argparse
 import time
 
 import numpy as np
+from _common import compare_with_reference, random_designs
 
 import pneulaunch
-from pneulaunch.solvers.batch import compare_with_reference, random_designs, simulate_batch, warm_up
+from pneulaunch.designs import simulate_batch, warm_up
 
 
 def compare(n: int, seed: int, law: str = "linear") -> dict[str, object]:

@@ -16,8 +16,8 @@ import sys
 import time
 
 import pneulaunch
+from pneulaunch.designs import warm_up
 from pneulaunch.optimize import optimize
-from pneulaunch.solvers.batch import warm_up
 
 
 def main() -> None:

@@ -18,7 +18,7 @@ import time
 import numpy as np
 
 import pneulaunch
-from pneulaunch.solvers.batch import simulate_batch
+from pneulaunch.designs import simulate_batch
 
 CASES = {
     "air 2 MPa": ["cylinder.pressure=2 MPa"],

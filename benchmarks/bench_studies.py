@@ -18,10 +18,10 @@ import statistics
 import time
 
 import numba
+from _common import random_designs
 
 import pneulaunch
 from pneulaunch.config import TABLE_1_VARIABLES
-from pneulaunch.solvers.batch import random_designs
 from pneulaunch.studies import executing, parse_range
 from pneulaunch.studies.executor import evaluate
 from pneulaunch.studies.sensitivity import sensitivity

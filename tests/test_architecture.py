@@ -29,6 +29,14 @@ def test_the_model_imports_only_physics_and_the_gas_states(edges):
     assert {arch.group_of(m) for m in edges["pneulaunch.thermo"]} == {"physics"}
 
 
+def test_the_batch_solver_reads_no_config(edges):
+    """solvers/batch.py runs parameter rows; designs by config key are pneulaunch.designs."""
+    config_side = {"pneulaunch.config", "pneulaunch.parameters", "pneulaunch.overrides"}
+    for name in ("batch", "_kernel", "compiled", "_unowned"):
+        assert not edges[f"pneulaunch.solvers.{name}"] & config_side, name
+    assert "pneulaunch.solvers.batch" in edges["pneulaunch.designs"]
+
+
 def test_an_upward_import_and_a_cycle_are_reported():
     bad = {"pneulaunch.model": {"pneulaunch.config"}, "pneulaunch.config": {"pneulaunch.units"}}
     assert any(

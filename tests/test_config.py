@@ -97,6 +97,19 @@ def test_overrides_apply_to_a_copy(minirobot_data):
     assert minirobot_data["valve"]["area"] == "9.683e-5 m^2"
 
 
+def test_typed_values_apply_to_a_copy_as_overrides_do(minirobot_data):
+    from pneulaunch.overrides import with_values
+
+    changed = with_values(minirobot_data, {("valve", "area"): 1e-4, ("cylinder", "fill_mass"): 0.5})
+    assert changed["valve"]["area"] == 1e-4
+    assert "pressure" not in changed["cylinder"]  # fill_mass replaces it, as with --set
+    assert minirobot_data["valve"]["area"] == "9.683e-5 m^2"
+    assert "pressure" in minirobot_data["cylinder"]
+    assert changed == apply_overrides(minirobot_data, ["valve.area=1e-4", "cylinder.fill_mass=0.5"])
+    with pytest.raises(pneulaunch.ConfigError, match=r"valve\.area\.x: area is not a table"):
+        with_values(minirobot_data, {("valve", "area", "x"): 1.0})
+
+
 def test_resolved_config_round_trips(minirobot_data, tmp_path):
     config = parse_config(minirobot_data)
     path = tmp_path / "resolved.toml"

@@ -39,7 +39,20 @@ def __getattr__(name: str) -> Any:
         from pneulaunch.result import Result
 
         return Result
+    if name == "simulate_batch":  # the compiled batch solver (pneulaunch.designs)
+        from pneulaunch.designs import simulate_batch
+
+        return simulate_batch
     raise AttributeError(f"module 'pneulaunch' has no attribute {name!r}")
 
 
-__all__ = ["ConfigError", "LaunchConfig", "Result", "__version__", "list_presets", "load_config", "simulate"]
+__all__ = [
+    "ConfigError",
+    "LaunchConfig",
+    "Result",
+    "__version__",
+    "list_presets",
+    "load_config",
+    "simulate",
+    "simulate_batch",
+]

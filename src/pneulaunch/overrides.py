@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import tomllib
+from collections.abc import Mapping
 from typing import Any
 
 from pneulaunch.errors import ConfigError
@@ -72,14 +73,45 @@ def apply_overrides(data: dict[str, Any], assignments: list[str]) -> dict[str, A
     result = copy.deepcopy(data)
     for assignment in assignments:
         path, value = parse_override(assignment)
-        node = result
-        for part in path[:-1]:
-            child = node.setdefault(part, {})
-            if not isinstance(child, dict):
-                raise ConfigError(f"--set {assignment!r}: {part} is not a table")
-            node = child
-        node[path[-1]] = value
-        other = ALTERNATIVES.get(tuple(path))
-        if other is not None and isinstance(result.get(other[0]), dict):
-            result[other[0]].pop(other[1], None)
+        _assign(result, path, value, f"--set {assignment!r}")
     return result
+
+
+def with_values(data: dict[str, Any], values: Mapping[tuple[str, ...], Any]) -> dict[str, Any]:
+    """A copy of the config mapping with the value at each key path (``("valve", "area")``) set,
+    as it is: typed values, nothing parsed (``cylinder.pressure`` and ``cylinder.fill_mass``
+    replace each other, as with :func:`apply_overrides`).
+
+    Only the tables on the paths are copied; the rest is shared with ``data`` (cheap enough to
+    build one config per design; do not modify the result in place).
+
+    >>> base = {"valve": {"area": 1e-4, "opening_time": 0.05}, "tube": {"length": 0.8}}
+    >>> with_values(base, {("valve", "area"): 2e-4})
+    {'valve': {'area': 0.0002, 'opening_time': 0.05}, 'tube': {'length': 0.8}}
+    >>> base["valve"]["area"]
+    0.0001
+    """
+    result = dict(data)
+    for path, value in values.items():
+        _assign(result, list(path), value, ".".join(path), copy=True)
+    return result
+
+
+def _assign(root: dict[str, Any], path: list[str], value: Any, what: str, copy: bool = False) -> None:
+    """Set ``value`` at ``path`` in ``root`` in place (``copy``: copying each table on the way
+    first), and drop the key it replaces (:data:`ALTERNATIVES`)."""
+    node = root
+    for part in path[:-1]:
+        child = node.get(part, {})
+        if not isinstance(child, dict):
+            raise ConfigError(f"{what}: {part} is not a table")
+        if copy or part not in node:
+            child = dict(child)
+            node[part] = child
+        node = child
+    node[path[-1]] = value
+    other = ALTERNATIVES.get(tuple(path))
+    if other is not None and isinstance(root.get(other[0]), dict):
+        table = dict(root[other[0]]) if copy else root[other[0]]
+        table.pop(other[1], None)
+        root[other[0]] = table

@@ -16,7 +16,7 @@ peak means the same thing everywhere, and does not depend on ``solver.output_int
 from __future__ import annotations
 
 import math
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from typing import Any, NamedTuple
 
 import numpy as np
@@ -293,56 +293,97 @@ COAST_KEYS = (
 )
 
 
+# The figures of summarize (SUMMARY_FIELDS but the balances, which only the reference measures).
+BALANCE_KEYS = ("mass_balance_error", "energy_balance_error")
+FIGURE_KEYS = tuple(key for key in SUMMARY_FIELDS if key not in BALANCE_KEYS)
+# figures that are a field of the record as it is, and those that are one only where the robot exited
+_OF_RECORD = {
+    "peak_acceleration_m_s2": "peak_acceleration",
+    "peak_tube_pressure_pa": "peak_tube_pressure",
+    "peak_tube_pressure_time_s": "peak_tube_pressure_time",
+    "final_cylinder_pressure_pa": "final_cylinder_pressure",
+    "start_time_s": "start_time",
+    "final_time_s": "final_time",
+    "final_displacement_m": "final_displacement",
+    "gas_used_kg": "gas_used",
+    "initial_gas_mass_kg": "initial_gas_mass",
+    "initial_cylinder_pressure_pa": "initial_cylinder_pressure",
+    "final_cylinder_temperature_k": "final_cylinder_temperature",
+    "peak_tube_temperature_k": "peak_tube_temperature",
+    "peak_velocity_m_s": "peak_velocity",
+    "peak_velocity_displacement_m": "peak_velocity_displacement",
+    "stored_energy_j": "stored_energy",
+}
+_AT_EXIT = {
+    "exit_time_s": "final_time",
+    "exit_velocity_m_s": "final_velocity",
+    "cylinder_pressure_at_exit_pa": "final_cylinder_pressure",
+    "cylinder_temperature_at_exit_k": "final_cylinder_temperature",
+    "cylinder_liquid_at_exit_kg": "final_liquid_mass",
+}
+ENERGY_KEYS = (
+    "robot_kinetic_energy_j",
+    "muzzle_energy_j",
+    "efficiency_of_stored_energy",
+    "efficiency_of_valve_enthalpy",
+)
+
+
+def _energies(record: RunRecord, robot_mass: Any, exited: np.ndarray) -> dict[str, Any]:
+    """The kinetic and muzzle energies and the two efficiencies (:func:`summarize`)."""
+    kinetic = 0.5 * np.asarray(robot_mass, dtype=float) * np.asarray(record.final_velocity, dtype=float) ** 2
+    muzzle = np.where(exited, kinetic, np.nan)
+    enthalpy = np.asarray(record.enthalpy_through_valve, dtype=float)
+    stored = np.asarray(record.stored_energy, dtype=float)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        of_enthalpy = np.where(enthalpy > 0.0, muzzle / enthalpy, np.nan)
+        of_stored = np.where(stored > 0.0, muzzle / stored, np.nan)
+    return {
+        "robot_kinetic_energy_j": kinetic,
+        "muzzle_energy_j": muzzle,
+        "efficiency_of_stored_energy": of_stored,
+        "efficiency_of_valve_enthalpy": of_enthalpy,
+    }
+
+
 def summarize(
-    record: RunRecord, robot_mass: Any, ambient_pressure: Any, coast_of: CoastInputs | None = None
+    record: RunRecord,
+    robot_mass: Any,
+    ambient_pressure: Any,
+    coast_of: CoastInputs | None = None,
+    keys: Sequence[str] | None = None,
 ) -> dict[str, Any]:
     """The summary figures of one run or of many (elementwise), SI; NaN where a figure does not
     apply (no exit time for a robot still in the tube).
 
     ``robot_mass`` [kg] and ``ambient_pressure`` [Pa] are the parameters the figures need
     besides the record, ``coast_of`` those of the coast after exit (:func:`coast_inputs`; its
-    keys are NaN without). The keys are those of :data:`SUMMARY_FIELDS` before the balances. The
-    two efficiencies divide the muzzle energy by the energy stored in the charge (what the gas
-    could do at best) and by the enthalpy that passed the valve (what the tube received).
+    keys are NaN without). The keys are those of :data:`SUMMARY_FIELDS` before the balances
+    (:data:`FIGURE_KEYS`), or ``keys`` only, in their order: a figure not asked for is not
+    computed (the coast's closed forms cost the most). The two efficiencies divide the muzzle
+    energy by the energy stored in the charge (what the gas could do at best) and by the
+    enthalpy that passed the valve (what the tube received).
     """
+    wanted = FIGURE_KEYS if keys is None else tuple(keys)
+    unknown = [key for key in wanted if key not in SUMMARY_FIELDS or key in BALANCE_KEYS]
+    if unknown:
+        raise ValueError(f"summarize: not summary figures: {', '.join(unknown)}")
     exited = np.asarray(record.outcome) == EXITED
-    nan = np.nan
-    kinetic = 0.5 * np.asarray(robot_mass, dtype=float) * np.asarray(record.final_velocity, dtype=float) ** 2
-    muzzle = np.where(exited, kinetic, nan)
-    enthalpy = np.asarray(record.enthalpy_through_valve, dtype=float)
-    stored = np.asarray(record.stored_energy, dtype=float)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        of_enthalpy = np.where(enthalpy > 0.0, muzzle / enthalpy, nan)
-        of_stored = np.where(stored > 0.0, muzzle / stored, nan)
-    figures = {
-        "exit_time_s": np.where(exited, record.final_time, nan),
-        "exit_velocity_m_s": np.where(exited, record.final_velocity, nan),
-        "peak_acceleration_m_s2": record.peak_acceleration,
-        "peak_tube_pressure_pa": record.peak_tube_pressure,
-        "peak_tube_pressure_time_s": record.peak_tube_pressure_time,
-        "cylinder_pressure_at_exit_pa": np.where(exited, record.final_cylinder_pressure, nan),
-        "final_cylinder_pressure_pa": record.final_cylinder_pressure,
-        "start_time_s": record.start_time,
-        "final_time_s": record.final_time,
-        "final_displacement_m": record.final_displacement,
-        "gas_used_kg": record.gas_used,
-        "initial_gas_mass_kg": record.initial_gas_mass,
-        "initial_cylinder_pressure_pa": record.initial_cylinder_pressure,
-        "cylinder_temperature_at_exit_k": np.where(exited, record.final_cylinder_temperature, nan),
-        "final_cylinder_temperature_k": record.final_cylinder_temperature,
-        "cylinder_liquid_at_exit_kg": np.where(exited, record.final_liquid_mass, nan),
-        "peak_tube_temperature_k": record.peak_tube_temperature,
-        "peak_velocity_m_s": record.peak_velocity,
-        "peak_velocity_displacement_m": record.peak_velocity_displacement,
-        "robot_kinetic_energy_j": kinetic,
-        "muzzle_energy_j": muzzle,
-        "stored_energy_j": stored,
-        "efficiency_of_stored_energy": of_stored,
-        "efficiency_of_valve_enthalpy": of_enthalpy,
-        "ambient_pressure_pa": ambient_pressure,
-    }
-    figures |= coast_figures(figures["exit_velocity_m_s"], coast_of)
-    return {key: np.asarray(value, dtype=float) for key, value in figures.items()}
+    derived: dict[str, Any] = {"ambient_pressure_pa": ambient_pressure}
+    if any(key in ENERGY_KEYS for key in wanted):
+        derived |= _energies(record, robot_mass, exited)
+    if any(key in COAST_KEYS for key in wanted):
+        derived |= coast_figures(np.where(exited, record.final_velocity, np.nan), coast_of)
+    figures = {}
+    for key in wanted:
+        if key in _OF_RECORD:
+            value = getattr(record, _OF_RECORD[key])
+        elif key in _AT_EXIT:
+            value = np.where(exited, getattr(record, _AT_EXIT[key]), np.nan)
+        else:
+            value = derived[key]
+        figures[key] = np.asarray(value, dtype=float)
+    return figures
 
 
 PEAK_MARGIN = 1e-2  # relative: a peak 1 % above the exit velocity is a barrel worth shortening
@@ -429,6 +470,7 @@ def run_summary(
 
 
 __all__ = [
+    "FIGURE_KEYS",
     "SUMMARY_FIELDS",
     "CoastInputs",
     "RunRecord",

@@ -4,6 +4,7 @@ import numpy as np
 import pytest
 
 import pneulaunch
+from pneulaunch.designs import simulate_batch
 from pneulaunch.optimize.problem import DesignProblem, best_index, better, ranking_value
 
 
@@ -73,7 +74,7 @@ def test_any_numeric_key_is_a_variable():
     problem = DesignProblem(
         config, {"environment.depth": ("0 m", "30 m"), "valve.closing_time": ("0.1 s", "1 s")}
     )
-    evaluation = problem.evaluate(np.array([[0.0, 1.0], [30.0, 1.0], [14.2, 0.1]]))
+    evaluation = problem.evaluate(np.array([[0.0, 1.0], [30.0, 1.0], [14.2, 0.1]]), ["gas_used_kg"])
     v = evaluation.batch.exit_velocity_m_s
     assert v[0] > v[1]  # deeper is slower
     assert evaluation.batch.gas_used_kg[2] < evaluation.batch.gas_used_kg[0]  # early closing saves gas
@@ -105,3 +106,33 @@ def test_min_cylinder_pressure_constraint():
     assert evaluation.violations["min_cylinder_pressure"][0] == pytest.approx(
         (1.9e6 - 1.8009e6) / 1.9e6, rel=1e-2
     )
+
+
+def test_the_batch_computes_what_the_objective_and_constraints_read_only(problem):
+    """No coast closed forms and no figure the swarm does not read, in every generation."""
+    assert problem.figures == ("exit_velocity_m_s", "peak_acceleration_m_s2", "final_displacement_m")
+    x = problem.variables_of(problem.config)[None, :]
+    evaluation = problem.evaluate(x)
+    assert list(evaluation.batch.figures) == list(problem.figures)
+    assert evaluation.batch.gas_used_kg is None
+    full = simulate_batch(problem.config, problem.designs(x))
+    assert evaluation.batch.exit_velocity_m_s[0] == full.exit_velocity_m_s[0]
+    config = pneulaunch.load_config(
+        preset="minirobot",
+        overrides=["optimize.objective='min_gas_used'", "optimize.constraints.max_tube_pressure=1 MPa"],
+    )
+    assert DesignProblem(config).figures == (  # the preset's min_exit_velocity, then the pressure
+        "gas_used_kg",
+        "final_displacement_m",
+        "exit_velocity_m_s",
+        "peak_tube_pressure_pa",
+    )
+
+
+def test_a_design_s_config_is_the_one_its_overrides_give(problem):
+    from pneulaunch.config import apply_overrides, parse_config
+
+    x = np.array([2.1e6, 0.031, 0.027, 1.1e-4])
+    overrides = [f"{name}={value!r}" for name, value in zip(problem.names, x.tolist(), strict=True)]
+    expected = parse_config(apply_overrides(problem.config.to_dict(), overrides))
+    assert problem.config_for(x) == expected

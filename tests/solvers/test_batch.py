@@ -4,15 +4,10 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from helpers import compare_with_reference, design_config, random_designs
 
 import pneulaunch
-from pneulaunch.solvers.batch import (
-    DIRECT_KEYS,
-    compare_with_reference,
-    parameter_rows,
-    random_designs,
-    simulate_batch,
-)
+from pneulaunch.designs import DIRECT_KEYS, DesignSpace, parameter_rows, simulate_batch
 
 
 @pytest.fixture(scope="module")
@@ -113,7 +108,6 @@ def test_uncompiled_kernel_equals_compiled(minirobot):
 def test_both_solvers_find_the_same_events_in_the_same_order(law, n):
     """Event sequences, not only exit figures: names in order and their times, design by design
     (stick-slip designs with several stops and starts among them)."""
-    from pneulaunch.config import apply_overrides, parse_config
     from pneulaunch.solvers.reference import simulate
 
     designs = random_designs(n, seed=12345)
@@ -123,8 +117,7 @@ def test_both_solvers_find_the_same_events_in_the_same_order(law, n):
     data["solver"]["output_interval"] = base.solver.max_time
     compared, restarts = 0, 0
     for i in range(n):
-        overrides = [f"{key}={float(values[i])!r}" for key, values in designs.items()]
-        reference = simulate(parse_config(apply_overrides(data, overrides))).events
+        reference = simulate(design_config(data, designs, i)).events
         fast = batch.events(i)
         assert [e.name for e in fast] == [e.name for e in reference], i
         for a, b in zip(fast, reference, strict=True):
@@ -162,3 +155,73 @@ def test_every_summary_figure_of_a_batch_is_the_single_runs(minirobot):
     ):
         assert batch.figures[key][0] == pytest.approx(reference[key], rel=1e-4), key
     assert "efficiency_of_stored_energy" in batch.to_dataframe().columns
+
+
+def test_scripts_import_the_batch_solver_where_they_did():
+    from pneulaunch import designs
+    from pneulaunch.solvers.batch import BatchResult, simulate_batch, warm_up
+
+    assert simulate_batch is designs.simulate_batch is pneulaunch.simulate_batch
+    assert warm_up is designs.warm_up
+    assert isinstance(designs.simulate_batch(pneulaunch.load_config()), BatchResult)
+
+
+def test_a_design_space_resolves_its_keys_once(minirobot):
+    """Direct keys become columns, the others paths into the config; the numbers are those of
+    simulate_batch, batch after batch."""
+    space = DesignSpace(minirobot, ["valve.area", "robot.mass"])
+    assert [key.direct for key in space.keys] == [True, False]
+    assert space.keys[1].path == ("robot", "mass")
+    for seed in (1, 2):
+        designs = random_designs(6, seed, {"valve.area": (5e-5, 2e-4), "robot.mass": (2.0, 8.0)})
+        reused, fresh = space.simulate(designs), simulate_batch(minirobot, designs)
+        assert list(reused.outcome) == list(fresh.outcome)
+        for key, values in fresh.figures.items():
+            assert np.array_equal(reused.figures[key], values, equal_nan=True), key
+    with pytest.raises(pneulaunch.ConfigError, match="not those of the design space"):
+        space.simulate({"valve.area": [1e-4]})
+
+
+def test_a_batch_computes_the_figures_asked_for_only(minirobot, monkeypatch):
+    from pneulaunch import summary
+
+    designs = random_designs(30, seed=3)
+    full = simulate_batch(minirobot, designs)
+
+    def no_coast(*args):
+        raise AssertionError("the coast's closed forms were computed")
+
+    monkeypatch.setattr(summary, "coast_figures", no_coast)
+    few = simulate_batch(minirobot, designs, figures=["final_displacement_m", "exit_velocity_m_s"])
+    assert list(few.figures) == ["final_displacement_m", "exit_velocity_m_s"]
+    for key in few.figures:
+        assert np.array_equal(few.figures[key], full.figures[key], equal_nan=True), key
+    assert np.array_equal(few.exit_velocity_m_s, full.exit_velocity_m_s, equal_nan=True)
+    assert list(few.outcome) == list(full.outcome)
+    assert few.peak_acceleration_m_s2 is None and few.gas_limit is None
+    assert few.events(0) == full.events(0)
+    assert "exit_velocity_m_s" in few.to_dataframe().columns
+    with pytest.raises(ValueError, match="not summary figures"):
+        simulate_batch(minirobot, figures=["colour"])
+
+
+def test_small_batches_run_on_one_thread_and_leave_the_setting_as_it_was(minirobot, monkeypatch):
+    import numba
+
+    from pneulaunch.solvers import batch
+
+    kernel, seen = batch._kernel(), []
+
+    class Spy:
+        def integrate_rows(self, *args):
+            seen.append(numba.get_num_threads())
+            return kernel.integrate_rows(*args)
+
+    monkeypatch.setattr(batch, "_kernel", Spy)
+    before = numba.get_num_threads()
+    small = simulate_batch(minirobot, {"valve.area": np.full(3, 1e-4)})
+    large = simulate_batch(minirobot, {"valve.area": np.full(batch.SERIAL_BELOW, 1e-4)})
+    assert seen == [1, before]
+    assert numba.get_num_threads() == before
+    for key, values in small.figures.items():  # the threads change no number
+        assert np.array_equal(values[0], large.figures[key][-1], equal_nan=True), key

@@ -2,12 +2,12 @@
 
 import pandas as pd
 import pytest
+from helpers import random_designs
 from typer.testing import CliRunner
 
 from pneulaunch.cli import app
 from pneulaunch.config import load_config
 from pneulaunch.errors import ConfigError
-from pneulaunch.solvers.batch import random_designs
 from pneulaunch.studies.executor import evaluate, executing, open_executor
 
 runner = CliRunner()

@@ -188,18 +188,21 @@ class Calibration:
 class _Model:
     """Exit figures of every series for a vector of the fitted keys, by the batch solver."""
 
+    FIGURES = ("exit_velocity_m_s", "exit_time_s")
+
     def __init__(self, config: LaunchConfig, series: list[Series], names: list[str]) -> None:
+        from pneulaunch.designs import DesignSpace
+
         self.names = names
         self.configs = [config_of(config, s.overrides, f"series {s.name!r}") for s in series]
+        self.spaces = [DesignSpace(c, names) for c in self.configs]  # each series' parameters, once
 
     def exits(self, x: np.ndarray, which: list[int]) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """(exited, exit velocity [m/s], exit time [s]) of the series ``which`` at ``x``."""
-        from pneulaunch.solvers.batch import simulate_batch
-
         exited, velocity, time = [], [], []
         designs = {name: [float(value)] for name, value in zip(self.names, x, strict=True)}
         for i in which:
-            batch = simulate_batch(self.configs[i], designs, check_ranges=False)
+            batch = self.spaces[i].simulate(designs, check_ranges=False, figures=self.FIGURES)
             exited.append(bool(batch.exited[0]))
             velocity.append(float(batch.exit_velocity_m_s[0]))
             time.append(float(batch.exit_time_s[0]))

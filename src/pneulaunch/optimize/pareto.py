@@ -25,6 +25,7 @@ OBJECTIVES = (
     ("gas_used_kg", "gas used [kg]", 1.0),
 )
 INFEASIBLE_OBJECTIVE = 1e9  # objectives of designs that do not exit (dominated anyway)
+FIGURES = tuple(key for key, _, _ in OBJECTIVES)  # what the front reads of each batch
 
 
 @dataclass
@@ -120,7 +121,7 @@ def pareto_front(
             )
 
         def _evaluate(self, x: np.ndarray, out: dict, *args: Any, **kwargs: Any) -> None:
-            evaluation = problem.evaluate(x)
+            evaluation = problem.evaluate(x, FIGURES)
             counter["evaluations"] += len(x)
             batch = evaluation.batch
             columns = []
@@ -147,7 +148,7 @@ def pareto_front(
     )
     designs = np.empty((0, problem.dimension)) if result.X is None else np.atleast_2d(result.X)
     # re-evaluate the front for its natural-sign objectives, keep the feasible, sort by velocity
-    evaluation = problem.evaluate(designs) if len(designs) else None
+    evaluation = problem.evaluate(designs, FIGURES) if len(designs) else None
     if evaluation is not None:
         keep = evaluation.feasible
         designs = designs[keep]
@@ -160,7 +161,7 @@ def pareto_front(
     reference = None
     if reference_design is not None:
         x = np.array([[reference_design[name] for name in problem.names]])
-        ref = problem.evaluate(x).batch
+        ref = problem.evaluate(x, FIGURES).batch
         reference = {key: float(getattr(ref, key)[0]) for key, _, _ in OBJECTIVES}
     return ParetoResult(
         problem=problem,

@@ -15,14 +15,16 @@ non-exiting designs are closer to exiting.
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Iterable, Mapping
 from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 
-from pneulaunch.config import ConstraintsConfig, LaunchConfig, apply_overrides, parse_config, resolve_bounds
-from pneulaunch.solvers.batch import BatchResult, simulate_batch
+from pneulaunch.config import ConstraintsConfig, LaunchConfig, parse_config, resolve_bounds
+from pneulaunch.designs import DesignSpace
+from pneulaunch.overrides import with_values
+from pneulaunch.solvers.batch import BatchResult
 
 INVALID_VIOLATION = 10.0  # a design the config validation rejects: worse than any other
 OBJECTIVE_LABELS = {
@@ -30,6 +32,21 @@ OBJECTIVE_LABELS = {
     "max_exit_velocity": "-v_exit [m/s]",
     "min_gas_used": "gas used [kg]",
     "min_peak_acceleration": "peak acceleration [m/s^2]",
+}
+# the summary figures each objective reads (objective_values)
+OBJECTIVE_FIGURES = {
+    "paper": ("exit_velocity_m_s", "peak_acceleration_m_s2"),
+    "max_exit_velocity": ("exit_velocity_m_s",),
+    "min_gas_used": ("gas_used_kg",),
+    "min_peak_acceleration": ("peak_acceleration_m_s2",),
+}
+# the summary figures each constraint reads (constraint_violations)
+CONSTRAINT_FIGURES = {
+    "exit": ("final_displacement_m",),
+    "min_exit_velocity": ("exit_velocity_m_s",),
+    "max_acceleration": ("peak_acceleration_m_s2",),
+    "max_tube_pressure": ("peak_tube_pressure_pa",),
+    "min_cylinder_pressure": ("final_cylinder_pressure_pa",),
 }
 
 
@@ -86,6 +103,14 @@ def constraint_violations(
             np.maximum(0.0, c.min_cylinder_pressure - left) / c.min_cylinder_pressure
         )
     return out
+
+
+def problem_figures(objective: str, constraints: ConstraintsConfig) -> tuple[str, ...]:
+    """The summary figures that an objective and constraints read, and nothing else: what the
+    batch solver computes for an optimizer."""
+    names = ["exit", *(name for name, limit in constraints.model_dump().items() if limit is not None)]
+    wanted = [*OBJECTIVE_FIGURES[objective], *(key for name in names for key in CONSTRAINT_FIGURES[name])]
+    return tuple(dict.fromkeys(wanted))
 
 
 @dataclass
@@ -147,6 +172,8 @@ class DesignProblem:
         bounds = [self._resolve_bounds(key, pair) for key, pair in raw.items()]
         self.lower = np.array([b[0] for b in bounds])
         self.upper = np.array([b[1] for b in bounds])
+        self.space = DesignSpace(config, self.names)  # the base parameters, resolved once a run
+        self.figures = problem_figures(self.objective_name, self.constraints)
 
     def _resolve_bounds(self, key: str, pair: tuple[Any, Any]) -> tuple[float, float]:
         return resolve_bounds(self.config, key, pair, f"optimize.variables.{key}")
@@ -164,10 +191,12 @@ class DesignProblem:
         x = np.atleast_2d(x)
         return {name: x[:, j] for j, name in enumerate(self.names)}
 
-    def evaluate(self, x: np.ndarray) -> Evaluation:
-        """Objectives and violations of every row of ``x`` (SI units)."""
+    def evaluate(self, x: np.ndarray, figures: Iterable[str] = ()) -> Evaluation:
+        """Objectives and violations of every row of ``x`` (SI units); the batch holds the
+        figures they read (:attr:`figures`) and ``figures``."""
         # rows stay within the bounds validated in __init__, so the batch need not re-check them
-        batch = simulate_batch(self.config, self.designs(x), check_ranges=False)
+        wanted = (*self.figures, *figures)
+        batch = self.space.simulate(self.designs(x), check_ranges=False, figures=wanted)
         f = objective_values(self.objective_name, batch, self.alpha)
         violations = self._violations(batch)
         total = np.sum(list(violations.values()), axis=0)
@@ -182,9 +211,8 @@ class DesignProblem:
 
     def config_for(self, x: np.ndarray) -> LaunchConfig:
         """The full, validated config of one design (a row of the variables)."""
-        data = self.config.to_dict()
-        overrides = [f"{name}={float(value)!r}" for name, value in zip(self.names, x, strict=True)]
-        return parse_config(apply_overrides(data, overrides))
+        values = {key.path: float(value) for key, value in zip(self.space.keys, x, strict=True)}
+        return parse_config(with_values(self.config.to_dict(), values))
 
     def variables_of(self, config: LaunchConfig) -> np.ndarray:
         """The design variables of a config (for example the starting design)."""

@@ -133,7 +133,7 @@ def collect(root: str | Path, statuses: dict[str, str] | None = None) -> Any:
     from pneulaunch.cfd.metadata import CONFIG_FILE
     from pneulaunch.cfd.post import read_launch
     from pneulaunch.config import load_config
-    from pneulaunch.solvers.batch import simulate_batch
+    from pneulaunch.designs import simulate_batch
 
     rows = []
     for entry in read_index(root):

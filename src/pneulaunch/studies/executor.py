@@ -2,7 +2,7 @@
 
 Every study builds a table of designs (config key -> SI values) and hands it to
 :func:`evaluate`, which cuts it into chunks of about :data:`CHUNK` designs and runs each chunk
-on the compiled batch solver (:func:`pneulaunch.solvers.batch.simulate_batch`):
+on the compiled batch solver (:func:`pneulaunch.designs.simulate_batch`):
 
 - ``local`` (the default): the chunks run one after another in this process; the kernel runs a
   chunk's designs on every core (numba's ``prange``).
@@ -53,7 +53,7 @@ def run_chunk(config_data: dict[str, Any], designs: dict[str, np.ndarray], threa
     """One task: the summary table (:func:`pneulaunch.studies.table.table_of`) of ``designs`` on
     the config ``config_data`` (a plain mapping, so that it travels to a worker as data), with
     the kernel on ``threads`` threads (None: numba's default, every core)."""
-    from pneulaunch.solvers.batch import simulate_batch
+    from pneulaunch.designs import simulate_batch
     from pneulaunch.studies.table import table_of
 
     if threads is not None:
@@ -65,7 +65,7 @@ def run_chunk(config_data: dict[str, Any], designs: dict[str, np.ndarray], threa
 
 def warm(config_data: dict[str, Any]) -> float:
     """Load (or compile and cache) the kernel and the config's gas table; returns the time [s]."""
-    from pneulaunch.solvers.batch import warm_up
+    from pneulaunch.designs import warm_up
 
     return warm_up(parse_config(config_data))
 

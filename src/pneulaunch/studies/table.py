@@ -8,7 +8,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from pneulaunch.summary import COAST_KEYS, SUMMARY_FIELDS, velocity_peaks_in_tube
+from pneulaunch.summary import BALANCE_KEYS, COAST_KEYS, FIGURE_KEYS, velocity_peaks_in_tube
 
 if TYPE_CHECKING:
     import pandas as pd
@@ -16,10 +16,8 @@ if TYPE_CHECKING:
     from pneulaunch.config import LaunchConfig
     from pneulaunch.solvers.batch import BatchResult
 
-# The balances are the reference integrator's check of itself; the batch solver does not
-# compute them, so a study's table has every other summary key.
-BALANCE_KEYS = ("mass_balance_error", "energy_balance_error")
-FIGURE_KEYS = tuple(key for key in SUMMARY_FIELDS if key not in BALANCE_KEYS)
+# The balances (BALANCE_KEYS) are the reference integrator's check of itself; the batch solver
+# does not compute them, so a study's table has every other summary key (FIGURE_KEYS).
 TEXT_KEYS = ("outcome", "reason", "gas_limit", "cylinder_phase_at_exit")
 
 
@@ -130,6 +128,7 @@ def finite_output(table: pd.DataFrame, key: str, config: LaunchConfig) -> tuple[
 
 
 __all__ = [
+    "BALANCE_KEYS",
     "FIGURE_KEYS",
     "finite_output",
     "mark_feasibility",
