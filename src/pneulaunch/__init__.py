@@ -27,6 +27,7 @@ _LAZY = {
     "load_config": "pneulaunch.config",
     "list_presets": "pneulaunch.presets",
     "Result": "pneulaunch.result",
+    "simulate_batch": "pneulaunch.designs",  # the compiled batch solver
 }
 
 
@@ -60,4 +61,13 @@ def __dir__() -> list[str]:
     return sorted({*globals(), *_LAZY})
 
 
-__all__ = ["ConfigError", "LaunchConfig", "Result", "__version__", "list_presets", "load_config", "simulate"]
+__all__ = [
+    "ConfigError",
+    "LaunchConfig",
+    "Result",
+    "__version__",
+    "list_presets",
+    "load_config",
+    "simulate",
+    "simulate_batch",
+]

@@ -35,6 +35,7 @@ LAYERS: tuple[tuple[str, ...], ...] = (
     ("parameters",),
     ("result",),
     ("solvers",),
+    ("designs",),
     ("optimize", "cfd", "experiment"),
     ("studies",),
     ("compare",),
@@ -42,6 +43,9 @@ LAYERS: tuple[tuple[str, ...], ...] = (
     ("facade",),  # pneulaunch/__init__.py and __main__.py
 )
 RANK = {group: rank for rank, groups in enumerate(LAYERS) for group in groups}
+# Names kept where users' scripts import them after they moved up a layer, forwarded by a
+# module-level __getattr__ on first use: not a dependency of the module, left out of the graph.
+FORWARDS: dict[str, set[str]] = {"pneulaunch.solvers.batch": {"pneulaunch.designs"}}
 BEGIN, END = "<!-- module graph: begin -->", "<!-- module graph: end -->"
 MAX_FUNCTION_LINES = 80  # a function's length: the end line of its last statement less its def line
 LONG_REASON = re.compile(r"#\s*long:\s*\S")  # "# long: why this function stays whole"
@@ -95,10 +99,10 @@ def imports_of(path: Path, name: str, known: set[str]) -> set[str]:
 
 
 def graph() -> dict[str, set[str]]:
-    """Module -> the pneulaunch modules it imports."""
+    """Module -> the pneulaunch modules it imports (but the :data:`FORWARDS`)."""
     found = modules()
     known = set(found)
-    return {name: imports_of(path, name, known) for name, path in found.items()}
+    return {name: imports_of(path, name, known) - FORWARDS.get(name, set()) for name, path in found.items()}
 
 
 def violations(edges: dict[str, set[str]]) -> list[str]:
