@@ -39,15 +39,16 @@ def test_the_graph_sees_lazy_and_type_checking_imports(edges):
     assert "pneulaunch.physics.valve" in edges["pneulaunch.model"]  # from pneulaunch.physics import valve
 
 
-def test_the_model_imports_only_physics_and_the_gas_states(edges):
-    assert {arch.group_of(m) for m in edges["pneulaunch.model"]} == {"physics", "thermo"}
-    assert {arch.group_of(m) for m in edges["pneulaunch.thermo"]} == {"physics"}
+def test_the_model_imports_only_the_parts_physics_and_the_gas_states(edges):
+    assert {arch.group_of(m) for m in edges["pneulaunch.model"]} == {"parts", "physics", "thermo"}
+    assert {arch.group_of(m) for m in edges["pneulaunch.thermo"]} == {"parts", "physics"}
+    assert edges["pneulaunch.parts"] == set()  # the declaration imports nothing of the package
 
 
 def test_the_batch_solver_reads_no_config(edges):
     """solvers/batch.py runs parameter rows; designs by config key are pneulaunch.designs."""
     config_side = {"pneulaunch.config", "pneulaunch.parameters", "pneulaunch.overrides"}
-    for name in ("batch", "_kernel", "compiled", "_unowned"):
+    for name in ("batch", "_kernel", "compiled", "_unowned", "steps"):
         assert not edges[f"pneulaunch.solvers.{name}"] & config_side, name
     assert "pneulaunch.solvers.batch" in edges["pneulaunch.designs"]
 
@@ -55,7 +56,7 @@ def test_the_batch_solver_reads_no_config(edges):
 def test_an_upward_import_and_a_cycle_are_reported():
     bad = {"pneulaunch.model": {"pneulaunch.config"}, "pneulaunch.config": {"pneulaunch.units"}}
     assert any(
-        "pneulaunch.model (model, layer 2) imports pneulaunch.config" in v for v in arch.violations(bad)
+        "pneulaunch.model (model, layer 3) imports pneulaunch.config" in v for v in arch.violations(bad)
     )
     looped = {"pneulaunch.cfd.a": {"pneulaunch.cfd.b"}, "pneulaunch.cfd.b": {"pneulaunch.cfd.a"}}
     assert arch.cycles(looped) == [["pneulaunch.cfd.a", "pneulaunch.cfd.b", "pneulaunch.cfd.a"]]

@@ -92,13 +92,15 @@ def test_dataframe(minirobot):
 
 
 def test_uncompiled_kernel_equals_compiled(minirobot):
-    """The kernel is plain Python over the model: run it uncompiled as a check of the twins."""
+    """The kernel is plain Python over the model: run it uncompiled (every switch on, every state
+    integrated) as a check of the twins compiled for the minirobot's parts (14 states looped)."""
+    from pneulaunch import parts
     from pneulaunch.parameters import parameters_from_config
     from pneulaunch.solvers import _kernel
 
     p = parameters_from_config(minirobot)
     out = np.empty(_kernel.N_COLUMNS)
-    _kernel.integrate(p, 1e-7, 1e-7, 2.0, out)
+    _kernel.integrate(p, parts.part_mask(p), 1e-7, 1e-7, 2.0, out)
     compiled = simulate_batch(minirobot)
     used = _kernel.EVENT_LOG + 3 * int(out[_kernel.N_EVENTS])
     assert np.array_equal(out[:used], compiled.raw[0, :used])  # record, evaluations, event log
@@ -210,12 +212,15 @@ def test_small_batches_run_on_one_thread_and_leave_the_setting_as_it_was(minirob
 
     from pneulaunch.solvers import batch
 
-    kernel, seen = batch._kernel(), []
+    real, seen = batch._kernel, []
 
     class Spy:
+        def __init__(self, part_set):
+            self.kernel = real(part_set)
+
         def integrate_rows(self, *args):
             seen.append(numba.get_num_threads())
-            return kernel.integrate_rows(*args)
+            return self.kernel.integrate_rows(*args)
 
     monkeypatch.setattr(batch, "_kernel", Spy)
     before = numba.get_num_threads()

@@ -155,12 +155,18 @@ def run_rows(
     :func:`threads_for` threads, on the kernel compiled for the parts the rows use
     (:func:`pneulaunch.parts.masks_of_rows`, :func:`pneulaunch.solvers.compiled.compiled_modules`)."""
     from pneulaunch import parts
-    from pneulaunch.solvers.compiled import compiled_modules
 
     masks = parts.masks_of_rows(rows, tables)
-    kernel = compiled_modules(parts.part_set(masks))["pneulaunch.solvers._kernel"]
+    kernel = _kernel(parts.part_set(masks))
     with _threads(threads_for(len(rows))):
         return kernel.integrate_rows(rows, masks, tables, rtol, atol, max_time)
+
+
+def _kernel(part_set: Any) -> Any:
+    """The batch kernel compiled for ``part_set`` (a :class:`pneulaunch.parts.PartSet`)."""
+    from pneulaunch.solvers.compiled import compiled_modules
+
+    return compiled_modules(part_set)["pneulaunch.solvers._kernel"]
 
 
 def threads_for(designs: int) -> int | None:
