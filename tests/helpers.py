@@ -51,7 +51,7 @@ def compare_with_reference(config: LaunchConfig, designs: Mapping[str, np.ndarra
     largest and median relative errors of exit velocity and exit time, and the wall time per
     design of each path [us]. The reference runs without dense histories.
     """
-    from pneulaunch.solvers.reference import simulate
+    from pneulaunch.simulation import simulate
 
     n = len(next(iter(designs.values())))
     start = time.perf_counter()

@@ -38,7 +38,7 @@ def simulate(config: LaunchConfig | Any) -> Result:
     a mapping). Returns a :class:`~pneulaunch.result.Result`.
     """
     from pneulaunch.config import LaunchConfig, load_config
-    from pneulaunch.solvers.reference import simulate as reference_simulate
+    from pneulaunch.simulation import simulate as reference_simulate
 
     if not isinstance(config, LaunchConfig):
         config = load_config(config)

@@ -35,7 +35,7 @@ LAYERS: tuple[tuple[str, ...], ...] = (
     ("parameters",),
     ("result",),
     ("solvers",),
-    ("designs",),
+    ("designs", "simulation"),
     ("optimize", "cfd", "experiment"),
     ("studies",),
     ("compare",),

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+from collections.abc import Callable, Iterator, MutableMapping
 from dataclasses import dataclass, field
 from enum import StrEnum
 from pathlib import Path
@@ -29,6 +30,43 @@ HISTORY_UNITS: dict[str, str] = {
     "flow_force": "N",  # CFD: axial pressure and viscous force of the flow on the robot
     "seal_force": "N",  # CFD: the tail seal ring's share of flow_force (gas behind less gap water ahead)
 }
+
+
+class LazyHistories(MutableMapping[str, np.ndarray]):
+    """Histories by name, computed by ``make`` on first use and kept: a launch run for its
+    summary (``simulate --json``, a study) never pays for sampling its histories."""
+
+    def __init__(self, make: Callable[[], dict[str, np.ndarray]]) -> None:
+        self._make: Callable[[], dict[str, np.ndarray]] | None = make
+        self._data: dict[str, np.ndarray] = {}
+
+    def _ready(self) -> dict[str, np.ndarray]:
+        if self._make is not None:
+            self._data, self._make = dict(self._make()), None
+        return self._data
+
+    @property
+    def computed(self) -> bool:
+        """Whether the histories have been computed yet."""
+        return self._make is None
+
+    def __getitem__(self, name: str) -> np.ndarray:
+        return self._ready()[name]
+
+    def __setitem__(self, name: str, values: np.ndarray) -> None:
+        self._ready()[name] = values
+
+    def __delitem__(self, name: str) -> None:
+        del self._ready()[name]
+
+    def __iter__(self) -> Iterator[str]:
+        return iter(self._ready())
+
+    def __len__(self) -> int:
+        return len(self._ready())
+
+    def __repr__(self) -> str:
+        return f"LazyHistories({'computed' if self.computed else 'not computed yet'})"
 
 
 # How a launch ended (pneulaunch.summary.OUTCOME_NAMES says what each means). A ``str``:
@@ -62,7 +100,7 @@ class Result:
     config: LaunchConfig
     outcome: Outcome
     reason: str
-    histories: dict[str, np.ndarray]
+    histories: MutableMapping[str, np.ndarray]  # a dict, or LazyHistories computed on first use
     summary: dict[str, Any]
     events: list[Event]
     balances: dict[str, float]
@@ -179,4 +217,4 @@ class Result:
         )
 
 
-__all__ = ["HISTORY_UNITS", "SUMMARY_FIELDS", "Event", "Outcome", "Result"]
+__all__ = ["HISTORY_UNITS", "SUMMARY_FIELDS", "Event", "LazyHistories", "Outcome", "Result"]

@@ -110,7 +110,7 @@ def test_uncompiled_kernel_equals_compiled(minirobot):
 def test_both_solvers_find_the_same_events_in_the_same_order(law, n):
     """Event sequences, not only exit figures: names in order and their times, design by design
     (stick-slip designs with several stops and starts among them)."""
-    from pneulaunch.solvers.reference import simulate
+    from pneulaunch.simulation import simulate
 
     designs = random_designs(n, seed=12345)
     base = pneulaunch.load_config(preset="minirobot", overrides=[f"valve.opening_law='{law}'"])

@@ -23,7 +23,7 @@ from pneulaunch.parameters import parameters_from_config
 from pneulaunch.physics import ahead
 from pneulaunch.presets import preset_data
 from pneulaunch.result import Result
-from pneulaunch.solvers import reference
+from pneulaunch.solvers import integrand
 
 DART = [
     "environment.medium=air",
@@ -67,7 +67,7 @@ def exiting() -> Result:
 
 def test_gas_dynamic_exit_agrees_with_the_old_lsoda_result_in_fewer_evaluations(exiting):
     assert exiting.outcome == "exited"
-    assert exiting.solver["method"] == reference.GAS_DYNAMIC_METHOD == "RK45"
+    assert exiting.solver["method"] == integrand.GAS_DYNAMIC_METHOD == "RK45"
     for key, old in OLD_EXIT_DART.items():
         assert exiting.summary[key] == pytest.approx(old, rel=1e-6), key
     assert exiting.solver["rhs_evaluations"] < OLD_EXIT_DART_EVALUATIONS
@@ -107,7 +107,7 @@ def test_every_other_launch_keeps_its_method():
     column = pneulaunch.simulate(dart("cylinder.pressure=100 psig", "environment.ahead_model=column"))
     assert column.solver["method"] == "LSODA"
     params = parameters_from_config(dart("environment.ahead_model=ambient"))
-    parts = reference._parts(params, "LSODA")
+    parts = integrand.integrand(params, "LSODA")
     assert parts.method == "LSODA" and parts.held is None and parts.options == {}
 
 
@@ -133,7 +133,7 @@ def test_row_twins_are_the_compiled_model():
 
     params = parameters_from_config(dart())
     twin = compiled_modules()["pneulaunch.model"]
-    parts = reference._parts(params, "LSODA")
+    parts = integrand.integrand(params, "LSODA")
     y = moving_state(params)
     for moving in (False, True):
         assert np.array_equal(
@@ -143,7 +143,7 @@ def test_row_twins_are_the_compiled_model():
         assert type(ours) is type(theirs)
         assert all(np.array_equal(a, b) for a, b in zip(ours, theirs, strict=True))
         table = parts.derived(np.array([1e-3]), y[:, None], moving)
-        python = reference._derived_table(twin.evaluate, np.array([1e-3]), y[:, None], params, moving)
+        python = integrand._derived_table(twin.evaluate, np.array([1e-3]), y[:, None], params, moving)
         assert np.array_equal(table, python)
     held = parts.held.derivative(1e-3, y, params, False)
     assert not held[N_BASE:].any()
@@ -151,19 +151,19 @@ def test_row_twins_are_the_compiled_model():
 
 def test_column_departure_from_rest():
     params = parameters_from_config(dart())
-    parts = reference._parts(params, "LSODA")
+    parts = integrand.integrand(params, "LSODA")
     y = initial_state(params)
-    assert parts.departure(y) < 1e-15 and reference._column_departure(y, params) < 1e-15  # at rest
+    assert parts.departure(y) < 1e-15 and integrand._column_departure(y, params) < 1e-15  # at rest
     y = moving_state(params)
-    assert parts.departure(y) == pytest.approx(reference._column_departure(y, params), rel=1e-12)
+    assert parts.departure(y) == pytest.approx(integrand._column_departure(y, params), rel=1e-12)
     assert parts.departure(y) > 1e-3
 
 
 def test_jacobian_sparsity_covers_the_jacobian():
     params = parameters_from_config(dart())
-    parts = reference._parts(params, "LSODA")
+    parts = integrand.integrand(params, "LSODA")
     y = moving_state(params)
-    pattern = reference._jacobian_sparsity(params).toarray()
+    pattern = integrand._jacobian_sparsity(params).toarray()
     base = parts.derivative(1e-3, y, params, True)
     for j in range(len(y)):
         step = 1e-7 * max(abs(y[j]), 1e-9)

@@ -7,7 +7,7 @@ from typer.testing import CliRunner
 
 from pneulaunch.cli import app
 from pneulaunch.config import apply_overrides, load_config, parse_config
-from pneulaunch.solvers.reference import simulate
+from pneulaunch.simulation import simulate
 from pneulaunch.studies.salvo import position_time, salvo
 
 runner = CliRunner()

@@ -10,8 +10,8 @@ from typer.testing import CliRunner
 from pneulaunch.cli import app
 from pneulaunch.config import apply_overrides, load_config, parse_config
 from pneulaunch.errors import ConfigError
+from pneulaunch.simulation import simulate
 from pneulaunch.solvers.batch import simulate_batch
-from pneulaunch.solvers.reference import simulate
 from pneulaunch.studies import parse_range, sweep
 from pneulaunch.studies.table import BALANCE_KEYS
 

@@ -121,7 +121,7 @@ def write_case(
     case = Path(case)
     _empty_for_a_new_case(case, force)
     from pneulaunch.output import write_text, writing
-    from pneulaunch.solvers.reference import simulate
+    from pneulaunch.simulation import simulate
 
     with writing(case):  # one setup at a time; cfd run holds it too
         result = lumped if lumped is not None else simulate(config)

@@ -201,7 +201,7 @@ class CFDLaunch:
         """
         from pneulaunch.events import Event
         from pneulaunch.result import Outcome, Result
-        from pneulaunch.solvers.reference import simulate
+        from pneulaunch.simulation import simulate
 
         lumped = lumped if lumped is not None else simulate(config)
         exit_ = self.exit()

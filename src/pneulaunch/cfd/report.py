@@ -16,7 +16,7 @@ def post_summary(case: str | Path, launch: CFDLaunch | None = None) -> dict[str,
     :func:`pneulaunch.cfd.verify.verification` (``verification``)."""
     from pneulaunch.cfd.verify import verification
     from pneulaunch.config import load_config
-    from pneulaunch.solvers.reference import simulate
+    from pneulaunch.simulation import simulate
 
     case = Path(case)
     launch = launch if launch is not None else read_launch(case)

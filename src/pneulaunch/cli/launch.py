@@ -22,7 +22,7 @@ def simulate(
     units: UnitsOpt = "si",
 ) -> None:
     """Simulate one launch and print its summary."""
-    from pneulaunch.solvers.reference import simulate as run
+    from pneulaunch.simulation import simulate as run
 
     use_units(units)
     result = run(load(config, preset, set_))

@@ -132,7 +132,7 @@ def _finish(
     history: dict[str, list[float]],
     extra: dict[str, Any] | None = None,
 ) -> OptimizationResult:
-    from pneulaunch.solvers.reference import simulate
+    from pneulaunch.simulation import simulate
 
     best_config = problem.config_for(x_best)
     best_config = best_config.model_copy(update={"name": f"{problem.config.name}-optimum"})

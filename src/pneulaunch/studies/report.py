@@ -215,7 +215,7 @@ def report(
     """Build the report of ``config`` (module docstring); ``progress(step)`` names each step."""
     from importlib.metadata import version
 
-    from pneulaunch.solvers.reference import simulate
+    from pneulaunch.simulation import simulate
 
     say = progress or (lambda step: None)
     sections = [("Inputs", inputs_section(config, units))]

@@ -47,7 +47,7 @@ def position_time(result: Any, position: float) -> float | None:
 
 
 def _launch(config: LaunchConfig, close_position: float | None) -> Any:
-    from pneulaunch.solvers.reference import simulate
+    from pneulaunch.simulation import simulate
 
     result = simulate(config)
     if close_position is None:

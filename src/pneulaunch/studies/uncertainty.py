@@ -81,7 +81,7 @@ def history_chunk(
     """One task: the reference solver's histories of ``designs`` on the time ``grid`` (NaN
     after a run ended), for the percentile bands."""
     from pneulaunch.config import apply_overrides, parse_config
-    from pneulaunch.solvers.reference import simulate
+    from pneulaunch.simulation import simulate
 
     n = len(next(iter(designs.values())))
     out = {name: np.full((n, grid.size), np.nan) for name in BAND_HISTORIES}

@@ -1,0 +1,69 @@
+"""One launch of a config: its parameters and solver options to the reference solver, back as a
+:class:`~pneulaunch.result.Result` (the facade's :func:`pneulaunch.simulate`).
+
+The solver (:mod:`pneulaunch.solvers.reference`) takes model parameters and options and knows no
+config; this is where a config meets it, and where the run's validity warnings are read (they
+name the configured gas). The histories are sampled when first read (``Result.histories``).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from pneulaunch import thermo
+from pneulaunch.config import LaunchConfig
+from pneulaunch.model import T_B, cylinder_pressure
+from pneulaunch.parameters import parameters_from_config
+from pneulaunch.parts import LaunchParameters
+from pneulaunch.result import LazyHistories, Outcome, Result
+from pneulaunch.solvers.reference import ReferenceRun, SolverOptions, integrate
+
+
+def solver_options(config: LaunchConfig) -> SolverOptions:
+    """The reference solver's options of ``config.solver``."""
+    s = config.solver
+    return SolverOptions(s.method, s.rtol, s.atol, s.max_time, s.output_interval)
+
+
+def simulate(config: LaunchConfig) -> Result:
+    """Simulate one launch with the reference integrator and return its :class:`Result`.
+
+    A launch that fails physically (the robot never leaves the tube before
+    ``solver.max_time``) is a result with ``outcome == "stalled"`` and a reason, not an error;
+    one that fails numerically (an input far outside the model's range) has ``"failed"`` and
+    the integrator's reason, and no floating-point warnings on the way.
+    """
+    params = parameters_from_config(config)
+    run = integrate(params, solver_options(config), config.cylinder.gas)
+    return Result(
+        config=config,
+        outcome=Outcome(run.outcome),
+        reason=run.reason,
+        histories=LazyHistories(run.histories),
+        summary=run.summary,
+        events=run.events,
+        balances=run.balances,
+        solver=run.solver,
+        warnings=validity_warnings(config, params, run),
+    )
+
+
+def validity_warnings(config: LaunchConfig, params: LaunchParameters, run: ReferenceRun) -> list[str]:
+    """The run's :func:`pneulaunch.physics.validity.warnings_for`: the cylinder gas at the start
+    and at the end, the robot against the speed of sound in the tube gas behind it (the largest
+    Mach number over the integrator's steps)."""
+    from pneulaunch.physics import validity
+
+    mach, speed = run.largest_mach
+    if thermo.is_real(params):  # no ideal-gas check, only the lumped tube's
+        return validity.warnings_for(config.cylinder.gas, [], mach, speed)
+    states = [("cylinder at the start", params.cylinder_pressure, params.initial_temperature)]
+    y = run.final_state
+    with np.errstate(all="ignore"):
+        end = float(cylinder_pressure(y, params)), float(y[T_B])
+    if np.isfinite(end).all():
+        states.append(("cylinder at the end", end[0], end[1]))
+    return validity.warnings_for(config.cylinder.gas, states, mach, speed)
+
+
+__all__ = ["simulate", "solver_options"]

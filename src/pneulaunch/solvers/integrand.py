@@ -1,0 +1,283 @@
+"""What the reference solver integrates, chosen by the parts a launch uses (issue 22).
+
+Every launch integrates the Python model (:func:`pneulaunch.model.derivative`) with the
+configured scipy method, except one with the gas-dynamic air ahead, whose 120 cell states are
+integrated with RK45 (:data:`GAS_DYNAMIC_METHOD`, for the default LSODA) and the compiled model
+of its part set, and whose column is held once it has rung down at rest while the robot is held
+(``tests/solvers/test_reference_methods.py``; docs/performance.md, "Issue 22").
+"""
+
+from __future__ import annotations
+
+import math
+import types
+from functools import cache
+from typing import Any, NamedTuple
+
+import numpy as np
+
+from pneulaunch import model, parts
+from pneulaunch.model import (
+    DERIVED_UNITS,
+    E_AHEAD_OUT,
+    M_AHEAD_OUT,
+    N_BASE,
+    N_SCALARS,
+    X,
+    derivative,
+    evaluate,
+    gas_dynamic,
+    head_to_muzzle,
+    n_states,
+    parameters_to_row,
+)
+from pneulaunch.parts import LaunchParameters
+from pneulaunch.physics import ahead
+
+
+class Integrand(NamedTuple):
+    """What integrates a launch: the state derivative, the model's quantities at one state and the
+    histories' derived quantities (:data:`DERIVED_NAMES`) at many (for the peaks and the
+    histories), the scipy method and its options; with the gas-dynamic column, the same for a
+    segment with the column held at rest (None: never held) and the column's departure from rest."""
+
+    derivative: Any  # (t, y, params, moving) -> dy/dt
+    evaluate: Any  # (t, y, params, moving) -> Quantities
+    derived: Any  # (times, states (n_states, k), moving) -> (k, len(DERIVED_NAMES))
+    method: str
+    options: dict[str, Any]
+    held: Integrand | None = None
+    departure: Any = None  # (y) -> float, :func:`_column_departure`
+
+
+# The method for the gas-dynamic column where the configured one is the default LSODA (measured in
+# docs/performance.md, "Issue 22"): the column is CFL-limited, so LSODA stays in its
+# non-stiff mode while the robot moves, and at rest, where the column rings down, neither LSODA
+# with a banded Jacobian nor BDF with the Jacobian's sparsity gets on (the muzzle's switch between
+# outflow and inflow each time the velocity there changes sign); RK45 does, at its stability limit.
+GAS_DYNAMIC_METHOD = "RK45"
+
+
+def integrand(params: LaunchParameters, method: str) -> Integrand:
+    """What integrates a launch: the model's Python functions and the configured method.
+
+    With the gas-dynamic air ahead (120 more states, whose cell loop costs 250 us a call in
+    Python against 6 us compiled) their numba twins from :mod:`pneulaunch.solvers.compiled`, the
+    same source compiled and called through :func:`_row_twins`, and :data:`GAS_DYNAMIC_METHOD`
+    instead of the default LSODA (another configured method is kept: BDF and Radau get the
+    Jacobian's sparsity, which saves most of the finite differences). While the robot is held
+    and the column has settled at rest (:func:`_column_departure` below the relative tolerance),
+    the column's rates are held at zero: the robot's states alone are integrated, with LSODA on
+    their banded Jacobian.
+    """
+    if not gas_dynamic(params):
+
+        def derived(times: np.ndarray, states: np.ndarray, moving: bool) -> np.ndarray:
+            return _derived_table(evaluate, times, states, params, moving)
+
+        return Integrand(derivative, evaluate, derived, method, {})
+    rhs, quantities, table, departure = _row_twins(parts.in_use(params))
+    row = parameters_to_row(params)
+    arrays = params[N_SCALARS:]
+    table_time, table_fraction, gas_grid, gas_props, gas_sat = (np.ascontiguousarray(a) for a in arrays)
+
+    def twin_derivative(t: float, y: np.ndarray, params: LaunchParameters, moving: bool) -> np.ndarray:
+        return rhs(t, y, row, table_time, table_fraction, gas_grid, gas_props, gas_sat, moving, False)
+
+    def twin_held(t: float, y: np.ndarray, params: LaunchParameters, moving: bool) -> np.ndarray:
+        return rhs(t, y, row, table_time, table_fraction, gas_grid, gas_props, gas_sat, moving, True)
+
+    def twin_evaluate(t: float, y: np.ndarray, params: LaunchParameters, moving: bool) -> Any:
+        return quantities(t, y, row, table_time, table_fraction, gas_grid, gas_props, gas_sat, moving)
+
+    def twin_derived(times: np.ndarray, states: np.ndarray, moving: bool) -> np.ndarray:
+        rows = np.ascontiguousarray(np.asarray(states, dtype=float).T)
+        times = np.ascontiguousarray(times, dtype=float)
+        return table(times, rows, row, table_time, table_fraction, gas_grid, gas_props, gas_sat, moving)
+
+    def twin_departure(y: np.ndarray) -> float:
+        return departure(y, row, table_time, table_fraction, gas_grid, gas_props, gas_sat)
+
+    method = GAS_DYNAMIC_METHOD if method == "LSODA" else method
+    options: dict[str, Any] = {}
+    if method in ("BDF", "Radau"):
+        options = {"jac_sparsity": _jacobian_sparsity(params)}
+    held = None
+    if params.blowby_coefficient <= 0.0:  # gas blown by feeds the column: it never holds still
+        band = {"lband": N_BASE - 1, "uband": N_BASE - 1}  # the held cells' rows and columns are zero
+        held = Integrand(twin_held, twin_evaluate, twin_derived, "LSODA", band)
+    return Integrand(twin_derivative, twin_evaluate, twin_derived, method, options, held, twin_departure)
+
+
+DERIVED_NAMES = tuple(DERIVED_UNITS)  # the histories besides time and the states (model.DERIVED_UNITS)
+N_DERIVED = len(DERIVED_NAMES)
+
+
+def _derived_table(
+    evaluate: Any, times: np.ndarray, states: np.ndarray, params: LaunchParameters, moving: bool
+) -> np.ndarray:
+    """The quantities of :data:`DERIVED_NAMES` at each time and state (a column of ``states``)."""
+    table = np.empty((len(times), N_DERIVED))
+    for k in range(len(times)):
+        _fill_row(table, k, evaluate(float(times[k]), states[:, k], params, moving), params.valve_area)
+    return table
+
+
+def _fill_row(table: np.ndarray, k: int, q: Any, valve_area: float) -> None:
+    """Row k of a table of :data:`DERIVED_NAMES` from the Quantities q (compiled too)."""
+    table[k, 0] = q.cylinder_pressure
+    table[k, 1] = q.tube_pressure
+    table[k, 2] = q.tube_temperature
+    table[k, 3] = q.face_pressure
+    table[k, 4] = q.open_fraction
+    table[k, 5] = q.open_fraction * valve_area
+    table[k, 6] = q.valve_mass_flow
+    table[k, 7] = 1.0 if q.valve_choked else 0.0
+    table[k, 8] = q.gap_volume_flow
+    table[k, 9] = q.moving_mass
+    table[k, 10] = q.pressure_force
+    table[k, 11] = q.drag_force
+    table[k, 12] = q.friction_force
+    table[k, 13] = q.acceleration
+
+
+def _column_departure(y: np.ndarray, params: LaunchParameters) -> float:
+    """How far the gas-dynamic column is from rest at ambient pressure [-]: the largest, over the
+    cells, of |p / p_a - 1| / kappa and |u| / a_a (a_a the ambient speed of sound). Plain loops:
+    compiled by :func:`_row_twins`."""
+    width = head_to_muzzle(y[X], params) / ahead.N_CELLS
+    kappa = params.ahead_kappa
+    sound = math.sqrt(kappa * params.ambient_pressure / params.medium_density)
+    largest = 0.0
+    for i in range(ahead.N_CELLS):
+        mass, momentum, energy = y[N_BASE + 3 * i], y[N_BASE + 3 * i + 1], y[N_BASE + 3 * i + 2]
+        speed = momentum / mass
+        pressure = (kappa - 1.0) * (energy - 0.5 * momentum * speed) / width
+        largest = max(largest, abs(pressure / params.ambient_pressure - 1.0) / kappa, abs(speed) / sound)
+    return largest
+
+
+# Compiled by _row_twins with ``model`` (and ``head_to_muzzle``) pointing at the numba twins: numba
+# types a LaunchParameters (55 fields) in some 20 us a call, a float row and five arrays in 2 us,
+# so these take the parameters as :func:`pneulaunch.model.parameters_to_row` gives them.
+def _row_derivative(
+    t: float,
+    y: np.ndarray,
+    row: np.ndarray,
+    table_time: np.ndarray,
+    table_fraction: np.ndarray,
+    gas_grid: np.ndarray,
+    gas_props: np.ndarray,
+    gas_sat: np.ndarray,
+    moving: bool,
+    held: bool,
+) -> np.ndarray:
+    p = model.parameters_from_row(row, table_time, table_fraction, gas_grid, gas_props, gas_sat)
+    rates = model.derivative(t, y, p, moving)
+    if held:  # the gas-dynamic column held at rest: its cells and what leaves the muzzle
+        rates[N_BASE:] = 0.0
+        rates[M_AHEAD_OUT] = 0.0
+        rates[E_AHEAD_OUT] = 0.0
+    return rates
+
+
+def _row_evaluate(
+    t: float,
+    y: np.ndarray,
+    row: np.ndarray,
+    table_time: np.ndarray,
+    table_fraction: np.ndarray,
+    gas_grid: np.ndarray,
+    gas_props: np.ndarray,
+    gas_sat: np.ndarray,
+    moving: bool,
+) -> Any:
+    p = model.parameters_from_row(row, table_time, table_fraction, gas_grid, gas_props, gas_sat)
+    return model.evaluate(t, y, p, moving)
+
+
+def _row_table(
+    times: np.ndarray,
+    states: np.ndarray,
+    row: np.ndarray,
+    table_time: np.ndarray,
+    table_fraction: np.ndarray,
+    gas_grid: np.ndarray,
+    gas_props: np.ndarray,
+    gas_sat: np.ndarray,
+    moving: bool,
+) -> np.ndarray:
+    p = model.parameters_from_row(row, table_time, table_fraction, gas_grid, gas_props, gas_sat)
+    table = np.empty((len(times), N_DERIVED))
+    for k in range(len(times)):
+        _fill_row(table, k, model.evaluate(times[k], states[k], p, moving), p.valve_area)
+    return table
+
+
+def _row_departure(
+    y: np.ndarray,
+    row: np.ndarray,
+    table_time: np.ndarray,
+    table_fraction: np.ndarray,
+    gas_grid: np.ndarray,
+    gas_props: np.ndarray,
+    gas_sat: np.ndarray,
+) -> float:
+    p = model.parameters_from_row(row, table_time, table_fraction, gas_grid, gas_props, gas_sat)
+    return _column_departure(y, p)
+
+
+@cache
+def _row_twins(part_set: Any) -> tuple[Any, Any, Any, Any]:
+    """:func:`_row_derivative`, :func:`_row_evaluate`, :func:`_row_table` and
+    :func:`_row_departure` compiled with numba, calling the twins of
+    :func:`pneulaunch.solvers.compiled.compiled_modules`; cached on disk beside them (their
+    folder is named after a hash of the model's sources, numba's index watches this file)."""
+    import numba
+
+    from pneulaunch.solvers.compiled import compiled_modules, numba_cache
+
+    twins = compiled_modules(part_set)
+    namespace = dict(globals())
+    namespace["model"] = twins["pneulaunch.model"]
+    namespace["head_to_muzzle"] = twins["pneulaunch.model"].head_to_muzzle
+    compiled = []
+    helpers = (_fill_row, _column_departure)  # called by the four below: their twins first
+    with numba_cache(part_set) as cache:
+        for function in (*helpers, _row_derivative, _row_evaluate, _row_table, _row_departure):
+            copy = types.FunctionType(function.__code__, namespace, function.__name__, function.__defaults__)
+            copy.__qualname__ = function.__qualname__
+            copy.__module__ = function.__module__
+            compiled.append(numba.njit(cache=cache)(copy))
+            namespace[function.__name__] = compiled[-1]
+    return compiled[2], compiled[3], compiled[4], compiled[5]
+
+
+def settled(departure: Any, threshold: float) -> Any:
+    """Terminal event: the gas-dynamic column's ``departure`` from rest falls below ``threshold``."""
+
+    def event(t: float, y: np.ndarray, *args: Any) -> float:
+        return threshold - departure(y)
+
+    event.terminal = True  # type: ignore[attr-defined]
+    event.direction = 1.0  # type: ignore[attr-defined]
+    return event
+
+
+def _jacobian_sparsity(params: LaunchParameters) -> Any:
+    """Where the derivative's Jacobian can be nonzero with the gas-dynamic column: the lumped
+    states among themselves and with the column's first cell (the face pressure) and last cell
+    (what leaves the muzzle); every cell with the lumped states (the grid moves with the face)
+    and with its two neighbours (the Rusanov fluxes)."""
+    from scipy.sparse import csc_matrix
+
+    n = n_states(params)
+    pattern = np.zeros((n, n), dtype=bool)
+    pattern[:N_BASE, :N_BASE] = True
+    pattern[:N_BASE, N_BASE : N_BASE + 3] = True
+    pattern[:N_BASE, n - 3 :] = True
+    pattern[N_BASE:, :N_BASE] = True
+    for i in range(ahead.N_CELLS):
+        rows = slice(N_BASE + 3 * i, N_BASE + 3 * i + 3)
+        pattern[rows, N_BASE + 3 * max(i - 1, 0) : N_BASE + 3 * min(i + 2, ahead.N_CELLS)] = True
+    return csc_matrix(pattern)
