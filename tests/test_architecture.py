@@ -11,17 +11,7 @@ DOCS = Path(__file__).resolve().parents[1] / "docs"
 # TEMPORARY (issue 22, item 5): files and folders of the package being rewritten now, whose long
 # functions are split in that rewrite rather than here. Remove each entry as its rewrite lands;
 # the list is meant to end empty.
-BEING_REWRITTEN = (
-    "model.py",
-    "parameters.py",
-    "thermo.py",
-    "events.py",
-    "summary.py",
-    "physics/",
-    "solvers/",
-    "optimize/",
-    "cli/",
-)
+BEING_REWRITTEN: tuple[str, ...] = ()  # files excused while being rewritten: none left
 
 
 @pytest.fixture(scope="module")

@@ -87,6 +87,18 @@ def paper_reference(problem: DesignProblem) -> dict[str, float] | None:
     return dict(zip(paper.names, paper.variables_of(paper.config).tolist(), strict=True))
 
 
+def _feasible_front(problem: DesignProblem, designs: np.ndarray) -> tuple[np.ndarray, dict[str, np.ndarray]]:
+    """The front's feasible designs, re-evaluated for their natural-sign objectives and sorted by
+    exit velocity, with those objectives by key."""
+    if not len(designs):
+        return designs, {key: np.empty(0) for key, _, _ in OBJECTIVES}
+    evaluation = problem.evaluate(designs, FIGURES)
+    keep = evaluation.feasible
+    batch_values = {key: getattr(evaluation.batch, key)[keep] for key, _, _ in OBJECTIVES}
+    order = np.argsort(batch_values["exit_velocity_m_s"])
+    return designs[keep][order], {key: values[order] for key, values in batch_values.items()}
+
+
 def pareto_front(
     problem: DesignProblem,
     *,
@@ -147,17 +159,7 @@ def pareto_front(
         verbose=False,
     )
     designs = np.empty((0, problem.dimension)) if result.X is None else np.atleast_2d(result.X)
-    # re-evaluate the front for its natural-sign objectives, keep the feasible, sort by velocity
-    evaluation = problem.evaluate(designs, FIGURES) if len(designs) else None
-    if evaluation is not None:
-        keep = evaluation.feasible
-        designs = designs[keep]
-        batch_values = {key: getattr(evaluation.batch, key)[keep] for key, _, _ in OBJECTIVES}
-        order = np.argsort(batch_values["exit_velocity_m_s"])
-        designs = designs[order]
-        objectives = {key: values[order] for key, values in batch_values.items()}
-    else:
-        objectives = {key: np.empty(0) for key, _, _ in OBJECTIVES}
+    designs, objectives = _feasible_front(problem, designs)
     reference = None
     if reference_design is not None:
         x = np.array([[reference_design[name] for name in problem.names]])

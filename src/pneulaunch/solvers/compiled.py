@@ -22,10 +22,12 @@ launch with the gas-dynamic air ahead, whose derivative the reference solver tak
 
 from __future__ import annotations
 
+import contextlib
 import hashlib
 import inspect
 import os
 import types
+from collections.abc import Iterator
 from functools import cache
 from pathlib import Path
 from typing import Any
@@ -93,6 +95,37 @@ def compiled_modules(part_set: parts.PartSet = parts.ALL_PARTS) -> dict[str, typ
     return _compiled(part_set)
 
 
+def part_set_folder(part_set: parts.PartSet) -> Path:
+    """The cache folder of a part set's compiled functions: named after a hash of the sources
+    and the part set's key."""
+    import importlib
+
+    solvers = tuple(importlib.import_module(name) for name in SOLVER_MODULES)
+    unowned = importlib.import_module("pneulaunch.solvers._unowned")
+    return cache_folder() / source_hash((*solvers, unowned)) / part_set.key
+
+
+@contextlib.contextmanager
+def numba_cache(part_set: parts.PartSet) -> Iterator[bool]:
+    """numba's cache pointed at the part set's folder while functions are made inside (numba
+    reads ``config.CACHE_DIR`` as each is decorated), and back after; yields whether caching is
+    possible (False without a writable folder: compile every time)."""
+    import numba
+
+    previous = numba.config.CACHE_DIR
+    try:
+        folder = part_set_folder(part_set)
+        folder.mkdir(parents=True, exist_ok=True)
+        numba.config.CACHE_DIR = str(folder)
+        writable = os.access(folder, os.W_OK)
+    except OSError:
+        writable = False
+    try:
+        yield writable
+    finally:
+        numba.config.CACHE_DIR = previous
+
+
 @cache
 def _compiled(part_set: parts.PartSet) -> dict[str, types.ModuleType]:
     import importlib
@@ -100,20 +133,8 @@ def _compiled(part_set: parts.PartSet) -> dict[str, types.ModuleType]:
     import numba
 
     solvers = tuple(importlib.import_module(name) for name in SOLVER_MODULES)
-    modules = (*SOURCE_MODULES, *solvers)
-    unowned = importlib.import_module("pneulaunch.solvers._unowned")
-    folder = cache_folder() / source_hash((*solvers, unowned)) / part_set.key
-    previous = numba.config.CACHE_DIR
-    try:
-        folder.mkdir(parents=True, exist_ok=True)
-        numba.config.CACHE_DIR = str(folder)  # read as each function below is made
-        cache = True
-    except OSError:  # no writable cache: compile every time
-        cache = False
-    try:
-        return _twins(modules, part_set, cache, numba)
-    finally:
-        numba.config.CACHE_DIR = previous
+    with numba_cache(part_set) as writable:
+        return _twins((*SOURCE_MODULES, *solvers), part_set, writable, numba)
 
 
 def _twins(
