@@ -36,11 +36,14 @@ def test_the_model_imports_only_the_parts_physics_and_the_gas_states(edges):
 
 
 def test_the_batch_solver_reads_no_config(edges):
-    """solvers/batch.py runs parameter rows; designs by config key are pneulaunch.designs."""
+    """The solvers run parameters: designs by config key are pneulaunch.designs, a config's
+    launch pneulaunch.simulation."""
     config_side = {"pneulaunch.config", "pneulaunch.parameters", "pneulaunch.overrides"}
-    for name in ("batch", "_kernel", "compiled", "_unowned", "steps"):
+    for name in ("batch", "_kernel", "compiled", "_unowned", "steps", "reference", "integrand"):
         assert not edges[f"pneulaunch.solvers.{name}"] & config_side, name
     assert "pneulaunch.solvers.batch" in edges["pneulaunch.designs"]
+    assert "pneulaunch.solvers.reference" in edges["pneulaunch.simulation"]
+    assert not edges["pneulaunch.solvers.reference"] & {"pneulaunch.result"}
 
 
 def test_an_upward_import_and_a_cycle_are_reported():
