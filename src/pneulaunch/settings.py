@@ -22,7 +22,9 @@ class SolverConfig(BaseModel):
         1e-9, description="absolute tolerance on the states scaled by their initial sizes [-]"
     )
     method: Literal["DOP853", "RK45", "Radau", "LSODA", "BDF"] = Field(
-        "LSODA", description="scipy solve_ivp method (LSODA switches to a stiff method when needed)"
+        "LSODA",
+        description="scipy solve_ivp method (LSODA switches to a stiff method when needed; with the "
+        "gas-dynamic air ahead the default LSODA is RK45, which gets through the column's ringing)",
     )
     output_interval: Time = Field(2e-4, description="spacing of the stored histories [s]")
 
