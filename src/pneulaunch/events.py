@@ -234,12 +234,12 @@ def watched(kind: int, moving: bool, head_out: bool, gap_open: bool) -> bool:
 
     Moving: exit, stop and (until it has happened) head out; at rest: start; with an open gap
     (``gap_open``: a gap flow coefficient > 0) the two gap bands in either mode; the gas limit
-    always (its event function is constant for the ideal gas).
+    always where the real gas is compiled in (its event function is constant for the ideal gas).
     """
     if kind == EXIT or kind == STOP:  # noqa: SIM109 - compiled by numba, kept scalar
         return moving
-    if kind == GAS_LIMIT:
-        return True
+    if kind == GAS_LIMIT:  # the ideal gas's event function is constant: a kernel without the
+        return REAL_GAS  # real gas (pneulaunch.parts) does not watch it
     if kind == HEAD_OUT:
         return moving and not head_out
     if kind == START:
