@@ -218,6 +218,7 @@ def test_small_batches_run_on_one_thread_and_leave_the_setting_as_it_was(minirob
             return kernel.integrate_rows(*args)
 
     monkeypatch.setattr(batch, "_kernel", Spy)
+    monkeypatch.setattr(batch, "SERIAL_BELOW", 200)
     before = numba.get_num_threads()
     small = simulate_batch(minirobot, {"valve.area": np.full(3, 1e-4)})
     large = simulate_batch(minirobot, {"valve.area": np.full(batch.SERIAL_BELOW, 1e-4)})

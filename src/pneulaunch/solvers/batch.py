@@ -19,6 +19,7 @@ velocity within 1.9e-4 relative, exit time within 7e-6, medians 5e-8 (``docs/phy
 from __future__ import annotations
 
 import contextlib
+import os
 from collections.abc import Iterable, Iterator, Mapping
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any
@@ -48,10 +49,22 @@ DEFAULT_RTOL = 1e-7
 DEFAULT_ATOL = 1e-7
 # the two summary keys that are names, not numbers (None where they do not apply)
 TEXT_FIGURES = ("gas_limit", "cylinder_phase_at_exit")
-# Below this many designs a batch runs on one thread: a prange over a few dozen designs of
-# 0.1-1 ms each gains less than the threads cost to wake and join, and on a shared machine a
-# second thread that is not scheduled makes the whole call wait (docs/performance.md).
-SERIAL_BELOW = 200
+
+
+def _serial_below(default: int = 200) -> int:
+    """$PNEULAUNCH_SERIAL_BELOW, or ``default``."""
+    text = os.environ.get("PNEULAUNCH_SERIAL_BELOW", "").strip()
+    try:
+        return int(text) if text else default
+    except ValueError:
+        raise ValueError(f"PNEULAUNCH_SERIAL_BELOW: give a number of designs, got {text!r}") from None
+
+
+# Below this many designs a batch runs on one thread ($PNEULAUNCH_SERIAL_BELOW; 0: never): on
+# a shared machine a second thread that is not scheduled makes each call of a small batch wait
+# for it, and its spinning slows the caller between calls; an optimizer's populations of 50 ran
+# 1.4x faster on one thread there, a study's chunks of 10^4 keep every core (docs/performance.md).
+SERIAL_BELOW = _serial_below()
 
 
 @dataclass
