@@ -57,8 +57,15 @@ def calibrate(
     with holding(out), progress_bar() as bar:
         task = bar.add_task("bootstrap refits", total=bootstrap, status="")
         try:
-            result = run(launch, series, bounds, train=train, bootstrap=bootstrap, seed=seed,
-                         progress=lambda done, total: bar.update(task, completed=done))  # fmt: skip
+            result = run(
+                launch,
+                series,
+                bounds,
+                train=train,
+                bootstrap=bootstrap,
+                seed=seed,
+                progress=lambda done, total: bar.update(task, completed=done),
+            )
         except ConfigError as error:
             fail(str(error))
     for warning in result.warnings:

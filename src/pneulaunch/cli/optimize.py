@@ -123,8 +123,14 @@ def print_optimum(result: Any) -> None:
     )
     for column in ("quantity", "start", "optimum", "unit"):
         summary.add_column(column, justify="left" if column == "quantity" else "right")
-    for key in ("exit_time_s", "exit_velocity_m_s", "peak_acceleration_m_s2", "peak_tube_pressure_pa",
-                "cylinder_pressure_at_exit_pa", "gas_used_kg"):  # fmt: skip
+    for key in (
+        "exit_time_s",
+        "exit_velocity_m_s",
+        "peak_acceleration_m_s2",
+        "peak_tube_pressure_pa",
+        "cylinder_pressure_at_exit_pa",
+        "gas_used_kg",
+    ):
         label, unit = SUMMARY_FIELDS[key]
         a, _ = format_value(result.start_result.summary[key], unit)
         b, shown = format_value(result.summary[key], unit)

@@ -199,10 +199,16 @@ def sensitivity(
         with running(launch, executor, scheduler, workers, f"{method} designs") as (ex, progress):
             result = _study(
                 lambda: run(
-                    launch, ranges, method=method, samples=samples, seed=seed, outputs=outputs,
-                    executor=ex, progress=progress,
+                    launch,
+                    ranges,
+                    method=method,
+                    samples=samples,
+                    seed=seed,
+                    outputs=outputs,
+                    executor=ex,
+                    progress=progress,
                 )
-            )  # fmt: skip
+            )
         emit(result, out, as_json, print_indices)
 
 
@@ -283,10 +289,16 @@ def uncertainty(
         with running(launch, executor, scheduler, workers, "Monte Carlo samples") as (ex, progress):
             result = _study(
                 lambda: run(
-                    launch, distributions, samples=samples, seed=seed, outputs=outputs, histories=histories,
-                    executor=ex, progress=progress,
+                    launch,
+                    distributions,
+                    samples=samples,
+                    seed=seed,
+                    outputs=outputs,
+                    histories=histories,
+                    executor=ex,
+                    progress=progress,
                 )
-            )  # fmt: skip
+            )
         emit(result, out, as_json, print_percentiles)
 
 
@@ -360,10 +372,16 @@ def salvo(
         with running(launch, executor, scheduler, workers, "launches") as (ex, progress):
             result = _study(
                 lambda: run(
-                    launch, launches, close_time=when, close_position=where, warm_up=warm_up,
-                    design_velocity=floor, executor=ex, progress=progress,
+                    launch,
+                    launches,
+                    close_time=when,
+                    close_position=where,
+                    warm_up=warm_up,
+                    design_velocity=floor,
+                    executor=ex,
+                    progress=progress,
                 )
-            )  # fmt: skip
+            )
         emit(result, out, as_json, print_salvo)
 
 
@@ -436,8 +454,17 @@ def report(
         def step(name: str) -> None:
             progress(next(done), steps, name)
 
-        page = _study(lambda: build(launch, optimize=optimize, sensitivity=sensitivity, samples=samples,
-                                    units=units, executor=ex, progress=step))  # fmt: skip
+        page = _study(
+            lambda: build(
+                launch,
+                optimize=optimize,
+                sensitivity=sensitivity,
+                samples=samples,
+                units=units,
+                executor=ex,
+                progress=step,
+            )
+        )
     try:
         page.save(out)
     except OSError as error:
