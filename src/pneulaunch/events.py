@@ -26,7 +26,7 @@ from typing import Any, NamedTuple
 import numpy as np
 
 from pneulaunch import model, thermo
-from pneulaunch.parts import GAS_DYNAMICS, REAL_GAS
+from pneulaunch.parts import REAL_GAS
 from pneulaunch.physics import ahead, realgas, tube, valve
 from pneulaunch.thermo import LIMIT_NAMES, TABLE_RANGE, TRIPLE_POINT, TUBE_CONDENSATION  # noqa: F401 - the limits
 
@@ -197,7 +197,7 @@ def exit_margin(t: float, y: np.ndarray, p: model.LaunchParameters) -> float:
 def head_margin(t: float, y: np.ndarray, p: model.LaunchParameters) -> float:
     """Head position minus tube length [m]; the water column ahead is gone where it turns
     positive (gas-dynamic: where the column is no longer solved, just before)."""
-    end = ahead.END_FRACTION * ahead.ahead_length(p) if GAS_DYNAMICS and model.gas_dynamic(p) else 0.0
+    end = ahead.END_FRACTION * ahead.ahead_length(p) if ahead.is_gas_dynamic(p) else 0.0
     return y[model.X] + p.robot_length - p.tube_length + end
 
 

@@ -144,11 +144,6 @@ def head_to_muzzle(x: float, p: LaunchParameters) -> float:
     return p.tube_length - p.robot_length - x
 
 
-def ahead_length(p: LaunchParameters) -> float:
-    """Initial length of the bore ahead of the robot's head [m] (:func:`ahead.ahead_length`)."""
-    return ahead.ahead_length(p)
-
-
 def initial_state(p: LaunchParameters) -> np.ndarray:
     """State at t = 0: full cylinder, dead volume at ambient pressure and T0 (air, where the
     charge is another gas), robot at rest, and (gas-dynamic) the air ahead at rest at the
@@ -410,7 +405,6 @@ def tube_temperature(y: np.ndarray, p: LaunchParameters) -> float:
 INLINED = (
     "gas_dynamic",
     "head_to_muzzle",
-    "ahead_length",
     "face_pressure",
     "kinetic_energy_shed",
     "tube_pressure",

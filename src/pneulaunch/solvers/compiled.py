@@ -55,7 +55,11 @@ SOURCE_MODULES = (
 )
 N_SCALARS = parts.N_SCALARS
 KERNEL_MODULE = "pneulaunch.solvers._kernel"
-SOLVER_MODULES = ("pneulaunch.solvers.steps", KERNEL_MODULE)  # compiled after the model, in order
+SOLVER_MODULES = (
+    "pneulaunch.solvers.steps",
+    "pneulaunch.solvers.integrand",
+    KERNEL_MODULE,
+)  # compiled after the model, in order
 # Options of every compiled function. error_model="numpy": a division by zero gives inf or NaN
 # (which the integrator rejects as a failed step) instead of the cost of Python's zero check.
 JIT_OPTIONS = {"error_model": "numpy"}

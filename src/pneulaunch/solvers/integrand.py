@@ -10,8 +10,6 @@ of its part set, and whose column is held once it has rung down at rest while th
 from __future__ import annotations
 
 import math
-import types
-from functools import cache
 from typing import Any, NamedTuple
 
 import numpy as np
@@ -63,10 +61,10 @@ def integrand(params: LaunchParameters, method: str) -> Integrand:
 
     With the gas-dynamic air ahead (120 more states, whose cell loop costs 250 us a call in
     Python against 6 us compiled) their numba twins from :mod:`pneulaunch.solvers.compiled`, the
-    same source compiled and called through :func:`_row_twins`, and :data:`GAS_DYNAMIC_METHOD`
-    instead of the default LSODA (another configured method is kept: BDF and Radau get the
-    Jacobian's sparsity, which saves most of the finite differences). While the robot is held
-    and the column has settled at rest (:func:`_column_departure` below the relative tolerance),
+    same source compiled (this module's ``_row_*`` functions are compiled with it), and
+    :data:`GAS_DYNAMIC_METHOD` instead of the default LSODA (another configured method is kept: BDF
+    and Radau get the Jacobian's sparsity, which saves most of the finite differences). While the robot
+    is held and the column has settled at rest (:func:`_column_departure` below the relative tolerance),
     the column's rates are held at zero: the robot's states alone are integrated, with LSODA on
     their banded Jacobian.
     """
@@ -76,27 +74,27 @@ def integrand(params: LaunchParameters, method: str) -> Integrand:
             return _derived_table(evaluate, times, states, params, moving)
 
         return Integrand(derivative, evaluate, derived, method, {})
-    rhs, quantities, table, departure = _row_twins(parts.in_use(params))
+    from pneulaunch.solvers.compiled import compiled_modules
+
+    twin = compiled_modules(parts.in_use(params))["pneulaunch.solvers.integrand"]
     row = parameters_to_row(params)
-    arrays = params[N_SCALARS:]
-    table_time, table_fraction, gas_grid, gas_props, gas_sat = (np.ascontiguousarray(a) for a in arrays)
+    arrays = tuple(np.ascontiguousarray(a) for a in params[N_SCALARS:])
 
     def twin_derivative(t: float, y: np.ndarray, params: LaunchParameters, moving: bool) -> np.ndarray:
-        return rhs(t, y, row, table_time, table_fraction, gas_grid, gas_props, gas_sat, moving, False)
+        return twin._row_derivative(t, y, row, arrays, moving, False)
 
     def twin_held(t: float, y: np.ndarray, params: LaunchParameters, moving: bool) -> np.ndarray:
-        return rhs(t, y, row, table_time, table_fraction, gas_grid, gas_props, gas_sat, moving, True)
+        return twin._row_derivative(t, y, row, arrays, moving, True)
 
     def twin_evaluate(t: float, y: np.ndarray, params: LaunchParameters, moving: bool) -> Any:
-        return quantities(t, y, row, table_time, table_fraction, gas_grid, gas_props, gas_sat, moving)
+        return twin._row_evaluate(t, y, row, arrays, moving)
 
     def twin_derived(times: np.ndarray, states: np.ndarray, moving: bool) -> np.ndarray:
         rows = np.ascontiguousarray(np.asarray(states, dtype=float).T)
-        times = np.ascontiguousarray(times, dtype=float)
-        return table(times, rows, row, table_time, table_fraction, gas_grid, gas_props, gas_sat, moving)
+        return twin._row_table(np.ascontiguousarray(times, dtype=float), rows, row, arrays, moving)
 
     def twin_departure(y: np.ndarray) -> float:
-        return departure(y, row, table_time, table_fraction, gas_grid, gas_props, gas_sat)
+        return twin._row_departure(y, row, arrays)
 
     method = GAS_DYNAMIC_METHOD if method == "LSODA" else method
     options: dict[str, Any] = {}
@@ -144,7 +142,7 @@ def _fill_row(table: np.ndarray, k: int, q: Any, valve_area: float) -> None:
 def _column_departure(y: np.ndarray, params: LaunchParameters) -> float:
     """How far the gas-dynamic column is from rest at ambient pressure [-]: the largest, over the
     cells, of |p / p_a - 1| / kappa and |u| / a_a (a_a the ambient speed of sound). Plain loops:
-    compiled by :func:`_row_twins`."""
+    compiled with the model."""
     width = head_to_muzzle(y[X], params) / ahead.N_CELLS
     kappa = params.ahead_kappa
     sound = math.sqrt(kappa * params.ambient_pressure / params.medium_density)
@@ -157,22 +155,19 @@ def _column_departure(y: np.ndarray, params: LaunchParameters) -> float:
     return largest
 
 
-# Compiled by _row_twins with ``model`` (and ``head_to_muzzle``) pointing at the numba twins: numba
-# types a LaunchParameters (55 fields) in some 20 us a call, a float row and five arrays in 2 us,
-# so these take the parameters as :func:`pneulaunch.model.parameters_to_row` gives them.
+# Compiled with the model (this module is one of pneulaunch.solvers.compiled.SOLVER_MODULES), its
+# ``model`` pointing at the numba twins: numba types a LaunchParameters (55 fields) from Python in
+# some 20 us a call, a float row and the shared arrays in 2 us, so these take the parameters as
+# :func:`pneulaunch.model.parameters_to_row` gives them, the arrays (parts.ARRAY_NAMES) as one tuple.
 def _row_derivative(
     t: float,
     y: np.ndarray,
     row: np.ndarray,
-    table_time: np.ndarray,
-    table_fraction: np.ndarray,
-    gas_grid: np.ndarray,
-    gas_props: np.ndarray,
-    gas_sat: np.ndarray,
+    arrays: tuple[np.ndarray, ...],
     moving: bool,
     held: bool,
 ) -> np.ndarray:
-    p = model.parameters_from_row(row, table_time, table_fraction, gas_grid, gas_props, gas_sat)
+    p = model.parameters_from_row(row, *arrays)
     rates = model.derivative(t, y, p, moving)
     if held:  # the gas-dynamic column held at rest: its cells and what leaves the muzzle
         rates[N_BASE:] = 0.0
@@ -185,14 +180,10 @@ def _row_evaluate(
     t: float,
     y: np.ndarray,
     row: np.ndarray,
-    table_time: np.ndarray,
-    table_fraction: np.ndarray,
-    gas_grid: np.ndarray,
-    gas_props: np.ndarray,
-    gas_sat: np.ndarray,
+    arrays: tuple[np.ndarray, ...],
     moving: bool,
 ) -> Any:
-    p = model.parameters_from_row(row, table_time, table_fraction, gas_grid, gas_props, gas_sat)
+    p = model.parameters_from_row(row, *arrays)
     return model.evaluate(t, y, p, moving)
 
 
@@ -200,14 +191,10 @@ def _row_table(
     times: np.ndarray,
     states: np.ndarray,
     row: np.ndarray,
-    table_time: np.ndarray,
-    table_fraction: np.ndarray,
-    gas_grid: np.ndarray,
-    gas_props: np.ndarray,
-    gas_sat: np.ndarray,
+    arrays: tuple[np.ndarray, ...],
     moving: bool,
 ) -> np.ndarray:
-    p = model.parameters_from_row(row, table_time, table_fraction, gas_grid, gas_props, gas_sat)
+    p = model.parameters_from_row(row, *arrays)
     table = np.empty((len(times), N_DERIVED))
     for k in range(len(times)):
         _fill_row(table, k, model.evaluate(times[k], states[k], p, moving), p.valve_area)
@@ -217,40 +204,10 @@ def _row_table(
 def _row_departure(
     y: np.ndarray,
     row: np.ndarray,
-    table_time: np.ndarray,
-    table_fraction: np.ndarray,
-    gas_grid: np.ndarray,
-    gas_props: np.ndarray,
-    gas_sat: np.ndarray,
+    arrays: tuple[np.ndarray, ...],
 ) -> float:
-    p = model.parameters_from_row(row, table_time, table_fraction, gas_grid, gas_props, gas_sat)
+    p = model.parameters_from_row(row, *arrays)
     return _column_departure(y, p)
-
-
-@cache
-def _row_twins(part_set: Any) -> tuple[Any, Any, Any, Any]:
-    """:func:`_row_derivative`, :func:`_row_evaluate`, :func:`_row_table` and
-    :func:`_row_departure` compiled with numba, calling the twins of
-    :func:`pneulaunch.solvers.compiled.compiled_modules`; cached on disk beside them (their
-    folder is named after a hash of the model's sources, numba's index watches this file)."""
-    import numba
-
-    from pneulaunch.solvers.compiled import compiled_modules, numba_cache
-
-    twins = compiled_modules(part_set)
-    namespace = dict(globals())
-    namespace["model"] = twins["pneulaunch.model"]
-    namespace["head_to_muzzle"] = twins["pneulaunch.model"].head_to_muzzle
-    compiled = []
-    helpers = (_fill_row, _column_departure)  # called by the four below: their twins first
-    with numba_cache(part_set) as cache:
-        for function in (*helpers, _row_derivative, _row_evaluate, _row_table, _row_departure):
-            copy = types.FunctionType(function.__code__, namespace, function.__name__, function.__defaults__)
-            copy.__qualname__ = function.__qualname__
-            copy.__module__ = function.__module__
-            compiled.append(numba.njit(cache=cache)(copy))
-            namespace[function.__name__] = compiled[-1]
-    return compiled[2], compiled[3], compiled[4], compiled[5]
 
 
 def settled(departure: Any, threshold: float) -> Any:

@@ -45,7 +45,7 @@ from pneulaunch.model import (
 )
 from pneulaunch.physics import ahead, valve
 from pneulaunch.solvers import steps
-from pneulaunch.solvers.integrand import DERIVED_NAMES, Integrand, integrand
+from pneulaunch.solvers.integrand import DERIVED_NAMES, Integrand, integrand, settled
 from pneulaunch.summary import (
     OUTCOME_NAMES,
     PEAK,
@@ -310,8 +310,6 @@ class _Launch:
         active = parts.held if self.held and parts.held is not None else parts
         watchers = [_terminal(kind, p) for kind in watched]
         if watch_settling:
-            from pneulaunch.solvers.integrand import settled
-
             watchers.append(settled(parts.departure, self.options.rtol))
         return active, watchers
 
