@@ -28,7 +28,7 @@ from typing import NamedTuple
 import numpy as np
 
 from pneulaunch import parts, thermo
-from pneulaunch.parts import BLOWBY, STATE_INDEX, STATE_NAMES, LaunchParameters
+from pneulaunch.parts import BLOWBY, REAL_GAS, STATE_INDEX, STATE_NAMES, VALVE_TABLE, LaunchParameters
 from pneulaunch.physics import ahead, heat, robot, tube, valve
 
 # The state's indices, by the names the parts give their slots (pneulaunch.parts.STATE_INDEX);
@@ -120,8 +120,21 @@ def parameters_from_row(
     gas_sat: np.ndarray,
 ) -> LaunchParameters:
     """Inverse of :func:`parameters_to_row`, with the shared arrays (in the order of
-    :data:`pneulaunch.parts.ARRAY_NAMES`); codes and flags come back as floats."""
-    return LaunchParameters(*row_values(row), table_time, table_fraction, gas_grid, gas_props, gas_sat)
+    :data:`pneulaunch.parts.ARRAY_NAMES`); codes and flags come back as floats.
+
+    Compiled for a part set without the valve table or the real gas, the arrays of the part
+    that is off are left out, a 0.0 in their place: numba counts the references of every array
+    a function receives in the parameters, two calls an array and a function (inlined ones
+    too), which cost the paper's launch more than its physics (docs/performance.md).
+    """
+    values = row_values(row)
+    if VALVE_TABLE and REAL_GAS:
+        return LaunchParameters(*values, table_time, table_fraction, gas_grid, gas_props, gas_sat)
+    if VALVE_TABLE:
+        return LaunchParameters(*values, table_time, table_fraction, 0.0, 0.0, 0.0)
+    if REAL_GAS:
+        return LaunchParameters(*values, 0.0, 0.0, gas_grid, gas_props, gas_sat)
+    return LaunchParameters(*values, 0.0, 0.0, 0.0, 0.0, 0.0)
 
 
 def _invalid(rates: np.ndarray) -> Quantities:

@@ -317,7 +317,7 @@ def law_breakpoints(law: int, opening_time: float, closing_time: float, table_ti
     >>> [round(float(t), 12) for t in law_breakpoints(LINEAR, 0.02, 0.1, np.zeros(2))]
     [0.02, 0.1, 0.12]
     """
-    if law == TABLE:
+    if VALVE_TABLE and law == TABLE:
         return np.sort(table_time)
     points = np.empty(3)
     count = 0
