@@ -106,7 +106,8 @@ def part_set_folder(part_set: parts.PartSet) -> Path:
 
     solvers = tuple(importlib.import_module(name) for name in SOLVER_MODULES)
     unowned = importlib.import_module("pneulaunch.solvers._unowned")
-    return cache_folder() / source_hash((*solvers, unowned)) / part_set.key
+    this = importlib.import_module(__name__)  # how the twins are made is part of their code
+    return cache_folder() / source_hash((*solvers, unowned, this)) / part_set.key
 
 
 @contextlib.contextmanager
@@ -141,6 +142,19 @@ def _compiled(part_set: parts.PartSet) -> dict[str, types.ModuleType]:
         return _twins((*SOURCE_MODULES, *solvers), part_set, writable, numba)
 
 
+def _twin_tag(part_set: parts.PartSet) -> str:
+    """The suffix of the qualified names of a part set's twins, e.g. ``parts_0100000000``.
+
+    numba names a compiled function, and the environment that holds its constants (array
+    descriptors among them), after its qualified name and a counter of the process that compiled
+    it. Twins of two part sets compiled by two processes could then share a name when both are
+    loaded from the cache into a third, and the second's environment replaced the first's: a
+    segfault or "'descr' is NULL" on the first's next call (tests/solvers/test_compiled_cache.py).
+    The part set in the name keeps every twin's name its own.
+    """
+    return "parts_" + "".join("1" if on else "0" for on in part_set.on)
+
+
 def _twins(
     modules: tuple[types.ModuleType, ...], part_set: parts.PartSet, cache: bool, numba: Any
 ) -> dict[str, types.ModuleType]:
@@ -149,6 +163,7 @@ def _twins(
     points at its compiled twin."""
     switches = part_set.switches()
     switches["LOOPED_STATES"] = parts.looped_states(part_set)
+    tag = _twin_tag(part_set)
     twins: dict[str, types.ModuleType] = {}
     namespaces: dict[str, dict[str, Any]] = {}
     jitted: dict[int, Any] = {}  # id(original function) -> compiled twin
@@ -164,7 +179,7 @@ def _twins(
                 copy = types.FunctionType(
                     value.__code__, namespace, name, value.__defaults__, value.__closure__
                 )
-                copy.__qualname__ = value.__qualname__
+                copy.__qualname__ = f"{value.__qualname__}__{tag}"  # see _twin_tag
                 copy.__module__ = module.__name__
                 parallel = bool(getattr(value, "parallel", False))
                 inline = "always" if name in getattr(module, "INLINED", ()) else "never"
@@ -173,7 +188,9 @@ def _twins(
                 jitted[id(value)] = compiled
         twins[module.__name__] = twin
         namespaces[module.__name__] = namespace
-    jitted[id(model.row_values)] = numba.njit(cache=cache, inline="always", **JIT_OPTIONS)(_row_values)
+    row_values = types.FunctionType(_row_values.__code__, _row_values.__globals__, "_row_values")
+    row_values.__qualname__ = f"_row_values__{tag}"
+    jitted[id(model.row_values)] = numba.njit(cache=cache, inline="always", **JIT_OPTIONS)(row_values)
     setattr(twins[model.__name__], "row_values", jitted[id(model.row_values)])  # noqa: B010
     # point every reference at the twins: imported functions and module aliases alike
     for namespace in namespaces.values():
