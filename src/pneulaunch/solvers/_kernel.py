@@ -391,6 +391,8 @@ def integrate(p, mask, rtol, atol_fraction, max_time, out):
             for candidate in range(events.N_LOCATED):  # an event moved the state: recompute
                 known[candidate] = computed[candidate] and kind < 0
                 g_start[candidate] = g_end[candidate]
+            if kind >= 0 and steps.lands_past_jump(kind, p):  # no parabola across the jump
+                summary.restart_peak(peaks[ACCELERATION], t, K[0, model.V])
             track_peaks(peaks, where, t, K[0, model.V], y, p)  # K[0]: the slope at the new point
             last_kind = kind
             if kind >= 0:

@@ -16,6 +16,7 @@ import numpy as np
 
 from pneulaunch import events, model, summary, thermo
 from pneulaunch.parts import LaunchParameters
+from pneulaunch.physics import ahead
 from pneulaunch.summary import RunRecord
 
 
@@ -44,6 +45,16 @@ def after_event(kind: int, moving: bool, head_out: bool, y: np.ndarray, p: Launc
     now_moving = events.next_mode(kind, moving, model.breakaway_margin(0.0, y, p))
     changed = now_moving != moving
     return AfterEvent(False, now_moving, head_out, kind != events.STOP or changed, changed)
+
+
+def lands_past_jump(kind: int, p: LaunchParameters) -> bool:
+    """Whether the state at event ``kind`` already lies past a jump of the rates, so that a step
+    ending there must not join a parabola with the steps before it: the head-out of a launch with
+    the gas-dynamic air ahead, where the column ends (:data:`pneulaunch.physics.ahead.END_FRACTION`)
+    and the face sees the ambient pressure at once. The parabola through the last two steps of
+    the column and the event's put the peak acceleration of air launches at 5-15 x its real
+    value (issue 23)."""
+    return kind == events.HEAD_OUT and ahead.is_gas_dynamic(p)
 
 
 def run_record(

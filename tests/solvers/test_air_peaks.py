@@ -1,0 +1,42 @@
+"""Peak acceleration of an air launch, in every model of the air ahead (issue 23, item 1).
+
+The launcher of the issue (10 L at 8 barg behind a 1 inch valve, a 60 mm x 1.5 m barrel, a
+light projectile) at a design where the batch solver's peak was 4.95 x the real one with the
+gas-dynamic column: the step that ends at the head-out, where the column ends, already sees the
+ambient pressure, and a parabola through it and the two steps before spanned the jump
+(``solvers.steps.lands_past_jump``).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from pneulaunch import load_config
+from pneulaunch.designs import simulate_batch
+from pneulaunch.simulation import simulate
+
+LAUNCHER = {
+    "cylinder": {"pressure": "901341.6969305732 Pa", "volume": "10 L", "gas": "air"},
+    "valve": {
+        "area": "782.1183032182567 mm^2",
+        "opening_time": "6.908933700093835 ms",
+        "discharge_coefficient": 0.6,
+    },
+    "tube": {"diameter": "60 mm", "length": "1.5 m", "dead_volume": "0.2 L"},
+    "robot": {"diameter": "60 mm", "length": "80 mm", "mass": "82.4886323740901 g", "seal_friction": "20 N"},
+    "environment": {"medium": "air"},
+}
+
+
+@pytest.mark.parametrize("ahead", ["column", "ambient", "gas_dynamic"])
+def test_peak_acceleration_is_the_histories_and_the_batch_agrees(ahead):
+    config = load_config({**LAUNCHER, "environment": {"medium": "air", "ahead_model": ahead}})
+    result = simulate(config)
+    assert result.summary["outcome"] == "exited"
+    peak = result.summary["peak_acceleration_m_s2"]
+    history = float(np.max(result.histories["acceleration"]))
+    assert peak == pytest.approx(history, rel=5e-3)
+    batch = simulate_batch(config).to_dataframe().iloc[0]
+    assert batch["peak_acceleration_m_s2"] == pytest.approx(peak, rel=5e-3)
+    assert batch["peak_tube_pressure_pa"] == pytest.approx(result.summary["peak_tube_pressure_pa"], rel=5e-3)
