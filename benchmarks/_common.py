@@ -4,6 +4,8 @@ designs within it and the comparison with the reference (defined once, in tests/
 from __future__ import annotations
 
 import importlib.util
+import statistics
+import time
 from pathlib import Path
 
 _path = Path(__file__).resolve().parents[1] / "tests" / "helpers.py"
@@ -16,4 +18,15 @@ VALIDATION_BOUNDS = _helpers.VALIDATION_BOUNDS
 compare_with_reference = _helpers.compare_with_reference
 random_designs = _helpers.random_designs
 
-__all__ = ["VALIDATION_BOUNDS", "compare_with_reference", "random_designs"]
+
+def median(function, repeat: int) -> float:
+    """The median wall time [s] of ``repeat`` calls of ``function``."""
+    times = []
+    for _ in range(repeat):
+        start = time.perf_counter()
+        function()
+        times.append(time.perf_counter() - start)
+    return statistics.median(times)
+
+
+__all__ = ["VALIDATION_BOUNDS", "compare_with_reference", "median", "random_designs"]

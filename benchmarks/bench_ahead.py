@@ -8,25 +8,15 @@ Prints medians measured in this one run (compare the ratio, not the figures acro
 from __future__ import annotations
 
 import argparse
-import statistics
-import time
 from pathlib import Path
 
 import numpy as np
+from _common import median
 
 import pneulaunch
 from pneulaunch.designs import simulate_batch
 
 BENCH = Path(__file__).resolve().parents[1] / "examples" / "air_bench_launcher.toml"
-
-
-def median(function, repeat: int) -> float:
-    times = []
-    for _ in range(repeat):
-        start = time.perf_counter()
-        function()
-        times.append(time.perf_counter() - start)
-    return statistics.median(times)
 
 
 def main() -> None:

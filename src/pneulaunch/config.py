@@ -177,8 +177,8 @@ class EnvironmentConfig(BaseModel):
     gravity: Annotated[float, quantity("m/s^2", ge=0)] = Field(STANDARD_GRAVITY, description="[m/s^2]")
     ahead_model: Literal["column", "ambient", "gas_dynamic"] | None = Field(
         None,
-        description="the medium in the bore ahead: 'column' (rigid, water's default), 'ambient' (ambient "
-        "pressure, no mass), 'gas_dynamic' (1D compressible air, air's default)",
+        description="the medium in the bore ahead: 'column' (rigid, the default), 'ambient' (ambient "
+        "pressure, no mass), 'gas_dynamic' (1D compressible air: light, fast projectiles, above Mach 0.3)",
     )
 
     @model_validator(mode="after")
@@ -318,7 +318,7 @@ class LaunchConfig(BaseModel):
             raise ValueError(
                 "leakage.blowby_coefficient: must be 0 with robot.tail_seal (the seal closes the gap)"
             )
-        if env.medium == "air" and env.ahead_model in (None, "gas_dynamic"):
+        if env.medium == "air" and env.ahead_model == "gas_dynamic":
             air = GASES["air"]
             density = env.density if env.density is not None else DEFAULT_DENSITY["air"]
             temperature = ambient / (density * air.R)

@@ -27,7 +27,7 @@ import numpy as np
 
 from pneulaunch import model, thermo
 from pneulaunch.parts import REAL_GAS
-from pneulaunch.physics import ahead, realgas, tube, valve
+from pneulaunch.physics import ahead, realgas, robot, tube, valve
 from pneulaunch.thermo import LIMIT_NAMES, TABLE_RANGE, TRIPLE_POINT, TUBE_CONDENSATION  # noqa: F401 - the limits
 
 # Located events (integer codes: the compiled kernel branches on them).
@@ -38,12 +38,16 @@ START = 3  # the pressure force beats the static friction: the robot starts movi
 GAP_BAND_ABOVE = 4  # the tube pressure falls into the band around ambient where the gap law is steep
 GAP_BAND_BELOW = 5  # ... or climbs into it: both only end a step, so the next one starts small
 GAS_LIMIT = 6  # the real gas reaches a limit of its model (gas_limit): the run ends
-N_LOCATED = 7
+SETTLED = 7  # a robot at rest is held for good (settled_margin): the run ends, stalled
+N_LOCATED = 8
 # Scheduled events of the valve law.
-VALVE_FULLY_OPEN = 7
-VALVE_CLOSING = 8
-VALVE_CLOSED = 9
-VALVE_LARGEST_OPENING = 10  # a valve that starts to close before it is fully open
+VALVE_FULLY_OPEN = 8
+VALVE_CLOSING = 9
+VALVE_CLOSED = 10
+VALVE_LARGEST_OPENING = 11  # a valve that starts to close before it is fully open
+# How near the gases must be to rest for a held robot to have settled (settled_margin) [-]:
+# the cylinder's and the tube's pressures to each other, the gas-dynamic column to the ambient.
+SETTLED_SPREAD = 1e-3
 
 NAMES = (
     "exit",
@@ -53,6 +57,7 @@ NAMES = (
     "gap_band_above",
     "gap_band_below",
     "gas_limit",
+    "settled",
     "valve_fully_open",
     "valve_closing",
     "valve_closed",
@@ -66,6 +71,7 @@ DESCRIPTIONS = (
     "tube pressure falls to near ambient",
     "tube pressure rises to near ambient",
     "the real gas reaches a limit of its model",
+    "robot held for good: the gases have evened out below the breakaway force",
     "valve fully open",
     "valve starts to close",
     "valve closed",
@@ -108,7 +114,34 @@ def value(kind: int, t: float, y: np.ndarray, p: model.LaunchParameters) -> floa
         return gap_band_entry_from_below(t, y, p)
     if kind == GAS_LIMIT:
         return gas_limit_margin(t, y, p)
+    if kind == SETTLED:
+        return settled_margin(t, y, p)
     return model.breakaway_margin(t, y, p)
+
+
+def settled_margin(t: float, y: np.ndarray, p: model.LaunchParameters) -> float:
+    """Rises through zero where a robot at rest is held for good [-]: the valve's flow is over
+    (the cylinder's and the tube's pressures within :data:`SETTLED_SPREAD` of each other), the
+    gas-dynamic column has rung down (within the same share of rest) and even the two gases
+    mixed at rest (:func:`pneulaunch.thermo.mixed_pressure`, the most the tube can reach, or
+    the tube's or the ambient pressure if higher) push the robot less than the static
+    friction. Nothing can then move it: the run ends, stalled, instead of integrating a launch
+    at rest to the horizon (issue 23)."""
+    to_muzzle = model.head_to_muzzle(y[model.X], p)
+    p_b, p_e = model.cylinder_pressure(y, p), model.tube_pressure(y, p)
+    spread = SETTLED_SPREAD - abs(p_b - p_e) / max(p_b, p_e)
+    calm = SETTLED_SPREAD
+    if ahead.is_gas_dynamic(p) and ahead.column_solved(p, to_muzzle):
+        calm -= ahead.departure_from_rest(y, model.N_BASE, p, to_muzzle)
+    mixed = thermo.mixed_pressure(
+        y[model.M_B], y[model.T_B], y[model.M_E], y[model.U_E], y[model.V_E], y[model.M_AIR], p
+    )
+    if not math.isfinite(mixed):
+        return -1.0
+    bound = max(mixed, p_e, p.ambient_pressure)
+    area = robot.drive_area(p.robot_area, p.bore_area, robot.sealed(p))
+    held = -model.breakaway_margin_at(bound, y, p) / (bound * area)
+    return min(held, spread, calm)
 
 
 class GasMargins(NamedTuple):
@@ -240,6 +273,8 @@ def watched(kind: int, moving: bool, head_out: bool, gap_open: bool) -> bool:
         return moving
     if kind == GAS_LIMIT:  # the ideal gas's event function is constant: a kernel without the
         return REAL_GAS  # real gas (pneulaunch.parts) does not watch it
+    if kind == SETTLED:
+        return not moving
     if kind == HEAD_OUT:
         return moving and not head_out
     if kind == START:

@@ -387,8 +387,13 @@ def tube_pressure(y: np.ndarray, p: LaunchParameters) -> float:
 def breakaway_margin(t: float, y: np.ndarray, p: LaunchParameters) -> float:
     """Pressure force less the weight along the tube minus static friction [N]; the robot starts
     moving where it turns positive."""
+    return breakaway_margin_at(tube_pressure(y, p), y, p)
+
+
+def breakaway_margin_at(pressure: float, y: np.ndarray, p: LaunchParameters) -> float:
+    """:func:`breakaway_margin` [N] with the tube gas at ``pressure`` [Pa]."""
     area = robot.drive_area(p.robot_area, p.bore_area, robot.sealed(p))
-    drive = robot.pressure_force(tube_pressure(y, p), face_pressure(y, p, 0.0), area, p.thrust_efficiency)
+    drive = robot.pressure_force(pressure, face_pressure(y, p, 0.0), area, p.thrust_efficiency)
     return robot.breakaway_margin(drive - robot.weight_along_tube(p), p.friction)
 
 

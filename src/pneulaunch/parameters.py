@@ -25,7 +25,7 @@ DEFAULT_DRAG_COEFFICIENT = {"water": 0.8, "air": 0.0}
 # The medium ahead when the config names none: water moves as a rigid column (sound crosses the
 # tube in under a millisecond); air is compressed ahead of a fast projectile, which the rigid
 # column cannot show (docs/physics.md, "The gas ahead of the projectile").
-DEFAULT_AHEAD_MODEL = {"water": "column", "air": "gas_dynamic"}
+DEFAULT_AHEAD_MODEL = {"water": "column", "air": "column"}  # air: docs/physics.md, issue 23
 
 
 def drag_coefficient(config: LaunchConfig) -> float:

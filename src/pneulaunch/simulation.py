@@ -8,12 +8,14 @@ name the configured gas). The histories are sampled when first read (``Result.hi
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from pneulaunch import thermo
 from pneulaunch.config import LaunchConfig
 from pneulaunch.model import T_B, cylinder_pressure
-from pneulaunch.parameters import parameters_from_config
+from pneulaunch.parameters import ahead_model, parameters_from_config
 from pneulaunch.parts import LaunchParameters
 from pneulaunch.result import LazyHistories, Outcome, Result
 from pneulaunch.solvers.reference import ReferenceRun, SolverOptions, integrate
@@ -55,15 +57,20 @@ def validity_warnings(config: LaunchConfig, params: LaunchParameters, run: Refer
     from pneulaunch.physics import validity
 
     mach, speed = run.largest_mach
+    found = []
+    if config.environment.medium == "air":
+        sound = math.sqrt(params.ahead_kappa * params.ambient_pressure / params.medium_density)
+        ahead = validity.ahead_warning(ahead_model(config), float(run.summary["peak_velocity_m_s"]), sound)
+        found += [ahead] if ahead else []
     if thermo.is_real(params):  # no ideal-gas check, only the lumped tube's
-        return validity.warnings_for(config.cylinder.gas, [], mach, speed)
+        return found + validity.warnings_for(config.cylinder.gas, [], mach, speed)
     states = [("cylinder at the start", params.cylinder_pressure, params.initial_temperature)]
     y = run.final_state
     with np.errstate(all="ignore"):
         end = float(cylinder_pressure(y, params)), float(y[T_B])
     if np.isfinite(end).all():
         states.append(("cylinder at the end", end[0], end[1]))
-    return validity.warnings_for(config.cylinder.gas, states, mach, speed)
+    return found + validity.warnings_for(config.cylinder.gas, states, mach, speed)
 
 
 __all__ = ["simulate", "solver_options"]

@@ -18,7 +18,7 @@ from __future__ import annotations
 
 from typing import NamedTuple
 
-from pneulaunch.parts import IDEAL, MIXTURE, REAL, REAL_GAS, LaunchParameters
+from pneulaunch.parts import ADIABATIC, HEAT, IDEAL, MIXTURE, REAL, REAL_GAS, LaunchParameters
 from pneulaunch.physics import cylinder, gas, realgas, valve
 
 GAS_MODELS: dict[str, int] = {"ideal": IDEAL, "real": REAL}
@@ -182,6 +182,44 @@ def initial_tube_gas(p: LaunchParameters) -> tuple[float, float, float]:
         return mass, mass * realgas.internal_energy(t0, rho, p.gas_grid, p.gas_props, p.gas_sat)[0], 0.0
     mass = gas.mass_from_state(p.ambient_pressure, t0, p.dead_volume, p.R)
     return mass, mass * p.cv * t0, 0.0
+
+
+def mixed_pressure(
+    cylinder_mass: float,
+    cylinder_temperature: float,
+    tube_mass: float,
+    tube_energy: float,
+    tube_volume: float,
+    tube_air: float,
+    p: LaunchParameters,
+) -> float:
+    """The pressure [Pa] of the cylinder's and the tube's gas mixed at rest in their joint volume:
+    the most the tube gas can reach by the valve's flow while the robot is held.
+
+    Without heat the mixture keeps the joint internal energy: for ideal gases of one ratio of
+    heats p_B V_B + p_E V_E = (R / c_v) U is conserved, so the tube (which the valve fills only
+    while p_E <= p_B) never passes p_mix; the gap water and blow-by only take gas or room. Heat
+    from the walls (at the initial temperature) warms a cooled gas at most to their
+    temperature, so with heat the mixture is taken at least that warm. For the real gas the
+    same state is read from its table (a close bound, not a proven one; the settled event
+    asks for the pressures to have evened out as well). NaN where the mixed state is off the
+    table.
+    """
+    air = tube_air if MIXTURE and is_mixed(p) else 0.0
+    charge = cylinder_mass + tube_mass - air
+    volume = p.cylinder_volume + tube_volume
+    energy = cylinder_internal_energy(cylinder_mass, cylinder_temperature, p) + tube_energy
+    heated = HEAT and p.heat_model != ADIABATIC
+    wall = p.initial_temperature
+    if REAL_GAS and is_real(p):
+        if heated:
+            warm = realgas.internal_energy(wall, charge / volume, p.gas_grid, p.gas_props, p.gas_sat)[0]
+            energy = max(energy, charge * warm + air * p.air_cv * wall)
+        return tube_state(charge + air, energy, volume, air, p).pressure
+    temperature = energy / (charge * p.cv + air * p.air_cv)
+    if heated:
+        temperature = max(temperature, wall)
+    return (charge * p.R + air * p.air_R) * temperature / volume
 
 
 def valve_flow(

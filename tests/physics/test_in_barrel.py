@@ -265,7 +265,7 @@ def test_bad_new_keys_are_named(minirobot_data, changes, message):
 
 def test_gas_dynamic_refuses_an_air_density_far_from_any_temperature():
     with pytest.raises(ConfigError, match=r"environment\.density"):
-        pneulaunch.load_config(bench(environment={"density": 1e-9}))
+        pneulaunch.load_config(bench(environment={"density": 1e-9, "ahead_model": "gas_dynamic"}))
 
 
 def test_init_shows_the_new_keys(tmp_path):

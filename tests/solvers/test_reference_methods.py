@@ -27,6 +27,7 @@ from pneulaunch.solvers import integrand
 
 DART = [
     "environment.medium=air",
+    "environment.ahead_model=gas_dynamic",
     "leakage.gap_flow_coefficient=0",
     "robot.mass=0.98 g",
     "robot.diameter=13.39 mm",
@@ -76,7 +77,8 @@ def test_gas_dynamic_exit_agrees_with_the_old_lsoda_result_in_fewer_evaluations(
 
 
 def test_air_bench_launcher_agrees_with_the_old_lsoda_result_in_fewer_evaluations():
-    result = pneulaunch.simulate(pneulaunch.load_config(BENCH))  # gas_dynamic: air's default
+    config = pneulaunch.load_config(BENCH, overrides=["environment.ahead_model=gas_dynamic"])
+    result = pneulaunch.simulate(config)
     assert result.solver["method"] == "RK45"
     for key, old in OLD_BENCH.items():
         assert result.summary[key] == pytest.approx(old, rel=1e-6), key
@@ -86,17 +88,19 @@ def test_air_bench_launcher_agrees_with_the_old_lsoda_result_in_fewer_evaluation
 def test_stalled_dart_ends_where_the_column_stalls():
     """The stalled dart: LSODA was still at it after 10 minutes (the column ahead rings at rest,
     and its muzzle switches between outflow and inflow at every swing). Now the column rings down
-    (RK45) and is held once at rest to the tolerance."""
+    (RK45), is held once at rest to the tolerance, and the run ends once the robot is held for
+    good (the settled event), not at the horizon."""
     gas = pneulaunch.simulate(dart())
     column = pneulaunch.simulate(dart("environment.ahead_model=column"))
     assert gas.outcome == column.outcome == "stalled"
-    assert "stopped in the tube" in gas.reason
-    assert gas.summary["final_time_s"] == 2.0  # max_time: held to the end
+    assert "stopped in the tube" in gas.reason and "held for good" in gas.reason
+    assert [e.name for e in gas.events][-2:] == ["stop", "settled"]
+    assert gas.summary["final_time_s"] < 0.05  # settled at 28 ms, not integrated to max_time = 2 s
     assert gas.summary["final_displacement_m"] == pytest.approx(
         column.summary["final_displacement_m"], rel=5e-3
     )
     assert gas.summary["final_displacement_m"] == pytest.approx(0.1583, abs=1e-4)
-    assert gas.solver["rhs_evaluations"] < 150_000  # about 95 000: 82 000 of them ringing down
+    assert gas.solver["rhs_evaluations"] < 40_000  # about 21 000 (95 000 to the horizon)
     assert gas["velocity"][-1] == 0.0
     assert gas.balances["mass_balance_error"] < 1e-9
     assert gas.balances["energy_balance_error"] < 1e-6

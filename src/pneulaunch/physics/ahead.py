@@ -201,6 +201,22 @@ def column_solved(p: LaunchParameters, to_muzzle: float) -> bool:
     return to_muzzle > END_FRACTION * ahead_length(p)
 
 
+def departure_from_rest(y: np.ndarray, offset: int, p: LaunchParameters, to_muzzle: float) -> float:
+    """How far the gas-dynamic column (cells from ``y[offset]``, the head ``to_muzzle`` [m] from the
+    muzzle) is from rest at the ambient pressure [-]: the largest, over the cells, of
+    |p / p_a - 1| / kappa and |u| / a_a (a_a the ambient speed of sound)."""
+    width = to_muzzle / N_CELLS
+    kappa = p.ahead_kappa
+    sound = math.sqrt(kappa * p.ambient_pressure / p.medium_density)
+    largest = 0.0
+    for i in range(N_CELLS):
+        mass, momentum, energy = y[offset + 3 * i], y[offset + 3 * i + 1], y[offset + 3 * i + 2]
+        speed = momentum / mass
+        pressure = (kappa - 1.0) * (energy - 0.5 * momentum * speed) / width
+        largest = max(largest, abs(pressure / p.ambient_pressure - 1.0) / kappa, abs(speed) / sound)
+    return largest
+
+
 def face_pressure_on(
     y: np.ndarray, offset: int, p: LaunchParameters, to_muzzle: float, speed: float
 ) -> float:

@@ -22,6 +22,9 @@ import numpy as np
 
 IDEAL_GAS_TOLERANCE = 0.02  # |Z - 1| above which the ideal gas is reported as off
 LUMPED_MACH_LIMIT = 0.2  # projectile speed / sound speed of the tube gas
+# Projectile speed / sound speed of the air ahead above which the compression wave ahead changes
+# the answer: below it the rigid column is within 0.5 % of the gas-dynamic air (docs/physics.md)
+AHEAD_MACH_LIMIT = 0.3
 
 
 @lru_cache(maxsize=1)
@@ -109,3 +112,26 @@ def warnings_for(
             f"above {LUMPED_MACH_LIMIT:g} a uniform-pressure (lumped) tube is questionable (pressure waves)"
         )
     return found
+
+
+def ahead_warning(ahead_model: str, peak_velocity: float, sound_speed: float) -> str | None:
+    """The warning of an air launch whose air ahead is not solved as a gas (``ahead_model``
+    ``column`` or ``ambient``) although the projectile reaches ``peak_velocity`` [m/s] above
+    :data:`AHEAD_MACH_LIMIT` of the ambient air's ``sound_speed`` [m/s]; None where it is fine.
+
+    Examples
+    --------
+    >>> ahead_warning("column", 60.0, 343.2) is None
+    True
+    >>> ahead_warning("column", 166.0, 343.2)[:60]
+    'the projectile reaches 166 m/s, Mach 0.48 of the air ahead: '
+    """
+    mach = peak_velocity / sound_speed
+    if ahead_model == "gas_dynamic" or not mach > AHEAD_MACH_LIMIT:
+        return None
+    return (
+        f"the projectile reaches {peak_velocity:.4g} m/s, Mach {mach:.2f} of the air ahead: above "
+        f"{AHEAD_MACH_LIMIT:g} the compression wave ahead changes the answer (the {ahead_model!r} air "
+        f"ahead overpredicts the speed, by up to 20 % near Mach 1); "
+        f'set environment.ahead_model = "gas_dynamic"'
+    )

@@ -314,6 +314,7 @@ def integrate(p, mask, rtol, atol_fraction, max_time, out):
     head_out = p.robot_length >= p.tube_length
     started = -1.0
     outcome = summary.STALLED
+    ended = False  # by an event that ends the run (a stall too: the robot held for good)
     evaluations = 0
     out[N_EVENTS] = 0.0
     h = 1e-4
@@ -349,6 +350,10 @@ def integrate(p, mask, rtol, atol_fraction, max_time, out):
                 started = t
             rates(t, y, p, moving, K[0])
             evaluations += 1
+        elif not moving and steps.is_settled(y, p):
+            log_event(out, events.SETTLED, t, y[model.X])
+            ended = True
+            break
         reached_end = False
         while not reached_end and n_steps < MAX_STEPS:
             n_steps += 1
@@ -400,8 +405,9 @@ def integrate(p, mask, rtol, atol_fraction, max_time, out):
                 if rule.reported:
                     log_event(out, kind, t, y[model.X])
                 if rule.ends:
-                    outcome = summary.EXITED if kind == events.EXIT else summary.GAS_LIMIT
-                    n_steps = MAX_STEPS + 1
+                    if kind == events.STOP:  # held for good where it stopped
+                        log_event(out, events.SETTLED, t, y[model.X])
+                    outcome, ended = rule.outcome, True
                     break
                 if kind == events.GAP_BAND_ABOVE or kind == events.GAP_BAND_BELOW:
                     h = 1e-3 * h  # restart small: the gap flow law is steep just ahead
@@ -416,9 +422,9 @@ def integrate(p, mask, rtol, atol_fraction, max_time, out):
             if last:
                 t = segment_end
                 reached_end = True
-        if outcome != summary.STALLED:
+        if ended:
             break
-    if outcome == summary.STALLED and n_steps >= MAX_STEPS and t < max_time:
+    if not ended and n_steps >= MAX_STEPS and t < max_time:
         outcome = summary.FAILED
     record = steps.run_record(
         outcome,

@@ -9,7 +9,6 @@ of its part set, and whose column is held once it has rung down at rest while th
 
 from __future__ import annotations
 
-import math
 from typing import Any, NamedTuple
 
 import numpy as np
@@ -140,19 +139,8 @@ def _fill_row(table: np.ndarray, k: int, q: Any, valve_area: float) -> None:
 
 
 def _column_departure(y: np.ndarray, params: LaunchParameters) -> float:
-    """How far the gas-dynamic column is from rest at ambient pressure [-]: the largest, over the
-    cells, of |p / p_a - 1| / kappa and |u| / a_a (a_a the ambient speed of sound). Plain loops:
-    compiled with the model."""
-    width = head_to_muzzle(y[X], params) / ahead.N_CELLS
-    kappa = params.ahead_kappa
-    sound = math.sqrt(kappa * params.ambient_pressure / params.medium_density)
-    largest = 0.0
-    for i in range(ahead.N_CELLS):
-        mass, momentum, energy = y[N_BASE + 3 * i], y[N_BASE + 3 * i + 1], y[N_BASE + 3 * i + 2]
-        speed = momentum / mass
-        pressure = (kappa - 1.0) * (energy - 0.5 * momentum * speed) / width
-        largest = max(largest, abs(pressure / params.ambient_pressure - 1.0) / kappa, abs(speed) / sound)
-    return largest
+    """How far the gas-dynamic column is from rest (:func:`pneulaunch.physics.ahead.departure_from_rest`)."""
+    return ahead.departure_from_rest(y, N_BASE, params, head_to_muzzle(y[X], params))
 
 
 # Compiled with the model (this module is one of pneulaunch.solvers.compiled.SOLVER_MODULES), its

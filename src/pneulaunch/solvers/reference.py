@@ -249,6 +249,8 @@ class _Launch:
         ):
             self.located.append((events.START, self.t, float(self.y[X])))  # nothing holds the robot
             self.moving = True
+        elif not self.moving and steps.is_settled(self.y, p):
+            return self.settle()
         watched = [
             kind
             for kind in range(events.N_LOCATED)
@@ -322,8 +324,10 @@ class _Launch:
         if rule.ends:
             if kind == events.EXIT:
                 self.outcome, self.reason = "exited", "robot left the tube"
-            else:
+            elif kind == events.GAS_LIMIT:
                 self.outcome, self.reason = "gas_limit", events.limit_reason(self.y, self.params, self.gas)
+            elif kind == events.STOP:  # held for good where it stopped
+                return self.settle()
             return True
         if kind in events.BOUNDARY_ONLY:
             self.just_fired = kind
@@ -331,6 +335,13 @@ class _Launch:
         if rule.mode_changed:
             self.peaks.restart(self.t, self.y, self.moving)
         return False
+
+    def settle(self) -> bool:
+        """End the run here, the robot held for good (:func:`pneulaunch.solvers.steps.is_settled`)."""
+        self.located.append((events.SETTLED, float(self.t), float(self.y[X])))
+        last = self.y.copy()  # the histories end on the state held (a stop's velocity exactly 0)
+        self.pieces.append((lambda times: last[:, None], self.t, self.t, False))
+        return True
 
     def fail(self, reason: str) -> bool:
         self.outcome, self.reason = "failed", reason
@@ -415,14 +426,20 @@ def _stall_reason(
     horizon: float,
     peak_margin: float,
 ) -> str:
+    settled = bool(located) and located[-1][0] == events.SETTLED
+    held = ""
+    if settled:  # the gases evened out below the breakaway force (events.settled_margin)
+        held = f", held for good from t = {located[-1][1]:.4g} s"
+        located = located[:-1]
     if not any(kind == events.START for kind, _, _ in located):
         peak_force = peak_margin + params.friction
+        within = "" if settled else f" in {horizon:g} s"
         return (
-            f"the pressure force never exceeded the static resistance in {horizon:g} s "
-            f"(peak {peak_force:.4g} N against {params.friction:.4g} N)"
+            f"the pressure force never exceeded the static resistance{within} "
+            f"(peak {peak_force:.4g} N against {params.friction:.4g} N){held}"
         )
     if located and located[-1][0] == events.STOP:
-        return f"robot stopped in the tube at x = {y[X]:.4g} m of {params.tube_length:g} m"
+        return f"robot stopped in the tube at x = {y[X]:.4g} m of {params.tube_length:g} m{held}"
     return f"robot still in the tube at x = {y[X]:.4g} m after max_time = {horizon:g} s"
 
 

@@ -23,7 +23,8 @@ from pneulaunch.summary import RunRecord
 class AfterEvent(NamedTuple):
     """What a located event does to the run (:func:`after_event`)."""
 
-    ends: bool  # the run ends here (exit, the real gas's limit)
+    ends: bool  # the run ends here (exit, the real gas's limit, a robot held for good)
+    outcome: int  # how, where it ends (a code of pneulaunch.summary.OUTCOME_NAMES)
     moving: bool  # the robot's mode from here on
     head_out: bool  # whether the head has reached the muzzle
     reported: bool  # whether it is one of the run's events (a stop the pressure overrides is not)
@@ -32,19 +33,33 @@ class AfterEvent(NamedTuple):
 
 def after_event(kind: int, moving: bool, head_out: bool, y: np.ndarray, p: LaunchParameters) -> AfterEvent:
     """The rule after event ``kind`` located at state ``y`` (which a stop changes: its velocity
-    is set to exactly zero): :func:`pneulaunch.events.next_mode` for the mode; the exit and the
-    gas limit end the run; the gap bands only end a step."""
-    if kind == events.EXIT or kind == events.GAS_LIMIT:
-        return AfterEvent(True, moving, head_out, True, False)
+    is set to exactly zero): :func:`pneulaunch.events.next_mode` for the mode; the exit, the gas
+    limit and the settling of a held robot end the run, and so does a stop
+    where the robot is held for good already (:func:`is_settled`); the gap bands only end a
+    step."""
+    if kind == events.EXIT:
+        return AfterEvent(True, summary.EXITED, moving, head_out, True, False)
+    if kind == events.GAS_LIMIT:
+        return AfterEvent(True, summary.GAS_LIMIT, moving, head_out, True, False)
+    if kind == events.SETTLED:
+        return AfterEvent(True, summary.STALLED, moving, head_out, True, False)
     if kind == events.GAP_BAND_ABOVE or kind == events.GAP_BAND_BELOW:
-        return AfterEvent(False, moving, head_out, False, False)
+        return AfterEvent(False, summary.STALLED, moving, head_out, False, False)
     if kind == events.HEAD_OUT:
         head_out = True
     if kind == events.STOP:
         y[model.V] = 0.0
     now_moving = events.next_mode(kind, moving, model.breakaway_margin(0.0, y, p))
     changed = now_moving != moving
-    return AfterEvent(False, now_moving, head_out, kind != events.STOP or changed, changed)
+    ends = kind == events.STOP and not now_moving and is_settled(y, p)
+    return AfterEvent(ends, summary.STALLED, now_moving, head_out, kind != events.STOP or changed, changed)
+
+
+def is_settled(y: np.ndarray, p: LaunchParameters) -> bool:
+    """Whether a robot at rest in state ``y`` is held for good already
+    (:func:`pneulaunch.events.settled_margin` at or above zero), so that its run ends where it
+    is: after a stop, and at the start of a segment, where the event could not cross zero."""
+    return events.settled_margin(0.0, y, p) >= 0.0
 
 
 def lands_past_jump(kind: int, p: LaunchParameters) -> bool:
