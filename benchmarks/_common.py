@@ -16,6 +16,7 @@ _spec.loader.exec_module(_helpers)
 
 VALIDATION_BOUNDS = _helpers.VALIDATION_BOUNDS
 compare_with_reference = _helpers.compare_with_reference
+design_config = _helpers.design_config
 random_designs = _helpers.random_designs
 
 
@@ -29,4 +30,4 @@ def median(function, repeat: int) -> float:
     return statistics.median(times)
 
 
-__all__ = ["VALIDATION_BOUNDS", "compare_with_reference", "median", "random_designs"]
+__all__ = ["VALIDATION_BOUNDS", "compare_with_reference", "design_config", "median", "random_designs"]

@@ -40,3 +40,32 @@ def test_peak_acceleration_is_the_histories_and_the_batch_agrees(ahead):
     batch = simulate_batch(config).to_dataframe().iloc[0]
     assert batch["peak_acceleration_m_s2"] == pytest.approx(peak, rel=5e-3)
     assert batch["peak_tube_pressure_pa"] == pytest.approx(result.summary["peak_tube_pressure_pa"], rel=5e-3)
+
+
+def test_reference_peak_does_not_span_the_head_out():
+    """A design of benchmarks/bench_air_peaks.py (seed 23, design 5) whose reference summary read
+    6.85 m/s^2: the parabola through the steps around the head-out, where the face pressure
+    jumps to ambient, put the running peak at 6.2e6 m/s^2 just after it, and the dense output
+    there read the real, small acceleration. The reference now restarts its peak at the head-out
+    as the kernel does (solvers.steps.lands_past_jump)."""
+    design = {
+        **LAUNCHER,
+        "cylinder": {"pressure": "1068111.3953686445 Pa", "volume": "10 L", "gas": "air"},
+        "valve": {
+            "area": "111.54080662375666 mm^2",
+            "opening_time": "14.84958804490076 ms",
+            "discharge_coefficient": 0.6,
+        },
+        "tube": {"diameter": "60 mm", "length": "1.365469620000743 m", "dead_volume": "0.2 L"},
+        "robot": {
+            "diameter": "60 mm",
+            "length": "80 mm",
+            "mass": "100.68053697752768 g",
+            "seal_friction": "34.98028558684735 N",
+        },
+        "environment": {"medium": "air", "ahead_model": "gas_dynamic"},
+    }
+    result = simulate(load_config(design))
+    history = float(np.max(result.histories["acceleration"]))
+    assert history == pytest.approx(3115.0, rel=1e-3)
+    assert result.summary["peak_acceleration_m_s2"] == pytest.approx(history, rel=5e-3)

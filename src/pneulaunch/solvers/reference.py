@@ -332,7 +332,7 @@ class _Launch:
         if kind in events.BOUNDARY_ONLY:
             self.just_fired = kind
         self.moving, self.head_out = rule.moving, rule.head_out
-        if rule.mode_changed:
+        if rule.mode_changed or steps.lands_past_jump(kind, self.params):  # no parabola across it
             self.peaks.restart(self.t, self.y, self.moving)
         return False
 
