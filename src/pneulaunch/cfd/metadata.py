@@ -12,6 +12,8 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from pneulaunch.errors import require
+
 METADATA_FILE = "pneulaunch.json"
 CONFIG_FILE = "pneulaunch-config.toml"
 VERSION = 3  # 1: the untyped dictionary of the first CFD releases (no version, no robot_mass); 2: no
@@ -90,14 +92,9 @@ class CaseMetadata:
 
 
 def foamlib() -> Any:
-    """The foamlib module, or a one-line ``ModuleNotFoundError`` naming the extra to install."""
-    try:
-        import foamlib as module
-    except ModuleNotFoundError:
-        raise ModuleNotFoundError(
-            "foamlib is not installed; install the CFD extra: pip install 'pneulaunch[cfd]'"
-        ) from None
-    return module
+    """The foamlib module, or a one-line :class:`~pneulaunch.errors.MissingExtraError` naming
+    the extra to install."""
+    return require("foamlib", "the CFD")
 
 
 def is_time_folder(name: str) -> bool:

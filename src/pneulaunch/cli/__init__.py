@@ -26,7 +26,7 @@ import typer
 
 from pneulaunch.cli import cfd, experiment, launch, optimize, studies
 from pneulaunch.cli.common import INVALID_INPUT, SOLVER_FAILED
-from pneulaunch.errors import ConfigError
+from pneulaunch.errors import ConfigError, MissingExtraError
 
 app = typer.Typer(
     name="pneulaunch",
@@ -74,8 +74,8 @@ def main() -> None:
     """Console entry point."""
     try:
         app()
-    except ConfigError as error:  # raised outside the loaders, e.g. by a preset file
-        typer.echo(f"error: {error}", err=True)
+    except (ConfigError, MissingExtraError) as error:  # raised outside the loaders (a preset
+        typer.echo(f"error: {error}", err=True)  # file) or by a feature of an extra not installed
         sys.exit(INVALID_INPUT)
 
 

@@ -23,7 +23,7 @@ from pathlib import Path
 
 import numpy as np
 
-from pneulaunch.errors import ConfigError
+from pneulaunch.errors import ConfigError, require
 
 MIN_CORRELATION = 0.5  # below this a frame's match is not trusted
 IMAGE_SUFFIXES = (".png", ".jpg", ".jpeg", ".tif", ".tiff", ".bmp")
@@ -41,13 +41,7 @@ class Track:
 
 
 def _cv2():
-    try:
-        import cv2
-    except ModuleNotFoundError:
-        raise ModuleNotFoundError(
-            "OpenCV is not installed; install the video extra: pip install 'pneulaunch[video]'"
-        ) from None
-    return cv2
+    return require("cv2", "video tracking")
 
 
 def read_frames(source: str | Path) -> list[np.ndarray]:

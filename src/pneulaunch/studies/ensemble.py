@@ -29,7 +29,7 @@ from typing import Any
 import numpy as np
 
 from pneulaunch.config import LaunchConfig, apply_overrides, parse_config
-from pneulaunch.errors import ConfigError
+from pneulaunch.errors import ConfigError, require
 from pneulaunch.studies.spec import Range, unique
 from pneulaunch.studies.sweep import grid
 
@@ -88,8 +88,7 @@ def run_ensemble(
 ) -> dict[str, str]:
     """Run every case concurrently (module docstring); returns each case's status (``done``, or
     ``failed: ...`` with the end of its log), calling ``done(case, status)`` as each ends."""
-    import foamlib
-
+    foamlib = require("foamlib", "running CFD cases")
     runner = foamlib.AsyncSlurmFoamCase if slurm else foamlib.AsyncFoamCase
     # foamlib keeps its CPU cap and the condition that enforces it on AsyncFoamCase itself (the
     # Slurm subclass reads them there too); the condition binds to the first event loop that

@@ -31,7 +31,7 @@ from typing import Any
 import numpy as np
 
 from pneulaunch.config import LaunchConfig, parse_config
-from pneulaunch.errors import ConfigError
+from pneulaunch.errors import ConfigError, require
 
 CHUNK = 10_000  # designs per task
 EXECUTORS = ("local", "dask")
@@ -113,7 +113,8 @@ class DaskExecutor:
     def __enter__(self) -> DaskExecutor:
         import os
 
-        from distributed import Client, LocalCluster
+        distributed = require("distributed", "the dask executor")
+        Client, LocalCluster = distributed.Client, distributed.LocalCluster  # noqa: N806
 
         if self.scheduler is None:
             self.cluster = LocalCluster(
