@@ -1,7 +1,8 @@
 """CO2 charges as they are: mostly liquid, at the saturation pressure, cooled by evaporation.
 
-1. What a charge holds. 50 mL at 6 MPa and 20 degC is a compressed liquid: the ideal gas puts
-   5.4 g in it, CoolProp's reference equation (Span & Wagner) 39 g.
+1. What a charge holds. 50 mL at 6 MPa and 20 degC is a compressed liquid: the ideal gas would put
+   5.4 g in it (and is refused: the charge is above CO2's saturation pressure), CoolProp's
+   reference equation (Span & Wagner) 39 g.
 2. An underwater launch from a 2 L bottle with 1.3 kg of CO2 (the minirobot launcher): the real
    model keeps the bottle on the saturation line while liquid boils off; the ideal gas at the
    same 5.73 MPa holds a seventh of the mass and cools far below the triple point.
@@ -25,24 +26,21 @@ from matplotlib.ticker import ScalarFormatter
 import pneulaunch
 from pneulaunch import gastables, model
 from pneulaunch.parameters import parameters_from_config
-from pneulaunch.physics import realgas
+from pneulaunch.physics import gas, realgas
 
 HERE = Path(__file__).resolve().parent
 CO2 = ["cylinder.gas=carbon_dioxide"]
 
 print("1. 50 mL of CO2 at 6 MPa and 20 degC")
-for gas_model in ("ideal", "real"):
-    config = pneulaunch.load_config(
-        preset="minirobot",
-        overrides=[
-            *CO2,
-            f"cylinder.gas_model={gas_model}",
-            "cylinder.pressure=6 MPa",
-            "cylinder.volume=50 mL",
-        ],
-    )
-    mass = model.initial_state(parameters_from_config(config))[model.M_B]
-    print(f"   {gas_model:5s} gas model: {mass * 1e3:5.1f} g")
+charge = [*CO2, "cylinder.pressure=6 MPa", "cylinder.volume=50 mL"]
+try:
+    pneulaunch.load_config(preset="minirobot", overrides=charge)
+except pneulaunch.ConfigError as error:
+    ideal = 6e6 * 50e-6 / (gas.get_gas("carbon_dioxide").R * 293.15)  # what P V = m R T would hold
+    print(f"   ideal gas model: refused ({error}); P V / (R T) = {ideal * 1e3:.1f} g")
+config = pneulaunch.load_config(preset="minirobot", overrides=[*charge, "cylinder.gas_model=real"])
+mass = model.initial_state(parameters_from_config(config))[model.M_B]
+print(f"   real gas model: {mass * 1e3:5.1f} g")
 
 print("\n2. The minirobot from a 2 L bottle at 20 degC")
 bottle = [*CO2, "cylinder.volume=2 L"]

@@ -75,7 +75,8 @@ def test_air_ahead_models(tmp_path):
 
 def test_co2_charges(tmp_path):
     out = run("co2_charges.py", tmp_path)
-    assert re.search(r"ideal gas model:\s+5\.4 g", out) and re.search(r"real  gas model:\s+39\.1 g", out)
+    assert re.search(r"ideal gas model: refused \(cylinder\.pressure: .*saturation pressure.*= 5\.4 g", out)
+    assert re.search(r"real gas model:\s+39\.1 g", out)
     bottle = re.search(r"real, 1\.3 kg \(two-phase\)\s+1\.300 kg charge, exit ([\d.]+) m/s.*two_phase", out)
     assert bottle and 15.0 < float(bottle.group(1)) < 18.0
     assert 'set cylinder.gas_model = "real"' in out  # the ideal bottle is warned about

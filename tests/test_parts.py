@@ -45,7 +45,7 @@ CASES = {
     "refined": ["robot.resistance_model='refined'"],
     "table": ["valve.opening_law='table'", "valve.table=[[0.0, 0.0], [0.03, 1.0]]"],
     "air": [
-        "environment={medium='air'}",
+        "environment={medium='air', ahead_model='gas_dynamic'}",
         "leakage.gap_flow_coefficient=0.0",
         "leakage.blowby_coefficient=0.5",
     ],

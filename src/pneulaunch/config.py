@@ -155,7 +155,8 @@ class RobotConfig(BaseModel):
     )
     head_drag_coefficient: Annotated[float | None, quantity("", ge=0)] = Field(
         None,
-        description="open-water C_D of the head for resistance_model 'refined' [-]; default 0.8 (flat face)",
+        description="open-water C_D of the head for resistance_model 'refined', and of the coast where "
+        "drag_coefficient is 0 (air's default) [-]; default 0.8 (flat face)",
     )
 
 

@@ -421,6 +421,19 @@ def charge_pressure(
             if pressure is not None
             else gas.pressure(fill_mass, temperature, volume, gas.get_gas(name).R)
         )
+        saturation = gas.saturation_pressure(name, temperature)
+        if found >= saturation:  # NaN (no saturation there) compares False
+            given = (
+                f"{name} at {found / 1e6:.4g} MPa and {temperature:.5g} K"
+                if pressure is not None
+                else f"{fill_mass * 1e3:.4g} g of {name} in {volume * 1e3:.4g} L at {temperature:.5g} K "
+                f"(an ideal gas at {found / 1e6:.4g} MPa)"
+            )
+            raise ValueError(
+                f"cylinder.{'pressure' if pressure is not None else 'fill_mass'}: {given} is above its "
+                f"saturation pressure ({saturation / 1e6:.4g} MPa): the charge is partly liquid, which "
+                f'the ideal gas cannot be; set cylinder.gas_model = "real"'
+            )
     else:
         found = _real_charge_pressure(name, table, pressure, fill_mass, temperature, volume)
     if found <= ambient_pressure:

@@ -64,6 +64,10 @@ def validity_warnings(config: LaunchConfig, params: LaunchParameters, run: Refer
         found += [ahead] if ahead else []
     if thermo.is_real(params):  # no ideal-gas check, only the lumped tube's
         return found + validity.warnings_for(config.cylinder.gas, [], mach, speed)
+    histories = run.histories()
+    for vessel in ("cylinder", "tube"):
+        cold = validity.below_triple_point(config.cylinder.gas, vessel, histories[f"{vessel}_temperature"])
+        found += [cold] if cold else []
     states = [("cylinder at the start", params.cylinder_pressure, params.initial_temperature)]
     y = run.final_state
     with np.errstate(all="ignore"):

@@ -256,10 +256,13 @@ class CoastInputs(NamedTuple):
 def coast_inputs(p: Mapping[str, Any]) -> CoastInputs:
     """The coast's inputs from model parameters by field name (``LaunchParameters._asdict()``,
     or a batch's columns of arrays). The open-water drag coefficient is the head's under the
-    refined resistance model, C_D under the paper's."""
+    refined resistance model, C_D under the paper's; where C_D is 0 (air's default in the tube,
+    where the air ahead is the model of the medium ahead) the head's too: the open air drags a
+    projectile (issue 23: a shot in air coasted without drag)."""
     get = p.__getitem__
     refined = np.asarray(get("resistance_model")) == REFINED_RESISTANCE
-    drag = np.where(refined, get("head_drag_coefficient"), get("drag_coefficient"))
+    paper = np.asarray(get("drag_coefficient"), dtype=float)
+    drag = np.where(refined | (paper == 0.0), get("head_drag_coefficient"), paper)
     k, a = coast.coast_coefficients(
         get("robot_mass"),
         get("open_water_added_mass"),

@@ -10,6 +10,7 @@ import pytest
 
 import pneulaunch
 from pneulaunch import events, gastables, model, thermo
+from pneulaunch.errors import ConfigError
 from pneulaunch.parameters import parameters_from_config
 from pneulaunch.physics import cylinder, gas, realgas, valve
 
@@ -66,11 +67,9 @@ def test_the_issues_co2_charge_holds_39_g_not_5_g():
             "cylinder.volume=50 mL",
         )
     )
-    ideal = parameters_from_config(
-        minirobot("cylinder.gas=carbon_dioxide", "cylinder.pressure=6 MPa", "cylinder.volume=50 mL")
-    )
     assert model.initial_state(real)[model.M_B] * 1e3 == pytest.approx(39.13, abs=0.06)
-    assert model.initial_state(ideal)[model.M_B] * 1e3 == pytest.approx(5.4, abs=0.05)
+    with pytest.raises(ConfigError, match=r'saturation pressure \(5\.729 MPa\).*gas_model = "real"'):
+        minirobot("cylinder.gas=carbon_dioxide", "cylinder.pressure=6 MPa", "cylinder.volume=50 mL")
     assert thermo.cylinder_phase(model.initial_state(real)[model.M_B], 293.15, real)[0] == realgas.LIQUID
 
 

@@ -88,3 +88,26 @@ def test_the_command_gives_indices_by_output_and_key(tmp_path):
     assert (tmp_path / "s" / "sensitivity.png").exists() and (tmp_path / "s" / "sensitivity.csv").exists()
     bad = runner.invoke(app, ["sensitivity", "--vary", VARY[0], "--method", "fast"])
     assert bad.exit_code == 2 and "--method: must be one of sobol, morris" in bad.output
+
+
+def test_indices_the_samples_cannot_pin_down_are_flagged_unreliable(config, sobol, tmp_path):
+    """Issue 23: total indices of 4.97 +- 8.86 came out unflagged. With 8 base samples the
+    bootstrap intervals are wider than the indices; with 512 the main effects are reliable."""
+    ranges = [parse_range("--vary", text, config, grid=False) for text in VARY]
+    few = sensitivity(config, ranges, samples=8, seed=3)
+    flagged = few.unreliable()
+    assert flagged, few.indices
+    for output, by_key in flagged.items():
+        for key, why in by_key.items():
+            values = few.indices[output][key]
+            wide = values["ST_conf"] > values["ST"] or values["S1_conf"] > abs(values["S1"])
+            assert values["ST"] > 1 or wide
+            assert "> " in why
+    assert few.to_dict()["unreliable"] == flagged
+    from pneulaunch.studies.report import sensitivity_section
+
+    assert "unreliable (" in sensitivity_section(few)
+    assert "valve.area" not in sobol.unreliable().get("exit_velocity_m_s", {})
+    args = ["sensitivity", *(x for t in VARY for x in ("--vary", t)), "--samples", "8", "--seed", "3"]
+    shown = runner.invoke(app, args)
+    assert shown.exit_code == 0 and "unreliable" in shown.output

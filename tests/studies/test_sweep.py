@@ -94,6 +94,26 @@ def test_designs_that_do_not_exit_are_marked(config):
     assert table.loc[~table["exited"], "reason"].str.contains("did not leave the tube").all()
 
 
+def test_a_sweep_where_every_design_fails_invents_no_values(config, tmp_path):
+    """Issue 23: the markers of designs without a figure sat on a flat line at an invented value."""
+    from pneulaunch.studies.plots import PANELS, _shown, plot_sweep
+
+    result = sweep(config, [parse_range("--vary", "robot.seal_friction=20 kN:30 kN:6", config, grid=True)])
+    assert not result.table["exited"].any()
+    figure = plot_sweep(result)
+    figure.savefig(tmp_path / "sweep.png")
+    for ax, (key, _) in zip(figure.axes, PANELS, strict=True):
+        values = _shown(key, result.table[key], "si")
+        for line in ax.get_lines():
+            y = np.asarray(line.get_ydata(), dtype=float)
+            if line.get_transform() == ax.get_xaxis_transform():  # on the x axis: no value known
+                assert not np.isfinite(values).any()
+            else:  # at the designs' own values
+                assert np.isin(y, values).all(), key
+    texts = [t.get_text() for t in figure.axes[0].texts]
+    assert texts == ["no design has this figure"]  # the exit velocity: none exits
+
+
 def test_bad_ranges_are_one_line_errors(config):
     with pytest.raises(ConfigError, match=r"--vary tube.length: N must be a whole number >= 2"):
         parse_range("--vary", "tube.length=1:2:1", config, grid=True)

@@ -233,8 +233,11 @@ def print_indices(result: Any) -> None:
         table.add_column("key")
         for name in names:
             table.add_column(name, justify="right")
+        table.add_column("note")
+        doubtful = result.unreliable().get(output, {})
         for key, values in by_key.items():
-            table.add_row(key, *(f"{values[name]:.3g}" for name in names))
+            note = f"[red]unreliable[/red] ({doubtful[key]}): more --samples" if key in doubtful else ""
+            table.add_row(key, *(f"{values[name]:.3g}" for name in names), note)
         console.print(table)
         mapped = result.mapped[output]
         if mapped["no_exit"] or mapped["median"]:

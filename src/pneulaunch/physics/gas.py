@@ -72,6 +72,35 @@ GASES: dict[str, Gas] = {
 }
 
 
+# CO2's vapour pressure: the ancillary equation of Span & Wagner, J. Phys. Chem. Ref. Data 25
+# (1996) 1509, eq. (3.13), from the triple point to the critical point (within 3e-5 of
+# CoolProp's full equation of state at 216.6-304 K, tests/physics/test_gas.py). The other gases'
+# critical points (air 132.5 K, nitrogen 126.2 K, helium 5.2 K) lie far below any charge.
+CO2_TRIPLE_TEMPERATURE = 216.592  # [K]
+CO2_CRITICAL_TEMPERATURE = 304.1282  # [K]
+CO2_CRITICAL_PRESSURE = 7.3773e6  # [Pa]
+_CO2_VAPOUR = ((-7.0602087, 1.0), (1.9391218, 1.5), (-1.6463597, 2.0), (-3.2995634, 4.0))
+
+
+def saturation_pressure(name: str, temperature: float) -> float:
+    """The vapour pressure [Pa] of gas ``name`` at ``temperature`` [K]: above it the substance is
+    liquid; NaN where it has none (above its critical or below its triple point, or a gas whose
+    critical point lies far below, see :data:`_CO2_VAPOUR`).
+
+    Examples
+    --------
+    >>> round(saturation_pressure("carbon_dioxide", 293.15) / 1e6, 3)  # a CO2 bottle at 20 degC
+    5.729
+    >>> saturation_pressure("air", 293.15)
+    nan
+    """
+    if name != "carbon_dioxide" or not CO2_TRIPLE_TEMPERATURE <= temperature <= CO2_CRITICAL_TEMPERATURE:
+        return math.nan
+    x = 1.0 - temperature / CO2_CRITICAL_TEMPERATURE
+    exponent = sum(a * x**t for a, t in _CO2_VAPOUR) * CO2_CRITICAL_TEMPERATURE / temperature
+    return CO2_CRITICAL_PRESSURE * math.exp(exponent)
+
+
 def get_gas(name: str) -> Gas:
     """Return the gas called ``name`` (see :data:`GASES`); raise ``KeyError`` if unknown.
 

@@ -114,6 +114,26 @@ def warnings_for(
     return found
 
 
+def below_triple_point(gas: str, vessel: str, temperatures: np.ndarray) -> str | None:
+    """The warning of an ideal ``gas`` whose ``vessel`` ("cylinder" or "tube") cools below the
+    gas's triple point over the run's ``temperatures`` [K], where the real substance would be
+    solid (dry ice for CO2); None where it does not.
+
+    >>> below_triple_point("carbon_dioxide", "cylinder", np.array([293.15, 164.8]))[:58]
+    'the ideal carbon_dioxide of the cylinder cools to 164.8 K,'
+    """
+    from pneulaunch.physics.gas import CO2_TRIPLE_TEMPERATURE
+
+    coldest = float(np.nanmin(temperatures)) if np.isfinite(temperatures).any() else math.nan
+    if gas != "carbon_dioxide" or not coldest < CO2_TRIPLE_TEMPERATURE:
+        return None
+    return (
+        f"the ideal {gas} of the {vessel} cools to {coldest:.4g} K, below its triple point "
+        f"({CO2_TRIPLE_TEMPERATURE:g} K), where it would be dry ice: the ideal-gas result is not "
+        f'physical there; set cylinder.gas_model = "real"'
+    )
+
+
 def ahead_warning(ahead_model: str, peak_velocity: float, sound_speed: float) -> str | None:
     """The warning of an air launch whose air ahead is not solved as a gas (``ahead_model``
     ``column`` or ``ambient``) although the projectile reaches ``peak_velocity`` [m/s] above

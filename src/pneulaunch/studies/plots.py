@@ -60,9 +60,17 @@ def _marks(
     )
     for label, style in styles:
         mask = masks[label]
-        if mask.any():
-            ax.plot(x[mask], y[mask], ls="none", ms=size, label=label, **style)
-    if best is not None:
+        known = mask & np.isfinite(y)
+        if known.any():
+            ax.plot(x[known], y[known], ls="none", ms=size, label=label, **style)
+        unknown = mask & ~np.isfinite(y)
+        if unknown.any():  # no value to show (an exit velocity without an exit): on the x axis,
+            # in axes coordinates, rather than at an invented value
+            on_axis = ax.get_xaxis_transform()
+            shown = None if known.any() else label
+            ax.plot(x[unknown], np.full(unknown.sum(), 0.03), ls="none", ms=size, clip_on=False,
+                    transform=on_axis, label=shown, **style)  # fmt: skip
+    if best is not None and np.isfinite(y[best]):
         ax.plot(
             x[best],
             y[best],
@@ -100,8 +108,11 @@ def plot_sweep(result: Any, units: str = "si") -> Figure:
             y = _shown(figure, table[figure], units)
             ax.plot(x[exited], y[exited], "-", color="C0", lw=1.2, label="exits")
             ax.plot(x[feasible], y[feasible], "o", color="C0", ms=3.5, label="feasible")
-            floor = np.nanmin(y) if np.isfinite(y).any() else 0.0
-            _marks(ax, x, np.where(exited, y, floor), masks, best, 5)
+            _marks(ax, x, y, masks, best, 5)  # a design without the figure: marked on the x axis
+            if not np.isfinite(y).any():
+                ax.text(0.5, 0.5, "no design has this figure", transform=ax.transAxes, ha="center",
+                        va="center", color="0.4")  # fmt: skip
+                ax.set_yticks([])
             ax.set_ylabel(scale(figure, units)[0])
             ax.grid(alpha=0.3)
         for ax in axes[-1]:

@@ -173,13 +173,19 @@ def sensitivity_section(study: Any) -> str:
         f"<p>Sobol' indices over the bounds of [optimize.variables]: {study.samples} base samples, "
         f"{len(study.table)} designs, seed {study.seed}, {study.wall_time_s:.2f} s.</p>"
     ]
+    doubtful = study.unreliable()
     for output, by_key in study.indices.items():
+        notes = doubtful.get(output, {})
         rows = [
-            [html.escape(key), *(f"{v[n]:.3f}" for n in ("S1", "S1_conf", "ST", "ST_conf"))]
+            [
+                html.escape(key),
+                *(f"{v[n]:.3f}" for n in ("S1", "S1_conf", "ST", "ST_conf")),
+                f"unreliable ({html.escape(notes[key])}): more samples" if key in notes else "",
+            ]
             for key, v in by_key.items()
         ]
         parts.append(f"<h3>{html.escape(SUMMARY_FIELDS[output][0])}</h3>")
-        parts.append(_table(["key", "S1", "S1 95 % ±", "ST", "ST 95 % ±"], rows))
+        parts.append(_table(["key", "S1", "S1 95 % ±", "ST", "ST 95 % ±", "note"], rows))
     parts.append(_figure(plot_indices(study.indices, "sobol"), "first-order and total Sobol' indices"))
     return "".join(parts)
 

@@ -123,6 +123,31 @@ def analyze(method: str, ranges: Sequence[Range], x: np.ndarray, y: np.ndarray, 
     return {"indices": indices, "second_order": {}, "constant": False}
 
 
+# Below this absolute width a confidence interval wider than its index only says the index is
+# about zero, which is an answer (a key that does not matter), not an unreliable one.
+CONFIDENCE_FLOOR = 0.01
+
+
+def unreliable(values: dict[str, float], method: str) -> str | None:
+    """Why one key's indices cannot be trusted, or None: a total index above 1 (Sobol' indices
+    are shares of the variance), or a 95 % confidence wider than its index (and than
+    :data:`CONFIDENCE_FLOOR`): too few samples for the output's variance.
+
+    >>> unreliable({"S1": 0.4, "S1_conf": 0.02, "ST": 0.5, "ST_conf": 0.03}, "sobol") is None
+    True
+    >>> unreliable({"S1": 0.2, "S1_conf": 0.9, "ST": 4.97, "ST_conf": 8.86}, "sobol")
+    'ST 4.97 > 1; ST_conf 8.86 > ST; S1_conf 0.9 > S1'
+    """
+    found = []
+    pairs = (("ST", "ST_conf"), ("S1", "S1_conf")) if method == "sobol" else (("mu_star", "mu_star_conf"),)
+    if method == "sobol" and values["ST"] > 1.0:
+        found.append(f"ST {values['ST']:.3g} > 1")
+    for index, conf in pairs:
+        if values[conf] > max(abs(values[index]), CONFIDENCE_FLOOR):
+            found.append(f"{conf} {values[conf]:.3g} > {index}")
+    return "; ".join(found) or None
+
+
 @dataclass
 class SensitivityResult(StudyResult):
     """The sample's table (:class:`StudyResult`) and the indices of each output."""
@@ -137,6 +162,16 @@ class SensitivityResult(StudyResult):
     constant: list[str] = field(default_factory=list)
     kind = "sensitivity"
 
+    def unreliable(self) -> dict[str, dict[str, str]]:
+        """By output, the keys whose indices are unreliable and why (:func:`unreliable`)."""
+        found: dict[str, dict[str, str]] = {}
+        for output, by_key in self.indices.items():
+            for key, values in by_key.items():
+                why = unreliable(values, self.method)
+                if why:
+                    found.setdefault(output, {})[key] = why
+        return found
+
     def to_dict(self) -> dict[str, Any]:
         return {
             "method": self.method,
@@ -146,6 +181,7 @@ class SensitivityResult(StudyResult):
             "varied": {r.key: {"low": r.low, "high": r.high, "unit": unit_of(r.key)} for r in self.ranges},
             "indices": self.indices,
             "second_order": self.second_order,
+            "unreliable": self.unreliable(),
             "mapped": self.mapped,
             "constant_outputs": self.constant,
             **self.run_info(),
@@ -215,4 +251,4 @@ def sensitivity(
     )
 
 
-__all__ = ["METHODS", "OUTPUTS", "SensitivityResult", "sensitivity"]
+__all__ = ["METHODS", "OUTPUTS", "SensitivityResult", "sensitivity", "unreliable"]
