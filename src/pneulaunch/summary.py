@@ -185,7 +185,12 @@ def track_peak(buffer: np.ndarray, t: float, value: float) -> None:
         # quotients (a step that lands a hair before an event): keep the step's value then
         if buffer[0] <= vertex <= buffer[2]:
             top = peak_of_three(buffer[0], buffer[3], buffer[1], buffer[4], buffer[2], buffer[5])
-            if top > buffer[PEAK]:
+            # a parabola through a smooth peak rises above its middle point by less than that
+            # point rises above its neighbours; more, and the three points span a jump or a kink
+            # (a last step a hair before an event, where the rates change at once): the vertex
+            # would be an artefact (issue 23: 5339 against a real 930 m/s^2), keep the steps' own
+            rise = max(buffer[4] - buffer[3], buffer[4] - buffer[5])
+            if top > buffer[PEAK] and top - buffer[4] <= rise:
                 buffer[PEAK], buffer[PEAK_TIME] = top, vertex
 
 

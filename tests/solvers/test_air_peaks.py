@@ -69,3 +69,44 @@ def test_reference_peak_does_not_span_the_head_out():
     history = float(np.max(result.histories["acceleration"]))
     assert history == pytest.approx(3115.0, rel=1e-3)
     assert result.summary["peak_acceleration_m_s2"] == pytest.approx(history, rel=5e-3)
+
+
+def test_no_vertex_across_a_kink_a_hair_before_the_head_out():
+    """Design 1220 of benchmarks/bench_air_peaks.py (seed 23): the reference's last steps before
+    the head-out were nanoseconds apart around a kink of the acceleration, and the parabola
+    through them peaked at 5339 m/s^2 where the dense output reads 930; the real peak is 3454.
+    A vertex that rises above its middle point by more than that point rises above its
+    neighbours is no longer taken (summary.track_peak)."""
+    from helpers import design_config, random_designs
+
+    bounds = {  # benchmarks/bench_air_peaks.BOUNDS
+        "cylinder.pressure": (3e5, 1.2e6),
+        "valve.area": (1e-4, 1e-3),
+        "valve.opening_time": (1e-3, 2e-2),
+        "robot.mass": (0.05, 0.5),
+        "robot.seal_friction": (5.0, 50.0),
+        "tube.length": (0.5, 2.0),
+    }
+    base = {**LAUNCHER, "environment": {"medium": "air", "ahead_model": "gas_dynamic"}}
+    base["valve"] = {**LAUNCHER["valve"], "opening_time": "10 ms"}
+    base["solver"] = {"output_interval": "5 us"}
+    config = design_config(load_config(base).to_dict(), random_designs(2000, 23, bounds), 1220)
+    result = simulate(config)
+    history = float(np.max(result.histories["acceleration"]))
+    assert history == pytest.approx(3454.1, rel=1e-3)
+    assert result.summary["peak_acceleration_m_s2"] == pytest.approx(history, rel=5e-3)
+    batch = simulate_batch(config).to_dataframe().iloc[0]
+    assert batch["peak_acceleration_m_s2"] == pytest.approx(history, rel=5e-3)
+
+
+def test_a_vertex_across_a_kink_is_not_a_peak():
+    from pneulaunch.summary import PEAK, PEAK_BUFFER, start_peak, track_peak
+
+    smooth, kink = np.empty(PEAK_BUFFER), np.empty(PEAK_BUFFER)
+    for buffer, points in ((smooth, [(0.0, 0.0), (1.0, 0.75), (2.0, 1.0), (3.0, 0.75)]),
+                           (kink, [(0.0, 0.0), (1.0, 0.5), (2.0, 1.0), (2.0 + 1e-9, 0.2)])):  # fmt: skip
+        start_peak(buffer, *points[0])
+        for t, v in points[1:]:
+            track_peak(buffer, t, v)
+    assert smooth[PEAK] == pytest.approx(1.0)  # v = 1 - (t - 2)^2 / 4: the vertex itself
+    assert kink[PEAK] == 1.0  # the steps' largest, not the parabola's 2e8
