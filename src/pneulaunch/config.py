@@ -214,8 +214,20 @@ class HeatTransferConfig(BaseModel):
     model: Literal["adiabatic", "isothermal", "convective"] = Field(
         "adiabatic",
         description="'adiabatic' (the paper), 'isothermal' (gas held at its initial temperature) or "
-        "'convective' (h A (T_wall - T), walls at the initial temperature)",
+        "'convective' (h A (T_wall - T), walls at the initial temperature), for both vessels",
     )
+    cylinder_model: Literal["adiabatic", "isothermal", "convective"] | None = Field(
+        None, description="the cylinder's heat model; default: model"
+    )
+    tube_model: Literal["adiabatic", "isothermal", "convective"] | None = Field(
+        None, description="the tube's heat model; default: model"
+    )
+
+    def model_of(self, vessel: str) -> str:
+        """The heat model of ``vessel`` ("cylinder" or "tube"): its own key, else ``model``."""
+        own = self.cylinder_model if vessel == "cylinder" else self.tube_model
+        return self.model if own is None else own
+
     coefficient: Annotated[float | None, quantity("W/(m^2 K)", ge=0)] = Field(
         None,
         description="wall heat-transfer coefficient h [W/(m^2 K)] for 'convective'; default: correlations "
@@ -329,8 +341,10 @@ class LaunchConfig(BaseModel):
                     f"{density:g} kg/m^3 would be at {temperature:.4g} K; give a density for 150-1500 K "
                     f"or ahead_model 'ambient'"
                 )
-        if self.heat_transfer.model != "convective" and self.heat_transfer.coefficient is not None:
-            raise ValueError("heat_transfer.coefficient: only used with model = 'convective'")
+        heat = self.heat_transfer
+        convective = "convective" in (heat.model_of("cylinder"), heat.model_of("tube"))
+        if not convective and heat.coefficient is not None:
+            raise ValueError("heat_transfer.coefficient: only used with a 'convective' model")
         return self
 
     def to_dict(self) -> dict[str, Any]:

@@ -103,7 +103,6 @@ def parameters_from_config(config: LaunchConfig) -> LaunchParameters:
     pressure = initial_cylinder_pressure(config, table if config.cylinder.gas_model == "real" else None)
     r, env, bore = config.robot, config.environment, config.tube.diameter
     water = env.medium == "water"
-    heat_model = config.heat_transfer.model
     wall_area = config.heat_transfer.cylinder_wall_area or heat.cylinder_wall_area(config.cylinder.volume)
     density = medium_density(config)
     shield = robot.slug_shield(config.tube.length, r.length, bore)
@@ -144,7 +143,8 @@ def parameters_from_config(config: LaunchConfig) -> LaunchParameters:
         tail_seal=config.robot.tail_seal,
         ahead_model=ahead.AHEAD_MODELS[ahead_model(config)],
         ahead_kappa=gas.get_gas("air").kappa,
-        heat_model=heat.HEAT_MODELS[heat_model],
+        heat_model=heat.HEAT_MODELS[config.heat_transfer.model_of("cylinder")],
+        tube_heat_model=heat.HEAT_MODELS[config.heat_transfer.model_of("tube")],
         heat_coefficient=-1.0
         if config.heat_transfer.coefficient is None
         else config.heat_transfer.coefficient,

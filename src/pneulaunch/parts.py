@@ -193,10 +193,11 @@ PARTS: tuple[Part, ...] = (
         "heat",
         "HEAT",
         "heat between the gases and the walls (isothermal, or convective correlations)",
-        lambda p: p.heat_model != ADIABATIC,
+        lambda p: (p.heat_model != ADIABATIC) | (p.tube_heat_model != ADIABATIC),
         states=(Slot("heat_into_cylinder", "J", "energy"), Slot("heat_into_tube", "J", "energy")),
         parameters=(
-            P("heat_model", "-", "code", "ADIABATIC, ISOTHERMAL or CONVECTIVE"),
+            P("heat_model", "-", "code", "the cylinder's: ADIABATIC, ISOTHERMAL or CONVECTIVE"),
+            P("tube_heat_model", "-", "code", "the tube's: ADIABATIC, ISOTHERMAL or CONVECTIVE"),
             P("heat_coefficient", "W/(m^2 K)", doc="< 0: from the correlations"),
             P("cylinder_wall_area", "m^2"),
             P("gas_viscosity", "Pa s"),

@@ -62,9 +62,10 @@ def validity_warnings(config: LaunchConfig, params: LaunchParameters, run: Refer
         sound = math.sqrt(params.ahead_kappa * params.ambient_pressure / params.medium_density)
         ahead = validity.ahead_warning(ahead_model(config), float(run.summary["peak_velocity_m_s"]), sound)
         found += [ahead] if ahead else []
+    histories = run.histories()
+    found += heat_warnings(config, params, histories)
     if thermo.is_real(params):  # no ideal-gas check, only the lumped tube's
         return found + validity.warnings_for(config.cylinder.gas, [], mach, speed)
-    histories = run.histories()
     for vessel in ("cylinder", "tube"):
         cold = validity.below_triple_point(config.cylinder.gas, vessel, histories[f"{vessel}_temperature"])
         found += [cold] if cold else []
@@ -75,6 +76,35 @@ def validity_warnings(config: LaunchConfig, params: LaunchParameters, run: Refer
     if np.isfinite(end).all():
         states.append(("cylinder at the end", end[0], end[1]))
     return found + validity.warnings_for(config.cylinder.gas, states, mach, speed)
+
+
+def heat_warnings(config: LaunchConfig, params: LaunchParameters, histories: dict) -> list[str]:
+    """:func:`pneulaunch.physics.validity.heat_warning` of each vessel with a heat model, against
+    :func:`pneulaunch.physics.heat.heat_bound` of its wall over the run."""
+    from pneulaunch.physics import heat, validity
+
+    found = []
+    time, p = histories["time"], params
+    common = (p.gas_conductivity, p.gas_viscosity, p.cp, p.kappa, p.gravity, p.initial_temperature)
+    for vessel in ("cylinder", "tube"):
+        model = config.heat_transfer.model_of(vessel)
+        if model == "adiabatic":
+            continue
+        pressure = histories[f"{vessel}_pressure"]
+        if vessel == "cylinder":
+            density = histories["cylinder_mass"][0] / p.cylinder_volume
+            ratio = pressure[0] / np.min(pressure)
+            bound = heat.heat_bound(*common, density, p.cylinder_wall_area, ratio)
+        else:
+            bore = math.sqrt(4.0 * p.bore_area / math.pi)
+            density = np.max(pressure) / (p.R * p.initial_temperature)
+            area = heat.tube_wall_area(float(np.max(histories["tube_gas_volume"])), p.bore_area, bore)
+            ratio = max(p.cylinder_pressure / np.min(pressure), np.max(pressure) / pressure[0])
+            speed = float(np.max(np.abs(histories["velocity"])))
+            bound = heat.heat_bound(*common, density, area, ratio, speed, bore)
+        warning = validity.heat_warning(vessel, model, time, histories[f"heat_into_{vessel}"], bound)
+        found += [warning] if warning else []
+    return found
 
 
 __all__ = ["simulate", "solver_options"]

@@ -209,7 +209,7 @@ def mixed_pressure(
     charge = cylinder_mass + tube_mass - air
     volume = p.cylinder_volume + tube_volume
     energy = cylinder_internal_energy(cylinder_mass, cylinder_temperature, p) + tube_energy
-    heated = HEAT and p.heat_model != ADIABATIC
+    heated = HEAT and (p.heat_model != ADIABATIC or p.tube_heat_model != ADIABATIC)
     wall = p.initial_temperature
     if REAL_GAS and is_real(p):
         if heated:

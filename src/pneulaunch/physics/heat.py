@@ -15,7 +15,7 @@ m_B c_v dT_B/dt = (adiabatic rate) + Q_B and dU_E/dt = (adiabatic rate) + Q_E.
 from __future__ import annotations
 
 import math
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, NamedTuple
 
 from pneulaunch.parts import ADIABATIC, CONVECTIVE, HEAT, ISOTHERMAL, REAL, REAL_GAS
 from pneulaunch.physics import realgas
@@ -206,6 +206,61 @@ def isothermal_tube_energy_rate(
     return p.air_cv * temperature * air_rate + u * charge_rate + charge * u_rho * rho_rate
 
 
+# How far above its correlation a wall's heat-transfer coefficient may plausibly be: swirl, the
+# valve's jet on the wall, a wet wall (issue 23's sanity bound on booked heat)
+PLAUSIBLE_FACTOR = 10.0
+
+
+class HeatBound(NamedTuple):
+    """The most heat power [W] a vessel's wall could pass by convection (:func:`heat_bound`)."""
+
+    power: float  # [W]
+    coefficient: float  # h [W/(m^2 K)], PLAUSIBLE_FACTOR x the correlation
+    area: float  # [m^2]
+    difference: float  # the largest |T_wall - T| [K]
+
+
+def heat_bound(
+    conductivity: float,
+    viscosity: float,
+    cp: float,
+    kappa: float,
+    gravity: float,
+    wall_temperature: float,
+    density: float,
+    area: float,
+    pressure_ratio: float,
+    speed: float = 0.0,
+    diameter: float = 0.0,
+) -> HeatBound:
+    """:data:`PLAUSIBLE_FACTOR` x the convection a wall of ``area`` [m^2] could pass to a gas of
+    ``density`` [kg/m^3] at most ``pressure_ratio`` from its start [-] (the largest of p0/p and
+    p/p0 over the run), moved at ``speed`` [m/s] through a bore of ``diameter`` [m] (0: a
+    closed vessel, natural convection only). The gas is at most the isentropic change of that
+    ratio from the wall temperature: |dT| <= T_w ((ratio)^((kappa - 1)/kappa) - 1), which heat
+    only shrinks. Properties as :func:`natural_convection_coefficient`.
+
+    Examples
+    --------
+    A 30 L bottle of air from 2 to 1 MPa: at most 64.2 K from its wall, h at most 10 x 37
+    W/(m^2 K), 12.7 kW over 0.53 m^2.
+
+    >>> bound = heat_bound(0.0263, 1.846e-5, 1004.7, 1.4, 9.80665, 293.15, 23.8, 0.53, 2.0)
+    >>> round(bound.difference, 1), round(bound.coefficient), round(bound.power / 1e3, 1)
+    (64.2, 372, 12.7)
+    """
+    difference = wall_temperature * (max(pressure_ratio, 1.0) ** ((kappa - 1.0) / kappa) - 1.0)
+    gas_temperature = wall_temperature - difference
+    natural = natural_convection_coefficient(
+        conductivity, viscosity, density, cp, gas_temperature, wall_temperature, gravity
+    )
+    forced = 0.0
+    if diameter > 0.0:
+        forced = forced_convection_coefficient(conductivity, viscosity, density, cp, speed, diameter)
+    coefficient = PLAUSIBLE_FACTOR * max(natural, forced)
+    return HeatBound(coefficient * area * difference, coefficient, area, difference)
+
+
 def rates(
     p: LaunchParameters,
     cylinder_mass: float,
@@ -222,22 +277,18 @@ def rates(
     volume_rate: float,
     speed: float,
 ) -> tuple[float, float, float]:
-    """The heat part of the model: (Q_B, Q_E [W], dT_B/dt [K/s]) by ``p.heat_model``.
+    """The heat part of the model: (Q_B, Q_E [W], dT_B/dt [K/s]), the cylinder's by
+    ``p.heat_model``, the tube's by ``p.tube_heat_model``.
 
     ``cylinder_rate`` [K/s] and ``tube_rate`` [W] are the adiabatic rates of the cylinder's
     temperature and the tube gas's internal energy; the tube gas's mass, air and volume change
     at ``tube_mass_rate``, ``air_rate`` [kg/s] and ``volume_rate`` [m^3/s]. Adiabatic: no heat,
-    the cylinder's rate as it is. Isothermal: the heat that holds both gases at their
-    temperature. Convective: :func:`wall_heat_rates`, walls at the initial temperature.
+    the rate as it is. Isothermal: the heat that holds the gas at its temperature. Convective:
+    :func:`wall_heat_rates`, walls at the initial temperature.
     """
-    if HEAT and p.heat_model == ISOTHERMAL:
-        q_b = -cylinder_mass * cylinder_cv * cylinder_rate
-        isothermal = isothermal_tube_energy_rate(
-            tube_mass, tube_air, tube_volume, tube_temperature, tube_mass_rate, air_rate, volume_rate, p
-        )
-        return q_b, isothermal - tube_rate, 0.0
-    if HEAT and p.heat_model == CONVECTIVE:
-        q_b, q_e = wall_heat_rates(
+    q_b = q_e = 0.0
+    if HEAT and (p.heat_model == CONVECTIVE or p.tube_heat_model == CONVECTIVE):
+        convective_b, convective_e = wall_heat_rates(
             p.heat_coefficient,
             p.gas_conductivity,
             p.gas_viscosity,
@@ -254,8 +305,16 @@ def rates(
             tube_volume,
             speed,
         )
-        return q_b, q_e, cylinder_rate + q_b / (cylinder_mass * cylinder_cv)
-    return 0.0, 0.0, cylinder_rate + 0.0 / (cylinder_mass * cylinder_cv)
+        q_b = convective_b if p.heat_model == CONVECTIVE else 0.0
+        q_e = convective_e if p.tube_heat_model == CONVECTIVE else 0.0
+    if HEAT and p.tube_heat_model == ISOTHERMAL:
+        isothermal = isothermal_tube_energy_rate(
+            tube_mass, tube_air, tube_volume, tube_temperature, tube_mass_rate, air_rate, volume_rate, p
+        )
+        q_e = isothermal - tube_rate
+    if HEAT and p.heat_model == ISOTHERMAL:
+        return -cylinder_mass * cylinder_cv * cylinder_rate, q_e, 0.0
+    return q_b, q_e, cylinder_rate + q_b / (cylinder_mass * cylinder_cv)
 
 
 __all__ = [
@@ -263,8 +322,11 @@ __all__ = [
     "CONVECTIVE",
     "HEAT_MODELS",
     "ISOTHERMAL",
+    "PLAUSIBLE_FACTOR",
+    "HeatBound",
     "cylinder_wall_area",
     "forced_convection_coefficient",
+    "heat_bound",
     "isothermal_tube_energy_rate",
     "natural_convection_coefficient",
     "newton_heat_rate",

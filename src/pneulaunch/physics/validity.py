@@ -17,6 +17,7 @@ import json
 import math
 from functools import lru_cache
 from importlib import resources
+from typing import Any
 
 import numpy as np
 
@@ -131,6 +132,32 @@ def below_triple_point(gas: str, vessel: str, temperatures: np.ndarray) -> str |
         f"the ideal {gas} of the {vessel} cools to {coldest:.4g} K, below its triple point "
         f"({CO2_TRIPLE_TEMPERATURE:g} K), where it would be dry ice: the ideal-gas result is not "
         f'physical there; set cylinder.gas_model = "real"'
+    )
+
+
+def heat_warning(vessel: str, model: str, time: np.ndarray, heat: np.ndarray, bound: Any) -> str | None:
+    """The warning of a heat model that books more heat power into ``vessel``'s gas than its wall
+    could pass by convection (``bound``, a :class:`pneulaunch.physics.heat.HeatBound`): the
+    cumulative ``heat`` [J] over ``time`` [s]; None where it stays within.
+
+    >>> from pneulaunch.physics.heat import HeatBound
+    >>> t = np.linspace(0.0, 0.078, 79)
+    >>> heat_warning("cylinder", "isothermal", t, 24.6e3 * t / 0.078, HeatBound(3e4, 350.0, 0.25, 120.0))[:72]
+    'the isothermal heat model books 24.6 kJ into the cylinder gas in 78 ms, '
+    """
+    if len(time) < 2:
+        return None
+    power = np.abs(np.gradient(heat, time))
+    peak = float(np.nanmax(power)) if np.isfinite(power).any() else 0.0
+    if not peak > bound.power:
+        return None
+    return (
+        f"the {model} heat model books {heat[-1] / 1e3:.3g} kJ into the {vessel} gas in "
+        f"{time[-1] * 1e3:.3g} ms, "
+        f"at up to {peak / 1e3:.3g} kW; convection at 10 x its correlation (h {bound.coefficient:.3g} "
+        f"W/(m^2 K) over {bound.area:.3g} m^2, the gas at most {bound.difference:.3g} K from the wall) "
+        f"passes at most {bound.power / 1e3:.3g} kW: not plausible; use heat_transfer.{vessel}_model = "
+        f'"convective"'
     )
 
 
