@@ -32,7 +32,7 @@ LAYERS: tuple[tuple[str, ...], ...] = (
     ("presets", "plotting", "overrides", "quantities"),
     ("settings",),
     ("config",),
-    ("parameters",),
+    ("keys", "parameters"),
     ("result",),
     ("solvers",),
     ("designs", "simulation"),
