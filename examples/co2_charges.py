@@ -6,13 +6,15 @@
 2. An underwater launch from a 2 L bottle with 1.3 kg of CO2 (the minirobot launcher): the real
    model keeps the bottle on the saturation line while liquid boils off; the ideal gas at the
    same 5.73 MPa holds a seventh of the mass and cools far below the triple point.
-3. A 12 g cartridge in the air bench launcher: the CO2 expanding in the tube gets cold enough to
-   deposit dry ice, a typed outcome (``gas_limit``), not a silent extrapolation; with the tube
-   walls holding the gas at 20 degC (``heat_transfer.model = "isothermal"``, the slow-launch
-   bound) it launches.
+3. A 12 g cartridge in the air bench launcher: the CO2 expanding in the tube behind the
+   projectile gets cold enough to meet the sublimation line and deposit dry ice; the tube's
+   charge is then a homogeneous mixture of vapour and dry ice on that line (wet, on the
+   saturation line, above the triple point), and the launch completes. With the tube walls
+   holding the gas at 20 degC (``heat_transfer.model = "isothermal"``, the slow-launch bound)
+   it stays a gas.
 
 Writes co2_charges.png: the bottle's pressure and temperature on CO2's phase diagram, real and
-ideal. Run: .venv/bin/python examples/co2_charges.py
+ideal, and the cartridge's tube. Run: .venv/bin/python examples/co2_charges.py
 """
 
 from __future__ import annotations
@@ -66,14 +68,23 @@ print("\n3. A 12 g cartridge (17 mL) and a 50 g projectile in the air bench laun
 cartridge = [*CO2, "cylinder.gas_model=real", "cylinder.volume=17 mL", "cylinder.fill_mass=12 g",
              "valve.area=0.2 cm^2", "valve.opening_time=1 ms", "robot.mass=50 g",
              "environment.ahead_model=column"]  # fmt: skip
+tubes = {}
 for heat in ("adiabatic", "isothermal"):
     config = pneulaunch.load_config(
         HERE / "air_bench_launcher.toml", overrides=[*cartridge, f"heat_transfer.model={heat}"]
     )
     result = pneulaunch.simulate(config)
-    s = result.summary
+    s, h = result.summary, result.histories
+    tubes[heat] = result
     speed = f"{s['exit_velocity_m_s']:.1f} m/s" if result.exited else "-"
-    print(f"   {heat:10s}: {result.outcome} ({s['gas_limit'] or 'no limit'}), exit {speed}; {result.reason}")
+    charge = (h["tube_gas_mass"] - h["tube_air_mass"]) / h["tube_gas_volume"]
+    quality = [realgas.phase(t, rho, *gastables.table("carbon_dioxide"))[1] for t, rho in
+               zip(h["tube_temperature"], charge, strict=True)]  # fmt: skip
+    solid = h["tube_temperature"][-1] < 216.592 and quality[-1] < 1.0
+    print(
+        f"   {heat:10s}: {result.outcome}, exit {speed}; tube down to {min(h['tube_temperature']):.1f} K, "
+        f"condensed share up to {1.0 - min(quality):.1%}{', dry ice at the exit' if solid else ''}"
+    )
 
 # the bottle's path on CO2's phase diagram
 table = gastables.table("carbon_dioxide")
@@ -91,11 +102,18 @@ for (label, result), style in zip(results.items(), ("C0-", "C3--"), strict=True)
         lw=2,
         label=f"bottle, {label}",
     )
+tube = tubes["adiabatic"]  # the cartridge's tube: its CO2's partial pressure (the air's by Dalton)
+air = tube["tube_air_mass"] * gas.get_gas("air").R * tube["tube_temperature"] / tube["tube_gas_volume"]
+ax.semilogy(tube["tube_temperature"], (tube["tube_pressure"] - air) / 1e6, "C2:", lw=2,
+            label="tube of the 12 g cartridge: its CO2 (then dry ice)")  # fmt: skip
+t_sub = np.linspace(190.0, 216.6, 50)
+p_sub = [realgas.saturation(t, table.grid, table.sat)[0] for t in t_sub]
+ax.semilogy(t_sub, np.array(p_sub) / 1e6, color="0.6", label="sublimation line")
 ax.yaxis.set_major_formatter(ScalarFormatter())
-ax.yaxis.set_minor_formatter(ScalarFormatter())
-ax.set_xlabel("cylinder temperature T [K]")
-ax.set_ylabel("cylinder pressure P [MPa]")
-ax.set_title("A 2 L CO2 bottle launching the minirobot: real against ideal", fontsize=10)
+ax.set_ylim(0.01, 12.0)
+ax.set_xlabel("temperature T [K]")
+ax.set_ylabel("pressure P (absolute) [MPa]")
+ax.set_title("CO2 on its phase diagram: a 2 L bottle (real, ideal) and a cartridge's tube", fontsize=10)
 ax.grid(alpha=0.3, which="both")
 ax.legend(fontsize=8)
 fig.tight_layout()

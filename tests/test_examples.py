@@ -80,7 +80,9 @@ def test_co2_charges(tmp_path):
     bottle = re.search(r"real, 1\.3 kg \(two-phase\)\s+1\.300 kg charge, exit ([\d.]+) m/s.*two_phase", out)
     assert bottle and 15.0 < float(bottle.group(1)) < 18.0
     assert 'set cylinder.gas_model = "real"' in out  # the ideal bottle is warned about
-    assert "adiabatic : gas_limit (tube_condensation)" in out and "dry ice" in out
+    assert re.search(
+        r"adiabatic : exited, exit [\d.]+ m/s; tube down to 1\d\d\.\d K, .*dry ice at the exit", out
+    )
     assert "isothermal: exited" in out
     assert (tmp_path / "co2_charges.png").stat().st_size > 20_000
 

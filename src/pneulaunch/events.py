@@ -28,7 +28,7 @@ import numpy as np
 from pneulaunch import model, thermo
 from pneulaunch.parts import REAL_GAS
 from pneulaunch.physics import ahead, realgas, robot, tube, valve
-from pneulaunch.thermo import LIMIT_NAMES, TABLE_RANGE, TRIPLE_POINT, TUBE_CONDENSATION  # noqa: F401 - the limits
+from pneulaunch.thermo import LIMIT_NAMES, TABLE_RANGE, TRIPLE_POINT  # noqa: F401 - the limits
 
 # Located events (integer codes: the compiled kernel branches on them).
 EXIT = 0  # the tail passes the muzzle: the run ends
@@ -151,31 +151,25 @@ class GasMargins(NamedTuple):
     cylinder_below_table: float  # ... below its highest
     tube_above_table: float  # the tube's temperature above the table's lowest
     tube_below_table: float  # ... below its highest
-    tube_condensation: float  # the tube's charge gas from condensing or depositing
     cylinder_dry_ice: float  # the cylinder's charge from dry ice
 
 
 # the limit each margin guards (a LIMIT_NAMES code), in the order of GasMargins
-MARGIN_LIMITS = (TABLE_RANGE, TABLE_RANGE, TABLE_RANGE, TABLE_RANGE, TUBE_CONDENSATION, TRIPLE_POINT)
+MARGIN_LIMITS = (TABLE_RANGE, TABLE_RANGE, TABLE_RANGE, TABLE_RANGE, TRIPLE_POINT)
 
 
 def gas_limit_margins(y: np.ndarray, p: model.LaunchParameters) -> GasMargins:
     """The real gas's :class:`GasMargins` at state y: the cylinder's and the tube's temperature
-    from the table's lowest and highest; the tube's charge gas from condensing or, below the
-    triple point, depositing (1 - rho / rho_v(T), rho_v on the saturation or sublimation line; 1
-    above the critical temperature); and, where the table reaches below the triple point (CO2),
+    from the table's lowest and highest and, where the table reaches below the triple point (CO2),
     the cylinder's charge from dry ice: above the triple temperature, or a vapour thinner than the
-    sublimation line's.
+    sublimation line's. The tube's charge has no limit of its phase: it may be wet or, below the
+    triple point, hold dry ice (a homogeneous mixture, ``realgas_energy.fluid_from_energy``).
     """
     grid = p.gas_grid
     low, high = grid[realgas.G_T0], realgas.highest_temperature(grid)
     t_b, t_e = y[model.T_B], model.tube_temperature(y, p)
-    condensation = 1.0
-    if t_e < grid[realgas.G_TC]:
-        rho_v = realgas.saturation(t_e, grid, p.gas_sat)[2]
-        condensation = 1.0 - (y[model.M_E] - y[model.M_AIR]) / y[model.V_E] / rho_v
-    dry_ice = 1.0
     triple = grid[realgas.G_TTRIPLE]
+    dry_ice = 1.0
     if low < triple and t_b < grid[realgas.G_TC]:
         rho_v = realgas.saturation(t_b, grid, p.gas_sat)[2]
         dry_ice = max((t_b - triple) / triple, 1.0 - y[model.M_B] / p.cylinder_volume / rho_v)
@@ -184,7 +178,6 @@ def gas_limit_margins(y: np.ndarray, p: model.LaunchParameters) -> GasMargins:
         (high - t_b) / high,
         (t_e - low) / low,
         (high - t_e) / high,
-        condensation,
         dry_ice,
     )
 
@@ -248,12 +241,6 @@ def limit_reason(y: np.ndarray, p: model.LaunchParameters, gas: str) -> str:
         return (
             f"the {gas} in the cylinder reached its triple point ({grid[realgas.G_TTRIPLE]:.5g} K) at "
             f"{t_b:.4g} K: dry ice would form, which the model does not follow"
-        )
-    if code == TUBE_CONDENSATION:
-        what = "condense" if t_e >= grid[realgas.G_TTRIPLE] else "deposit dry ice"
-        return (
-            f"the {gas} in the tube began to {what} at {t_e:.4g} K (its partial pressure reached "
-            "saturation): the tube gas is modelled as a gas only"
         )
     low, high = grid[realgas.G_T0], realgas.highest_temperature(grid)
     return (

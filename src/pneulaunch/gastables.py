@@ -45,7 +45,7 @@ if TYPE_CHECKING:
 # numpy, the real-gas physics and CoolProp are imported where they are used: `import pneulaunch`
 # (the config loads this module to check a charge) stays free of them for the ideal gas.
 
-TABLE_VERSION = 7
+TABLE_VERSION = 8
 COOLPROP_NAMES = {"air": "Air", "nitrogen": "Nitrogen", "helium": "Helium", "carbon_dioxide": "CarbonDioxide"}
 # Lowest tabulated temperature [K]: the triple point (CO2: below it dry ice forms), or, for
 # the cryogens, well below anything a launcher reaches.
@@ -56,6 +56,9 @@ LOWEST_TEMPERATURE = {"air": 60.0, "nitrogen": 63.2, "helium": 20.0, "carbon_dio
 # ln(p_sub / p_t) = T_t / T sum a_i (1 - T / T_t)^t_i).
 STEPS_BELOW_TRIPLE = {"carbon_dioxide": 40}
 SUBLIMATION = {"carbon_dioxide": ((-14.740846, 1.0), (2.4327015, 1.9), (-5.3061778, 2.9))}
+# Dry ice on the sublimation line [kg/m^3]: 1562 at 194.7 K (CRC Handbook, 1.56 g/cm^3), taken as
+# constant; its internal energy from Clapeyron's equation (:func:`_solid_side`).
+SOLID_DENSITY = {"carbon_dioxide": 1562.0}
 HIGHEST_TEMPERATURE = 800.0  # [K]
 LOWEST_DENSITY = 1e-2  # [kg/m^3]; below it the gas is dilute (Z = 1 to 1e-5)
 HIGHEST_PRESSURE = 100e6  # [Pa]: the densest node is the liquid 5 % above saturation at the lowest T,
@@ -188,12 +191,11 @@ def _saturation_table(name: str, state, species: gas.Gas, axes: _Axes) -> np.nda
     offset = axes.offset
     sat = np.full((realgas.N_SAT, N_TEMPERATURES), np.nan)
     for i, t in enumerate(axes.temperatures):
-        if t < axes.t_triple_point - 1e-9:  # the sublimation line: vapour on it, no liquid
-            sat[realgas.SAT_P, i] = _sublimation_pressure(name, t, axes.t_triple_point, state.p_triple())
-            state.specify_phase(CoolProp.iphase_gas)
-            state.update(CoolProp.PT_INPUTS, sat[realgas.SAT_P, i], t)
-            state.unspecify_phase()
-            sat[realgas.SAT_RHO_L, i] = sat[realgas.SAT_RHO_V, i] = state.rhomass()
+        if t < axes.t_triple_point + 1e-9 and name in SOLID_DENSITY:  # the sublimation line, to the
+            # triple point: its vapour and dry ice
+            _solid_side(sat, i, name, state, axes)
+        if t < axes.t_triple_point - 1e-9:  # no liquid
+            sat[realgas.SAT_RHO_L, i] = sat[realgas.SAT_RHO_V, i]
             continue
         if t >= axes.t_c:
             sat[realgas.SAT_RHO_L, i] = sat[realgas.SAT_RHO_V, i] = axes.rho_c
@@ -215,6 +217,34 @@ def _saturation_table(name: str, state, species: gas.Gas, axes: _Axes) -> np.nda
     return sat
 
 
+def _solid_side(sat: np.ndarray, i: int, name: str, state, axes: _Axes) -> None:
+    """Node i of the sublimation line (at or below the triple point): the vapour on it (P, rho_v,
+    u_v, h_v, s_v from CoolProp at the sublimation pressure) and dry ice beside it, of density
+    :data:`SOLID_DENSITY` and internal energy by Clapeyron's equation on the analytic sublimation
+    pressure, h_v - h_s = T (v_v - v_s) dP/dT, u_s = h_s - P v_s: 573 kJ/kg of sublimation at
+    194.7 K, Giauque & Egan's (J. Chem. Phys. 5 (1937) 45) measured 25.23 kJ/mol
+    (tests/physics/test_tube_phases.py)."""
+    import CoolProp
+
+    from pneulaunch.physics import realgas
+
+    t, t_t, p_t = axes.temperatures[i], axes.t_triple_point, state.p_triple()
+    p = _sublimation_pressure(name, t, t_t, p_t)
+    x = 1.0 - t / t_t
+    total = sum(a * x**e for a, e in SUBLIMATION[name])
+    d_total = sum(a * e * x ** (e - 1.0) for a, e in SUBLIMATION[name])  # d/dx
+    slope = p * (-t_t / t**2 * total - d_total / t)  # dP/dT [Pa/K], of ln P = ln P_t + T_t/T S(x)
+    state.specify_phase(CoolProp.iphase_gas)
+    state.update(CoolProp.PT_INPUTS, p, t)
+    state.unspecify_phase()
+    rho_v, u_v, h_v = state.rhomass(), state.umass() + axes.offset, state.hmass() + axes.offset
+    rho_s = SOLID_DENSITY[name]
+    h_s = h_v - t * (1.0 / rho_v - 1.0 / rho_s) * slope
+    sat[realgas.SAT_P, i], sat[realgas.SAT_RHO_V, i] = p, rho_v
+    sat[realgas.SAT_U_V, i], sat[realgas.SAT_H_V, i], sat[realgas.SAT_S_V, i] = u_v, h_v, state.smass()
+    sat[realgas.SAT_RHO_S, i], sat[realgas.SAT_U_S, i] = rho_s, h_s - p / rho_s
+
+
 def _fill_saturation_gaps(sat: np.ndarray, axes: _Axes) -> None:
     """Fill what the saturation table lacks: the vapour's nozzle next to the triple point, the
     liquid side below it, and the saturated side of the cell that holds the critical point."""
@@ -233,10 +263,17 @@ def _fill_saturation_gaps(sat: np.ndarray, axes: _Axes) -> None:
     saturated = (realgas.SAT_U_L, realgas.SAT_U_V, realgas.SAT_H_L, realgas.SAT_H_V, realgas.SAT_S_L)
     saturated += (realgas.SAT_S_V, *realgas.SAT_NOZZLE)
     sub = np.flatnonzero(temperatures < t_triple_point - 1e-9)
-    if sub.size:  # below the triple point: the triple point's liquid side, so that a lookup in the
-        # cell below it stays finite (states there are past the dry-ice limit, where runs end)
-        for k in (realgas.SAT_RHO_L, *saturated):
+    if sub.size:  # below the triple point: the triple point's liquid side (and the vapour's
+        # nozzle), so that a lookup in the cell below it stays finite (a cylinder there is past
+        # its dry-ice limit, where runs end)
+        for k in (realgas.SAT_RHO_L, realgas.SAT_U_L, realgas.SAT_H_L, realgas.SAT_S_L, *realgas.SAT_NOZZLE):
             sat[k, sub] = sat[k, sub[-1] + 1]
+        top = sub[-1] + 1  # the triple point: dry ice continued linearly above it, so that the
+        # spline of its cell has its neighbours (only states below it read the solid)
+        for k in (realgas.SAT_RHO_S, realgas.SAT_U_S):
+            sat[k, top + 1 :] = sat[k, top] + (sat[k, top] - sat[k, top - 1]) * np.arange(
+                1, sat.shape[1] - top
+            )
     above = np.flatnonzero(temperatures >= t_c)
     if above.size and above[0] > 0:  # the cell that holds the critical point: its saturated side
         for k in saturated:

@@ -449,7 +449,7 @@ def phase_names(record: RunRecord) -> np.ndarray:
 
 
 def limit_names(record: RunRecord) -> np.ndarray:
-    """The real-gas limit each run reached by name (``triple_point``, ``tube_condensation``,
+    """The real-gas limit each run reached by name (``triple_point``,
     ``table_range``), None where none was, elementwise."""
     from pneulaunch.thermo import LIMIT_NAMES
 

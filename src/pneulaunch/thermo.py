@@ -19,16 +19,15 @@ from __future__ import annotations
 from typing import NamedTuple
 
 from pneulaunch.parts import ADIABATIC, HEAT, IDEAL, MIXTURE, REAL, REAL_GAS, LaunchParameters
-from pneulaunch.physics import cylinder, gas, realgas, valve
+from pneulaunch.physics import cylinder, gas, realgas, realgas_energy, valve
 
 GAS_MODELS: dict[str, int] = {"ideal": IDEAL, "real": REAL}
 
 # The real-gas model's limits, the codes of a run's ``gas_limit`` (0: none reached); the events
 # that find them are in pneulaunch.events.
 TRIPLE_POINT = 1  # the cylinder's CO2 at its triple point (or vapour on the sublimation line): dry ice
-TUBE_CONDENSATION = 2  # the charge gas in the tube reaches saturation: it would condense (or deposit)
-TABLE_RANGE = 3  # a gas at the edge of its property table
-LIMIT_NAMES = ("", "triple_point", "tube_condensation", "table_range")
+TABLE_RANGE = 2  # a gas at the edge of its property table
+LIMIT_NAMES = ("", "triple_point", "table_range")
 
 
 def is_real(p: LaunchParameters) -> bool:
@@ -115,8 +114,8 @@ def tube_state(mass: float, energy: float, volume: float, air: float, p: LaunchP
     capacity_air = air * p.air_cv
     if REAL_GAS and is_real(p):
         guess = energy / (capacity_air + charge * p.cv)
-        t, partial = realgas.gas_from_energy(
-            energy, charge / volume, capacity_air, charge, guess, p.gas_grid, p.gas_props
+        t, partial = realgas_energy.fluid_from_energy(
+            energy, charge / volume, capacity_air, charge, guess, p.gas_grid, p.gas_props, p.gas_sat
         )
         pressure = air * p.air_R * t / volume + partial
     else:

@@ -276,23 +276,25 @@ def test_the_sublimation_line_is_span_and_wagners():
     )  # dry ice at 1 atm
 
 
-def test_limits_end_a_run_with_a_typed_reason():
+def test_a_tube_that_deposits_dry_ice_goes_on():
     """A 12 g cartridge in the air bench launcher: the CO2 expanding in the tube gets cold enough
-    to deposit dry ice (its partial pressure meets the sublimation line)."""
+    to deposit dry ice (its partial pressure meets the sublimation line). The run ended there
+    ("tube_condensation") before issue 23; the tube's charge is now vapour and dry ice
+    (tests/physics/test_tube_phases.py), and the launch completes, the same in both solvers."""
     config = pneulaunch.load_config(
         "examples/air_bench_launcher.toml",
         overrides=[*CO2_BOTTLE, "cylinder.volume=17 mL", "cylinder.fill_mass=12 g", "valve.area=0.2 cm^2",
                    "valve.opening_time=1 ms", "robot.mass=50 g", "environment.ahead_model=column"],
     )  # fmt: skip
     result = pneulaunch.simulate(config)
-    assert result.outcome == "gas_limit"
-    assert result.summary["gas_limit"] == "tube_condensation"
-    assert "dry ice" in result.reason
-    assert result.events[-1].name == "gas_limit"
+    assert result.outcome == "exited" and result.summary["gas_limit"] is None
+    assert min(result.histories["tube_temperature"]) < 216.592
+    assert result.balances["energy_balance_error"] < 1e-6
     from pneulaunch.solvers.batch import simulate_batch
 
     batch = simulate_batch(config)
-    assert batch.outcome[0] == "gas_limit" and batch.gas_limit[0] == "tube_condensation"
+    assert batch.outcome[0] == "exited"
+    assert batch.exit_velocity_m_s[0] == pytest.approx(result.summary["exit_velocity_m_s"], rel=1e-4)
 
 
 def test_each_limit_is_named_at_its_state():
@@ -425,7 +427,9 @@ def test_a_small_bottle_emptied_fast_stops_at_the_triple_point_in_both_solvers()
     assert "dry ice" in result.reason and "\n" not in result.reason
     batch = simulate_batch(config)
     assert (batch.outcome[0], batch.gas_limit[0]) == ("gas_limit", "triple_point")
-    assert batch.final_time_s[0] == pytest.approx(result.summary["final_time_s"], rel=1e-4)
+    # the limit is where the cylinder's temperature creeps onto the triple point (its margin's
+    # slope is small there): the solvers' tolerances place it 1.5e-4 apart (5 us of 35 ms)
+    assert batch.final_time_s[0] == pytest.approx(result.summary["final_time_s"], rel=3e-4)
 
 
 def test_a_batch_pressure_replaces_the_base_fill_mass():

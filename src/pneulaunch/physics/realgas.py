@@ -39,7 +39,10 @@ SAT_P, SAT_RHO_L, SAT_RHO_V, SAT_U_L, SAT_U_V, SAT_H_V, SAT_FLUX, SAT_RSTAR, SAT
     range(11)
 )
 SAT_C1, SAT_C2, SAT_C3, SAT_C4 = range(11, 15)
-N_SAT = 15
+# the solid (dry ice) on the sublimation line, to the triple point (pneulaunch.gastables): the
+# condensed side of a vapour-solid mixture below it
+SAT_RHO_S, SAT_U_S = 15, 16
+N_SAT = 17
 SAT_NOZZLE = (SAT_FLUX, SAT_RSTAR, SAT_C1, SAT_C2, SAT_C3, SAT_C4)
 # The subsonic nozzle: at xi = (r - r*) / (1 - r*) of these, the real isentropic flux over the
 # ideal gas's shape (physics.valve.real_gas_mass_flow), C1-C4 (1 at xi = 0, choking).
@@ -62,7 +65,7 @@ def highest_density(grid: np.ndarray) -> float:
     return math.exp(grid[G_LR0] + (grid[G_NR] - 1.0) * grid[G_DLR])
 
 
-def _index(x: float, top: int) -> int:
+def cell_index(x: float, top: int) -> int:
     """The cell of the fractional node index x, clamped to 0..top; 0 for NaN (a trial state of
     the integrator that is not a state: its values come out NaN, and the step is rejected)."""
     if not x >= 0.0:
@@ -74,14 +77,15 @@ def _cell(temperature: float, density: float, grid: np.ndarray) -> tuple[int, in
     """(i, j, s, r, dilute): the cell of (T, rho) and the fractions in it; below the lowest
     density the lowest density's row (dilute: no dependence on density)."""
     x = (temperature - grid[G_T0]) / grid[G_DT]
-    i = _index(x, int(grid[G_NT]) - 2)
+    i = cell_index(x, int(grid[G_NT]) - 2)
     dilute = density <= math.exp(grid[G_LR0])
     y = 0.0 if dilute else (math.log(density) - grid[G_LR0]) / grid[G_DLR]
-    j = _index(y, int(grid[G_NR]) - 2)
+    j = cell_index(y, int(grid[G_NR]) - 2)
     return i, j, x - i, y - j, dilute
 
 
-def _bilinear(props: np.ndarray, k: int, i: int, j: int, s: float, r: float) -> float:
+def bilinear(props: np.ndarray, k: int, i: int, j: int, s: float, r: float) -> float:
+    """Property ``k`` of the table bilinearly in cell (i, j) at fractions (s, r) in T and ln(rho)."""
     return (1.0 - s) * ((1.0 - r) * props[k, i, j] + r * props[k, i, j + 1]) + s * (
         (1.0 - r) * props[k, i + 1, j] + r * props[k, i + 1, j + 1]
     )
@@ -89,7 +93,7 @@ def _bilinear(props: np.ndarray, k: int, i: int, j: int, s: float, r: float) -> 
 
 def _sat_cell(temperature: float, grid: np.ndarray) -> tuple[int, float]:
     x = (temperature - grid[G_T0]) / grid[G_DT]
-    i = _index(x, int(grid[G_NT]) - 2)
+    i = cell_index(x, int(grid[G_NT]) - 2)
     return i, x - i
 
 
@@ -133,12 +137,28 @@ def saturation(temperature: float, grid: np.ndarray, sat: np.ndarray) -> tuple[f
     return _linear(sat, SAT_P, i, s), _linear(sat, SAT_RHO_L, i, s), _linear(sat, SAT_RHO_V, i, s)
 
 
+def below_triple(temperature: float, grid: np.ndarray) -> bool:
+    """Whether T [K] lies below the triple point of a table that reaches below it (CO2's), where
+    the condensed phase is the solid."""
+    return grid[G_T0] < grid[G_TTRIPLE] and temperature < grid[G_TTRIPLE]
+
+
+def _condensed_rows(temperature: float, grid: np.ndarray) -> tuple[int, int]:
+    """The saturation rows (density, internal energy) of the condensed phase at T [K]: the
+    saturated liquid, or below the triple point dry ice."""
+    if below_triple(temperature, grid):
+        return SAT_RHO_S, SAT_U_S
+    return SAT_RHO_L, SAT_U_L
+
+
 def in_dome(temperature: float, density: float, grid: np.ndarray, sat: np.ndarray) -> bool:
-    """Whether (T [K], rho [kg/m^3]) is a two-phase equilibrium state."""
+    """Whether (T [K], rho [kg/m^3]) is a two-phase equilibrium state: vapour and liquid, or below
+    the triple point vapour and dry ice."""
     if temperature >= grid[G_TC]:
         return False
-    _, rho_l, rho_v = saturation(temperature, grid, sat)
-    return rho_v < density < rho_l
+    i, s = _sat_cell(temperature, grid)
+    rho_c = _linear(sat, _condensed_rows(temperature, grid)[0], i, s)
+    return _linear(sat, SAT_RHO_V, i, s) < density < rho_c
 
 
 def _saturated_vapour(
@@ -161,13 +181,15 @@ def _lever_energy(
     temperature: float, density: float, grid: np.ndarray, sat: np.ndarray
 ) -> tuple[float, float, float]:
     """u, du/dT and du/drho of a two-phase state by the lever rule on the saturation table:
-    u = u_l + x (u_v - u_l), x = (v - v_l) / (v_v - v_l), v = 1 / rho."""
+    u = u_l + x (u_v - u_l), x = (v - v_l) / (v_v - v_l), v = 1 / rho; the condensed side l is
+    the liquid, or below the triple point dry ice (where u jumps by the heat of fusion)."""
     i, s = _sat_cell(temperature, grid)
     dt = grid[G_DT]
-    rho_l, rho_v = _linear(sat, SAT_RHO_L, i, s), _linear(sat, SAT_RHO_V, i, s)
-    u_l, u_v = _linear(sat, SAT_U_L, i, s), _linear(sat, SAT_U_V, i, s)
-    d_rho_l, d_rho_v = _slope(sat, SAT_RHO_L, i, s, dt), _slope(sat, SAT_RHO_V, i, s, dt)
-    d_u_l, d_u_v = _slope(sat, SAT_U_L, i, s, dt), _slope(sat, SAT_U_V, i, s, dt)
+    rho_row, u_row = _condensed_rows(temperature, grid)
+    rho_l, rho_v = _linear(sat, rho_row, i, s), _linear(sat, SAT_RHO_V, i, s)
+    u_l, u_v = _linear(sat, u_row, i, s), _linear(sat, SAT_U_V, i, s)
+    d_rho_l, d_rho_v = _slope(sat, rho_row, i, s, dt), _slope(sat, SAT_RHO_V, i, s, dt)
+    d_u_l, d_u_v = _slope(sat, u_row, i, s, dt), _slope(sat, SAT_U_V, i, s, dt)
     v, v_l, v_v = 1.0 / density, 1.0 / rho_l, 1.0 / rho_v
     d_v_l, d_v_v = -d_rho_l * v_l * v_l, -d_rho_v * v_v * v_v
     span = v_v - v_l
@@ -186,15 +208,16 @@ def internal_energy(
     """(u [J/kg], du/dT at constant density [J/(kg K)], du/drho at constant T [J m^3/kg^2]).
 
     Single phase, the bilinear interpolant and its own derivatives (so that integrating
-    m du = ... reproduces the interpolated u exactly); two-phase, the lever rule.
+    m du = ... reproduces the interpolated u exactly); two-phase, the lever rule (vapour and
+    liquid, or below the triple point vapour and dry ice).
     """
     if in_dome(temperature, density, grid, sat):
         return _lever_energy(temperature, density, grid, sat)
     i, j, s, r, dilute = _cell(temperature, density, grid)
-    return _single_phase_energy(props, grid, density, i, j, s, r, dilute)
+    return single_phase_energy(props, grid, density, i, j, s, r, dilute)
 
 
-def _single_phase_energy(
+def single_phase_energy(
     props: np.ndarray, grid: np.ndarray, density: float, i: int, j: int, s: float, r: float, dilute: bool
 ) -> tuple[float, float, float]:
     """u, du/dT and du/drho of the bilinear interpolant in cell (i, j) at fractions (s, r)."""
@@ -227,7 +250,9 @@ def phase(
         if pressure(temperature, density, grid, props, sat) > grid[G_PC]:
             return SUPERCRITICAL, math.nan
         return GAS, 1.0
-    _, rho_l, rho_v = saturation(temperature, grid, sat)
+    i, s = _sat_cell(temperature, grid)  # below the triple point the condensed phase is dry ice
+    rho_l = _linear(sat, _condensed_rows(temperature, grid)[0], i, s)
+    rho_v = _linear(sat, SAT_RHO_V, i, s)
     if density >= rho_l:
         return LIQUID, 0.0
     if density <= rho_v:
@@ -259,20 +284,20 @@ def fluid_state(
         h_v, flux, ratio, c1, c2, c3, c4 = _saturated_vapour(temperature, grid, sat)
         return saturation(temperature, grid, sat)[0], h_v, flux, ratio, u, u_t, u_rho, c1, c2, c3, c4
     i, j, s, r, dilute = _cell(temperature, density, grid)
-    u, u_t, u_rho = _single_phase_energy(props, grid, density, i, j, s, r, dilute)
-    pressure = _bilinear(props, Z, i, j, s, r) * density * grid[G_R] * temperature
+    u, u_t, u_rho = single_phase_energy(props, grid, density, i, j, s, r, dilute)
+    pressure = bilinear(props, Z, i, j, s, r) * density * grid[G_R] * temperature
     return (
         pressure,
         u + pressure / density,
-        _bilinear(props, FLUX, i, j, s, r),
-        _bilinear(props, RSTAR, i, j, s, r),
+        bilinear(props, FLUX, i, j, s, r),
+        bilinear(props, RSTAR, i, j, s, r),
         u,
         u_t,
         u_rho,
-        _bilinear(props, C1, i, j, s, r),
-        _bilinear(props, C2, i, j, s, r),
-        _bilinear(props, C3, i, j, s, r),
-        _bilinear(props, C4, i, j, s, r),
+        bilinear(props, C1, i, j, s, r),
+        bilinear(props, C2, i, j, s, r),
+        bilinear(props, C3, i, j, s, r),
+        bilinear(props, C4, i, j, s, r),
     )
 
 
@@ -283,7 +308,7 @@ def pressure(
     if in_dome(temperature, density, grid, sat):
         return saturation(temperature, grid, sat)[0]
     i, j, s, r, _ = _cell(temperature, density, grid)
-    return _bilinear(props, Z, i, j, s, r) * density * grid[G_R] * temperature
+    return bilinear(props, Z, i, j, s, r) * density * grid[G_R] * temperature
 
 
 def density_from_pressure(
@@ -317,7 +342,7 @@ def entropy(
         x = (1.0 / density - 1.0 / rho_l) / (1.0 / rho_v - 1.0 / rho_l)
         return _linear(sat, SAT_S_L, i, f) + x * (_linear(sat, SAT_S_V, i, f) - _linear(sat, SAT_S_L, i, f))
     i, j, s, r, _ = _cell(temperature, density, grid)
-    return _bilinear(props, S, i, j, s, r)
+    return bilinear(props, S, i, j, s, r)
 
 
 def _isentrope_at(
@@ -386,42 +411,3 @@ def stored_energy(
         rho1 = math.exp(0.5 * (lo + hi))
     u1 = internal_energy(t1, rho1, grid, props, sat)[0]
     return mass * (u0 - u1) - ambient_pressure * (mass / rho1 - volume)
-
-
-def gas_from_energy(
-    target: float,
-    density: float,
-    heat_capacity_rest: float,
-    mass: float,
-    guess: float,
-    grid: np.ndarray,
-    props: np.ndarray,
-) -> tuple[float, float]:
-    """(T [K], P [Pa]) of a single-phase gas of ``mass`` [kg] at
-    ``density`` [kg/m^3] mixed with an ideal gas of heat capacity ``heat_capacity_rest`` [J/K]
-    whose internal energy together is ``target`` [J]: the tube gas.
-
-    The single-phase interpolant only (the tube gas is a gas: a run ends where it would
-    condense), the density's cell found once, then Newton in T from ``guess`` [K], exact once in
-    the right cell (two to four steps).
-    """
-    dilute = density <= math.exp(grid[G_LR0])
-    y = 0.0 if dilute else (math.log(density) - grid[G_LR0]) / grid[G_DLR]
-    j = _index(y, int(grid[G_NR]) - 2)
-    r = y - j
-    t = guess
-    i, s = 0, 0.0
-    top = int(grid[G_NT]) - 2
-    for _ in range(50):
-        x = (t - grid[G_T0]) / grid[G_DT]
-        i = _index(x, top)
-        s = x - i
-        u, u_t, _ = _single_phase_energy(props, grid, density, i, j, s, r, dilute)
-        step = (heat_capacity_rest * t + mass * u - target) / (heat_capacity_rest + mass * u_t)
-        t -= step
-        x = (t - grid[G_T0]) / grid[G_DT]
-        landed = _index(x, top)
-        if landed == i or abs(step) <= 1e-11 * t:  # linear in T within a cell: exact there
-            i, s = landed, x - landed
-            break
-    return t, _bilinear(props, Z, i, j, s, r) * density * grid[G_R] * t

@@ -35,12 +35,24 @@ from typing import Any
 from numba.np.unsafe.ndarray import to_fixed_tuple
 
 from pneulaunch import events, model, parts, summary, thermo
-from pneulaunch.physics import ahead, cylinder, environment, gas, heat, realgas, robot, tube, valve
+from pneulaunch.physics import (
+    ahead,
+    cylinder,
+    environment,
+    gas,
+    heat,
+    realgas,
+    realgas_energy,
+    robot,
+    tube,
+    valve,
+)
 
 SOURCE_MODULES = (
     parts,
     gas,
     realgas,
+    realgas_energy,
     valve,
     cylinder,
     tube,

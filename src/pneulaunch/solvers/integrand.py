@@ -13,7 +13,7 @@ from typing import Any, NamedTuple
 
 import numpy as np
 
-from pneulaunch import model, parts
+from pneulaunch import events, model, parts, thermo
 from pneulaunch.model import (
     DERIVED_UNITS,
     E_AHEAD_OUT,
@@ -45,6 +45,7 @@ class Integrand(NamedTuple):
     options: dict[str, Any]
     held: Integrand | None = None
     departure: Any = None  # (y) -> float, :func:`_column_departure`
+    event: Any = events.value  # (kind, t, y, params) -> float, :func:`pneulaunch.events.value`
 
 
 # The method for the gas-dynamic column where the configured one is the default LSODA (measured in
@@ -58,8 +59,10 @@ GAS_DYNAMIC_METHOD = "RK45"
 def integrand(params: LaunchParameters, method: str) -> Integrand:
     """What integrates a launch: the model's Python functions and the configured method.
 
-    With the gas-dynamic air ahead (120 more states, whose cell loop costs 250 us a call in
-    Python against 6 us compiled) their numba twins from :mod:`pneulaunch.solvers.compiled`, the
+    With the real gas (its table lookups and, in the tube, the phase solve of
+    :func:`pneulaunch.physics.realgas_energy.fluid_from_energy`) and with the gas-dynamic air ahead (120
+    more states, whose cell loop costs 250 us a call in Python against 6 us compiled) their
+    numba twins from :mod:`pneulaunch.solvers.compiled`, the
     same source compiled (this module's ``_row_*`` functions are compiled with it), and
     :data:`GAS_DYNAMIC_METHOD` instead of the default LSODA (another configured method is kept: BDF
     and Radau get the Jacobian's sparsity, which saves most of the finite differences). While the robot
@@ -67,7 +70,7 @@ def integrand(params: LaunchParameters, method: str) -> Integrand:
     the column's rates are held at zero: the robot's states alone are integrated, with LSODA on
     their banded Jacobian.
     """
-    if not gas_dynamic(params):
+    if not (gas_dynamic(params) or thermo.is_real(params)):
 
         def derived(times: np.ndarray, states: np.ndarray, moving: bool) -> np.ndarray:
             return _derived_table(evaluate, times, states, params, moving)
@@ -95,6 +98,12 @@ def integrand(params: LaunchParameters, method: str) -> Integrand:
     def twin_departure(y: np.ndarray) -> float:
         return twin._row_departure(y, row, arrays)
 
+    def twin_event(kind: int, t: float, y: np.ndarray, params: LaunchParameters) -> float:
+        return twin._row_event(kind, t, y, row, arrays)
+
+    if not gas_dynamic(params):  # the real gas: compiled (its table lookups and the tube's phase
+        # solve cost about 1 ms a call in Python), with the configured method
+        return Integrand(twin_derivative, twin_evaluate, twin_derived, method, {}, event=twin_event)
     method = GAS_DYNAMIC_METHOD if method == "LSODA" else method
     options: dict[str, Any] = {}
     if method in ("BDF", "Radau"):
@@ -102,8 +111,10 @@ def integrand(params: LaunchParameters, method: str) -> Integrand:
     held = None
     if params.blowby_coefficient <= 0.0:  # gas blown by feeds the column: it never holds still
         band = {"lband": N_BASE - 1, "uband": N_BASE - 1}  # the held cells' rows and columns are zero
-        held = Integrand(twin_held, twin_evaluate, twin_derived, "LSODA", band)
-    return Integrand(twin_derivative, twin_evaluate, twin_derived, method, options, held, twin_departure)
+        held = Integrand(twin_held, twin_evaluate, twin_derived, "LSODA", band, event=twin_event)
+    return Integrand(
+        twin_derivative, twin_evaluate, twin_derived, method, options, held, twin_departure, twin_event
+    )
 
 
 DERIVED_NAMES = tuple(DERIVED_UNITS)  # the histories besides time and the states (model.DERIVED_UNITS)
@@ -196,6 +207,17 @@ def _row_departure(
 ) -> float:
     p = model.parameters_from_row(row, *arrays)
     return _column_departure(y, p)
+
+
+def _row_event(
+    kind: int,
+    t: float,
+    y: np.ndarray,
+    row: np.ndarray,
+    arrays: tuple[np.ndarray, ...],
+) -> float:
+    p = model.parameters_from_row(row, *arrays)
+    return events.value(kind, t, y, p)
 
 
 def settled(departure: Any, threshold: float) -> Any:

@@ -74,9 +74,12 @@ class SolverOptions(NamedTuple):
     output_interval: float = 1e-4  # [s], of the histories
 
 
-def _terminal(kind: int, params: LaunchParameters) -> Any:
+def _terminal(kind: int, params: LaunchParameters, value: Any = events.value) -> Any:
+    """Terminal event ``kind`` for solve_ivp; ``value`` is :func:`pneulaunch.events.value` or
+    its compiled twin (:class:`~pneulaunch.solvers.integrand.Integrand`'s ``event``)."""
+
     def event(t: float, y: np.ndarray, *args: Any) -> float:
-        return events.value(kind, t, y, params)
+        return value(kind, t, y, params)
 
     event.terminal = True  # type: ignore[attr-defined]
     event.direction = 1.0  # type: ignore[attr-defined]  # every event function rises through zero
@@ -310,7 +313,7 @@ class _Launch:
         if watch_settling and parts.departure(self.y) <= self.options.rtol:
             self.held, watch_settling = True, False
         active = parts.held if self.held and parts.held is not None else parts
-        watchers = [_terminal(kind, p) for kind in watched]
+        watchers = [_terminal(kind, p, active.event) for kind in watched]
         if watch_settling:
             watchers.append(settled(parts.departure, self.options.rtol))
         return active, watchers
