@@ -37,7 +37,7 @@ from importlib import metadata
 from pathlib import Path
 from typing import TYPE_CHECKING, NamedTuple
 
-from pneulaunch.physics import gas
+from pneulaunch.physics import gas, sublimation
 
 if TYPE_CHECKING:
     import numpy as np
@@ -55,10 +55,6 @@ LOWEST_TEMPERATURE = {"air": 60.0, "nitrogen": 63.2, "helium": 20.0, "carbon_dio
 # holds the sublimation pressure and the vapour's density on it (Span & Wagner 1996, eq. 3.12:
 # ln(p_sub / p_t) = T_t / T sum a_i (1 - T / T_t)^t_i).
 STEPS_BELOW_TRIPLE = {"carbon_dioxide": 40}
-SUBLIMATION = {"carbon_dioxide": ((-14.740846, 1.0), (2.4327015, 1.9), (-5.3061778, 2.9))}
-# Dry ice on the sublimation line [kg/m^3]: 1562 at 194.7 K (CRC Handbook, 1.56 g/cm^3), taken as
-# constant; its internal energy from Clapeyron's equation (:func:`_solid_side`).
-SOLID_DENSITY = {"carbon_dioxide": 1562.0}
 HIGHEST_TEMPERATURE = 800.0  # [K]
 LOWEST_DENSITY = 1e-2  # [kg/m^3]; below it the gas is dilute (Z = 1 to 1e-5)
 HIGHEST_PRESSURE = 100e6  # [Pa]: the densest node is the liquid 5 % above saturation at the lowest T,
@@ -191,9 +187,9 @@ def _saturation_table(name: str, state, species: gas.Gas, axes: _Axes) -> np.nda
     offset = axes.offset
     sat = np.full((realgas.N_SAT, N_TEMPERATURES), np.nan)
     for i, t in enumerate(axes.temperatures):
-        if t < axes.t_triple_point + 1e-9 and name in SOLID_DENSITY:  # the sublimation line, to the
-            # triple point: its vapour and dry ice
-            _solid_side(sat, i, name, state, axes)
+        if t < axes.t_triple_point + 1e-9 and name in sublimation.SOLID_DENSITY:
+            # the sublimation line, to the triple point: its vapour and dry ice
+            sublimation.solid_side(sat, i, name, state, t, axes.t_triple_point, offset)
         if t < axes.t_triple_point - 1e-9:  # no liquid
             sat[realgas.SAT_RHO_L, i] = sat[realgas.SAT_RHO_V, i]
             continue
@@ -215,34 +211,6 @@ def _saturation_table(name: str, state, species: gas.Gas, axes: _Axes) -> np.nda
         sat[list(realgas.SAT_NOZZLE), i] = _nozzle(state, state.hmass(), state.smass(), state.p(), species)
     _fill_saturation_gaps(sat, axes)
     return sat
-
-
-def _solid_side(sat: np.ndarray, i: int, name: str, state, axes: _Axes) -> None:
-    """Node i of the sublimation line (at or below the triple point): the vapour on it (P, rho_v,
-    u_v, h_v, s_v from CoolProp at the sublimation pressure) and dry ice beside it, of density
-    :data:`SOLID_DENSITY` and internal energy by Clapeyron's equation on the analytic sublimation
-    pressure, h_v - h_s = T (v_v - v_s) dP/dT, u_s = h_s - P v_s: 573 kJ/kg of sublimation at
-    194.7 K, Giauque & Egan's (J. Chem. Phys. 5 (1937) 45) measured 25.23 kJ/mol
-    (tests/physics/test_tube_phases.py)."""
-    import CoolProp
-
-    from pneulaunch.physics import realgas
-
-    t, t_t, p_t = axes.temperatures[i], axes.t_triple_point, state.p_triple()
-    p = _sublimation_pressure(name, t, t_t, p_t)
-    x = 1.0 - t / t_t
-    total = sum(a * x**e for a, e in SUBLIMATION[name])
-    d_total = sum(a * e * x ** (e - 1.0) for a, e in SUBLIMATION[name])  # d/dx
-    slope = p * (-t_t / t**2 * total - d_total / t)  # dP/dT [Pa/K], of ln P = ln P_t + T_t/T S(x)
-    state.specify_phase(CoolProp.iphase_gas)
-    state.update(CoolProp.PT_INPUTS, p, t)
-    state.unspecify_phase()
-    rho_v, u_v, h_v = state.rhomass(), state.umass() + axes.offset, state.hmass() + axes.offset
-    rho_s = SOLID_DENSITY[name]
-    h_s = h_v - t * (1.0 / rho_v - 1.0 / rho_s) * slope
-    sat[realgas.SAT_P, i], sat[realgas.SAT_RHO_V, i] = p, rho_v
-    sat[realgas.SAT_U_V, i], sat[realgas.SAT_H_V, i], sat[realgas.SAT_S_V, i] = u_v, h_v, state.smass()
-    sat[realgas.SAT_RHO_S, i], sat[realgas.SAT_U_S, i] = rho_s, h_s - p / rho_s
 
 
 def _fill_saturation_gaps(sat: np.ndarray, axes: _Axes) -> None:
@@ -380,23 +348,6 @@ def _grid(axes: _Axes, species: gas.Gas) -> np.ndarray:
     grid[realgas.G_TTRIPLE] = axes.t_triple
     grid[realgas.G_R] = species.R
     return grid
-
-
-def _sublimation_pressure(
-    name: str, temperature: float, triple_temperature: float, triple_pressure: float
-) -> float:
-    """The sublimation pressure [Pa] at ``temperature`` [K] below the triple point (:data:`SUBLIMATION`).
-
-    Examples
-    --------
-    CO2 sublimes at 1 atm at 194.7 K:
-
-    >>> round(_sublimation_pressure("carbon_dioxide", 194.686, 216.592, 517950.0))
-    101329
-    """
-    x = 1.0 - temperature / triple_temperature
-    total = sum(a * x**exponent for a, exponent in SUBLIMATION[name])
-    return triple_pressure * math.exp(triple_temperature / temperature * total)
 
 
 def _fill_along_density(values: np.ndarray) -> None:

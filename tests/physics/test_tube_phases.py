@@ -14,10 +14,9 @@ import pytest
 from CoolProp.CoolProp import PropsSI
 
 import pneulaunch
-from pneulaunch import gastables
 from pneulaunch.designs import simulate_batch
 from pneulaunch.gastables import table
-from pneulaunch.physics import realgas, realgas_energy
+from pneulaunch.physics import realgas, realgas_energy, sublimation
 
 CO2 = table("carbon_dioxide")
 TRIPLE = CO2.grid[realgas.G_TTRIPLE]  # [K]
@@ -135,7 +134,7 @@ def test_the_cartridge_completes_through_dry_ice_and_both_solvers_agree(cartridg
     assert phases[-1] == realgas.TWO_PHASE and cold[-1]  # vapour and dry ice at the exit
     for k in np.flatnonzero(cold):  # on the sublimation line (Span & Wagner 1996, eq. 3.12)
         t = h["tube_temperature"][k]
-        line = gastables._sublimation_pressure("carbon_dioxide", t, TRIPLE, 517964.34)
+        line = sublimation.sublimation_pressure("carbon_dioxide", t, TRIPLE, 517964.34)
         assert h["tube_pressure"][k] - air[k] == pytest.approx(line, rel=1e-2)
     row = simulate_batch(pneulaunch.load_config(CARTRIDGE)).to_dataframe().iloc[0]
     assert row["outcome"] == "exited"
