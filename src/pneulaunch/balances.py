@@ -42,7 +42,8 @@ def budgets(y0: np.ndarray, y: np.ndarray, p: LaunchParameters) -> dict[str, flo
 
     Mass: m_B + m_E + the gas blown by is conserved (``initial_total_gas_mass_kg``: cylinder
     and dead volume); error relative to the total.
-    Energy, checked separately and relative to H:
+    Energy, checked separately and relative to the largest energy exchanged (H, the change of
+    either gas's internal energy, the work on the robot):
 
     - cylinder: U_B0 - U_B = H - Q_B (eqs. 1-3 with the heat into the cylinder gas);
     - tube gas: U_E - U_E0 = H - W_robot - W_gap - H_blowby + Q_E (eq. 11);
@@ -60,7 +61,10 @@ def budgets(y0: np.ndarray, y: np.ndarray, p: LaunchParameters) -> dict[str, flo
     u_b = thermo.cylinder_internal_energy(y[M_B], y[T_B], p)
     enthalpy = y[H_IN]
     kinetic = model.kinetic_energy(y, p)
-    scale = max(abs(enthalpy), 1e-300)
+    # the size of the energies exchanged: H alone is no scale where what flows is a liquid, whose
+    # enthalpy on the table's energy origin (the ideal gas's c_v T at 293.15 K) is near zero or
+    # negative (cylinder.draw = "liquid": H = -1.8 kJ for 3.4 kJ of work on the robot)
+    scale = max(abs(enthalpy), abs(u_b0 - u_b), abs(y[U_E] - y0[U_E]), abs(y[W_ROBOT]), 1e-300)
     cylinder_residual = (u_b0 - u_b) - (enthalpy - y[Q_CYL])
     tube_residual = (y[U_E] - y0[U_E]) - (enthalpy - y[W_ROBOT] - y[W_GAP] - y[H_LEAK] + y[Q_TUBE])
     # the share of the net pressure work a non-flat tail does not turn into thrust: eta is
@@ -109,7 +113,7 @@ def budgets(y0: np.ndarray, y: np.ndarray, p: LaunchParameters) -> dict[str, flo
     out["cylinder_energy_error"] = errors[0]
     out["tube_energy_error"] = errors[1]
     out["mechanical_energy_error"] = errors[2]
-    out["energy_balance_error"] = max(errors) if enthalpy > 0 else 0.0
+    out["energy_balance_error"] = max(errors)
     return out
 
 

@@ -53,11 +53,17 @@ class CylinderConfig(BaseModel):
     fill_mass: Annotated[float | None, quantity("kg", gt=0)] = Field(
         None, description="mass of the charge [kg] instead of pressure (real: any phase, e.g. liquid CO2)"
     )
+    draw: Literal["vapour", "liquid"] = Field(
+        "vapour",
+        description="what a two-phase charge gives the valve: 'vapour' (upright), 'liquid' (dip tube)",
+    )
 
     @model_validator(mode="after")
     def _check_state(self) -> CylinderConfig:
         if (self.pressure is None) == (self.fill_mass is None):
             raise ValueError("pressure: give the cylinder's pressure or its fill_mass (one of them)")
+        if self.draw == "liquid" and self.gas_model != "real":
+            raise ValueError('draw: "liquid" needs gas_model = "real" (an ideal gas has no liquid)')
         return self
 
 

@@ -45,7 +45,7 @@ if TYPE_CHECKING:
 # numpy, the real-gas physics and CoolProp are imported where they are used: `import pneulaunch`
 # (the config loads this module to check a charge) stays free of them for the ideal gas.
 
-TABLE_VERSION = 8
+TABLE_VERSION = 9
 COOLPROP_NAMES = {"air": "Air", "nitrogen": "Nitrogen", "helium": "Helium", "carbon_dioxide": "CarbonDioxide"}
 # Lowest tabulated temperature [K]: the triple point (CO2: below it dry ice forms), or, for
 # the cryogens, well below anything a launcher reaches.
@@ -202,6 +202,9 @@ def _saturation_table(name: str, state, species: gas.Gas, axes: _Axes) -> np.nda
         sat[realgas.SAT_U_L, i] = state.umass() + offset
         sat[realgas.SAT_H_L, i] = state.hmass() + offset
         sat[realgas.SAT_S_L, i] = state.smass()
+        liquid = (state.hmass(), state.smass(), state.p())
+        sat[list(realgas.SAT_L_NOZZLE), i] = _nozzle(state, *liquid, species)
+        state.update(CoolProp.QT_INPUTS, 0.0, t)
         state.update(CoolProp.QT_INPUTS, 1.0, t)
         sat[realgas.SAT_P, i] = state.p()
         sat[realgas.SAT_RHO_V, i] = state.rhomass()
@@ -224,17 +227,18 @@ def _fill_saturation_gaps(sat: np.ndarray, axes: _Axes) -> None:
     # next to the triple point the vapour's isentrope meets dry ice at once: its nozzle is that
     # of the nearest saturated vapour whose expansion stays fluid
     subcritical = np.flatnonzero((temperatures >= t_triple_point - 1e-9) & (temperatures < t_c))
-    for k in realgas.SAT_NOZZLE:
+    for k in (*realgas.SAT_NOZZLE, *realgas.SAT_L_NOZZLE):
         row = sat[k, subcritical][None, :]  # one row, along temperature
         _fill_along_density(row)
         sat[k, subcritical] = row[0]
     saturated = (realgas.SAT_U_L, realgas.SAT_U_V, realgas.SAT_H_L, realgas.SAT_H_V, realgas.SAT_S_L)
-    saturated += (realgas.SAT_S_V, *realgas.SAT_NOZZLE)
+    saturated += (realgas.SAT_S_V, *realgas.SAT_NOZZLE, *realgas.SAT_L_NOZZLE)
     sub = np.flatnonzero(temperatures < t_triple_point - 1e-9)
     if sub.size:  # below the triple point: the triple point's liquid side (and the vapour's
         # nozzle), so that a lookup in the cell below it stays finite (a cylinder there is past
         # its dry-ice limit, where runs end)
-        for k in (realgas.SAT_RHO_L, realgas.SAT_U_L, realgas.SAT_H_L, realgas.SAT_S_L, *realgas.SAT_NOZZLE):
+        liquid = (realgas.SAT_RHO_L, realgas.SAT_U_L, realgas.SAT_H_L, realgas.SAT_S_L)
+        for k in (*liquid, *realgas.SAT_NOZZLE, *realgas.SAT_L_NOZZLE):
             sat[k, sub] = sat[k, sub[-1] + 1]
         top = sub[-1] + 1  # the triple point: dry ice continued linearly above it, so that the
         # spline of its cell has its neighbours (only states below it read the solid)

@@ -163,6 +163,7 @@ def parameters_from_config(config: LaunchConfig) -> LaunchParameters:
         shield_end=shield[1],
         open_water_added_mass=added_mass,
         gas_model=thermo.GAS_MODELS[config.cylinder.gas_model],
+        liquid_draw=float(config.cylinder.draw == "liquid"),
         fill_mass=config.cylinder.fill_mass or 0.0,
         mixture=config.cylinder.gas != "air",
         air_R=air.R,

@@ -244,6 +244,7 @@ PARTS: tuple[Part, ...] = (
             P("gas_grid", "-", "array", "the table's grid (physics.realgas); placeholders when ideal"),
             P("gas_props", "-", "array"),
             P("gas_sat", "-", "array"),
+            P("liquid_draw", "-", "flag", "a two-phase cylinder gives its liquid (cylinder.draw)"),
         ),
         record=("final_cylinder_phase", "final_liquid_mass", "gas_limit"),
     ),

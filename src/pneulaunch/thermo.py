@@ -70,12 +70,13 @@ def cylinder_state(mass: float, temperature: float, p: LaunchParameters) -> Cyli
     """The cylinder's fluid (:class:`CylinderState`).
 
     Ideal: P = m R T / V (eq. 13), h = c_p T, u = c_v T. Real: :func:`realgas.fluid_state`
-    (two-phase, the saturated vapour drawn from the top).
+    (two-phase, the saturated vapour drawn from the top, or the liquid with ``cylinder.draw =
+    "liquid"``).
     """
     if REAL_GAS and is_real(p):
-        return CylinderState(
-            *realgas.fluid_state(temperature, mass / p.cylinder_volume, p.gas_grid, p.gas_props, p.gas_sat)
-        )
+        rho, liquid = mass / p.cylinder_volume, p.liquid_draw != 0.0
+        state = realgas.fluid_state(temperature, rho, p.gas_grid, p.gas_props, p.gas_sat, liquid)
+        return CylinderState(*state)
     return CylinderState(
         gas.pressure(mass, temperature, p.cylinder_volume, p.R),
         p.cp * temperature,

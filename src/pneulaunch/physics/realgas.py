@@ -42,8 +42,12 @@ SAT_C1, SAT_C2, SAT_C3, SAT_C4 = range(11, 15)
 # the solid (dry ice) on the sublimation line, to the triple point (pneulaunch.gastables): the
 # condensed side of a vapour-solid mixture below it
 SAT_RHO_S, SAT_U_S = 15, 16
-N_SAT = 17
+# the saturated liquid's nozzle (a liquid drawn through a dip tube flashes through the valve:
+# the homogeneous equilibrium critical flux), as SAT_NOZZLE is the vapour's
+SAT_L_FLUX, SAT_L_RSTAR, SAT_L_C1, SAT_L_C2, SAT_L_C3, SAT_L_C4 = range(17, 23)
+N_SAT = 23
 SAT_NOZZLE = (SAT_FLUX, SAT_RSTAR, SAT_C1, SAT_C2, SAT_C3, SAT_C4)
+SAT_L_NOZZLE = (SAT_L_FLUX, SAT_L_RSTAR, SAT_L_C1, SAT_L_C2, SAT_L_C3, SAT_L_C4)
 # The subsonic nozzle: at xi = (r - r*) / (1 - r*) of these, the real isentropic flux over the
 # ideal gas's shape (physics.valve.real_gas_mass_flow), C1-C4 (1 at xi = 0, choking).
 SUBSONIC_POINTS = (0.25, 0.5, 0.75, 0.95)  # beyond 0.95, C4 (the ideal law turns linear at r = 0.999)
@@ -161,19 +165,22 @@ def in_dome(temperature: float, density: float, grid: np.ndarray, sat: np.ndarra
     return _linear(sat, SAT_RHO_V, i, s) < density < rho_c
 
 
-def _saturated_vapour(
-    temperature: float, grid: np.ndarray, sat: np.ndarray
+def _saturated_draw(
+    temperature: float, grid: np.ndarray, sat: np.ndarray, liquid: bool
 ) -> tuple[float, float, float, float, float, float, float]:
-    """(h_v [J/kg], G*/P [s/m], r*, C1-C4) of the saturated vapour at T (a cubic spline in T)."""
+    """(h [J/kg], G*/P [s/m], r*, C1-C4) of what a two-phase vessel gives at T (a cubic spline in
+    T): the saturated vapour from the top, or with ``liquid`` (a dip tube, an inverted bottle)
+    the saturated liquid, whose nozzle is the homogeneous-equilibrium flashing flow."""
     i, s = _sat_cell(temperature, grid)
+    h_row, rows = (SAT_H_L, SAT_L_NOZZLE) if liquid else (SAT_H_V, SAT_NOZZLE)
     return (
-        _linear(sat, SAT_H_V, i, s),
-        _linear(sat, SAT_FLUX, i, s),
-        _linear(sat, SAT_RSTAR, i, s),
-        _linear(sat, SAT_C1, i, s),
-        _linear(sat, SAT_C2, i, s),
-        _linear(sat, SAT_C3, i, s),
-        _linear(sat, SAT_C4, i, s),
+        _linear(sat, h_row, i, s),
+        _linear(sat, rows[0], i, s),
+        _linear(sat, rows[1], i, s),
+        _linear(sat, rows[2], i, s),
+        _linear(sat, rows[3], i, s),
+        _linear(sat, rows[4], i, s),
+        _linear(sat, rows[5], i, s),
     )
 
 
@@ -261,14 +268,20 @@ def phase(
 
 
 def fluid_state(
-    temperature: float, density: float, grid: np.ndarray, props: np.ndarray, sat: np.ndarray
+    temperature: float,
+    density: float,
+    grid: np.ndarray,
+    props: np.ndarray,
+    sat: np.ndarray,
+    liquid_draw: bool = False,
 ) -> tuple[float, float, float, float, float, float, float, float, float, float, float]:
-    """The equilibrium fluid at (T [K], rho [kg/m^3]) as a vessel drawn from the top sees it.
+    """The equilibrium fluid at (T [K], rho [kg/m^3]) as a vessel drawn from the top sees it, or
+    with ``liquid_draw`` from the bottom (``cylinder.draw = "liquid"``).
 
     Returns (P [Pa], h of the fluid that leaves [J/kg], choked flux per stagnation pressure
     G*/P0 [s/m], critical pressure ratio r* [-], u [J/kg], du/dT [J/(kg K)], du/drho
     [J m^3/kg^2], and the subsonic nozzle's corrections C1-C4 [-]); two-phase, the saturated
-    vapour leaves (module docstring).
+    vapour leaves (module docstring), or the saturated liquid, flashing through the valve.
 
     Examples
     --------
@@ -281,8 +294,8 @@ def fluid_state(
     """
     if in_dome(temperature, density, grid, sat):
         u, u_t, u_rho = _lever_energy(temperature, density, grid, sat)
-        h_v, flux, ratio, c1, c2, c3, c4 = _saturated_vapour(temperature, grid, sat)
-        return saturation(temperature, grid, sat)[0], h_v, flux, ratio, u, u_t, u_rho, c1, c2, c3, c4
+        h, flux, ratio, c1, c2, c3, c4 = _saturated_draw(temperature, grid, sat, liquid_draw)
+        return saturation(temperature, grid, sat)[0], h, flux, ratio, u, u_t, u_rho, c1, c2, c3, c4
     i, j, s, r, dilute = _cell(temperature, density, grid)
     u, u_t, u_rho = single_phase_energy(props, grid, density, i, j, s, r, dilute)
     pressure = bilinear(props, Z, i, j, s, r) * density * grid[G_R] * temperature
