@@ -8,10 +8,8 @@ unit (``"2 MPa"``, ``"30 L"``). Every value is validated, and a bad one raises
 
 from __future__ import annotations
 
-import difflib
 import itertools
 import math
-import re
 import tomllib
 from pathlib import Path
 from typing import Annotated, Any, Literal
@@ -19,6 +17,7 @@ from typing import Annotated, Any, Literal
 from pydantic import BaseModel, Field, ValidationError, field_validator, model_validator
 
 from pneulaunch import gastables
+from pneulaunch.config_errors import format_error
 from pneulaunch.errors import ConfigError
 from pneulaunch.overrides import apply_overrides, parse_override
 from pneulaunch.physics.environment import (
@@ -373,46 +372,43 @@ def _drop_none(data: Any) -> Any:
     return data
 
 
-def _format_error(error: ValidationError) -> str:
-    """The most telling error of a pydantic ValidationError as one line: ``key: message``.
-
-    An unknown key comes first (a misspelt key also leaves the right one missing), and names the
-    closest allowed key.
-    """
-    errors = error.errors()
-    first = next((e for e in errors if e["type"] == "extra_forbidden"), errors[0])
-    location = ".".join(str(part) for part in first["loc"] if not isinstance(part, int))
-    message = first["msg"].removeprefix("Value error, ")
-    kind = first["type"]
-    if kind == "extra_forbidden":
-        message = "unknown key"
-        section, _, key = location.rpartition(".")
-        model = _section_model(section)
-        if model is not None:
-            allowed = list(model.model_fields)
-            close = difflib.get_close_matches(key, allowed, n=1, cutoff=0.6)
-            if close:
-                message += f" (did you mean {close[0]!r}?"
-                message += f" allowed: {', '.join(allowed)})"
-            else:
-                message += f" (allowed: {', '.join(allowed)})"
-    elif kind == "missing":
-        message = "required key is missing"
-    elif kind == "literal_error":
-        message = message.replace("Input should be", "must be")
-    if re.match(r"^[a-z_.]+: ", message):  # a model validator that names its own key
-        return f"{location}.{message}" if location else message
-    if not location:
-        return message
-    return f"{location}: {message}"
+def unit_of(key: str) -> str:
+    """The SI unit of a numeric config key such as ``"cylinder.pressure"`` ("Pa"); "-" if none."""
+    table, _, name = key.partition(".")
+    section = LaunchConfig.model_fields.get(table)
+    model = getattr(section, "annotation", None)
+    field = getattr(model, "model_fields", {}).get(name)
+    if field is None:
+        raise ConfigError(f"{key}: not a config key")
+    for item in field.metadata:
+        unit = getattr(getattr(item, "func", None), "si_unit", None)
+        if unit is not None:
+            return unit or "-"
+    return "-"
 
 
-def _section_model(section: str) -> type[BaseModel] | None:
-    if not section:
-        return LaunchConfig
-    field = LaunchConfig.model_fields.get(section)
-    annotation = getattr(field, "annotation", None)
-    return annotation if isinstance(annotation, type) and issubclass(annotation, BaseModel) else None
+def resolve_bounds(config: LaunchConfig, key: str, pair: Any, where: str) -> tuple[float, float]:
+    """The (lower, upper) SI bounds of a numeric config ``key`` from ``pair`` (units allowed),
+    each validated as the key's value on top of ``config``; errors name ``where`` (e.g.
+    ``optimize.variables.valve.area`` or ``--fit valve.area``)."""
+    if not isinstance(pair, list | tuple) or len(pair) != 2:
+        raise ConfigError(f"{where}: give [lower, upper], got {pair!r}")
+    data = config.to_dict()
+    data.pop("optimize", None)
+    values = []
+    for bound in pair:
+        try:
+            resolved = parse_config(apply_overrides(data, [f"{key}={bound!r}"]))
+        except ConfigError as error:
+            raise ConfigError(f"{where}: bound {bound!r}: {error}") from None
+        table, _, name = key.partition(".")
+        values.append(getattr(getattr(resolved, table), name))
+    low, high = values
+    if not isinstance(low, float | int) or isinstance(low, bool):
+        raise ConfigError(f"{where}: not a numeric config key")
+    if not high > low:
+        raise ConfigError(f"{where}: the upper bound must exceed the lower, got {list(pair)}")
+    return float(low), float(high)
 
 
 def parse_config(data: dict[str, Any]) -> LaunchConfig:
@@ -420,7 +416,7 @@ def parse_config(data: dict[str, Any]) -> LaunchConfig:
     try:
         return LaunchConfig.model_validate(data)
     except ValidationError as error:
-        raise ConfigError(_format_error(error)) from None
+        raise ConfigError(format_error(error, LaunchConfig)) from None
 
 
 def read_toml(path: str | Path) -> dict[str, Any]:

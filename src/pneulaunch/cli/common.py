@@ -87,7 +87,7 @@ def format_value(value: Any, unit: str) -> tuple[str, str]:
 def display(key: str) -> tuple[str, float]:
     """(display unit, factor from SI) of a numeric config key in the chosen system (bounds and
     design values, which have no offset units)."""
-    from pneulaunch.keys import unit_of
+    from pneulaunch.config import unit_of
     from pneulaunch.units import shown_unit
 
     unit, factor, _ = shown_unit(unit_of(key), UNITS["system"])

@@ -28,10 +28,9 @@ from typing import Any
 
 import numpy as np
 
-from pneulaunch.config import LaunchConfig, apply_overrides, parse_config
+from pneulaunch.config import LaunchConfig, apply_overrides, parse_config, resolve_bounds
 from pneulaunch.errors import ConfigError
 from pneulaunch.experiment.measurement import Measurement, read_time_series
-from pneulaunch.keys import resolve_bounds
 
 SERIES_KEYS = {"name", "set", "exit_velocity", "exit_time", "history", "exited"}
 RELATIVE_FLOOR = 0.01  # the smallest scatter assumed for a shot: 1 % of its velocity

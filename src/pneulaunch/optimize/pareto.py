@@ -59,7 +59,7 @@ class ParetoResult(RunResult):
         return super().save(directory, units)
 
     def _save_into(self, out: Path, units: str) -> dict[str, Path]:
-        from pneulaunch.keys import unit_of
+        from pneulaunch.config import unit_of
         from pneulaunch.plotting import plot_pareto, save_figure
 
         paths = {"front": out / "pareto.csv", "summary": out / "pareto.json", "plot": out / "pareto.png"}

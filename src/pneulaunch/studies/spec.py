@@ -7,9 +7,8 @@ from __future__ import annotations
 import re
 from dataclasses import dataclass
 
-from pneulaunch.config import LaunchConfig
+from pneulaunch.config import LaunchConfig, resolve_bounds, unit_of
 from pneulaunch.errors import ConfigError
-from pneulaunch.keys import resolve_bounds, unit_of
 
 DISTRIBUTIONS = {"normal": ("mean", "sd"), "uniform": ("lo", "hi"), "triangular": ("lo", "mode", "hi")}
 
