@@ -89,3 +89,18 @@ def compare_with_reference(config: LaunchConfig, designs: Mapping[str, np.ndarra
         "reference_us_per_design": reference_time / n * 1e6,
         "mismatch_indices": np.flatnonzero(~same).tolist(),
     }
+
+
+def cfd_case(case: Any, setup: list[str], until: float) -> Any:
+    """A CFD case folder set up with ``pneulaunch cfd setup --case CASE SETUP...`` and run to
+    ``until`` [s] (the CLI as a user runs it; asserts both succeed)."""
+    from typer.testing import CliRunner
+
+    from pneulaunch.cli import app
+
+    runner = CliRunner()
+    result = runner.invoke(app, ["cfd", "setup", "--case", str(case), *setup])
+    assert result.exit_code == 0, result.output
+    result = runner.invoke(app, ["cfd", "run", str(case), "--until", str(until)])
+    assert result.exit_code == 0, result.output
+    return case

@@ -10,7 +10,7 @@ import pytest
 import pneulaunch
 from pneulaunch.cfd.dictionaries import DYNAMIC_MESH, MOTION_ZONES, MOVING_MESH, block_mesh_dict, motion_zones
 from pneulaunch.cfd.fields import read_table
-from pneulaunch.cfd.geometry import RESOLUTIONS, WEDGE_ANGLE_DEG, WedgeGeometry, wedge_mass
+from pneulaunch.cfd.geometry import RESOLUTIONS, WEDGE_ANGLE_DEG, WEDGE_SHARE, WedgeGeometry, wedge_mass
 from pneulaunch.parameters import ambient_pressure, friction
 
 
@@ -30,9 +30,51 @@ def test_geometry_matches_the_config(config):
     assert g.x_far - g.x_muzzle >= config.tube.length  # room to leave the tube by a tube length
 
 
-def test_wedge_mass_is_the_wedge_share():
-    assert wedge_mass(3.3) == pytest.approx(3.3 * 5 / 360)
-    assert WEDGE_ANGLE_DEG == 5.0
+def test_the_wedge_share_is_the_chord_meshs_own(config):
+    """The cross-section of the block under the robot, from blockMeshDict's own vertices (a
+    triangle: the axis and the two vertices at the robot radius), is WEDGE_SHARE of the
+    robot's circle: sin(5 deg) / (2 pi), not the arc's 5/360 (0.127 % larger)."""
+    text = block_mesh_dict(WedgeGeometry.from_config(config), "coarse")
+    points = [
+        tuple(map(float, line.strip("() ").split()))
+        for line in re.search(r"vertices\n\((.*?)\n\);", text, re.S).group(1).strip().splitlines()
+    ]
+    r = WedgeGeometry.from_config(config).r_robot
+    at_radius = [(y, z) for x, y, z in points if x == 0.0 and math.isclose(math.hypot(y, z), r, rel_tol=1e-9)]
+    (y1, z1), (y2, z2) = sorted(set(at_radius), key=lambda p: p[1])
+    triangle = 0.5 * abs(y1 * z2 - y2 * z1)
+    assert triangle / (math.pi * r**2) == pytest.approx(WEDGE_SHARE, rel=1e-8)
+    assert WEDGE_SHARE == pytest.approx(math.sin(math.radians(WEDGE_ANGLE_DEG)) / (2 * math.pi), rel=1e-15)
+    assert WEDGE_SHARE / (5 / 360) == pytest.approx(0.998731, abs=1e-6)
+    assert wedge_mass(3.3) == pytest.approx(3.3 * WEDGE_SHARE)
+
+
+def test_openfoams_gas_constant_is_matched_by_the_molar_weight():
+    from pneulaunch.cfd.dictionaries import OPENFOAM_UNIVERSAL_GAS_CONSTANT, openfoam_molar_weight
+    from pneulaunch.physics.gas import get_gas
+
+    air = get_gas("air")
+    assert OPENFOAM_UNIVERSAL_GAS_CONSTANT / openfoam_molar_weight(air.molar_mass) == pytest.approx(
+        air.R, rel=1e-14
+    )
+
+
+def test_each_stage_step_keeps_the_density_change_per_step(config):
+    """The largest steps: the defaults, capped where the lumped chamber's density changes fast
+    (the breech inflow lags the density by a step)."""
+    from pneulaunch.cfd.case import _largest_steps
+    from pneulaunch.cfd.dictionaries import MAX_DELTA_T_AT_REST, MAX_DELTA_T_MOVING
+    from pneulaunch.simulation import simulate
+
+    result = simulate(config)
+    start = result.summary["start_time_s"]
+    at_rest, moving = _largest_steps(result, start, MAX_DELTA_T_MOVING, 2e-3)
+    t = result["time"]
+    rate = np.abs(np.gradient(np.log(result["tube_gas_mass"] / result["tube_gas_volume"]), t))
+    assert at_rest == pytest.approx(min(MAX_DELTA_T_AT_REST, 2e-3 / rate[t <= start].max()))
+    assert moving == pytest.approx(min(MAX_DELTA_T_MOVING, 2e-3 / rate[t > start].max()))
+    assert at_rest * rate[t <= start].max() <= 2e-3 * (1 + 1e-12)
+    assert _largest_steps(result, 0.0, 1e-4, 0.5)[1] == 1e-4  # a loose cap leaves the default
 
 
 @pytest.mark.parametrize("resolution", ["coarse", "medium", "fine"])
@@ -160,7 +202,7 @@ def test_write_case_writes_a_complete_case(config, tmp_path):
     table = read_table(case / "0" / "U", "breech")
     assert len(table) > 300
     assert all(b > a for a, b in itertools.pairwise(table[:, 0]))  # monotonic table
-    assert table[:, 1].max() == pytest.approx(max(lumped["valve_mass_flow"]) * 5 / 360, rel=1e-3)
+    assert table[:, 1].max() == pytest.approx(max(lumped["valve_mass_flow"]) * WEDGE_SHARE, rel=1e-3)
     assert read_table(case / "0" / "T", "breech")[0, 1] == pytest.approx(config.cylinder.temperature)
     assert info.choked_until is None  # the minirobot's valve stays choked
 
@@ -408,7 +450,7 @@ def test_the_largest_moving_step_is_the_cases(config, tmp_path):
     from pneulaunch.cfd.metadata import CaseMetadata
     from pneulaunch.cfd.run import _set_stage_numerics
 
-    info = write_case(config, tmp_path / "fast", max_delta_t=4e-4)
+    info = write_case(config, tmp_path / "fast", max_delta_t=4e-4, max_density_change=0.5)  # no cap
     assert CaseMetadata.read(info.path).max_delta_t_moving == 4e-4
     control = info.path / "system" / "controlDict"
     _set_stage_numerics(info.path, P_RGH_AT_REST)

@@ -4,6 +4,7 @@ import json
 
 import numpy as np
 import pytest
+from helpers import cfd_case
 from typer.testing import CliRunner
 
 import pneulaunch
@@ -15,6 +16,10 @@ from pneulaunch.parameters import ambient_pressure, medium_density
 pytestmark = pytest.mark.skipif(not openfoam_available(), reason="OpenFOAM is not installed")
 runner = CliRunner()
 UNTIL = 0.008
+# the CI case fills a 1 L chamber in a few ms: the default density cap would take ten times the
+# steps; these tests check the mechanics (the held stage and the release among them, so the run
+# starts at rest), tests/cfd/test_balances.py the accuracy
+COARSE_STEPS = ["--max-density-change", "0.02", "--start", "rest"]
 
 
 @pytest.fixture(scope="module")
@@ -23,11 +28,7 @@ def coupled_case(tmp_path_factory, short_cfd):
     so that the pressure builds up, the robot breaks away and moves within the 8 ms a CI run
     can afford."""
     case = tmp_path_factory.mktemp("cfd") / "coupled"
-    result = runner.invoke(app, ["cfd", "setup", "--case", str(case), "--motion", "coupled", *short_cfd])
-    assert result.exit_code == 0, result.output
-    result = runner.invoke(app, ["cfd", "run", str(case), "--until", str(UNTIL)])
-    assert result.exit_code == 0, result.output
-    return case
+    return cfd_case(case, ["--motion", "coupled", *short_cfd, *COARSE_STEPS], UNTIL)
 
 
 @pytest.fixture(scope="module")
@@ -189,7 +190,7 @@ def test_a_parallel_run_matches_the_serial_one(launch, tmp_path, short_cfd):
     from pneulaunch.cfd.run import latest_time
 
     case = tmp_path / "parallel"
-    assert runner.invoke(app, ["cfd", "setup", "--case", str(case), *short_cfd]).exit_code == 0
+    assert runner.invoke(app, ["cfd", "setup", "--case", str(case), *short_cfd, *COARSE_STEPS]).exit_code == 0
     until = UNTIL  # the same written times as the serial run, so both restart at the same one
     result = runner.invoke(app, ["cfd", "run", str(case), "--np", "2", "--until", str(until)])
     assert result.exit_code == 0, result.output

@@ -5,7 +5,7 @@ import pytest
 pytest.importorskip("foamlib")
 from foamlib import FoamFile
 
-from pneulaunch.cfd.run import LaunchWatcher
+from pneulaunch.cfd.watch import LaunchWatcher
 
 FORCES = """forces bodyForces write:
     Sum of forces

@@ -38,15 +38,36 @@ def _write(path, text):
     path.write_text(text)
 
 
-def test_records_join_restarts_and_later_records_win(tmp_path):
+def test_records_join_restarts_and_a_restart_supersedes_what_followed_its_start(tmp_path):
+    """A run that restarted at 0.2 abandoned the first pass's 0.3: it is not read."""
     _write(tmp_path / "postProcessing/probe/0/p", "# Time p\n0.1 1.0\n0.2 2.0\n0.3 3.0\n")
     _write(tmp_path / "postProcessing/probe/0.2/p", "# restart\n0.2 20.0\n0.4 40.0\n")
     t, values = records.records(tmp_path, "probe/*/p")
-    assert t.tolist() == [0.1, 0.2, 0.3, 0.4]
-    assert values[:, 0].tolist() == [1.0, 20.0, 3.0, 40.0]
+    assert t.tolist() == [0.1, 0.2, 0.4]
+    assert values[:, 0].tolist() == [1.0, 20.0, 40.0]
     _write(tmp_path / "postProcessing/u/0/U", "0.1 (1 2 3) (4 5 6)\n")
     _, vectors = records.records(tmp_path, "u/*/U", columns=4)
     assert vectors[0].tolist() == [1, 2, 3, 4]
+
+
+def test_a_second_pass_from_the_same_start_folder_supersedes_the_first(tmp_path):
+    """OpenFOAM writes FILE_<start> beside FILE when a run starts again from a folder's time
+    (the held stage going back to 0): the first pass's records past the second's start are an
+    abandoned run, and the moving run that follows starts a folder of its own."""
+    first = "# Time m\n1e-05 1.0\n2e-05 2.0\n3e-05 3.0\n5e-05 5.0\n"
+    _write(tmp_path / "postProcessing/gasMass/0/volFieldValue.dat", first)
+    _write(tmp_path / "postProcessing/gasMass/0/volFieldValue_0.dat", "# Time m\n1.1e-05 1.1\n2.5e-05 2.5\n")
+    _write(tmp_path / "postProcessing/gasMass/2.5e-05/volFieldValue.dat", "# Time m\n4e-05 4.0\n")
+    _write(tmp_path / "postProcessing/gasMass/0/volFieldValue_old.txt", "9 9\n")  # not a pass
+    passes = records.passes(tmp_path, "gasMass/*/volFieldValue.dat")
+    assert [(start, path.name) for start, path in passes] == [
+        (0.0, "volFieldValue.dat"),
+        (0.0, "volFieldValue_0.dat"),
+        (2.5e-05, "volFieldValue.dat"),
+    ]
+    t, values = records.records(tmp_path, "gasMass/*/volFieldValue.dat")
+    assert t.tolist() == [1.1e-05, 2.5e-05, 4e-05]  # nothing of the first pass, none twice
+    assert values[:, 0].tolist() == [1.1, 2.5, 4.0]
 
 
 def test_force_bins_take_the_axial_total_of_each_bin(tmp_path):

@@ -18,6 +18,7 @@ lumped model, in rooms of their own:
 
 from __future__ import annotations
 
+import dataclasses
 import shutil
 from dataclasses import dataclass
 from pathlib import Path
@@ -26,7 +27,9 @@ from typing import TYPE_CHECKING, NamedTuple
 import numpy as np
 
 from pneulaunch.cfd.dictionaries import (
+    DENSITY_CHANGE_PER_STEP,
     MAX_CO,
+    MAX_DELTA_T_AT_REST,
     MAX_DELTA_T_MOVING,
     write_allrun,
     write_constant,
@@ -34,8 +37,9 @@ from pneulaunch.cfd.dictionaries import (
     write_system,
 )
 from pneulaunch.cfd.fields import FieldSpec, Turbulence, write_fields
-from pneulaunch.cfd.geometry import RESOLUTIONS, WEDGE_ANGLE_DEG, WedgeGeometry
+from pneulaunch.cfd.geometry import RESOLUTIONS, WEDGE_SHARE, WedgeGeometry
 from pneulaunch.cfd.metadata import CONFIG_FILE, CaseMetadata
+from pneulaunch.cfd.support import refusal, unchoked_refusal
 from pneulaunch.config import LaunchConfig
 from pneulaunch.parameters import ambient_pressure, friction
 
@@ -45,7 +49,6 @@ if TYPE_CHECKING:
 DEFAULT_PAST = 0.0  # the run stops when the robot's tail is this far past the muzzle [m]: the exit
 MIN_SQUEEZE = 0.3  # the water ahead keeps at least this share of its length at the stop
 COUPLED_END_MARGIN = 1.5  # endTime of a coupled run: the lumped estimate times this
-WEDGE_SHARE = WEDGE_ANGLE_DEG / 360.0  # the wedge's fraction of the full circle
 
 
 @dataclass(frozen=True)
@@ -79,6 +82,10 @@ def write_case(
     turbulence_length: float | None = None,
     max_courant: float = MAX_CO,
     max_delta_t: float = MAX_DELTA_T_MOVING,
+    max_density_change: float = DENSITY_CHANGE_PER_STEP,
+    start: str | None = None,
+    allow_unchoked: bool = False,
+    fixed_delta_t: float | None = None,
 ) -> CaseInfo:
     """Write a complete OpenFOAM case for ``config`` into ``case`` (run it with ``./Allrun``).
 
@@ -96,7 +103,18 @@ def write_case(
     and epsilon (:func:`pneulaunch.cfd.fields.turbulence_state`). ``max_courant``: the time
     step's Courant limit (0.9 by default; 0.5 or 0.25 for a reference, docs/cfd.md);
     ``max_delta_t`` [s] the largest step once the robot moves (2e-4; 4e-4 halves the coarse
-    launch's cost at +0.16 % of the exit velocity).
+    launch's cost at +0.16 % of the exit velocity). ``max_density_change`` [-] caps the step
+    of each stage further so that the lumped chamber's density changes by at most this share in
+    one step (the breech inflow lags the density by a step: docs/cfd.md, "Balances").
+    ``start``: ``"rest"`` runs the case from t = 0, the robot at rest while the chamber fills;
+    ``"breakaway"`` begins at the lumped breakaway with the chamber in the lumped state there
+    (a sealed robot's chamber is then a closed vessel filled by the inflow, which the lumped
+    model integrates exactly; docs/cfd.md, "Cost"). Default: ``breakaway`` for a robot with a
+    tail seal, ``rest`` for the open gap (whose held stage moves water through the gap).
+    A config the case cannot represent is refused (:func:`pneulaunch.cfd.support.refusal`), and
+    so is a design whose lumped valve unchokes unless ``allow_unchoked``. ``fixed_delta_t`` [s]
+    runs every stage at that fixed step instead of the Courant-limited one (a time study:
+    docs/cfd.md, "Time step").
     ``turbulence``: ``laminar`` or ``realizableKE`` (the paper's). ``motion``: ``coupled``
     (6-DOF along the axis, mass scaled to the wedge) or ``prescribed`` (the robot follows the
     lumped model's displacement). ``robot.tail_seal`` chooses the robot, in the case as in the
@@ -115,25 +133,52 @@ def write_case(
     ``sixDoFRigidBodyDisplacement`` (``system/bodyMotion``), with the running friction (Coulomb
     plus seal, wedge share) as a constant backward force until the tail leaves the tube.
     """
+    # long: the docstring is the case's one description (options, the robot, the inflow, the
+    # stages); the body only checks the options and writes each part by its own function.
     _check_choices(resolution, turbulence, motion)
     _check_numerics(max_delta_t, max_courant, turbulence_intensity, turbulence_length)
+    start = _start_of(config, start)
+    if fixed_delta_t is not None and not 0.0 < fixed_delta_t <= 1e-2:
+        raise ValueError(f"fixed_delta_t: must be a time step > 0 s and <= 0.01 s, got {fixed_delta_t!r}")
+    if not 0.0 < max_density_change < 1.0:
+        raise ValueError(f"max_density_change: must be a share > 0 and < 1, got {max_density_change!r}")
     _check_domain(config, past, far_lengths, far_radii)
+    if (refused := refusal(config)) is not None:
+        raise ValueError(refused)
     case = Path(case)
     _empty_for_a_new_case(case, force)
     from pneulaunch.output import write_text, writing
     from pneulaunch.simulation import simulate
 
+    result = lumped if lumped is not None else simulate(config)
+    stages = _stages(config, result, motion, past)
+    if not allow_unchoked and (refused := unchoked_refusal(stages.choked_until)) is not None:
+        raise ValueError(refused)
+    if start == "breakaway" and stages.motion_start <= 0.0:
+        start = "rest"  # nothing holds the robot: the run begins moving
     with writing(case):  # one setup at a time; cfd run holds it too
-        result = lumped if lumped is not None else simulate(config)
         geometry = write_mesh_dictionaries(
             config, case, resolution, far_lengths=far_lengths, far_radii=far_radii
         )
-        stages = _stages(config, result, motion, past)
+        steps = _largest_steps(result, stages.motion_start, max_delta_t, max_density_change)
         inputs = _turbulence_inputs(config, result, turbulence, turbulence_intensity, turbulence_length)
-        _write_dictionaries(case, config, geometry, result, stages, inputs, turbulence, motion, max_courant)
-        _metadata(
-            config, geometry, result, stages, inputs, resolution, turbulence, motion, max_delta_t
-        ).write(case)
+        _write_dictionaries(
+            case,
+            config,
+            geometry,
+            result,
+            stages,
+            inputs,
+            turbulence,
+            motion,
+            max_courant,
+            steps,
+            fixed_delta_t,
+        )
+        if start == "breakaway":
+            _write_breakaway_state(case, geometry, result, stages.motion_start)
+        metadata = _metadata(config, geometry, result, stages, inputs, resolution, turbulence, motion, steps)
+        dataclasses.replace(metadata, start=start, fixed_delta_t=fixed_delta_t).write(case)
         write_text(case / CONFIG_FILE, config.to_toml())
         return CaseInfo(case, geometry, resolution, turbulence, motion, *stages.of_case_info())
 
@@ -161,6 +206,19 @@ def _check_choices(resolution: str, turbulence: str, motion: str) -> None:
         raise ValueError(f"turbulence: must be 'laminar' or 'realizableKE', got {turbulence!r}")
     if motion not in ("prescribed", "coupled"):
         raise ValueError(f"motion: must be 'prescribed' or 'coupled', got {motion!r}")
+
+
+def _start_of(config: LaunchConfig, start: str | None) -> str:
+    """Where the run begins (``write_case``'s ``start``): checked, or the default for the robot."""
+    start = start or ("breakaway" if config.robot.tail_seal else "rest")
+    if start not in ("rest", "breakaway"):
+        raise ValueError(f"start: must be 'rest' or 'breakaway', got {start!r}")
+    if start == "breakaway" and not config.robot.tail_seal:
+        raise ValueError(
+            "start: 'breakaway' needs robot.tail_seal = true (an open gap moves water while the robot "
+            "is held, which only the CFD resolves); use 'rest'"
+        )
+    return start
 
 
 def _check_numerics(
@@ -200,8 +258,6 @@ def _check_domain(config: LaunchConfig, past: float, far_lengths: float, far_rad
             "robot.diameter: the CFD case needs a gap between the robot and the bore (its mesh has the "
             f"gap strip); got {config.robot.diameter:g} m in a {config.tube.diameter:g} m bore"
         )
-    if config.environment.medium != "water":
-        raise ValueError("environment.medium: the CFD case is a gas-water launch; 'air' is not supported")
 
 
 def _empty_for_a_new_case(case: Path, force: bool) -> None:
@@ -214,6 +270,44 @@ def _empty_for_a_new_case(case: Path, force: bool) -> None:
         )
     if force and case.exists():
         shutil.rmtree(case)
+
+
+def _write_breakaway_state(case: Path, geometry: WedgeGeometry, result: Result, time: float) -> None:
+    """``system/setFieldsDict.breakaway``: the chamber (behind the tail, inside the bore) at the
+    lumped tube's pressure and temperature at ``time`` [s], the breakaway (``cfd run`` applies it
+    to that written time, :func:`pneulaunch.cfd.run.start_at_breakaway`)."""
+    from pneulaunch.cfd.dictionaries import write_dictionary
+
+    pressure = float(np.interp(time, result["time"], result["tube_pressure"]))
+    temperature = float(np.interp(time, result["time"], result["tube_temperature"]))
+    values = " ".join(
+        f"volScalarFieldValue {name} {value:.10g}"
+        for name, value in (("p", pressure), ("p_rgh", pressure), ("T", temperature), ("T.air", temperature))
+    )
+    text = (
+        "defaultFieldValues ( );\n"
+        f"regions ( boxToCell {{ box ({geometry.x_breech - 1:.6g} -1 -1) (0 {geometry.r_bore:.6g} 1); "
+        f"fieldValues ( {values} ); }} );\n"
+    )
+    write_dictionary(case, "system/setFieldsDict.breakaway", "dictionary", text)
+
+
+def _largest_steps(
+    result: Result, motion_start: float, max_delta_t: float, max_density_change: float
+) -> tuple[float, float]:
+    """The largest time steps at rest and moving [s]: the defaults (moving: ``max_delta_t``),
+    each capped so that the lumped chamber's density changes by at most ``max_density_change``
+    in one step of its stage (the fastest change of the stage sets it)."""
+    time = result["time"]
+    density = result["tube_gas_mass"] / result["tube_gas_volume"]
+    rate = np.abs(np.gradient(np.log(density), time)) if len(time) > 1 else np.zeros(1)
+
+    def capped(default: float, stage: np.ndarray) -> float:
+        fastest = float(np.max(rate[stage])) if stage.any() else 0.0
+        return min(default, max_density_change / fastest) if fastest > 0.0 else default
+
+    at_rest = time <= motion_start if motion_start > 0.0 else np.zeros(len(time), dtype=bool)
+    return capped(MAX_DELTA_T_AT_REST, at_rest), capped(max_delta_t, ~at_rest)
 
 
 def _stages(config: LaunchConfig, result: Result, motion: str, past: float) -> _Stages:
@@ -257,8 +351,11 @@ def _write_dictionaries(
     turbulence: str,
     motion: str,
     max_courant: float,
+    steps: tuple[float, float],
+    fixed_delta_t: float | None = None,
 ) -> None:
-    """Write the field files, ``constant``, ``system`` and ``Allrun``."""
+    """Write the field files, ``constant``, ``system`` and ``Allrun``; ``steps``: the largest
+    time steps at rest and moving [s]; ``fixed_delta_t`` [s] a fixed step instead."""
     spec = FieldSpec(
         ambient_pressure(config),
         config.cylinder.temperature,
@@ -279,6 +376,8 @@ def _write_dictionaries(
         sealed=config.robot.tail_seal,
         turbulence=turbulence,
         max_courant=max_courant,
+        max_delta_t_at_rest=steps[0],
+        fixed_delta_t=fixed_delta_t,
     )
     write_allrun(case, stages.end_time, stages.motion_start, coupled=motion == "coupled")
 
@@ -292,7 +391,7 @@ def _metadata(
     resolution: str,
     turbulence: str,
     motion: str,
-    max_delta_t: float,
+    steps: tuple[float, float],
 ) -> CaseMetadata:
     """What ``cfd run`` and ``cfd post`` read back about the case."""
     return CaseMetadata(
@@ -319,7 +418,8 @@ def _metadata(
         turbulence_speed=inputs.speed if inputs else None,
         initial_k=inputs.k if inputs else None,
         initial_epsilon=inputs.epsilon if inputs else None,
-        max_delta_t_moving=max_delta_t,
+        max_delta_t_at_rest=steps[0],
+        max_delta_t_moving=steps[1],
     )
 
 

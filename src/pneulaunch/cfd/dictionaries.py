@@ -28,7 +28,7 @@ from pneulaunch.cfd.motion import (  # noqa: F401 (the case's motion, written he
 from pneulaunch.config import LaunchConfig
 from pneulaunch.output import write_text
 from pneulaunch.parameters import medium_density
-from pneulaunch.physics.gas import get_gas
+from pneulaunch.physics.gas import UNIVERSAL_GAS_CONSTANT, get_gas
 
 SOLVER = "compressibleInterDyMFoam"
 HEADER = """/*--------------------------------*- C++ -*----------------------------------*\\
@@ -209,6 +209,17 @@ def _block_mesh_text(blocks: _Blocks) -> str:
     )
 
 
+# OpenFOAM v1912's universal gas constant, N_A k of CODATA 2006 [J/(kmol K)]; pneulaunch's is
+# CODATA 2018's 8314.462618, 1.13e-6 lower
+OPENFOAM_UNIVERSAL_GAS_CONSTANT = 6.0221417930e26 * 1.3806504e-23
+
+
+def openfoam_molar_weight(molar_mass: float) -> float:
+    """The ``molWeight`` [kg/kmol] that gives OpenFOAM the lumped model's gas constant R = R_u / M
+    exactly (``molar_mass`` [kg/mol]): without it the CFD's gas is 1.1e-6 lighter."""
+    return molar_mass * 1e3 * OPENFOAM_UNIVERSAL_GAS_CONSTANT / (UNIVERSAL_GAS_CONSTANT * 1e3)
+
+
 def write_constant(case: Path, config: LaunchConfig, turbulence: str, at_rest_first: bool = False) -> None:
     """The ``constant`` dictionaries; ``at_rest_first``: the run starts with the robot at rest,
     on a static mesh (``cfd run`` switches to the moving one when the robot starts)."""
@@ -226,8 +237,9 @@ def write_constant(case: Path, config: LaunchConfig, turbulence: str, at_rest_fi
     text = (
         "thermoType { type heRhoThermo; mixture pureMixture; transport const; thermo hConst; "
         "equationOfState perfectGas; specie specie; energy sensibleInternalEnergy; }\n"
-        f"mixture {{ specie {{ molWeight {species.molar_mass * 1e3:.6g}; }} "
-        f"thermodynamics {{ Cp {species.cp:.6g}; Hf 0; }} transport {{ mu 1.81e-05; Pr 0.71; }} }}\n"
+        f"mixture {{ specie {{ molWeight {openfoam_molar_weight(species.molar_mass):.10g}; }} "
+        f"thermodynamics {{ Cp {species.cp:.10g}; Hf 0; }} "
+        f"transport {{ mu {species.viscosity:.6g}; Pr {species.viscosity * species.cp / species.conductivity:.6g}; }} }}\n"
     )
     write_dictionary(case, "constant/thermophysicalProperties.air", "dictionary", text)
     text = (
@@ -256,6 +268,11 @@ MAX_CO = 0.9
 MAX_ALPHA_CO = 0.5
 MAX_DELTA_T_AT_REST = 1e-3  # [s]
 MAX_DELTA_T_MOVING = 2e-4  # [s]
+# The breech's flowRateInletVelocity makes its velocity from the density of the step before,
+# so a step lets in m_dot x rho_new / rho_old: 0.93 % too much gas over a 3 ms case of a 0.2 L
+# chamber at 2e-4 s steps, 0.14 % at 2e-5 s (docs/cfd.md, "Balances"). The step at rest is
+# capped so that the chamber's density changes by at most this share in one step.
+DENSITY_CHANGE_PER_STEP = 2e-3
 # The flux correction after each mesh motion (correctPhi)
 PCORR = "solver PCG; preconditioner DIC; tolerance 1e-5; relTol 0;"
 
@@ -275,10 +292,14 @@ def write_system(
     sealed: bool = True,
     turbulence: str = "laminar",
     max_courant: float = MAX_CO,
+    max_delta_t_at_rest: float = MAX_DELTA_T_AT_REST,
+    fixed_delta_t: float | None = None,
 ) -> None:
     """The ``system`` dictionaries; ``sealed``: the robot has a tail seal ring (a baffle
     across the gap at its tail, part of the ``body`` patch), else its gap is open;
-    ``max_courant``: the Courant number the time step keeps to (``maxCo``)."""
+    ``max_courant``: the Courant number the time step keeps to (``maxCo``);
+    ``max_delta_t_at_rest`` [s] the largest step of the first stage, the robot at rest;
+    ``fixed_delta_t`` [s] a fixed time step instead of the Courant-limited one (a time study)."""
     stage_end = motion_start if motion_start > 0.0 else end_time  # the first stage: at rest
     interval = write_interval(stage_end)
     _write_baffles(case, geometry, sealed)
@@ -290,10 +311,10 @@ def write_system(
     write_dictionary(case, "system/setFieldsDict", "dictionary", text)
     text = (
         f"application compressibleInterDyMFoam;\nstartFrom latestTime;\nstartTime 0;\nstopAt endTime;\n"
-        f"endTime {stage_end:.10g};\ndeltaT 1e-5;\nwriteControl adjustable;\nwriteInterval {interval:.10g};\n"
+        f"endTime {stage_end:.10g};\ndeltaT {fixed_delta_t or 1e-5:.10g};\nwriteControl adjustable;\nwriteInterval {interval:.10g};\n"
         "purgeWrite 0;\nwriteFormat ascii;\nwritePrecision 10;\nwriteCompression off;\ntimeFormat general;\n"
-        f"timePrecision 8;\nrunTimeModifiable true;\nadjustTimeStep yes;\nmaxCo {max_courant:g};\nmaxAlphaCo {MAX_ALPHA_CO:g};\n"
-        f"maxDeltaT {MAX_DELTA_T_AT_REST if motion_start > 0.0 else MAX_DELTA_T_MOVING:g};\nlibs (sixDoFRigidBodyMotion);\n"
+        f"timePrecision 8;\nrunTimeModifiable true;\nadjustTimeStep {'no' if fixed_delta_t else 'yes'};\nmaxCo {max_courant:g};\nmaxAlphaCo {MAX_ALPHA_CO:g};\n"
+        f"maxDeltaT {max_delta_t_at_rest if motion_start > 0.0 else MAX_DELTA_T_MOVING:.6g};\nlibs (sixDoFRigidBodyMotion);\n"
         "// see edits to this file (stopAt writeNow) at once, not 10 s later\n"
         "OptimisationSwitches { fileModificationSkew 0; }\n"
         "functions\n{\n    bodyForces\n    {\n        type forces;\n        libs (forces);\n"
@@ -302,6 +323,7 @@ def write_system(
         + (seal_forces(geometry) if sealed else "")
         + "    chamberPressure\n    {\n        type probes;\n        libs (sampling);\n"
         "        writeControl timeStep;\n        writeInterval 1;\n        fields (p);\n"
+        "        fixedLocations false;  // follow the cell: no octree search at every mesh motion\n"
         f"        probeLocations (({0.5 * geometry.x_breech:.6g} {0.5 * geometry.r_robot:.6g} 0));\n    }}\n"
         + verification_functions(geometry, turbulence)
         + "}\n"
@@ -399,12 +421,15 @@ P_RGH_MOVING = (
 )
 
 
+# The convection of U keeps its limited gradient (``limited``); grad(U) itself, which the 6-DOF
+# condition's force sums recompute ten times a step and the viscous terms use, is plain Gauss
+# linear (docs/cfd.md, "Cost levers (issue 24)").
 FV_SCHEMES = """ddtSchemes { default Euler; }
-gradSchemes { default Gauss linear; grad(U) cellLimited Gauss linear 1; }
+gradSchemes { default Gauss linear; limited cellLimited Gauss linear 1; }
 divSchemes
 {
     default none;
-    div(rhoPhi,U) Gauss linearUpwind grad(U);
+    div(rhoPhi,U) Gauss linearUpwind limited;
     div(phi,alpha) Gauss vanLeer;
     div(phirb,alpha) Gauss linear;
     div(rhoPhi,K) Gauss upwind;

@@ -29,27 +29,40 @@ def probe_points(geometry: WedgeGeometry) -> dict[str, tuple[float, float]]:
     }
 
 
-def verification_functions(geometry: WedgeGeometry, turbulence: str) -> str:
-    """Function objects for the checks of ``cfd post`` (docs/cfd.md, "Verification"): the gas
-    mass in the domain (the integral of alpha.air x its density), probes of p, U and
-    alpha.water at :func:`probe_points`, and with a wall model y+ on the walls."""
-    points = " ".join(f"({x:.6g} {r:.6g} 0)" for x, r in probe_points(geometry).values())
-    text = function_object(
-        "gasMass",
+def _volume_integral(name: str, operation: str, fields: str, **entries: str) -> str:
+    """A ``volFieldValue`` over the whole domain: ``gasMass`` integrates alpha.air x (its
+    density, the pressure), the gas's mass and, as p / (gamma - 1), its internal energy;
+    ``gasVolume`` alpha.air, its volume."""
+    return function_object(
+        name,
         type="volFieldValue",
         libs="(fieldFunctionObjects)",
         regionType="all",
-        operation="weightedVolIntegrate",
-        weightField="alpha.air",
-        fields="(thermo:rho.air)",
+        operation=operation,
+        fields=fields,
         writeFields="false",
         log="false",
-    ) + function_object(
-        "flowProbes",
-        type="probes",
-        libs="(sampling)",
-        fields="(p U alpha.water)",
-        probeLocations=f"({points})",
+        **entries,
+    )
+
+
+def verification_functions(geometry: WedgeGeometry, turbulence: str) -> str:
+    """Function objects for the checks of ``cfd post`` (docs/cfd.md, "Verification"): the gas
+    mass in the domain (the integral of alpha.air x its density) and of alpha.air x p (its
+    internal energy times gamma - 1), the gas volume (:mod:`pneulaunch.cfd.balances`), probes of p, U and
+    alpha.water at :func:`probe_points`, and with a wall model y+ on the walls."""
+    points = " ".join(f"({x:.6g} {r:.6g} 0)" for x, r in probe_points(geometry).values())
+    text = (
+        _volume_integral("gasMass", "weightedVolIntegrate", "(thermo:rho.air p)", weightField="alpha.air")
+        + _volume_integral("gasVolume", "volIntegrate", "(alpha.air)")
+        + function_object(
+            "flowProbes",
+            type="probes",
+            libs="(sampling)",
+            fields="(p U alpha.water)",
+            probeLocations=f"({points})",
+            fixedLocations="false",  # in the static open water: no search at every mesh motion
+        )
     )
     if turbulence != "laminar":
         text += function_object(

@@ -15,6 +15,14 @@ from pneulaunch.config import LaunchConfig
 
 WEDGE_ANGLE_DEG = 5.0
 HALF_WEDGE = math.radians(0.5 * WEDGE_ANGLE_DEG)  # a wedge face's centre sits at radius x cos of it
+# The wedge's share of the full circle, by area and volume. Its vertices sit at
+# (x, r cos(theta/2), +-r sin(theta/2)), so a section between radii r1 < r2 is a trapezoid of area
+# (r2^2 - r1^2) sin(theta) / 2 against the annulus's pi (r2^2 - r1^2): the share sin(theta) / (2 pi),
+# not the arc's theta / (2 pi) (5/360 would be 0.127 % too large). Every face normal to the axis
+# and every cell volume is this share of its axisymmetric whole, so the mass, the inflow, the
+# forces and the gas mass are all scaled by it. (Faces along the axis, where wall shear acts, are
+# chords: their share is sin(theta/2) / pi, 0.095 % above it; see docs/cfd.md.)
+WEDGE_SHARE = math.sin(math.radians(WEDGE_ANGLE_DEG)) / (2.0 * math.pi)
 # Target axial cell size and radial cells under the robot radius, by resolution.
 RESOLUTIONS: dict[str, tuple[float, int]] = {
     "coarse": (5e-3, 10),
@@ -64,7 +72,7 @@ class WedgeGeometry:
         )
 
 
-def wedge_mass(mass: float, angle_deg: float = WEDGE_ANGLE_DEG) -> float:
-    """Mass of the robot's share of a wedge of ``angle_deg`` degrees [kg]: forces are
-    integrated over the wedge only, so the 6-DOF body carries mass x angle / 360."""
-    return mass * angle_deg / 360.0
+def wedge_mass(mass: float) -> float:
+    """The wedge's share of a mass [kg] (or of a force [N]): forces are integrated over the
+    wedge's faces only, so the 6-DOF body carries mass x :data:`WEDGE_SHARE`."""
+    return mass * WEDGE_SHARE

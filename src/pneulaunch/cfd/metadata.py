@@ -61,6 +61,9 @@ class CaseMetadata:
     initial_k: float | None = None  # [m^2/s^2]
     initial_epsilon: float | None = None  # [m^2/s^3]
     max_delta_t_moving: float | None = None  # [s], the largest step once the robot moves
+    max_delta_t_at_rest: float | None = None  # [s], the largest step at rest (None: the default)
+    start: str = "rest"  # "rest": from t = 0; "breakaway": from the lumped breakaway state
+    fixed_delta_t: float | None = None  # [s], a fixed time step (a time study); None: Courant-limited
     version: int = VERSION
 
     def write(self, case: str | Path) -> Path:

@@ -15,12 +15,12 @@ from pathlib import Path
 
 from pneulaunch.cfd import dictionaries
 from pneulaunch.cfd.dictionaries import MOVING_MESH, P_RGH_AT_REST, P_RGH_MOVING, SOLVER, write_interval
-from pneulaunch.cfd.log import LogReader
 from pneulaunch.cfd.metadata import METADATA_FILE, CaseMetadata, foamlib, is_time_folder
+from pneulaunch.cfd.watch import LaunchWatcher
+from pneulaunch.cfd.watch import set_control as _set_control
 
 DEFAULT_PROJECT_DIR = "/usr/share/openfoam"
 TIME_TOLERANCE = 1e-6  # relative: written time names carry 8 significant digits
-REVERSAL_TOLERANCE = 1e-4  # [m] back from the start: a freed robot going back has stopped
 
 
 class CFDError(RuntimeError):
@@ -163,6 +163,30 @@ def release_body(case: Path, time: float) -> None:
     _set_body(case, time, "body", "{ " + motion + " }")
 
 
+BREAKAWAY_FIELDS = "system/setFieldsDict.breakaway"  # the chamber at the lumped breakaway
+
+
+def start_at_breakaway(case: Path, info: CaseMetadata) -> None:
+    """Begin a case set up with ``start = "breakaway"`` at the lumped breakaway: the written
+    time ``0`` copied to the breakaway time, the chamber there set to the lumped gas state
+    (``system/setFieldsDict.breakaway``), the robot freed (coupled) and the mesh moving. While
+    a sealed robot is held its chamber is a closed vessel filled by the inflow, which the
+    lumped model integrates exactly (``cfd setup --start rest`` runs it in the CFD instead)."""
+    name = f"{info.motion_start:.8g}"  # the case's timePrecision
+    shutil.copytree(case / "0", case / name)
+    try:  # setFields (no -time in v1912) works on the latest time, controlDict's startFrom
+        _utility(case, "setFields", "-dict", BREAKAWAY_FIELDS, log_name="setFields.breakaway")
+    except CFDError:
+        shutil.rmtree(case / name)
+        raise
+    time = float(name)
+    if (case / "system" / "bodyMotion").exists():
+        release_body(case, time)
+        (case / RELEASED).write_text(f"{time:.10g}\n")
+    else:
+        start_moving_mesh(case, time)
+
+
 def rewind(case: Path, time: float) -> float:
     """Remove the written times after the latest one at or before ``time`` [s] (every
     processor's, if decomposed); returns that time, from which a run goes on."""
@@ -204,98 +228,6 @@ def body_is_six_dof(case: Path, time: float) -> bool:
     return (
         foam_entry(folder / "pointDisplacement", "boundaryField/body/type") == "sixDoFRigidBodyDisplacement"
     )
-
-
-class LaunchWatcher:
-    """Follows the solver log (:class:`pneulaunch.cfd.log.LogReader`): simulated time, the
-    tail's displacement (6-DOF reports) and the axial force on the robot (``bodyForces``).
-    Asks the solver to write and stop (``stopAt writeNow``) once the tail is
-    ``stop_displacement`` [m] out; while the robot is held, once the force exceeds
-    ``release_force`` [N] (breakaway); with ``stop_on_reversal``, once a 6-DOF robot moves
-    backwards (the friction spring can pull, stiction cannot be modelled: the robot has in fact
-    stopped in the tube)."""
-
-    def __init__(
-        self,
-        case: Path,
-        stop_displacement: float | None,
-        centre_of_mass: float,
-        release_force: float | None = None,
-        stop_on_reversal: bool = False,
-    ) -> None:
-        self.case = case
-        self.reader = LogReader(centre_of_mass)
-        self.stop_on_reversal = stop_on_reversal
-        self.reversed = False
-        self.stop_displacement = stop_displacement
-        self.release_force = release_force
-        self.stopping = False
-        self.released = False
-        self.moved_forward = False
-        self.crossing: float | None = None  # when the force passed release_force [s], interpolated
-        self._last_force: tuple[float, float] | None = None  # (time, force) of the step before
-
-    @property
-    def time(self) -> float:
-        """The simulated time of the latest step [s]."""
-        step = self.reader.current
-        return step.time if step else 0.0
-
-    @property
-    def displacement(self) -> float:
-        """The tail's displacement at the latest step [m]."""
-        step = self.reader.current
-        return step.displacement if step else 0.0
-
-    @property
-    def force(self) -> float:
-        """The axial flow force on the (wedge's) robot at the latest step [N]."""
-        step = self.reader.current
-        return step.force if step else 0.0
-
-    def feed(self, line: str) -> None:
-        kind = self.reader.feed(line)
-        step = self.reader.current
-        if kind is None or step is None:
-            return
-        if (
-            kind == "centre"
-            and self.stop_displacement is not None
-            and step.displacement >= self.stop_displacement
-        ):
-            self._stop()
-        elif kind == "velocity" and self.stop_on_reversal:
-            self.moved_forward = self.moved_forward or step.velocity > 0.0
-            # friction cannot push the robot back: a robot that moved and turns back has
-            # stopped. Just after release the force sits at the friction (the crossing is
-            # interpolated between steps), so a first step slightly back is no stop, unless
-            # the robot keeps going back.
-            if step.velocity < 0.0 and (self.moved_forward or step.displacement < -REVERSAL_TOLERANCE):
-                self.reversed = True
-                self._stop()
-        elif kind == "force" and self.release_force is not None and not self.released:
-            if step.force > self.release_force:
-                self.released = True
-                self.crossing = step.time
-                if self._last_force is not None and self._last_force[0] < step.time:
-                    t0, f0 = self._last_force  # linear between the steps on either side
-                    share = (self.release_force - f0) / (step.force - f0)
-                    self.crossing = t0 + min(max(share, 0.0), 1.0) * (step.time - t0)
-                self._stop()
-            self._last_force = (step.time, step.force)
-
-    def _stop(self) -> None:
-        if not self.stopping:
-            self.stopping = True
-            _set_control(self.case, stopAt="writeNow")
-
-
-def _set_control(case: Path, **entries: object) -> None:
-    FoamFile = foamlib().FoamFile  # noqa: N806
-
-    control = FoamFile(case / "system" / "controlDict")
-    for key, value in entries.items():
-        control[key] = value
 
 
 def run(
@@ -348,6 +280,8 @@ def _run(
     stop = min(info.end_time, until) if until is not None else info.end_time
     stop_displacement = info.tube_length + past if past is not None else info.stop_displacement
     mesh(case)
+    if info.start == "breakaway" and latest_time(case) == 0.0:
+        start_at_breakaway(case, info)
     if processes > 1:
         _decompose(case, processes)
     log = case / f"log.{SOLVER}"
@@ -357,7 +291,7 @@ def _run(
     # may move back and on (the flow decides)
     holds = info.friction_force > 0.0
     if _held(case):  # coupled, first stage: held until the flow's force beats the friction
-        _set_stage_numerics(case, P_RGH_AT_REST)
+        _set_stage_numerics(case, P_RGH_AT_REST, max_delta_t_at_rest=info.max_delta_t_at_rest)
         release = info.friction_force * info.wedge_share
         watcher = LaunchWatcher(case, None, centre, release_force=release)
         _stage(case, processes, log, watcher, progress, stop)
@@ -371,7 +305,7 @@ def _run(
         release_body(case, latest_time(case))
         (case / RELEASED).write_text(f"{latest_time(case):.10g}\n")
     elif latest_time(case) < start * (1 - TIME_TOLERANCE):  # prescribed, first stage: at rest
-        _set_stage_numerics(case, P_RGH_AT_REST)
+        _set_stage_numerics(case, P_RGH_AT_REST, max_delta_t_at_rest=info.max_delta_t_at_rest)
         _stage(case, processes, log, LaunchWatcher(case, None, centre), progress, min(start, stop))
     if latest_time(case) >= start * (1 - TIME_TOLERANCE):
         start_moving_mesh(case, latest_time(case))
@@ -401,12 +335,18 @@ def _number(text: str) -> bool | int | float | str:
     return text
 
 
-def _set_stage_numerics(case: Path, settings: str, max_delta_t_moving: float | None = None) -> None:
+def _set_stage_numerics(
+    case: Path,
+    settings: str,
+    max_delta_t_moving: float | None = None,
+    max_delta_t_at_rest: float | None = None,
+) -> None:
     """Set a stage's numerics: the p_rgh solver (see :data:`pneulaunch.cfd.case.P_RGH_AT_REST`)
-    and the largest time step (at rest, or moving: the case's own, else the default)."""
+    and the largest time step (at rest or moving: the case's own, else the default)."""
     at_rest = settings == P_RGH_AT_REST
     moving = max_delta_t_moving or dictionaries.MAX_DELTA_T_MOVING
-    _set_control(case, maxDeltaT=dictionaries.MAX_DELTA_T_AT_REST if at_rest else moving)
+    rest = max_delta_t_at_rest or dictionaries.MAX_DELTA_T_AT_REST
+    _set_control(case, maxDeltaT=rest if at_rest else moving)
     FoamFile = foamlib().FoamFile  # noqa: N806
 
     entries: dict[str, bool | int | float | str] = {}

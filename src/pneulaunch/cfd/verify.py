@@ -21,7 +21,8 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from pneulaunch.cfd.records import records
+from pneulaunch.cfd.balances import gas_energy_balance, gas_mass_balance, held_chamber
+from pneulaunch.cfd.records import passes, records
 
 if TYPE_CHECKING:
     from pneulaunch.cfd.post import CFDLaunch
@@ -66,30 +67,6 @@ def mesh_stretch(launch: CFDLaunch, chamber_length: float, ahead_length: float) 
     return {
         "rear_cell_stretch": (chamber_length + x) / chamber_length,
         "front_cell_squeeze": (ahead_length - x) / ahead_length,
-    }
-
-
-def gas_mass_balance(case: Path, launch: CFDLaunch, lumped: Result) -> dict[str, float] | None:
-    """The gas in the domain (``gasMass``: the integral of alpha.air x its density) against the
-    gas at t = 0 plus what the breech let in (the inflow table, the lumped valve flow), up to
-    the exit: ``gas_mass_balance_error`` the largest relative difference, and at the exit."""
-    t, mass = records(case, "gasMass/*/volFieldValue.dat")
-    if len(t) < 2:
-        return None
-    share = launch.info.wedge_share
-    mass = mass[:, 0] / share
-    end = launch.exit()[0] if launch.exit() else t[-1]
-    keep = t <= end
-    t, mass = t[keep], mass[keep]
-    lt, flow = lumped["time"], lumped["valve_mass_flow"]
-    inflow = np.concatenate([[0.0], np.cumsum(0.5 * (flow[1:] + flow[:-1]) * np.diff(lt))])
-    gained = np.interp(t, lt, inflow)
-    initial = mass[0] - gained[0]
-    error = (mass - initial - gained) / (initial + gained)
-    return {
-        "gas_mass_balance_error": float(np.max(np.abs(error))),
-        "gas_mass_balance_error_at_end": float(error[-1]),
-        "gas_mass_at_end_kg": float(mass[-1]),
     }
 
 
@@ -160,9 +137,7 @@ def y_plus(case: Path) -> dict[str, float] | None:
     """y+ on the robot at the last written time (``yPlus``, written where a wall model applies:
     wall functions are meant for 30 < y+ < 300)."""
     rows = []
-    for path in sorted(
-        (case / "postProcessing").glob("yPlus/*/yPlus.dat"), key=lambda p: float(p.parent.name)
-    ):
+    for _, path in passes(case, "yPlus/*/yPlus.dat"):  # in the order they ran: the last is the latest
         rows += [line.split() for line in path.read_text().splitlines() if not line.startswith("#")]
     body = [r for r in rows if len(r) == 5 and r[1] == "body"]
     if not body:
@@ -315,6 +290,8 @@ def verification(case: Path, launch: CFDLaunch, config: LaunchConfig, lumped: Re
     }
     for part in (
         gas_mass_balance(case, launch, lumped),
+        gas_energy_balance(case, launch, config, lumped),
+        held_chamber(launch, lumped),
         robot_energy_balance(launch),
         valve_choking(launch, lumped, parameters_from_config(config).critical_ratio),
         probe_summary(case, ambient_pressure(config)),

@@ -45,6 +45,31 @@ def setup(
     max_dt: Annotated[
         str, typer.Option("--max-dt", help="the largest time step once the robot moves, e.g. '0.4 ms'")
     ] = "0.2 ms",
+    max_density_change: Annotated[
+        float,
+        typer.Option(
+            "--max-density-change",
+            help="cap each stage's step so the chamber's density changes by at most this share in a step",
+        ),
+    ] = 2e-3,
+    start: Annotated[
+        str | None,
+        typer.Option(
+            help="rest (from t = 0, the robot held while the chamber fills) | breakaway (from the "
+            "lumped breakaway state; the default with a tail seal)"
+        ),
+    ] = None,
+    fixed_dt: Annotated[
+        str | None,
+        typer.Option("--fixed-dt", help="a fixed time step for every stage, e.g. '0.1 ms' (a time study)"),
+    ] = None,
+    allow_unchoked: Annotated[
+        bool,
+        typer.Option(
+            "--allow-unchoked",
+            help="write a design whose lumped valve unchokes (marked; its inflow then lags)",
+        ),
+    ] = False,
     turbulence_intensity: Annotated[
         float, typer.Option(help="realizableKE: turbulence intensity of the flow's speed (initial k, inlet)")
     ] = 0.05,
@@ -57,6 +82,7 @@ def setup(
     ] = False,
 ) -> None:
     """Write a complete OpenFOAM case for a design (run it with `pneulaunch cfd run` or ./Allrun)."""
+    # long: one Typer option for each knob of write_case; the body passes them on.
     from pneulaunch.cfd.case import write_case
 
     launch = load(config, preset, set_)
@@ -74,6 +100,10 @@ def setup(
             turbulence_intensity=turbulence_intensity,
             max_courant=max_co,
             max_delta_t=duration("--max-dt", max_dt),
+            max_density_change=max_density_change,
+            start=start,
+            allow_unchoked=allow_unchoked,
+            fixed_delta_t=None if fixed_dt is None else duration("--fixed-dt", fixed_dt),
             turbulence_length=None
             if turbulence_length is None
             else length("--turbulence-length", turbulence_length),
