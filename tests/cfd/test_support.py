@@ -33,14 +33,21 @@ def test_a_key_the_case_cannot_represent_is_refused_by_name(override, key, tmp_p
     assert result.exit_code != 0 and key in result.output and "Traceback" not in result.output
 
 
-def test_an_air_launcher_is_refused_by_its_medium(tmp_path):
+def test_an_air_launcher_resolves_the_air_ahead(tmp_path):
+    """In air the medium's phase is air as a perfect gas at the ambient pressure (no surface
+    tension between two gases)."""
     from pathlib import Path
 
+    from pneulaunch.cfd.metadata import foamlib
+
     example = Path(__file__).parents[2] / "examples" / "air_bench_launcher.toml"
-    config = pneulaunch.load_config(example)
-    assert refusal(config).startswith("environment.medium:")
-    result = runner.invoke(app, ["cfd", "setup", str(example), "--case", str(tmp_path / "air")])
-    assert result.exit_code != 0 and "environment.medium" in result.output
+    config = pneulaunch.load_config(example, overrides=["robot.tail_seal=true"])
+    assert refusal(config) is None
+    info = write_case(config, tmp_path / "air", allow_unchoked=True)  # its valve unchokes at 4.4 ms
+    FoamFile = foamlib().FoamFile
+    medium = FoamFile(info.path / "constant" / "thermophysicalProperties.water")
+    assert medium["thermoType"]["equationOfState"] == "perfectGas"
+    assert FoamFile(info.path / "constant" / "thermophysicalProperties")["sigma"] == 0
 
 
 def test_what_the_case_represents_is_not_refused():

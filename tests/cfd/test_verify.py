@@ -33,6 +33,20 @@ def test_gci_of_the_old_three_grids_is_the_issue_figure():
     assert own["gci_fine"] == pytest.approx(0.0191, abs=2e-4)
 
 
+def test_gci_takes_roaches_factor_of_three_outside_the_asymptotic_range():
+    """Formal order 2, observed 1.5: not the asymptotic range, so Fs = 3 with the order bounded
+    to the formal one; observed 1.95 (within 10 %): Fs = 1.25 as before."""
+    h = np.array([1.0, 1.4, 2.0])
+    f = 1.0 + 0.3 * h**1.5
+    far = verify.grid_convergence_index(f[0], f[1], f[2], 1.4, 2.0 / 1.4, formal_order=2.0)
+    assert far["safety_factor"] == 3.0 and far["apparent_order"] == pytest.approx(1.5, rel=1e-9)
+    assert far["gci_fine"] == pytest.approx(3.0 * abs(f[1] - f[0]) / f[0] / (1.4**1.5 - 1), rel=1e-9)
+    g = 1.0 + 0.3 * h**1.95
+    near = verify.grid_convergence_index(g[0], g[1], g[2], 1.4, 2.0 / 1.4, formal_order=2.0)
+    assert near["safety_factor"] == 1.25
+    assert verify.numerical_uncertainty(0.003, 0.004) == pytest.approx(0.005)
+
+
 def _write(path, text):
     path.parent.mkdir(parents=True, exist_ok=True)
     path.write_text(text)
@@ -91,3 +105,18 @@ def test_mesh_stretch_of_the_layered_motion():
     assert s["rear_cell_stretch"] == pytest.approx(2.43 / 1.53)
     assert s["front_cell_squeeze"] == pytest.approx(1.9 / 2.8)
     assert math.isclose(s["rear_cell_stretch"], 1.588, rel_tol=1e-3)
+
+
+def test_the_cost_of_a_run_begun_at_breakaway_is_all_moving(tmp_path):
+    """read_timing: a run that begins at its release (``--start breakaway``) has no held stage."""
+    from types import SimpleNamespace
+
+    from pneulaunch.cfd.post import read_timing
+
+    steps = [SimpleNamespace(time=0.0593 + 1e-4 * k, cpu=0.5 * k, wall=1.0 * k) for k in range(1, 11)]
+    for start, held, moving in ((0.0593, None, 5.0), (0.05955, 5.0, 5.0), (None, 5.0, None)):
+        launch = SimpleNamespace(steps=steps, start_time=lambda s=start: s)
+        timing = read_timing(tmp_path, launch)
+        assert timing["cpu_time_s"] == 5.0
+        assert timing["held_cpu_s_per_ms"] == (pytest.approx(held) if held else None)
+        assert timing["moving_cpu_s_per_ms"] == (pytest.approx(moving) if moving else None)

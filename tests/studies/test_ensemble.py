@@ -32,7 +32,8 @@ def test_setup_writes_a_case_per_design_with_its_config(tmp_path):
 @pytest.mark.skipif(not openfoam_available(), reason="OpenFOAM is not installed")
 def test_the_cases_run_concurrently_and_are_collected(tmp_path, short_cfd):
     """The short coupled case of tests/cfd, two robot masses: each begins at its lumped
-    breakaway (3.9 ms, the sealed robot's default) and runs on to 5 ms."""
+    breakaway (from 2.9 ms, 1 ms before it: the sealed robot's default), is released by its own
+    force and runs on to 5 ms."""
     root = tmp_path / "ens"
     args = sweep(root, "--vary", "robot.mass=3 kg:4 kg:2", *short_cfd, "--until", "0.005")
     result = runner.invoke(app, [*args, "--json"])

@@ -31,8 +31,11 @@ from pneulaunch.cfd.dictionaries import (
     MAX_CO,
     MAX_DELTA_T_AT_REST,
     MAX_DELTA_T_MOVING,
+    chamber_values,
+    set_fields_text,
     write_allrun,
     write_constant,
+    write_dictionary,
     write_mesh_dictionaries,
     write_system,
 )
@@ -48,6 +51,10 @@ if TYPE_CHECKING:
 
 DEFAULT_PAST = 0.0  # the run stops when the robot's tail is this far past the muzzle [m]: the exit
 MIN_SQUEEZE = 0.3  # the water ahead keeps at least this share of its length at the stop
+# A case begun at breakaway begins this much before the lumped breakaway (the larger of the
+# two), so that the CFD's own force, not the lumped model's, releases the robot
+BREAKAWAY_LEAD = 1e-3  # [s]
+BREAKAWAY_LEAD_SHARE = 0.02  # of the breakaway time
 COUPLED_END_MARGIN = 1.5  # endTime of a coupled run: the lumped estimate times this
 
 
@@ -86,6 +93,7 @@ def write_case(
     start: str | None = None,
     allow_unchoked: bool = False,
     fixed_delta_t: float | None = None,
+    charge: Charge | None = None,
 ) -> CaseInfo:
     """Write a complete OpenFOAM case for ``config`` into ``case`` (run it with ``./Allrun``).
 
@@ -107,14 +115,15 @@ def write_case(
     of each stage further so that the lumped chamber's density changes by at most this share in
     one step (the breech inflow lags the density by a step: docs/cfd.md, "Balances").
     ``start``: ``"rest"`` runs the case from t = 0, the robot at rest while the chamber fills;
-    ``"breakaway"`` begins at the lumped breakaway with the chamber in the lumped state there
+    ``"breakaway"`` begins just before the lumped breakaway with the chamber in the lumped state there
     (a sealed robot's chamber is then a closed vessel filled by the inflow, which the lumped
     model integrates exactly; docs/cfd.md, "Cost"). Default: ``breakaway`` for a robot with a
     tail seal, ``rest`` for the open gap (whose held stage moves water through the gap).
     A config the case cannot represent is refused (:func:`pneulaunch.cfd.support.refusal`), and
     so is a design whose lumped valve unchokes unless ``allow_unchoked``. ``fixed_delta_t`` [s]
     runs every stage at that fixed step instead of the Courant-limited one (a time study:
-    docs/cfd.md, "Time step").
+    docs/cfd.md, "Time step"). ``charge``: the chamber starts charged and the breech is
+    closed (no inflow; the Lagrange ballistic problem, :mod:`pneulaunch.cfd.canonical`).
     ``turbulence``: ``laminar`` or ``realizableKE`` (the paper's). ``motion``: ``coupled``
     (6-DOF along the axis, mass scaled to the wedge) or ``prescribed`` (the robot follows the
     lumped model's displacement). ``robot.tail_seal`` chooses the robot, in the case as in the
@@ -152,6 +161,8 @@ def write_case(
 
     result = lumped if lumped is not None else simulate(config)
     stages = _stages(config, result, motion, past)
+    if charge is not None:  # no inflow: free from t = 0 to the given end
+        stages = _Stages(charge.end_time, stages.stop_displacement, None, 0.0, 0.0)
     if not allow_unchoked and (refused := unchoked_refusal(stages.choked_until)) is not None:
         raise ValueError(refused)
     if start == "breakaway" and stages.motion_start <= 0.0:
@@ -174,13 +185,27 @@ def write_case(
             max_courant,
             steps,
             fixed_delta_t,
+            charge,
         )
+        begin = 0.0
         if start == "breakaway":
-            _write_breakaway_state(case, geometry, result, stages.motion_start)
+            begin = max(
+                0.0, stages.motion_start - max(BREAKAWAY_LEAD, BREAKAWAY_LEAD_SHARE * stages.motion_start)
+            )
+            _write_breakaway_state(case, geometry, result, begin)
         metadata = _metadata(config, geometry, result, stages, inputs, resolution, turbulence, motion, steps)
-        dataclasses.replace(metadata, start=start, fixed_delta_t=fixed_delta_t).write(case)
+        dataclasses.replace(metadata, start=start, begin_time=begin, fixed_delta_t=fixed_delta_t).write(case)
         write_text(case / CONFIG_FILE, config.to_toml())
         return CaseInfo(case, geometry, resolution, turbulence, motion, *stages.of_case_info())
+
+
+@dataclass(frozen=True)
+class Charge:
+    """A chamber charged at t = 0 behind a closed breech (the Lagrange ballistic problem): the
+    gas's initial ``pressure`` [Pa] (at the cylinder temperature) and the run's ``end_time`` [s]."""
+
+    pressure: float
+    end_time: float
 
 
 class _Stages(NamedTuple):
@@ -273,22 +298,12 @@ def _empty_for_a_new_case(case: Path, force: bool) -> None:
 
 
 def _write_breakaway_state(case: Path, geometry: WedgeGeometry, result: Result, time: float) -> None:
-    """``system/setFieldsDict.breakaway``: the chamber (behind the tail, inside the bore) at the
-    lumped tube's pressure and temperature at ``time`` [s], the breakaway (``cfd run`` applies it
-    to that written time, :func:`pneulaunch.cfd.run.start_at_breakaway`)."""
-    from pneulaunch.cfd.dictionaries import write_dictionary
-
+    """``system/setFieldsDict.breakaway``: the chamber at the lumped tube's pressure and
+    temperature at ``time`` [s], the breakaway (``cfd run`` applies it to that written time,
+    :func:`pneulaunch.cfd.run.start_at_breakaway`)."""
     pressure = float(np.interp(time, result["time"], result["tube_pressure"]))
     temperature = float(np.interp(time, result["time"], result["tube_temperature"]))
-    values = " ".join(
-        f"volScalarFieldValue {name} {value:.10g}"
-        for name, value in (("p", pressure), ("p_rgh", pressure), ("T", temperature), ("T.air", temperature))
-    )
-    text = (
-        "defaultFieldValues ( );\n"
-        f"regions ( boxToCell {{ box ({geometry.x_breech - 1:.6g} -1 -1) (0 {geometry.r_bore:.6g} 1); "
-        f"fieldValues ( {values} ); }} );\n"
-    )
+    text = set_fields_text(geometry, chamber_values(pressure, temperature))
     write_dictionary(case, "system/setFieldsDict.breakaway", "dictionary", text)
 
 
@@ -353,9 +368,11 @@ def _write_dictionaries(
     max_courant: float,
     steps: tuple[float, float],
     fixed_delta_t: float | None = None,
+    charge: Charge | None = None,
 ) -> None:
     """Write the field files, ``constant``, ``system`` and ``Allrun``; ``steps``: the largest
-    time steps at rest and moving [s]; ``fixed_delta_t`` [s] a fixed step instead."""
+    time steps at rest and moving [s]; ``fixed_delta_t`` [s] a fixed step instead; ``charge``
+    a chamber charged at t = 0 behind a closed breech."""
     spec = FieldSpec(
         ambient_pressure(config),
         config.cylinder.temperature,
@@ -365,6 +382,7 @@ def _write_dictionaries(
         stages.end_time,
         stages.hold_until,
         inputs,
+        inflow=charge is None,
     )
     write_fields(case, config, geometry, result, spec)
     write_constant(case, config, turbulence, at_rest_first=stages.motion_start > 0.0)
@@ -378,6 +396,7 @@ def _write_dictionaries(
         max_courant=max_courant,
         max_delta_t_at_rest=steps[0],
         fixed_delta_t=fixed_delta_t,
+        chamber_state=None if charge is None else (charge.pressure, config.cylinder.temperature),
     )
     write_allrun(case, stages.end_time, stages.motion_start, coupled=motion == "coupled")
 

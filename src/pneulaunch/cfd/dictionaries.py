@@ -28,7 +28,7 @@ from pneulaunch.cfd.motion import (  # noqa: F401 (the case's motion, written he
 from pneulaunch.config import LaunchConfig
 from pneulaunch.output import write_text
 from pneulaunch.parameters import medium_density
-from pneulaunch.physics.gas import UNIVERSAL_GAS_CONSTANT, get_gas
+from pneulaunch.physics.gas import UNIVERSAL_GAS_CONSTANT, Gas, get_gas
 
 SOLVER = "compressibleInterDyMFoam"
 HEADER = """/*--------------------------------*- C++ -*----------------------------------*\\
@@ -220,6 +220,22 @@ def openfoam_molar_weight(molar_mass: float) -> float:
     return molar_mass * 1e3 * OPENFOAM_UNIVERSAL_GAS_CONSTANT / (UNIVERSAL_GAS_CONSTANT * 1e3)
 
 
+PRESSURE_FLOOR = 100.0  # [Pa] pMin: a launch into a near vacuum (the Lagrange problem) stays above it
+
+
+def _perfect_gas(species: Gas) -> str:
+    """A phase's ``thermophysicalProperties``: ``species`` as a perfect gas (its R exactly, its
+    c_p, viscosity and Prandtl number from its conductivity)."""
+    prandtl = species.viscosity * species.cp / species.conductivity
+    return (
+        "thermoType { type heRhoThermo; mixture pureMixture; transport const; thermo hConst; "
+        "equationOfState perfectGas; specie specie; energy sensibleInternalEnergy; }\n"
+        f"mixture {{ specie {{ molWeight {openfoam_molar_weight(species.molar_mass):.10g}; }} "
+        f"thermodynamics {{ Cp {species.cp:.10g}; Hf 0; }} "
+        f"transport {{ mu {species.viscosity:.6g}; Pr {prandtl:.6g}; }} }}\n"
+    )
+
+
 def write_constant(case: Path, config: LaunchConfig, turbulence: str, at_rest_first: bool = False) -> None:
     """The ``constant`` dictionaries; ``at_rest_first``: the run starts with the robot at rest,
     on a static mesh (``cfd run`` switches to the moving one when the robot starts)."""
@@ -232,22 +248,20 @@ def write_constant(case: Path, config: LaunchConfig, turbulence: str, at_rest_fi
     else:
         text = "simulationType RAS;\nRAS { RASModel realizableKE; turbulence on; printCoeffs on; }\n"
         write_dictionary(case, "constant/turbulenceProperties", "dictionary", text)
-    text = "phases (water air);\npMin 1000;\nsigma 0.07;\n"
+    # the medium's phase keeps the name "water" for an air launch too (alpha.water, T.water)
+    in_air = config.environment.medium == "air"
+    text = f"phases (water air);\npMin {PRESSURE_FLOOR:g};\nsigma {0.0 if in_air else 0.07:g};\n"
     write_dictionary(case, "constant/thermophysicalProperties", "dictionary", text)
-    text = (
-        "thermoType { type heRhoThermo; mixture pureMixture; transport const; thermo hConst; "
-        "equationOfState perfectGas; specie specie; energy sensibleInternalEnergy; }\n"
-        f"mixture {{ specie {{ molWeight {openfoam_molar_weight(species.molar_mass):.10g}; }} "
-        f"thermodynamics {{ Cp {species.cp:.10g}; Hf 0; }} "
-        f"transport {{ mu {species.viscosity:.6g}; Pr {species.viscosity * species.cp / species.conductivity:.6g}; }} }}\n"
-    )
-    write_dictionary(case, "constant/thermophysicalProperties.air", "dictionary", text)
-    text = (
-        "thermoType { type heRhoThermo; mixture pureMixture; transport const; thermo hConst; "
-        "equationOfState rhoConst; specie specie; energy sensibleInternalEnergy; }\n"
-        f"mixture {{ specie {{ molWeight 18.0; }} equationOfState {{ rho {medium_density(config):.6g}; }} "
-        "thermodynamics { Cp 4184; Hf 0; } transport { mu 1.0e-3; Pr 7.0; } }\n"
-    )
+    write_dictionary(case, "constant/thermophysicalProperties.air", "dictionary", _perfect_gas(species))
+    if in_air:  # the air around and ahead of the projectile, a perfect gas of its own
+        text = _perfect_gas(get_gas("air"))
+    else:
+        text = (
+            "thermoType { type heRhoThermo; mixture pureMixture; transport const; thermo hConst; "
+            "equationOfState rhoConst; specie specie; energy sensibleInternalEnergy; }\n"
+            f"mixture {{ specie {{ molWeight 18.0; }} equationOfState {{ rho {medium_density(config):.6g}; }} "
+            "thermodynamics { Cp 4184; Hf 0; } transport { mu 1.0e-3; Pr 7.0; } }\n"
+        )
     write_dictionary(case, "constant/thermophysicalProperties.water", "dictionary", text)
     text = DYNAMIC_MESH % (STATIC_MESH if at_rest_first else MOVING_MESH)
     write_dictionary(case, "constant/dynamicMeshDict", "dictionary", text)
@@ -284,6 +298,23 @@ def write_interval(duration: float) -> float:
     return duration / max(1, math.ceil(duration / WRITE_INTERVAL))
 
 
+def chamber_values(pressure: float, temperature: float) -> dict[str, float]:
+    """The fields that set the gas chamber's state: ``pressure`` [Pa], ``temperature`` [K]."""
+    return {"p": pressure, "p_rgh": pressure, "T": temperature, "T.air": temperature}
+
+
+def set_fields_text(geometry: WedgeGeometry, chamber: dict[str, float], alpha: bool = False) -> str:
+    """A ``setFieldsDict`` that sets ``chamber``'s fields in the chamber (behind the tail, inside
+    the bore); with ``alpha`` the rest of the domain is the medium (alpha.water 1)."""
+    values = " ".join(f"volScalarFieldValue {name} {value:.10g}" for name, value in chamber.items())
+    default = "volScalarFieldValue alpha.water 1" if alpha else ""
+    return (
+        f"defaultFieldValues ( {default} );\n"
+        f"regions ( boxToCell {{ box ({geometry.x_breech - 1:.6g} -1 -1) (0 {geometry.r_bore:.6g} 1); "
+        f"fieldValues ( {values} ); }} );\n"
+    )
+
+
 def write_system(
     case: Path,
     geometry: WedgeGeometry,
@@ -294,21 +325,21 @@ def write_system(
     max_courant: float = MAX_CO,
     max_delta_t_at_rest: float = MAX_DELTA_T_AT_REST,
     fixed_delta_t: float | None = None,
+    chamber_state: tuple[float, float] | None = None,
 ) -> None:
     """The ``system`` dictionaries; ``sealed``: the robot has a tail seal ring (a baffle
     across the gap at its tail, part of the ``body`` patch), else its gap is open;
     ``max_courant``: the Courant number the time step keeps to (``maxCo``);
     ``max_delta_t_at_rest`` [s] the largest step of the first stage, the robot at rest;
-    ``fixed_delta_t`` [s] a fixed time step instead of the Courant-limited one (a time study)."""
+    ``fixed_delta_t`` [s] a fixed time step instead of the Courant-limited one (a time study);
+    ``chamber_state``: the chamber's initial (pressure [Pa], temperature [K]), else ambient."""
     stage_end = motion_start if motion_start > 0.0 else end_time  # the first stage: at rest
     interval = write_interval(stage_end)
     _write_baffles(case, geometry, sealed)
-    text = (
-        "defaultFieldValues ( volScalarFieldValue alpha.water 1 );\n"
-        f"regions ( boxToCell {{ box ({geometry.x_breech - 1:.6g} -1 -1) (0 {geometry.r_bore:.6g} 1); "
-        "fieldValues ( volScalarFieldValue alpha.water 0 ); } );\n"
+    chamber = {"alpha.water": 0.0} | (chamber_values(*chamber_state) if chamber_state else {})
+    write_dictionary(
+        case, "system/setFieldsDict", "dictionary", set_fields_text(geometry, chamber, alpha=True)
     )
-    write_dictionary(case, "system/setFieldsDict", "dictionary", text)
     text = (
         f"application compressibleInterDyMFoam;\nstartFrom latestTime;\nstartTime 0;\nstopAt endTime;\n"
         f"endTime {stage_end:.10g};\ndeltaT {fixed_delta_t or 1e-5:.10g};\nwriteControl adjustable;\nwriteInterval {interval:.10g};\n"

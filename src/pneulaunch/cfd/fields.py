@@ -138,6 +138,7 @@ class FieldSpec:
     end_time: float
     hold_until: float
     turbulence_inputs: Turbulence | None = None  # realizableKE: its k and epsilon
+    inflow: bool = True  # False: the breech is a closed adiabatic wall (a chamber charged at t = 0)
 
 
 def write_fields(
@@ -175,13 +176,15 @@ def _write_flow_fields(case: Path, result: Result, spec: FieldSpec) -> None:
     outlet_t = f"type inletOutlet; inletValue uniform {t0}; value uniform {t0};"
     for name in ("T", "T.air", "T.water"):
         bcs = {"wall": "type zeroGradient;", "outlet": outlet_t}
-        if name == "T":
+        if name == "T" and spec.inflow:
             bcs["breech"] = f"type uniformFixedValue; uniformValue {inflow_temperature}; value uniform {t0};"
         _field(case, name, "volScalarField", "[0 0 0 1 0 0 0]", f"uniform {t0}", bcs)
     bcs = {
         "wall": "type noSlip;",
         "body": "type movingWallVelocity; value uniform (0 0 0);",
-        "breech": f"type flowRateInletVelocity; massFlowRate {inflow}; rhoInlet 1; value uniform (0 0 0);",
+        "breech": f"type flowRateInletVelocity; massFlowRate {inflow}; rhoInlet 1; value uniform (0 0 0);"
+        if spec.inflow
+        else "type noSlip;",
         "outlet": "type pressureInletOutletVelocity; value uniform (0 0 0);",
     }
     _field(case, "U", "volVectorField", "[0 1 -1 0 0 0 0]", "uniform (0 0 0)", bcs)

@@ -328,7 +328,8 @@ def read_timing(case: str | Path, launch: CFDLaunch | None = None) -> dict[str, 
     t = np.array([s.time for s in steps])
     cpu = np.array([s.cpu for s in steps], dtype=float)
     start = launch.start_time()
-    split = start if start is not None and t[0] < start < t[-1] else t[-1]
+    # a case begun at breakaway (``--start breakaway``) has no held stage: all of it moves
+    split = t[-1] if start is None or start >= t[-1] else max(start, t[0])
     cpu_split = float(np.interp(split, t, cpu))
     if split - t[0] > 1e-6:
         timing["held_cpu_s_per_ms"] = float((cpu_split - cpu[0]) / ((split - t[0]) * 1e3))

@@ -167,24 +167,19 @@ BREAKAWAY_FIELDS = "system/setFieldsDict.breakaway"  # the chamber at the lumped
 
 
 def start_at_breakaway(case: Path, info: CaseMetadata) -> None:
-    """Begin a case set up with ``start = "breakaway"`` at the lumped breakaway: the written
-    time ``0`` copied to the breakaway time, the chamber there set to the lumped gas state
-    (``system/setFieldsDict.breakaway``), the robot freed (coupled) and the mesh moving. While
-    a sealed robot is held its chamber is a closed vessel filled by the inflow, which the
-    lumped model integrates exactly (``cfd setup --start rest`` runs it in the CFD instead)."""
-    name = f"{info.motion_start:.8g}"  # the case's timePrecision
+    """Begin a case set up with ``start = "breakaway"`` just before the lumped breakaway
+    (``info.begin_time``): the written time ``0`` copied to that time and the chamber there set
+    to the lumped gas state (``system/setFieldsDict.breakaway``). The robot is still held: the
+    CFD's own force releases it, a millisecond or so later, as in a run from rest. While a
+    sealed robot is held its chamber is a closed vessel filled by the inflow, which the lumped
+    model integrates exactly (``cfd setup --start rest`` runs it in the CFD instead)."""
+    name = f"{info.begin_time:.8g}"  # the case's timePrecision
     shutil.copytree(case / "0", case / name)
     try:  # setFields (no -time in v1912) works on the latest time, controlDict's startFrom
         _utility(case, "setFields", "-dict", BREAKAWAY_FIELDS, log_name="setFields.breakaway")
     except CFDError:
         shutil.rmtree(case / name)
         raise
-    time = float(name)
-    if (case / "system" / "bodyMotion").exists():
-        release_body(case, time)
-        (case / RELEASED).write_text(f"{time:.10g}\n")
-    else:
-        start_moving_mesh(case, time)
 
 
 def rewind(case: Path, time: float) -> float:
@@ -280,7 +275,7 @@ def _run(
     stop = min(info.end_time, until) if until is not None else info.end_time
     stop_displacement = info.tube_length + past if past is not None else info.stop_displacement
     mesh(case)
-    if info.start == "breakaway" and latest_time(case) == 0.0:
+    if info.start == "breakaway" and info.begin_time > 0.0 and latest_time(case) == 0.0:
         start_at_breakaway(case, info)
     if processes > 1:
         _decompose(case, processes)

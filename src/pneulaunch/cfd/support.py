@@ -9,8 +9,10 @@ and its law), which reaches the case as the lumped valve's mass flow and cylinde
 That inflow is valid while the valve is choked (it then depends on the cylinder alone); a design
 whose valve unchokes is refused unless ``allow_unchoked``, and then marked. The resistance of
 the water (``robot.resistance_model``, the drag coefficients) and the gap's leak
-(``leakage.gap_flow_coefficient``) are what the CFD resolves itself, not inputs; blow-by
-(``leakage.blowby_coefficient``) belongs to an air launch, refused with its medium.
+(``leakage.gap_flow_coefficient``, and in air the gas blowing by through an open gap) are
+what the CFD resolves itself, not inputs. In air (``environment.medium = "air"``) the medium's
+phase is air as a perfect gas at the ambient pressure: the gas ahead of the projectile is
+resolved, the reference for the lumped ``environment.ahead_model``.
 """
 
 from __future__ import annotations
@@ -41,8 +43,6 @@ def refusal(config: LaunchConfig) -> str | None:
             "tube.elevation: the CFD case is a horizontal tube (no gravity); an inclined launch is not "
             "represented (set tube.elevation = 0 deg)"
         )
-    if config.environment.medium != "water":
-        return 'environment.medium: the CFD case is a gas-water launch; "air" is not represented'
     if config.robot.thrust_efficiency != 1.0:
         return (
             "robot.thrust_efficiency: the CFD's gas pushes on the robot's own tail; a share of it is not "

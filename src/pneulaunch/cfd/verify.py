@@ -237,14 +237,31 @@ def _drag_out_of_the_tube(
     return result
 
 
+ASYMPTOTIC_BAND = 0.1  # an observed order within 10 % of the formal one: the asymptotic range
+
+
 def grid_convergence_index(
-    fine: float, medium: float, coarse: float, r21: float, r32: float, safety: float = 1.25
+    fine: float,
+    medium: float,
+    coarse: float,
+    r21: float,
+    r32: float,
+    safety: float = 1.25,
+    formal_order: float | None = None,
 ) -> dict[str, float]:
     """Richardson extrapolation and the grid convergence index of three solutions on grids
     refined by ratios r21 = h2/h1 and r32 = h3/h2 (h1 the finest), after Celik et al. (2008),
     "Procedure for estimation and reporting of uncertainty due to discretization in CFD
     applications", J. Fluids Eng. 130, 078001, eqs. 1-7: the apparent order p (solved by fixed
     point for unequal ratios), the extrapolated value and the fine grid's GCI (relative).
+
+    With ``formal_order`` (the scheme's: 1 for Euler in time, 2 for the space discretisation)
+    the safety factor follows the procedure's condition: 1.25 holds where the solutions are in
+    the asymptotic range, the observed order within 10 % of the formal one; otherwise Roache's
+    factor of 3 (Roache 1998, "Verification and Validation in Computational Science and
+    Engineering", ch. 5; the choice Celik et al. point to for a study that does not show it),
+    with the order bounded to [0.5, formal] in the GCI (the extrapolated value keeps the
+    observed order). ``safety_factor`` reports the factor used.
 
     Examples
     --------
@@ -256,7 +273,13 @@ def grid_convergence_index(
     """
     e21, e32 = medium - fine, coarse - medium
     if e21 == 0 or e32 == 0:
-        return {"apparent_order": math.nan, "extrapolated": fine, "gci_fine": 0.0, "oscillatory": False}
+        return {
+            "apparent_order": math.nan,
+            "extrapolated": fine,
+            "gci_fine": 0.0,
+            "oscillatory": False,
+            "safety_factor": safety,
+        }
     sign = math.copysign(1.0, e32 / e21)
     order = abs(math.log(abs(e32 / e21))) / math.log(r21)
     for _ in range(100):
@@ -266,13 +289,23 @@ def grid_convergence_index(
             break
         order = new
     extrapolated = (r21**order * fine - medium) / (r21**order - 1)
-    gci = safety * abs((fine - medium) / fine) / (r21**order - 1)
+    used = order
+    if formal_order is not None and abs(order - formal_order) > ASYMPTOTIC_BAND * formal_order:
+        safety, used = 3.0, min(max(order, 0.5), formal_order)
+    gci = safety * abs((fine - medium) / fine) / (r21**used - 1)
     return {
         "apparent_order": order,
         "extrapolated": extrapolated,
         "gci_fine": gci,
         "oscillatory": sign < 0,
+        "safety_factor": safety,
     }
+
+
+def numerical_uncertainty(*gcis: float) -> float:
+    """The total numerical uncertainty of a figure [relative]: the root sum of squares of its
+    independent GCIs (grid, time step), as the parts of U_num in Celik et al. (2008)."""
+    return math.sqrt(sum(g * g for g in gcis))
 
 
 def verification(case: Path, launch: CFDLaunch, config: LaunchConfig, lumped: Result) -> dict[str, Any]:
