@@ -1,5 +1,9 @@
 """Canonical validation cases of the CFD: problems with solutions the CFD did not help make.
 
+**An air launcher** (:func:`air_launcher_config`): the gas ahead of a light and of a heavy
+projectile resolved by the CFD (``environment.medium = "air"``), against the lumped model's
+three treatments of it (``environment.ahead_model``: ``gas_dynamic``, ``column``, ``ambient``).
+
 **The Lagrange ballistic problem** (:func:`lagrange_config`, :func:`write_lagrange_case`,
 :func:`lagrange_comparison`): a piston (the robot, sealed, frictionless) in a tube, driven by a
 chamber of gas charged at t = 0 behind a closed breech, with a near vacuum ahead (air at
@@ -72,6 +76,32 @@ def lagrange_config(
     return pneulaunch.load_config(data)
 
 
+def air_launcher_config(mass: float, ahead_model: str = "gas_dynamic") -> LaunchConfig:
+    """A shop-air launcher, choked throughout (10 L at 40 bar through a 1 cm^2 valve into a
+    51 mm x 1 m tube, 0.1 L dead volume), its sealed 50 mm x 150 mm projectile of ``mass`` [kg]
+    in air at 1 atm; ``ahead_model`` the lumped model's treatment of the air ahead. A 20 g
+    projectile leaves at Mach 0.5 (the three models 1.9 % apart), a 500 g one at Mach 0.15."""
+    import pneulaunch
+
+    data = {
+        "name": f"air-launcher-{mass * 1e3:g}g",
+        "description": "canonical air launcher of the CFD validation (docs/cfd.md)",
+        "cylinder": {"pressure": 40e5, "volume": 10e-3, "temperature": 293.15, "gas": "air"},
+        "valve": {"area": 1e-4, "opening_time": 5e-3, "discharge_coefficient": 0.7, "opening_law": "cosine"},
+        "tube": {"diameter": 0.051, "length": 1.0, "dead_volume": 1e-4},
+        "robot": {
+            "diameter": 0.05,
+            "length": 0.15,
+            "mass": mass,
+            "friction_coefficient": 0.2,
+            "seal_friction": 20.0,
+            "tail_seal": True,
+        },
+        "environment": {"medium": "air", "ahead_model": ahead_model},
+    }
+    return pneulaunch.load_config(data)
+
+
 def simple_wave_pressure(velocity: np.ndarray, p0: float, c0: float, gamma: float) -> np.ndarray:
     """The face pressure of a piston withdrawn from gas at rest [Pa] (module docstring):
     p0 (1 - (gamma - 1) v / (2 c0))^(2 gamma / (gamma - 1)), for ``velocity`` [m/s] below the
@@ -128,14 +158,23 @@ def _lagrange_state(config: LaunchConfig) -> dict[str, float]:
 
 
 def lagrange_exit_time(config: LaunchConfig) -> float:
-    """When the piston's tail reaches the muzzle in Lagrange's approximation [s]."""
+    """When the piston's tail reaches the muzzle in Lagrange's approximation [s]: its equation
+    of motion (M + m_gas / 3) dv/dt = (p - p_ahead) A integrated to the travel."""
+    from scipy.integrate import solve_ivp
+
     s = _lagrange_state(config)
-    x = np.linspace(0.0, s["travel"], 4001)[1:]
-    v = lagrange_velocity(x, s["p0"], s["v0"], s["area"], s["mass"], s["gas_mass"], s["gamma"], s["p_ahead"])
-    # t = integral of dx / v; near x = 0, v ~ sqrt(2 a x), whose integral is sqrt(2 x / a)
-    a = s["p0"] * s["area"] / (s["mass"] + s["gas_mass"] / 3.0)
-    head = math.sqrt(2.0 * x[0] / a)
-    return float(head + np.trapezoid(1.0 / v, x))
+    inertia = s["mass"] + s["gas_mass"] / 3.0
+
+    def rates(_t: float, y: np.ndarray) -> list[float]:
+        pressure = s["p0"] * (s["v0"] / (s["v0"] + s["area"] * y[0])) ** s["gamma"]
+        return [y[1], (pressure - s["p_ahead"]) * s["area"] / inertia]
+
+    def out(_t: float, y: np.ndarray) -> float:
+        return y[0] - s["travel"]
+
+    out.terminal = True  # type: ignore[attr-defined]
+    solved = solve_ivp(rates, (0.0, 10.0), [0.0, 0.0], events=out, rtol=1e-10, atol=1e-12)
+    return float(solved.t_events[0][0])
 
 
 def write_lagrange_case(case: str | Path, config: LaunchConfig | None = None, **setup: Any) -> Any:

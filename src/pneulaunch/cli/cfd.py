@@ -341,6 +341,20 @@ def print_checks(console: Any, checks: dict[str, Any]) -> None:
         )
     if "gas_mass_balance_error" in c:
         lines.append(f"gas mass balance: largest error {c['gas_mass_balance_error']:.2e} (relative)")
+    if "initial_gas_mass_error" in c:
+        lines.append(
+            f"initial gas against the lumped p V / (R T): {c['initial_gas_mass_error']:+.2e} (relative)"
+        )
+    if "gas_energy_balance_error" in c:
+        lines.append(
+            f"gas energy balance (first law): largest error {c['gas_energy_balance_error']:.2e} "
+            "of the energy exchanged"
+        )
+    if "held_chamber_pressure_deviation" in c:
+        lines.append(
+            f"held chamber against the lumped tube: {c['held_chamber_pressure_deviation']:+.3%} "
+            f"(largest, to {c['held_until_s']:.4g} s)"
+        )
     if "robot_energy_balance_error" in c:
         lines.append(f"robot energy balance: {c['robot_energy_balance_error']:+.2e} (work against energy)")
     if "valve_choked_in_cfd" in c:
