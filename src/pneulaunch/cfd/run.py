@@ -2,7 +2,9 @@
 
 Debian's OpenFOAM v1912 needs only ``WM_PROJECT_DIR=/usr/share/openfoam`` in the environment;
 ``mpirun`` as root needs ``--allow-run-as-root``; ``scotch`` is a stub, so decomposition is
-``hierarchical`` (all in ``docs/openfoam-v1912.md``).
+``hierarchical`` (all in ``docs/openfoam-v1912.md``). Every OpenFOAM program starts through the
+launcher of :mod:`pneulaunch.cfd.parallel` (here, or as a job step of a Slurm allocation), which
+also cuts the case for a parallel run.
 """
 
 from __future__ import annotations
@@ -16,6 +18,14 @@ from pathlib import Path
 from pneulaunch.cfd import dictionaries
 from pneulaunch.cfd.dictionaries import MOVING_MESH, P_RGH_AT_REST, P_RGH_MOVING, SOLVER, write_interval
 from pneulaunch.cfd.metadata import METADATA_FILE, CaseMetadata, foamlib, is_time_folder
+from pneulaunch.cfd.parallel import (
+    DECOMPOSE_SETS,
+    column_share,
+    decomposition,
+    launching,
+    parallel_command,
+    serial_command,
+)
 from pneulaunch.cfd.watch import LaunchWatcher
 from pneulaunch.cfd.watch import set_control as _set_control
 
@@ -50,7 +60,9 @@ def _tail(path: Path, lines: int = 25) -> str:
 def _utility(case: Path, *command: str, log_name: str | None = None) -> None:
     log = case / f"log.{log_name or command[0]}"
     with log.open("w") as out:
-        done = subprocess.run(command, cwd=case, stdout=out, stderr=subprocess.STDOUT, env=environment())
+        done = subprocess.run(
+            serial_command(command), cwd=case, stdout=out, stderr=subprocess.STDOUT, env=environment()
+        )
     if done.returncode != 0:
         raise CFDError(f"{command[0]} failed (exit {done.returncode}); end of {log}:\n{_tail(log)}")
 
@@ -203,7 +215,7 @@ def foam_entry(path: Path, entry: str, *flags: str) -> str | None:
     None where it is missing. Not foamlib here: it takes over a minute to parse a written
     ``pointDisplacement`` (its 6-DOF state holds every initial point), foamDictionary 0.05 s."""
     done = subprocess.run(
-        ["foamDictionary", "-entry", entry, *(flags or ("-value",)), str(path)],
+        serial_command(["foamDictionary", "-entry", entry, *(flags or ("-value",)), str(path)]),
         capture_output=True,
         text=True,
         env=environment(),
@@ -232,6 +244,7 @@ def run(
     until: float | None = None,
     past: float | None = None,
     progress: Callable[[float, float], None] | None = None,
+    launcher: str | None = None,
 ) -> Path:
     """Mesh (first time), then solve from the latest written time until the robot's tail is
     ``past`` [m] beyond the muzzle (default: as set up), or to ``until`` [s], or to endTime.
@@ -242,9 +255,12 @@ def run(
     against the friction (see :func:`pneulaunch.cfd.case.write_case`) until its tail, with the
     seal, leaves the tube; then it moves on without friction (``Allrun`` keeps the friction to
     the end). A resumed run picks up the stage it was in.
-    ``processes`` > 1 decomposes the case and runs ``mpirun``. ``progress(time, end)`` is
-    called for every time step. Returns the solver log; raises :class:`CFDError` with the log's
-    tail if a step fails.
+    ``processes`` > 1 decomposes the case (:func:`pneulaunch.cfd.parallel.decomposition`) and
+    runs the solver in parallel; ``launcher`` says how every OpenFOAM program is started
+    (``local``: as it is, the solver under ``mpirun``; ``srun``: each a job step of the Slurm
+    allocation; default ``$PNEULAUNCH_LAUNCHER``, else local; :mod:`pneulaunch.cfd.parallel`).
+    ``progress(time, end)`` is called for every time step. Returns the solver log; raises
+    :class:`CFDError` with the log's tail if a step fails.
     """
     case = Path(case)
     if not (case / "system" / "controlDict").exists():
@@ -258,7 +274,7 @@ def run(
     from pneulaunch.output import OutputBusyError, writing
 
     try:
-        with writing(case):  # one run at a time in a case
+        with writing(case), launching(launcher):  # one run at a time in a case
             return _run(case, processes, until, past, progress)
     except OutputBusyError as error:
         raise CFDError(str(error)) from None
@@ -378,18 +394,7 @@ def _stage(
     watcher stops it."""
     start = latest_time(case)
     _set_control(case, endTime=stop, stopAt="endTime", writeInterval=write_interval(stop - start))
-    command: list[str] = [SOLVER]
-    if processes > 1:
-        command = [
-            "mpirun",
-            "--allow-run-as-root",
-            "-np",
-            str(processes),
-            "-x",
-            "WM_PROJECT_DIR",
-            SOLVER,
-            "-parallel",
-        ]
+    command = parallel_command(processes, [SOLVER]) if processes > 1 else serial_command([SOLVER])
     with log.open("a") as out:
         process = subprocess.Popen(
             command, cwd=case, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, env=environment(), text=True
@@ -406,10 +411,10 @@ def _stage(
 
 
 def _decompose(case: Path, processes: int) -> None:
-    FoamFile = foamlib().FoamFile  # noqa: N806
-
-    decompose = FoamFile(case / "system" / "decomposeParDict")
-    decompose["numberOfSubdomains"] = processes
-    decompose["hierarchicalCoeffs"] = {"n": [processes, 1, 1], "order": "xyz"}
-    if not (case / "processor0").exists():
-        _utility(case, "decomposePar", "-force")
+    if (case / "processor0").exists():
+        return
+    dictionaries.write_dictionary(case, "system/topoSetDict.decompose", "dictionary", DECOMPOSE_SETS)
+    _utility(case, "topoSet", "-dict", "system/topoSetDict.decompose", log_name="topoSet.decompose")
+    text = decomposition(processes, column_share(case))
+    dictionaries.write_dictionary(case, "system/decomposeParDict", "dictionary", text)
+    _utility(case, "decomposePar", "-force")

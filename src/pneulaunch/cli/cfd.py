@@ -130,11 +130,23 @@ def run(
             help="stop when the robot's tail is this far past the muzzle, e.g. '10 cm' (default: as set up)"
         ),
     ] = None,
+    launcher: Annotated[
+        str | None,
+        typer.Option(
+            help="local (utilities as they are, the solver under mpirun) | srun (each a job step "
+            "of the Slurm allocation); default $PNEULAUNCH_LAUNCHER, else local"
+        ),
+    ] = None,
 ) -> None:
     """Mesh (first time) and run the case, resuming from its last written time."""
+    from pneulaunch.cfd.parallel import launcher_name
     from pneulaunch.cfd.run import CFDError, end_time
     from pneulaunch.cfd.run import run as run_case
 
+    try:
+        launcher = launcher_name(launcher)
+    except ValueError as error:
+        fail(f"--launcher: {error}" if launcher else f"$PNEULAUNCH_LAUNCHER: {error}")
     past_m = length("--past", past) if past is not None else None
     try:
         total = until if until is not None else end_time(case)
@@ -151,6 +163,7 @@ def run(
                 until=until,
                 past=past_m,
                 progress=lambda t, end: bar.update(task, completed=t, total=end, status=f"t = {t:.5f} s"),
+                launcher=launcher,
             )
         except CFDError as error:
             typer.echo(f"error: {error}", err=True)
