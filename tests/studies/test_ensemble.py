@@ -51,7 +51,8 @@ def test_the_cases_run_concurrently_and_are_collected(tmp_path, short_cfd):
 
 def test_the_runner_runs_again_caps_the_cpus_and_reports_a_failed_case(tmp_path, monkeypatch):
     """foamlib's runner with stand-in commands: cases at once under the cap, twice in one
-    process (its CPU condition binds to an event loop), a failure with the end of its log."""
+    process (its CPU condition binds to an event loop), a failure with the end of its log, each
+    case's end recorded in its folder."""
     import foamlib
 
     from pneulaunch.studies import ensemble
@@ -72,6 +73,6 @@ def test_the_runner_runs_again_caps_the_cpus_and_reports_a_failed_case(tmp_path,
     assert foamlib.AsyncFoamCase.max_cpus == default  # the cap is given back
     statuses = ensemble.run_ensemble(cases[:2], processes=1, max_cpus=2)
     assert set(statuses.values()) == {"done"}
-    # Slurm's runner without salloc on the machine falls back to the local one
-    statuses = ensemble.run_ensemble(cases[:2], processes=1, slurm=True)
-    assert set(statuses.values()) == {"done"}
+    # each case records its end, as a Slurm task does, for `cfd sweep --collect`
+    assert (cases[0] / "log.pneulaunch-sweep").read_text() == "done\n"
+    assert (cases[2] / "log.pneulaunch-sweep").read_text().startswith("failed ")

@@ -227,69 +227,192 @@ def sweep(
     ] = Path("ensemble"),
     preset: PresetOpt = None,
     set_: SetOpt = None,
-    vary: Annotated[list[str], typer.Option("--vary", help="KEY=LO:HI:N, units allowed (repeatable)")] = ...,  # type: ignore[assignment]
+    vary: Annotated[
+        list[str] | None, typer.Option("--vary", help="KEY=LO:HI:N, units allowed (repeatable)")
+    ] = None,
     resolution: Annotated[str, typer.Option(help="coarse | medium | fine")] = "coarse",
     motion: Annotated[str, typer.Option(help="coupled | prescribed")] = "coupled",
     np_: Annotated[int, typer.Option("--np", help="MPI processes of each case", min=1)] = 1,
     slurm: Annotated[
-        bool, typer.Option("--slurm", help="each case a Slurm job (salloc); local without it")
+        bool, typer.Option("--slurm", help="submit the cases as a Slurm job array, return")
     ] = False,
+    partition: Annotated[str | None, typer.Option(help="--slurm: the partition to run in")] = None,
+    time: Annotated[
+        str | None, typer.Option("--time", help="--slurm: each case's time limit, e.g. 24:00:00")
+    ] = None,
+    account: Annotated[str | None, typer.Option(help="--slurm: the account to charge")] = None,
+    sbatch: Annotated[
+        list[str] | None, typer.Option("--sbatch", help="--slurm: one more option, e.g. --sbatch=--qos=long")
+    ] = None,
     max_cpus: Annotated[
         int | None,
-        typer.Option("--max-cpus", help="CPUs all running cases may use at once (default: cores)", min=1),
+        typer.Option(
+            "--max-cpus", help="CPUs running cases may use at once (default: cores; Slurm: all)", min=1
+        ),
     ] = None,
     until: Annotated[float | None, typer.Option(help="stop every case at this simulated time [s]")] = None,
     setup_only: Annotated[
         bool, typer.Option("--setup-only", help="write the cases, do not run them")
     ] = False,
+    collect: Annotated[
+        bool, typer.Option("--collect", help="read the cases of --cases back into cfd_sweep.csv")
+    ] = False,
     force: Annotated[bool, typer.Option("--force", help="empty case folders that hold earlier runs")] = False,
     as_json: JsonOpt = False,
 ) -> None:
-    """A CFD ensemble: one case per grid design, run concurrently by foamlib (locally or on Slurm)."""
-    from pneulaunch.cfd.run import openfoam_available
-    from pneulaunch.errors import ConfigError
-    from pneulaunch.output import write_csv, write_json
-    from pneulaunch.studies.ensemble import collect, run_ensemble, write_ensemble
-    from pneulaunch.studies.spec import parse_range
-    from pneulaunch.summary import json_safe
-
-    launch = load(config, preset, set_)
-    try:
-        ranges = [parse_range("--vary", text, launch, grid=True) for text in vary]
-        written = write_ensemble(launch, ranges, cases, force=force, resolution=resolution, motion=motion)
-    except (ValueError, OutputBusyError) as error:  # ConfigError is a ValueError
-        fail(str(error))
-    except OSError as error:
-        fail(f"--cases {cases}: cannot write ({error.strerror or error})")
+    """A CFD ensemble: one case per grid design, run concurrently here by foamlib, or submitted
+    as a Slurm job array (--slurm); --collect reads the cases back."""
+    if collect:
+        given = {"--vary": vary, "--slurm": slurm, "--setup-only": setup_only}
+        if any(given.values()):
+            extra = ", ".join(k for k, v in given.items() if v)
+            fail(f"--collect reads the cases {cases} holds; leave out {extra}")
+        _collect(cases, as_json)
+        return
+    if not vary:
+        fail("--vary: give at least one KEY=LO:HI:N (or --collect to read an ensemble back)")
+    cluster = {"--partition": partition, "--time": time, "--account": account, "--sbatch": sbatch}
+    options = _slurm_options(slurm, cluster, np_, max_cpus, until)
+    written = _write_sweep(config, preset, set_, vary, cases, options, force, resolution, motion)
     if not as_json:
         typer.echo(f"wrote {len(written)} cases in {cases}")
     if setup_only:
         return
-    if not slurm and not openfoam_available():
+    if options is not None:
+        _submit(cases, written, options, as_json)
+        return
+    _run_here(cases, written, np_, max_cpus, until, as_json)
+
+
+def _slurm_options(
+    slurm: bool, cluster: dict[str, Any], processes: int, max_cpus: int | None, until: float | None
+) -> Any:
+    """The array tasks' options of ``cfd sweep --slurm`` (None without --slurm, where the
+    options of ``cluster`` are refused)."""
+    from pneulaunch.studies.slurm import SlurmOptions
+
+    if not slurm:
+        if any(cluster.values()):
+            fail(f"{next(k for k, v in cluster.items() if v)}: only with --slurm")
+        return None
+    return SlurmOptions(
+        processes=processes,
+        partition=cluster["--partition"],
+        time=cluster["--time"],
+        account=cluster["--account"],
+        at_once=max(1, max_cpus // processes) if max_cpus else None,
+        until=until,
+        extra=tuple(cluster["--sbatch"] or ()),
+    )
+
+
+def _write_sweep(
+    config: Any,
+    preset: Any,
+    set_: Any,
+    vary: list[str],
+    cases: Path,
+    slurm: Any,
+    force: bool,
+    resolution: str,
+    motion: str,
+) -> list[Path]:
+    """The cases of ``cfd sweep`` (after the Slurm options are checked, if ``slurm``)."""
+    from pneulaunch.studies.ensemble import write_ensemble
+    from pneulaunch.studies.spec import parse_range
+
+    launch = load(config, preset, set_)
+    try:
+        if slurm is not None:
+            slurm.check()
+        ranges = [parse_range("--vary", text, launch, grid=True) for text in vary]
+        return write_ensemble(launch, ranges, cases, force=force, resolution=resolution, motion=motion)
+    except (ValueError, OutputBusyError) as error:  # ConfigError is a ValueError
+        fail(str(error))
+    except OSError as error:
+        fail(f"--cases {cases}: cannot write ({error.strerror or error})")
+
+
+def _submit(cases: Path, written: list[Path], options: Any, as_json: bool) -> None:
+    """``cfd sweep --slurm``: the job array submitted and recorded; the jobs run on alone."""
+    from pneulaunch.studies.slurm import RECORD, SCRIPT, submit
+
+    try:
+        record = submit(cases, [case.name for case in written], options)
+    except ValueError as error:
+        fail(str(error))
+    except OSError as error:
+        fail(f"--slurm: cannot submit ({error.strerror or error})")
+    if as_json:
+        typer.echo(json.dumps(record))
+        return
+    typer.echo(
+        f"submitted job {record['job_id']}: {len(written)} array tasks of {options.processes} CPUs "
+        f"({cases / SCRIPT}, recorded in {cases / RECORD}); read them back with "
+        f"`pneulaunch cfd sweep --cases {cases} --collect`"
+    )
+
+
+def _run_here(
+    cases: Path, written: list[Path], processes: int, max_cpus: int | None, until: float | None, as_json: bool
+) -> None:
+    """``cfd sweep`` without --slurm: every case run here at once, then collected."""
+    from pneulaunch.cfd.run import openfoam_available
+    from pneulaunch.studies.ensemble import run_ensemble
+
+    if not openfoam_available():
         fail("OpenFOAM not found: install it with `apt-get install openfoam` (Debian), or give --setup-only")
     with progress_bar() as bar:
         task = bar.add_task("CFD cases", total=len(written), status="")
         statuses = run_ensemble(
             written,
-            processes=np_,
-            slurm=slurm,
+            processes=processes,
             max_cpus=max_cpus,
             until=until,
             done=lambda case, status: bar.update(task, advance=1, status=f"{case.name}: {status[:40]}"),
         )
+    _write_table(cases, statuses, as_json)
+
+
+def _collect(cases: Path, as_json: bool) -> None:
+    """``cfd sweep --collect``: each case's status from its folder (and Slurm's squeue and sacct
+    where they answer), the finished ones' figures."""
+    from pneulaunch.studies.ensemble import read_index
+    from pneulaunch.studies.slurm import statuses
+
+    try:
+        names = [entry["case"] for entry in read_index(cases)]
+        found = statuses(cases, names)
+    except (ValueError, KeyError, TypeError) as error:
+        fail(f"--collect: {error}")
+    _write_table(cases, found, as_json)
+
+
+def _write_table(cases: Path, statuses: dict[str, str], as_json: bool) -> None:
+    """``cfd_sweep.csv`` and ``.json`` of the cases and their statuses; exit 1 if one failed."""
+    from pneulaunch.errors import ConfigError
+    from pneulaunch.output import write_csv, write_json
+    from pneulaunch.studies.ensemble import collect
+    from pneulaunch.summary import json_safe
+
     try:
         table = collect(cases, statuses)
     except ConfigError as error:
         fail(str(error))
+    records = table.to_dict(orient="records")
     write_csv(cases / "cfd_sweep.csv", table)
-    write_json(cases / "cfd_sweep.json", json_safe({"cases": table.to_dict(orient="records")}))
-    failed = sum(1 for s in statuses.values() if s != "done")
+    write_json(cases / "cfd_sweep.json", json_safe({"cases": records}))
+    counts = {word: 0 for word in ("done", "running", "pending", "not run", "failed")}
+    for status in statuses.values():
+        word = status.split(":")[0].strip()
+        counts[word if word in counts else "failed"] += 1
     if as_json:
-        typer.echo(json.dumps(json_safe({"cases": table.to_dict(orient="records"), "failed": failed})))
+        typer.echo(json.dumps(json_safe({"cases": records, **counts})))
     else:
         typer.echo(table.to_string(index=False))
-        typer.echo(f"wrote {cases / 'cfd_sweep.csv'}; {failed} of {len(written)} cases failed")
-    if failed:
+        shown = ", ".join(f"{n} {word}" for word, n in counts.items() if n)
+        typer.echo(f"wrote {cases / 'cfd_sweep.csv'}; {len(statuses)} cases: {shown}")
+    if counts["failed"]:
         raise typer.Exit(1)
 
 

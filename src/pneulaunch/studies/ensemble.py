@@ -1,17 +1,13 @@
-"""CFD ensembles: one OpenFOAM case per design of a grid, run at once through foamlib's
-asynchronous runner, locally or on Slurm.
+"""CFD ensembles: one OpenFOAM case per design of a grid, run at once here through foamlib's
+asynchronous runner, or as a Slurm job array (:mod:`pneulaunch.studies.slurm`).
 
 ``write_ensemble`` writes ``ROOT/case_000``, ``ROOT/case_001``, ... (each ``cfd setup`` of one
 design) and ``ROOT/ensemble.json`` (which design each case is). ``run_ensemble`` runs every case
-with ``pneulaunch cfd run CASE --np P`` (the staged driver of :func:`pneulaunch.cfd.run.run`)
-as a command of a foamlib case:
-
-- locally (``foamlib.AsyncFoamCase``), foamlib starts as many cases as its CPU cap allows
-  (``max_cpus``, default: the machine's cores; each case takes ``processes`` of them) and queues
-  the rest;
-- on Slurm (``foamlib.AsyncSlurmFoamCase``), each case is one ``salloc -n P`` job; foamlib's own
-  cap still applies, so raise it (``max_cpus``, ``--max-cpus``) to the jobs the cluster may run
-  at once. Without ``salloc`` on the machine it falls back to the local runner.
+here with ``pneulaunch cfd run CASE --np P`` (the staged driver of :func:`pneulaunch.cfd.run.run`)
+as a command of a ``foamlib.AsyncFoamCase``: foamlib starts as many cases as its CPU cap allows
+(``max_cpus``, default: the machine's cores; each case takes ``processes`` of them) and queues
+the rest. Each case's end is recorded in its folder (``log.pneulaunch-sweep``, as a Slurm task
+records it), so ``cfd sweep --collect`` reads either back.
 
 ``collect`` reads every case back (``cfd post``'s figures) beside the lumped model's launch of
 the same design.
@@ -34,6 +30,7 @@ from pneulaunch.studies.spec import Range, unique
 from pneulaunch.studies.sweep import grid
 
 INDEX = "ensemble.json"
+NOT_STARTED = ("pending", "not run")  # statuses of cases with nothing to read yet
 FIGURES = ("outcome", "simulated_time_s", "exit_time_s", "exit_velocity_m_s", "peak_acceleration_m_s2")
 
 
@@ -73,26 +70,38 @@ def read_index(root: str | Path) -> list[dict[str, Any]]:
 
 def command(case: Path, processes: int, until: float | None) -> list[str]:
     """The command a case runs: this Python's ``pneulaunch cfd run``."""
-    cmd = [sys.executable, "-m", "pneulaunch", "cfd", "run", str(case.resolve()), "--np", str(processes)]
-    return cmd + (["--until", repr(until)] if until is not None else [])
+    from pneulaunch.studies.slurm import run_arguments
+
+    return [
+        sys.executable,
+        "-m",
+        "pneulaunch",
+        "cfd",
+        "run",
+        str(case.resolve()),
+        *run_arguments(processes, until),
+    ]
 
 
 def run_ensemble(
     cases: Sequence[Path],
     *,
     processes: int = 1,
-    slurm: bool = False,
     max_cpus: int | None = None,
     until: float | None = None,
     done: Callable[[Path, str], None] | None = None,
 ) -> dict[str, str]:
-    """Run every case concurrently (module docstring); returns each case's status (``done``, or
-    ``failed: ...`` with the end of its log), calling ``done(case, status)`` as each ends."""
+    """Run every case concurrently here (module docstring); returns each case's status
+    (``done``, or ``failed: ...`` with the end of its log), calling ``done(case, status)`` as
+    each ends."""
+    from pneulaunch.output import write_text
+    from pneulaunch.studies.slurm import STATE
+
     foamlib = require("foamlib", "running CFD cases")
-    runner = foamlib.AsyncSlurmFoamCase if slurm else foamlib.AsyncFoamCase
-    # foamlib keeps its CPU cap and the condition that enforces it on AsyncFoamCase itself (the
-    # Slurm subclass reads them there too); the condition binds to the first event loop that
-    # waits on it, so each run gets a fresh one (a second asyncio.run would fail otherwise)
+    runner = foamlib.AsyncFoamCase
+    # foamlib keeps its CPU cap and the condition that enforces it on AsyncFoamCase itself; the
+    # condition binds to the first event loop that waits on it, so each run gets a fresh one (a
+    # second asyncio.run would fail otherwise)
     cap = foamlib.AsyncFoamCase.max_cpus
     if max_cpus is not None:
         foamlib.AsyncFoamCase.max_cpus = max_cpus
@@ -100,15 +109,16 @@ def run_ensemble(
 
     async def one(case: Path) -> None:
         options: dict[str, Any] = {"cpus": processes, "log": "log.ensemble"}
-        if slurm:
-            options["fallback"] = True
+        write_text(case / STATE, "running\n")
         try:
             await runner(case).run(command(case, processes, until), **options)
-            status = "done"
+            status, state = "done", "done"
         except Exception as error:  # a failed case is reported; the others go on
             log = case / "log.ensemble"
             tail = log.read_text(errors="replace").strip().splitlines()[-3:] if log.exists() else []
             status = f"failed: {type(error).__name__}; " + " | ".join(tail)
+            state = f"failed {type(error).__name__}"
+        write_text(case / STATE, state + "\n")
         statuses[case.name] = status
         if done is not None:
             done(case, status)
@@ -125,8 +135,8 @@ def run_ensemble(
 
 
 def collect(root: str | Path, statuses: dict[str, str] | None = None) -> Any:
-    """One row a case: its design, run status, the CFD's figures and the lumped model's exit
-    velocity and time for the same design (a pandas DataFrame)."""
+    """One row a case: its design, run status, the CFD's figures (none for a case not started)
+    and the lumped model's exit velocity and time for the same design (a pandas DataFrame)."""
     import pandas as pd
 
     from pneulaunch.cfd.metadata import CONFIG_FILE
@@ -139,11 +149,12 @@ def collect(root: str | Path, statuses: dict[str, str] | None = None) -> Any:
         case = Path(root) / entry["case"]
         row: dict[str, Any] = {"case": entry["case"], **entry["design"]}
         row["status"] = (statuses or {}).get(entry["case"], "")
+        row |= {f"cfd_{key}": None for key in FIGURES}
         try:
-            summary = read_launch(case).summary()
-            row |= {f"cfd_{key}": summary.get(key) for key in FIGURES}
+            if row["status"] not in NOT_STARTED:
+                summary = read_launch(case).summary()
+                row |= {f"cfd_{key}": summary.get(key) for key in FIGURES}
         except (OSError, KeyError, ValueError) as error:
-            row |= {f"cfd_{key}": None for key in FIGURES}
             row["status"] = row["status"] or f"unreadable: {error}"
         lumped = simulate_batch(load_config(case / CONFIG_FILE))
         row["lumped_exit_time_s"] = float(lumped.exit_time_s[0])
