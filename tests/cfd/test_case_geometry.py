@@ -50,7 +50,7 @@ def test_the_wedge_share_is_the_chord_meshs_own(config):
 
 
 def test_openfoams_gas_constant_is_matched_by_the_molar_weight():
-    from pneulaunch.cfd.dictionaries import OPENFOAM_UNIVERSAL_GAS_CONSTANT, openfoam_molar_weight
+    from pneulaunch.cfd.constant import OPENFOAM_UNIVERSAL_GAS_CONSTANT, openfoam_molar_weight
     from pneulaunch.physics.gas import get_gas
 
     air = get_gas("air")

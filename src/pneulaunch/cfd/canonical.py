@@ -55,7 +55,7 @@ def lagrange_config(
     of ``piston_mass`` and ``piston_length`` in a ``bore`` x ``tube_length`` tube, the chamber
     ``chamber_volume`` (the dead volume) charged to ``pressure`` with air at ``temperature``,
     the near vacuum ahead. The cylinder and valve are placeholders: the breech stays closed."""
-    import pneulaunch
+    from pneulaunch.config import load_config
 
     data = {
         "name": "lagrange",
@@ -73,7 +73,7 @@ def lagrange_config(
         },
         "environment": {"medium": "air", "ambient_pressure": LAGRANGE_AHEAD_PRESSURE},
     }
-    return pneulaunch.load_config(data)
+    return load_config(data)
 
 
 def air_launcher_config(mass: float, ahead_model: str = "gas_dynamic") -> LaunchConfig:
@@ -81,7 +81,7 @@ def air_launcher_config(mass: float, ahead_model: str = "gas_dynamic") -> Launch
     51 mm x 1 m tube, 0.1 L dead volume), its sealed 50 mm x 150 mm projectile of ``mass`` [kg]
     in air at 1 atm; ``ahead_model`` the lumped model's treatment of the air ahead. A 20 g
     projectile leaves at Mach 0.5 (the three models 1.9 % apart), a 500 g one at Mach 0.15."""
-    import pneulaunch
+    from pneulaunch.config import load_config
 
     data = {
         "name": f"air-launcher-{mass * 1e3:g}g",
@@ -99,7 +99,7 @@ def air_launcher_config(mass: float, ahead_model: str = "gas_dynamic") -> Launch
         },
         "environment": {"medium": "air", "ahead_model": ahead_model},
     }
-    return pneulaunch.load_config(data)
+    return load_config(data)
 
 
 def simple_wave_pressure(velocity: np.ndarray, p0: float, c0: float, gamma: float) -> np.ndarray:

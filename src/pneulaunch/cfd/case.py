@@ -26,6 +26,7 @@ from typing import TYPE_CHECKING, NamedTuple
 
 import numpy as np
 
+from pneulaunch.cfd.constant import write_constant
 from pneulaunch.cfd.dictionaries import (
     DENSITY_CHANGE_PER_STEP,
     MAX_CO,
@@ -34,7 +35,6 @@ from pneulaunch.cfd.dictionaries import (
     chamber_values,
     set_fields_text,
     write_allrun,
-    write_constant,
     write_dictionary,
     write_mesh_dictionaries,
     write_system,
