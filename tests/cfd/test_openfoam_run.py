@@ -17,9 +17,8 @@ pytestmark = pytest.mark.skipif(not openfoam_available(), reason="OpenFOAM is no
 runner = CliRunner()
 UNTIL = 0.008
 # the CI case fills a 1 L chamber in a few ms: the default density cap would take ten times the
-# steps; these tests check the mechanics (the held stage and the release among them, so the run
-# starts at rest), tests/cfd/test_balances.py the accuracy
-COARSE_STEPS = ["--max-density-change", "0.02", "--start", "rest"]
+# steps; these tests check the mechanics, tests/cfd/test_balances.py the accuracy
+COARSE_STEPS = ["--max-density-change", "0.02"]
 
 
 @pytest.fixture(scope="module")

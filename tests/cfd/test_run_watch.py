@@ -53,9 +53,24 @@ def test_releases_once_the_axial_force_beats_the_friction(case):
 
 def test_stops_when_a_free_robot_turns_back(case):
     watcher = LaunchWatcher(case, 0.9, 0.2, stop_on_reversal=True)
+    watcher.feed("    Centre of mass: (0.35 0 0)\n")  # 15 cm on
     watcher.feed("    Linear velocity: (0.15 0 0)\n")
     assert not watcher.reversed and stop_at(case) == "endTime"
     watcher.feed("    Linear velocity: (-0.002 0 0)\n")  # friction cannot push it back: stopped
+    assert watcher.reversed and stop_at(case) == "writeNow"
+
+
+def test_a_robot_freed_at_the_lumped_breakaway_may_creep_first(case):
+    """Freed where the CFD's force sits a hair below the friction (a case begun at the lumped
+    breakaway), the robot creeps forward and back by micrometres: no stop until it has gone
+    0.1 mm forward and turns back."""
+    watcher = LaunchWatcher(case, 0.9, 0.2, stop_on_reversal=True)
+    watcher.feed("    Centre of mass: (0.200001 0 0)\n")
+    watcher.feed("    Linear velocity: (1.7e-8 0 0)\n")
+    watcher.feed("    Linear velocity: (-1e-6 0 0)\n")
+    assert not watcher.reversed and stop_at(case) == "endTime"
+    watcher.feed("    Centre of mass: (0.2003 0 0)\n")
+    watcher.feed("    Linear velocity: (-1e-4 0 0)\n")
     assert watcher.reversed and stop_at(case) == "writeNow"
 
 

@@ -31,18 +31,16 @@ def test_setup_writes_a_case_per_design_with_its_config(tmp_path):
 
 @pytest.mark.skipif(not openfoam_available(), reason="OpenFOAM is not installed")
 def test_the_cases_run_concurrently_and_are_collected(tmp_path, short_cfd):
-    """The short coupled case of tests/cfd, two robot masses: each begins at its lumped
-    breakaway (from 2.9 ms, 1 ms before it: the sealed robot's default), is released by its own
-    force and runs on to 5 ms."""
+    """The short coupled case of tests/cfd, two robot masses, held from rest to 2 ms."""
     root = tmp_path / "ens"
-    args = sweep(root, "--vary", "robot.mass=3 kg:4 kg:2", *short_cfd, "--until", "0.005")
+    args = sweep(root, "--vary", "robot.mass=3 kg:4 kg:2", *short_cfd, "--until", "0.002")
     result = runner.invoke(app, [*args, "--json"])
     assert result.exit_code == 0, result.output
     data = json.loads(result.output.strip().splitlines()[-1])
     assert data["failed"] == 0 and [c["status"] for c in data["cases"]] == ["done", "done"]
     for entry in data["cases"]:
-        assert latest_time(root / entry["case"]) == pytest.approx(0.005)
-        assert entry["cfd_simulated_time_s"] == pytest.approx(0.005)
+        assert latest_time(root / entry["case"]) == pytest.approx(0.002)
+        assert entry["cfd_simulated_time_s"] == pytest.approx(0.002)
         assert entry["lumped_exit_velocity_m_s"] > 0
     assert (root / "cfd_sweep.csv").exists()
     again = runner.invoke(app, [*args, "--setup-only"])

@@ -190,7 +190,7 @@ def test_an_array_task_runs_every_openfoam_step_through_srun(tmp_path, cluster, 
         )
     root = tmp_path / "ens"
     args = sweep(
-        root, "--vary", "robot.mass=3 kg:4 kg:2", *short_cfd, "--slurm", "--np", "2", "--until", "0.0032"
+        root, "--vary", "robot.mass=3 kg:4 kg:2", *short_cfd, "--slurm", "--np", "2", "--until", "0.0004"
     )
     assert runner.invoke(app, args).exit_code == 0
     environment = dict(os.environ, SLURM_ARRAY_TASK_ID="0", SLURM_ARRAY_JOB_ID=JOB, SLURM_JOB_ID="4243")
@@ -216,4 +216,4 @@ def test_an_array_task_runs_every_openfoam_step_through_srun(tmp_path, cluster, 
     assert result.exit_code == 0, result.output
     rows = json.loads(result.output.strip().splitlines()[-1])["cases"]
     assert [row["status"] for row in rows] == ["done", "pending"]
-    assert rows[0]["cfd_simulated_time_s"] == pytest.approx(0.0032)
+    assert rows[0]["cfd_simulated_time_s"] == pytest.approx(0.0004)

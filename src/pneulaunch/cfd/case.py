@@ -51,10 +51,6 @@ if TYPE_CHECKING:
 
 DEFAULT_PAST = 0.0  # the run stops when the robot's tail is this far past the muzzle [m]: the exit
 MIN_SQUEEZE = 0.3  # the water ahead keeps at least this share of its length at the stop
-# A case begun at breakaway begins this much before the lumped breakaway (the larger of the
-# two), so that the CFD's own force, not the lumped model's, releases the robot
-BREAKAWAY_LEAD = 1e-3  # [s]
-BREAKAWAY_LEAD_SHARE = 0.02  # of the breakaway time
 COUPLED_END_MARGIN = 1.5  # endTime of a coupled run: the lumped estimate times this
 
 
@@ -115,10 +111,10 @@ def write_case(
     of each stage further so that the lumped chamber's density changes by at most this share in
     one step (the breech inflow lags the density by a step: docs/cfd.md, "Balances").
     ``start``: ``"rest"`` runs the case from t = 0, the robot at rest while the chamber fills;
-    ``"breakaway"`` begins just before the lumped breakaway with the chamber in the lumped state there
+    ``"breakaway"`` begins at the lumped breakaway with the chamber in the lumped state there
     (a sealed robot's chamber is then a closed vessel filled by the inflow, which the lumped
-    model integrates exactly; docs/cfd.md, "Cost"). Default: ``breakaway`` for a robot with a
-    tail seal, ``rest`` for the open gap (whose held stage moves water through the gap).
+    model integrates exactly; the robot is freed there; docs/cfd.md, "Balances"): a robot with
+    a tail seal only. Default: ``rest``.
     A config the case cannot represent is refused (:func:`pneulaunch.cfd.support.refusal`), and
     so is a design whose lumped valve unchokes unless ``allow_unchoked``. ``fixed_delta_t`` [s]
     runs every stage at that fixed step instead of the Courant-limited one (a time study:
@@ -189,9 +185,7 @@ def write_case(
         )
         begin = 0.0
         if start == "breakaway":
-            begin = max(
-                0.0, stages.motion_start - max(BREAKAWAY_LEAD, BREAKAWAY_LEAD_SHARE * stages.motion_start)
-            )
+            begin = stages.motion_start
             _write_breakaway_state(case, geometry, result, begin)
         metadata = _metadata(config, geometry, result, stages, inputs, resolution, turbulence, motion, steps)
         dataclasses.replace(metadata, start=start, begin_time=begin, fixed_delta_t=fixed_delta_t).write(case)
@@ -235,7 +229,7 @@ def _check_choices(resolution: str, turbulence: str, motion: str) -> None:
 
 def _start_of(config: LaunchConfig, start: str | None) -> str:
     """Where the run begins (``write_case``'s ``start``): checked, or the default for the robot."""
-    start = start or ("breakaway" if config.robot.tail_seal else "rest")
+    start = start or "rest"
     if start not in ("rest", "breakaway"):
         raise ValueError(f"start: must be 'rest' or 'breakaway', got {start!r}")
     if start == "breakaway" and not config.robot.tail_seal:

@@ -294,7 +294,6 @@ def write_system(
         + (seal_forces(geometry) if sealed else "")
         + "    chamberPressure\n    {\n        type probes;\n        libs (sampling);\n"
         "        writeControl timeStep;\n        writeInterval 1;\n        fields (p);\n"
-        "        fixedLocations false;  // follow the cell: no octree search at every mesh motion\n"
         f"        probeLocations (({0.5 * geometry.x_breech:.6g} {0.5 * geometry.r_robot:.6g} 0));\n    }}\n"
         + verification_functions(geometry, turbulence)
         + "}\n"
@@ -385,10 +384,14 @@ def write_allrun(case: Path, end_time: float, motion_start: float, coupled: bool
 # 1e-7 (PIMPLE in v1912 uses the Final solver at the last corrector of every outer iteration);
 # at 1e-6 the run is 2.1 x faster (14 against 29 CPU s per simulated ms at 65 ms) and the
 # chamber pressure and the flow force change by 0.015 % and 0.5 %.
-P_RGH_AT_REST = "solver PCG; preconditioner DIC; tolerance 1e-7; relTol 0.05;"
+# minIter: the residual is normalised by the pressure's spread about its mean, so where the
+# chamber and the medium differ much (a chamber begun at its breakaway state, 3.7 against 2.4 bar;
+# the Lagrange problem's 1 MPa against 1 kPa) the first guess passes the tolerance untouched and
+# the pressure does not respond for a millisecond or at all (issue 24: docs/cfd.md, "Balances")
+P_RGH_AT_REST = "solver PCG; preconditioner DIC; tolerance 1e-7; relTol 0.05; minIter 2;"
 P_RGH_MOVING = (
-    "solver GAMG; tolerance 1e-6; relTol 0.05; smoother DICGaussSeidel; nPreSweeps 0; nPostSweeps 2; "
-    "cacheAgglomeration on; agglomerator faceAreaPair; nCellsInCoarsestLevel 10; mergeLevels 1;"
+    "solver GAMG; tolerance 1e-6; relTol 0.05; minIter 2; smoother DICGaussSeidel; nPreSweeps 0; "
+    "nPostSweeps 2; cacheAgglomeration on; agglomerator faceAreaPair; nCellsInCoarsestLevel 10; mergeLevels 1;"
 )
 
 

@@ -61,7 +61,6 @@ def verification_functions(geometry: WedgeGeometry, turbulence: str) -> str:
             libs="(sampling)",
             fields="(p U alpha.water)",
             probeLocations=f"({points})",
-            fixedLocations="false",  # in the static open water: no search at every mesh motion
         )
     )
     if turbulence != "laminar":

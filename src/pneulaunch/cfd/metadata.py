@@ -63,7 +63,7 @@ class CaseMetadata:
     max_delta_t_moving: float | None = None  # [s], the largest step once the robot moves
     max_delta_t_at_rest: float | None = None  # [s], the largest step at rest (None: the default)
     start: str = "rest"  # "rest": from t = 0; "breakaway": from the lumped state just before breakaway
-    begin_time: float = 0.0  # [s] where the run begins: 0, or with "breakaway" a little before it
+    begin_time: float = 0.0  # [s] where the run begins: 0, or with "breakaway" the lumped breakaway
     fixed_delta_t: float | None = None  # [s], a fixed time step (a time study); None: Courant-limited
     version: int = VERSION
 

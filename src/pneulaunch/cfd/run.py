@@ -179,12 +179,11 @@ BREAKAWAY_FIELDS = "system/setFieldsDict.breakaway"  # the chamber at the lumped
 
 
 def start_at_breakaway(case: Path, info: CaseMetadata) -> None:
-    """Begin a case set up with ``start = "breakaway"`` just before the lumped breakaway
-    (``info.begin_time``): the written time ``0`` copied to that time and the chamber there set
-    to the lumped gas state (``system/setFieldsDict.breakaway``). The robot is still held: the
-    CFD's own force releases it, a millisecond or so later, as in a run from rest. While a
-    sealed robot is held its chamber is a closed vessel filled by the inflow, which the lumped
-    model integrates exactly (``cfd setup --start rest`` runs it in the CFD instead)."""
+    """Begin a case set up with ``start = "breakaway"`` at the lumped breakaway
+    (``info.begin_time``): the written time ``0`` copied to that time, the chamber there set to
+    the lumped gas state (``system/setFieldsDict.breakaway``), the robot freed (coupled) and
+    the mesh moving. While a sealed robot is held its chamber is a closed vessel filled by the
+    inflow, which the lumped model integrates exactly (docs/cfd.md, "Balances")."""
     name = f"{info.begin_time:.8g}"  # the case's timePrecision
     shutil.copytree(case / "0", case / name)
     try:  # setFields (no -time in v1912) works on the latest time, controlDict's startFrom
@@ -192,6 +191,12 @@ def start_at_breakaway(case: Path, info: CaseMetadata) -> None:
     except CFDError:
         shutil.rmtree(case / name)
         raise
+    time = float(name)
+    if (case / "system" / "bodyMotion").exists():
+        release_body(case, time)
+        (case / RELEASED).write_text(f"{time:.10g}\n")
+    else:
+        start_moving_mesh(case, time)
 
 
 def rewind(case: Path, time: float) -> float:

@@ -70,11 +70,13 @@ class LaunchWatcher:
         ):
             self._stop()
         elif kind == "velocity" and self.stop_on_reversal:
-            self.moved_forward = self.moved_forward or step.velocity > 0.0
+            self.moved_forward = self.moved_forward or step.displacement > REVERSAL_TOLERANCE
             # friction cannot push the robot back: a robot that moved and turns back has
             # stopped. Just after release the force sits at the friction (the crossing is
-            # interpolated between steps), so a first step slightly back is no stop, unless
-            # the robot keeps going back.
+            # interpolated between steps; a case begun at the lumped breakaway is released
+            # where the CFD's force may fall a hair short of it), so the robot may creep a
+            # little either way: only a robot that went 0.1 mm forward and turns back, or
+            # that goes 0.1 mm back, has stopped.
             if step.velocity < 0.0 and (self.moved_forward or step.displacement < -REVERSAL_TOLERANCE):
                 self.reversed = True
                 self._stop()

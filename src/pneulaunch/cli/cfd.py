@@ -55,8 +55,8 @@ def setup(
     start: Annotated[
         str | None,
         typer.Option(
-            help="rest (from t = 0, the robot held while the chamber fills) | breakaway (from the "
-            "lumped breakaway state; the default with a tail seal)"
+            help="rest (from t = 0, the robot held while the chamber fills; the default) | breakaway "
+            "(a sealed robot freed at the lumped breakaway, the chamber in its lumped state)"
         ),
     ] = None,
     fixed_dt: Annotated[
