@@ -29,6 +29,32 @@ def test_setup_writes_a_case_per_design_with_its_config(tmp_path):
     assert (written.robot.mass, written.environment.depth) == (4.0, 10.0)
 
 
+def test_a_sweep_with_an_unchoked_design_is_refused_before_any_case_is_written(tmp_path):
+    """0.6 MPa unchokes the minirobot's valve, 2 MPa does not: the sweep names the design and
+    writes nothing; with --allow-unchoked both are written and the index marks the first."""
+    root = tmp_path / "ens"
+    args = sweep(root, "--vary", "cylinder.pressure=0.6 MPa:2 MPa:2", "--setup-only")
+    result = runner.invoke(app, args)
+    assert result.exit_code == 2 and "case_000 (cylinder.pressure=600000)" in result.output
+    assert "unchokes" in result.output and not (root / "case_001").exists()
+    result = runner.invoke(app, [*args, "--allow-unchoked"])
+    assert result.exit_code == 0, result.output
+    index = json.loads((root / "ensemble.json").read_text())
+    assert [c["valve_choked"] for c in index["cases"]] == [False, True]
+    refused = runner.invoke(
+        app,
+        sweep(
+            tmp_path / "real",
+            "--vary",
+            "robot.mass=3 kg:4 kg:2",
+            "--setup-only",
+            "--set",
+            'cylinder.gas_model="real"',
+        ),
+    )
+    assert refused.exit_code == 2 and "cylinder.gas_model" in refused.output
+
+
 @pytest.mark.skipif(not openfoam_available(), reason="OpenFOAM is not installed")
 def test_the_cases_run_concurrently_and_are_collected(tmp_path, short_cfd):
     """The short coupled case of tests/cfd, two robot masses, held from rest to 2 ms."""

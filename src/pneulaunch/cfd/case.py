@@ -42,7 +42,7 @@ from pneulaunch.cfd.dictionaries import (
 from pneulaunch.cfd.fields import FieldSpec, Turbulence, write_fields
 from pneulaunch.cfd.geometry import RESOLUTIONS, WEDGE_SHARE, WedgeGeometry
 from pneulaunch.cfd.metadata import CONFIG_FILE, CaseMetadata
-from pneulaunch.cfd.support import refusal, unchoked_refusal
+from pneulaunch.cfd.support import choked_until, refusal, unchoked_refusal
 from pneulaunch.config import LaunchConfig
 from pneulaunch.parameters import ambient_pressure, friction
 
@@ -324,18 +324,16 @@ def _stages(config: LaunchConfig, result: Result, motion: str, past: float) -> _
     tail's reaching ``past`` beyond the muzzle (with a margin for a coupled run, whose robot
     may be slower: the run stops on position); a coupled robot is held until the lumped
     breakaway."""
-    time = result["time"]
     stop_displacement = config.tube.length + past
     end_time = _time_to_reach(result, stop_displacement)
     if motion == "coupled":
         end_time *= COUPLED_END_MARGIN  # the CFD robot may be slower; the run stops on position
-    choked = result["valve_choked"].astype(bool) | (result["valve_area"] <= 0)
-    choked_until = None if choked.all() else float(time[np.argmin(choked)])
+    unchokes = choked_until(result)
     start = result.summary["start_time_s"]
     # the run's first stage ends where the lumped robot starts to move (0: no such stage)
     motion_start = float(start) if start and start < end_time else 0.0
     hold_until = motion_start if motion == "coupled" else 0.0
-    return _Stages(end_time, stop_displacement, choked_until, motion_start, hold_until)
+    return _Stages(end_time, stop_displacement, unchokes, motion_start, hold_until)
 
 
 def _turbulence_inputs(

@@ -21,6 +21,7 @@ from typing import TYPE_CHECKING
 
 if TYPE_CHECKING:
     from pneulaunch.config import LaunchConfig
+    from pneulaunch.result import Result
 
 
 def refusal(config: LaunchConfig) -> str | None:
@@ -49,6 +50,16 @@ def refusal(config: LaunchConfig) -> str | None:
             "represented (set robot.thrust_efficiency = 1)"
         )
     return None
+
+
+def choked_until(result: Result) -> float | None:
+    """When the lumped valve of ``result`` first unchokes while open [s]; None if it stays
+    choked (or closed) throughout."""
+    import numpy as np
+
+    time = result["time"]
+    choked = result["valve_choked"].astype(bool) | (result["valve_area"] <= 0)
+    return None if choked.all() else float(time[np.argmin(choked)])
 
 
 def unchoked_refusal(choked_until: float | None) -> str | None:

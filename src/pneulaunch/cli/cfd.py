@@ -257,6 +257,9 @@ def sweep(
     collect: Annotated[
         bool, typer.Option("--collect", help="read the cases of --cases back into cfd_sweep.csv")
     ] = False,
+    allow_unchoked: Annotated[
+        bool, typer.Option("--allow-unchoked", help="write designs whose lumped valve unchokes (marked)")
+    ] = False,
     force: Annotated[bool, typer.Option("--force", help="empty case folders that hold earlier runs")] = False,
     as_json: JsonOpt = False,
 ) -> None:
@@ -273,7 +276,9 @@ def sweep(
         fail("--vary: give at least one KEY=LO:HI:N (or --collect to read an ensemble back)")
     cluster = {"--partition": partition, "--time": time, "--account": account, "--sbatch": sbatch}
     options = _slurm_options(slurm, cluster, np_, max_cpus, until)
-    written = _write_sweep(config, preset, set_, vary, cases, options, force, resolution, motion)
+    written = _write_sweep(
+        config, preset, set_, vary, cases, options, force, resolution, motion, allow_unchoked
+    )
     if not as_json:
         typer.echo(f"wrote {len(written)} cases in {cases}")
     if setup_only:
@@ -316,8 +321,10 @@ def _write_sweep(
     force: bool,
     resolution: str,
     motion: str,
+    allow_unchoked: bool = False,
 ) -> list[Path]:
-    """The cases of ``cfd sweep`` (after the Slurm options are checked, if ``slurm``)."""
+    """The cases of ``cfd sweep`` (after the Slurm options are checked, if ``slurm``): every
+    design checked before any is written (``write_ensemble``)."""
     from pneulaunch.studies.ensemble import write_ensemble
     from pneulaunch.studies.spec import parse_range
 
@@ -326,7 +333,15 @@ def _write_sweep(
         if slurm is not None:
             slurm.check()
         ranges = [parse_range("--vary", text, launch, grid=True) for text in vary]
-        return write_ensemble(launch, ranges, cases, force=force, resolution=resolution, motion=motion)
+        return write_ensemble(
+            launch,
+            ranges,
+            cases,
+            force=force,
+            resolution=resolution,
+            motion=motion,
+            allow_unchoked=allow_unchoked,
+        )
     except (ValueError, OutputBusyError) as error:  # ConfigError is a ValueError
         fail(str(error))
     except OSError as error:

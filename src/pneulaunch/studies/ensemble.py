@@ -40,7 +40,9 @@ def write_ensemble(
     """Write one case per design of the grid of ``ranges`` under ``root`` (``setup``: the
     options of :func:`pneulaunch.cfd.case.write_case`, e.g. ``resolution``), and the index."""
     from pneulaunch.cfd.case import write_case
+    from pneulaunch.cfd.support import choked_until, refusal, unchoked_refusal
     from pneulaunch.output import write_json
+    from pneulaunch.simulation import simulate
 
     unique("--vary", [r.key for r in ranges])
     root = Path(root)
@@ -49,13 +51,23 @@ def write_ensemble(
     n = len(next(iter(designs.values())))
     base = config.to_dict()
     cases, index = [], []
-    for i in range(n):
+    launches = []
+    for i in range(n):  # every design checked before any case is written
         design = {key: float(values[i]) for key, values in designs.items()}
         launch = parse_config(apply_overrides(base, [f"{k}={v!r}" for k, v in design.items()]))
+        lumped = simulate(launch)
+        refused = refusal(launch) or (
+            None if setup.get("allow_unchoked") else unchoked_refusal(choked_until(lumped))
+        )
+        if refused is not None:
+            shown = ", ".join(f"{k}={v:.6g}" for k, v in design.items())
+            raise ValueError(f"case_{i:03d} ({shown}): {refused}")
+        launches.append((design, launch, lumped))
+    for i, (design, launch, lumped) in enumerate(launches):
         case = root / f"case_{i:03d}"
-        write_case(launch, case, force=force, **setup)
+        info = write_case(launch, case, force=force, lumped=lumped, **setup)
         cases.append(case)
-        index.append({"case": case.name, "design": design})
+        index.append({"case": case.name, "design": design, "valve_choked": info.choked_until is None})
     write_json(root / INDEX, {"config": config.name, "varied": [r.key for r in ranges], "cases": index})
     return cases
 
@@ -149,6 +161,7 @@ def collect(root: str | Path, statuses: dict[str, str] | None = None) -> Any:
         case = Path(root) / entry["case"]
         row: dict[str, Any] = {"case": entry["case"], **entry["design"]}
         row["status"] = (statuses or {}).get(entry["case"], "")
+        row["valve_choked"] = entry.get("valve_choked")  # False: written with --allow-unchoked
         row |= {f"cfd_{key}": None for key in FIGURES}
         try:
             if row["status"] not in NOT_STARTED:
