@@ -8,8 +8,10 @@ between resolutions, cell counts, cost), ``compare.png`` (all runs overlaid) and
 with ``phase-<name>-gap.png``, the same close to the robot and its gap, ``fields-<name>.png``
 (phase, pressure and speed side by side), ``forces-<name>.csv`` (the force on the robot taken
 apart: seal, side, tail, head, the head's resistance, the column's inertia, the dynamic force),
-and in ``figures.json`` each run's verification (``cfd post``'s) and, for three runs named
-coarse, medium and fine, the grid convergence index of the exit figures.
+and in ``figures.json`` each run's verification (``cfd post``'s); for three runs named coarse,
+medium and fine the grid convergence index of the exit figures (formal order 2), for three runs
+at fixed time steps (``cfd setup --fixed-dt``) the GCI in time (formal order 1), and with both
+the total numerical uncertainty (their root sum of squares; Celik et al. 2008).
 
 Run: python scripts/cfd_comparison.py OUT CASE[=NAME] [CASE[=NAME] ...]   (NAME defaults to
 the case's resolution; the first case is the coarsest)
@@ -29,11 +31,17 @@ from pneulaunch.cfd.geometry import RESOLUTIONS
 from pneulaunch.cfd.images import fields_figure, phase_figure
 from pneulaunch.cfd.metadata import is_time_folder
 from pneulaunch.cfd.post import read_launch, read_timing
-from pneulaunch.cfd.verify import force_decomposition, grid_convergence_index, verification
+from pneulaunch.cfd.verify import (
+    force_decomposition,
+    grid_convergence_index,
+    numerical_uncertainty,
+    verification,
+)
 from pneulaunch.compare import COMPARE_PANELS, compare
 from pneulaunch.plotting import plot_comparison, save_figure
 
 ROWS = 1500  # rows kept of each time series
+STUDY_KEYS = ("exit_velocity_m_s", "exit_time_s", "peak_chamber_pressure_pa", "start_time_s")
 
 
 def _cells(case: Path) -> int | None:
@@ -104,6 +112,7 @@ def main(out: str, *cases: str) -> None:
             **read_timing(folder, launch),
             "solver_health": launch.health.summary(),
             "verification": verification(folder, launch, config, lumped),
+            "fixed_delta_t_s": launch.info.fixed_delta_t,
         }
         forces = force_decomposition(launch, config)
         if forces:
@@ -141,9 +150,30 @@ def main(out: str, *cases: str) -> None:
                 runs["coarse"][key],
                 h["medium"] / h["fine"],
                 h["coarse"] / h["medium"],
+                formal_order=2.0,  # the space discretisation's
             )
-            for key in ("exit_velocity_m_s", "exit_time_s", "peak_chamber_pressure_pa", "start_time_s")
+            for key in STUDY_KEYS
             if all(runs[n].get(key) is not None for n in h)
+        }
+    # the time study: the three smallest fixed steps (Euler in time: formal order 1)
+    fixed = sorted((r["fixed_delta_t_s"], n) for n, r in runs.items() if r.get("fixed_delta_t_s"))[:3]
+    if len(fixed) == 3:
+        (dt1, n1), (dt2, n2), (dt3, n3) = fixed
+        figures["time_convergence"] = {
+            key: grid_convergence_index(
+                runs[n1][key], runs[n2][key], runs[n3][key], dt2 / dt1, dt3 / dt2, formal_order=1.0
+            )
+            | {"steps_s": [dt1, dt2, dt3]}
+            for key in STUDY_KEYS
+            if all(runs[n].get(key) is not None for n in (n1, n2, n3))
+        }
+    if "grid_convergence" in figures and "time_convergence" in figures:
+        figures["numerical_uncertainty"] = {
+            key: numerical_uncertainty(
+                figures["grid_convergence"][key]["gci_fine"], figures["time_convergence"][key]["gci_fine"]
+            )
+            for key in STUDY_KEYS
+            if key in figures["grid_convergence"] and key in figures["time_convergence"]
         }
     figures["comparison"] = report
     (out_path / "figures.json").write_text(json.dumps(figures, indent=2) + "\n")
