@@ -2,6 +2,7 @@
 docs/cfd.md ("Canonical cases").
 
     python scripts/cfd_canonical.py lagrange OUT CASE [CASE ...]   # cases of write_lagrange_case
+    python scripts/cfd_canonical.py slug OUT CASE [CASE ...]       # cases of write_slug_case
     python scripts/cfd_canonical.py air OUT CASE [CASE ...]        # air launchers (medium air)
 
 ``lagrange`` writes ``lagrange.json`` (per case: the face pressure against the simple wave until
@@ -72,6 +73,40 @@ def lagrange(out: Path, cases: list[str]) -> None:
     print(json.dumps(report, indent=2))
 
 
+def slug(out: Path, cases: list[str]) -> None:
+    from pneulaunch.cfd.canonical import slug_comparison, slug_motion
+    from pneulaunch.config import load_config
+
+    figure, axis = plt.subplots(figsize=(6.5, 4.2), constrained_layout=True)
+    report = {}
+    for case in cases:
+        name = Path(case).name
+        r = slug_comparison(case)
+        h = r.pop("histories")
+        report[name] = r
+        _csv(
+            out / f"slug-{name}.csv",
+            {
+                "time": (h["time"], "s"),
+                "displacement": (h["displacement"], "m"),
+                "velocity": (h["velocity"], "m/s"),
+            },
+        )
+        axis.plot(h["displacement"], h["velocity"], label=f"CFD {name}")
+    config = load_config(Path(cases[0]) / "pneulaunch-config.toml")
+    for corrected, style, label in (
+        (True, "k--", "rigid column, end correction 8r/(3 pi)"),
+        (False, "k:", "rigid column, no end correction"),
+    ):
+        ref = slug_motion(config, corrected)
+        axis.plot(ref["displacement"], ref["velocity"], style, label=label)
+    axis.set(xlabel="piston travel [m]", ylabel="velocity [m/s]", title="a gas-driven water slug")
+    axis.legend(fontsize=8)
+    save_figure(figure, out / "slug.png")
+    (out / "slug.json").write_text(json.dumps(report, indent=2) + "\n")
+    print(json.dumps(report, indent=2))
+
+
 def air(out: Path, cases: list[str]) -> None:
     from pneulaunch.cfd.post import read_launch
     from pneulaunch.config import apply_overrides, load_config, parse_config
@@ -123,4 +158,4 @@ def air(out: Path, cases: list[str]) -> None:
 if __name__ == "__main__":
     kind, out, *cases = sys.argv[1:]
     Path(out).mkdir(parents=True, exist_ok=True)
-    {"lagrange": lagrange, "air": air}[kind](Path(out), cases)
+    {"lagrange": lagrange, "slug": slug, "air": air}[kind](Path(out), cases)

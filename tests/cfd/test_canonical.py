@@ -80,3 +80,28 @@ def test_the_lagrange_case_charges_the_chamber_behind_a_closed_breech(tmp_path):
     medium = FoamFile(info.path / "constant" / "thermophysicalProperties.water")
     assert medium["thermoType"]["equationOfState"] == "perfectGas"
     assert not (info.path / "system" / "bodyMotion").exists()  # free from t = 0
+
+
+def test_the_slug_reference_is_a_rigid_column_with_rayleighs_end_correction(tmp_path):
+    """At the start the whole column, the piston and the added mass outside move together:
+    dv/dt = (p0 - p_h) A / (M + m_gap + rho A (l + 8 r / (3 pi))); the end correction makes the
+    exit slower; the case is a charged chamber behind a closed breech, water ahead."""
+    from pneulaunch.parameters import ambient_pressure, medium_density
+
+    config = canonical.slug_config()
+    with_end, without = canonical.slug_motion(config), canonical.slug_motion(config, end_correction=False)
+    area = math.pi * config.tube.diameter**2 / 4
+    rho = medium_density(config)
+    gap = math.pi * (config.tube.diameter**2 - config.robot.diameter**2) / 4 * config.robot.length
+    column = config.tube.length - config.robot.length + 8 * config.tube.diameter / 2 / (3 * math.pi)
+    a0 = (
+        (config.cylinder.pressure - ambient_pressure(config))
+        * area
+        / (config.robot.mass + rho * (gap + area * column))
+    )
+    t, v = with_end["time"], with_end["velocity"]
+    assert (v[1] - v[0]) / (t[1] - t[0]) == pytest.approx(a0, rel=2e-3)
+    assert with_end["velocity"][-1] < without["velocity"][-1] and with_end["time"][-1] > without["time"][-1]
+    info = canonical.write_slug_case(tmp_path / "slug")
+    assert "volScalarFieldValue p 2000000" in (info.path / "system" / "setFieldsDict").read_text()
+    assert info.end_time == pytest.approx(1.5 * with_end["time"][-1])

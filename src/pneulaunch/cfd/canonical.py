@@ -1,5 +1,17 @@
 """Canonical validation cases of the CFD: problems with solutions the CFD did not help make.
 
+**A water slug expelled from a pipe** (:func:`slug_config`, :func:`slug_motion`): a light
+sealed piston pushes the 0.78 m water column out of the tube, driven by a chamber charged behind a
+closed breech. Reference: the rigid-column equation of motion, the water in the tube moving as
+one with the piston and the water outside accelerated as the added mass of a flanged pipe end
+(the muzzle sits in a wall), rho A delta with delta = 8 r / (3 pi) (Rayleigh's end correction of
+a flanged pipe; Kinsler et al., "Fundamentals of Acoustics", 4th ed., sec. 10.3):
+
+    (M + rho A (l - x) + rho A delta) dv/dt = (p0 (V0 / V)^gamma - p_h) A,
+
+with no term for the momentum the jet carries away (the column's mass falls as it leaves,
+d(m v)/dt = F - m_dot v cancels it).
+
 **An air launcher** (:func:`air_launcher_config`): the gas ahead of a light and of a heavy
 projectile resolved by the CFD (``environment.medium = "air"``), against the lumped model's
 three treatments of it (``environment.ahead_model``: ``gas_dynamic``, ``column``, ``ambient``).
@@ -100,6 +112,117 @@ def air_launcher_config(mass: float, ahead_model: str = "gas_dynamic") -> Launch
         "environment": {"medium": "air", "ahead_model": ahead_model},
     }
     return load_config(data)
+
+
+def slug_config(
+    pressure: float = 2e6, chamber_volume: float = 3e-3, piston_mass: float = 3.0
+) -> LaunchConfig:
+    """The water-slug case as a config [SI]: the minirobot's 102 mm x 0.8 m tube at 14 m depth, a
+    20 mm frictionless sealed piston of ``piston_mass``, the chamber ``chamber_volume`` charged
+    to ``pressure`` (air at 20 degC); the cylinder and valve are placeholders (closed breech)."""
+    from pneulaunch.config import load_config
+
+    data = {
+        "name": "water-slug",
+        "description": "a gas-driven water slug expelled from a pipe (closed breech, charged chamber)",
+        "cylinder": {"pressure": pressure, "volume": 1e-3, "temperature": 293.15, "gas": "air"},
+        "valve": {"area": 1e-6, "opening_time": 0.0, "opening_law": "instant"},
+        "tube": {"diameter": 0.102, "length": 0.8, "dead_volume": chamber_volume},
+        "robot": {
+            "diameter": 0.1,
+            "length": 0.02,
+            "mass": piston_mass,
+            "friction_coefficient": 0.0,
+            "seal_friction": 0.0,
+            "tail_seal": True,
+        },
+        "environment": {"medium": "water", "depth": 14.0},
+    }
+    return load_config(data)
+
+
+def slug_motion(config: LaunchConfig, end_correction: bool = True) -> dict[str, np.ndarray]:
+    """The rigid-column reference of the slug case (module docstring): time [s], travel [m]
+    and velocity [m/s] of the piston until its tail reaches the muzzle (scipy's solve_ivp);
+    ``end_correction`` False drops the added mass outside the muzzle."""
+    from scipy.integrate import solve_ivp
+
+    from pneulaunch.parameters import ambient_pressure, medium_density
+
+    air = get_gas("air")
+    area = math.pi * config.tube.diameter**2 / 4.0
+    rho, p_h = medium_density(config), ambient_pressure(config)
+    p0, v0 = config.cylinder.pressure, config.tube.dead_volume
+    column = config.tube.length - config.robot.length  # the water ahead in the tube at rest
+    delta = 8.0 * 0.5 * config.tube.diameter / (3.0 * math.pi) if end_correction else 0.0
+    gap = math.pi * (config.tube.diameter**2 - config.robot.diameter**2) / 4.0 * config.robot.length
+    piston = config.robot.mass + rho * gap  # the gap water moves with a sealed piston
+
+    def rates(_t: float, y: np.ndarray) -> list[float]:
+        x, v = y
+        pressure = p0 * (v0 / (v0 + area * x)) ** air.kappa
+        mass = piston + rho * area * (max(column - x, 0.0) + delta)
+        return [v, (pressure - p_h) * area / mass]
+
+    def out(_t: float, y: np.ndarray) -> float:
+        return y[0] - config.tube.length
+
+    out.terminal = True  # type: ignore[attr-defined]
+    solved = solve_ivp(rates, (0.0, 10.0), [0.0, 0.0], events=out, rtol=1e-10, atol=1e-12, dense_output=True)
+    t = np.linspace(0.0, solved.t_events[0][0], 400)
+    x, v = solved.sol(t)
+    return {"time": t, "displacement": x, "velocity": v}
+
+
+def write_slug_case(case: str | Path, config: LaunchConfig | None = None, **setup: Any) -> Any:
+    """Write the slug case's CFD case (``setup``: options of :func:`pneulaunch.cfd.case.write_case`):
+    the chamber charged behind a closed breech, the piston free from t = 0, to 1.5 x the
+    reference's exit time."""
+    from pneulaunch.cfd.case import Charge, write_case
+
+    config = config or slug_config()
+    end = 1.5 * float(slug_motion(config)["time"][-1])
+    return write_case(
+        config, case, charge=Charge(config.cylinder.pressure, end), **({"allow_unchoked": True} | setup)
+    )
+
+
+def slug_comparison(case: str | Path) -> dict[str, Any]:
+    """The CFD run of a slug case against the rigid column with and without the end correction:
+    the exit velocity and time, and the velocity over the travel."""
+    from pneulaunch.cfd.metadata import CONFIG_FILE
+    from pneulaunch.cfd.post import read_launch
+    from pneulaunch.config import load_config
+
+    case = Path(case)
+    config = load_config(case / CONFIG_FILE)
+    launch = read_launch(case)
+    exit_ = launch.exit()
+    result: dict[str, Any] = {
+        "exit_velocity_m_s": exit_[1] if exit_ else None,
+        "exit_time_s": exit_[0] if exit_ else None,
+    }
+    for name, corrected in (("rigid_column", True), ("rigid_column_no_end_correction", False)):
+        ref = slug_motion(config, corrected)
+        v_ref, t_ref = float(ref["velocity"][-1]), float(ref["time"][-1])
+        moving = launch.displacement > 0.05 * config.tube.length
+        along = np.interp(launch.displacement[moving], ref["displacement"], ref["velocity"])
+        result[name] = {
+            "exit_velocity_m_s": v_ref,
+            "exit_time_s": t_ref,
+            "exit_velocity_error": exit_[1] / v_ref - 1.0 if exit_ else None,
+            "largest_velocity_deviation_over_travel": float(
+                np.max(np.abs(launch.velocity[moving] / along - 1.0))
+            )
+            if moving.any()
+            else None,
+        }
+    result["histories"] = {
+        "time": launch.time,
+        "displacement": launch.displacement,
+        "velocity": launch.velocity,
+    }
+    return result
 
 
 def simple_wave_pressure(velocity: np.ndarray, p0: float, c0: float, gamma: float) -> np.ndarray:
