@@ -35,6 +35,7 @@ from pneulaunch.cfd.verify import (
     force_decomposition,
     grid_convergence_index,
     numerical_uncertainty,
+    two_level_gci,
     verification,
 )
 from pneulaunch.compare import COMPARE_PANELS, compare
@@ -155,8 +156,26 @@ def main(out: str, *cases: str) -> None:
             for key in STUDY_KEYS
             if all(runs[n].get(key) is not None for n in h)
         }
+    elif {"coarse", "medium"} <= set(runs):  # two grids: Roache's two-level GCI, formal order 2
+        figures["grid_convergence"] = {
+            key: two_level_gci(
+                runs["medium"][key],
+                runs["coarse"][key],
+                RESOLUTIONS["coarse"][0] / RESOLUTIONS["medium"][0],
+                2.0,
+            )
+            for key in STUDY_KEYS
+            if all(runs[n].get(key) is not None for n in ("coarse", "medium"))
+        }
     # the time study: the three smallest fixed steps (Euler in time: formal order 1)
     fixed = sorted((r["fixed_delta_t_s"], n) for n, r in runs.items() if r.get("fixed_delta_t_s"))[:3]
+    if len(fixed) == 2:  # two steps: Roache's two-level GCI at the formal order, factor 3
+        (dt1, n1), (dt2, n2) = fixed
+        figures["time_convergence"] = {
+            key: two_level_gci(runs[n1][key], runs[n2][key], dt2 / dt1, 1.0) | {"steps_s": [dt1, dt2]}
+            for key in STUDY_KEYS
+            if all(runs[n].get(key) is not None for n in (n1, n2))
+        }
     if len(fixed) == 3:
         (dt1, n1), (dt2, n2), (dt3, n3) = fixed
         figures["time_convergence"] = {

@@ -302,6 +302,25 @@ def grid_convergence_index(
     }
 
 
+def two_level_gci(
+    fine: float, coarse: float, ratio: float, order: float, safety: float = 3.0
+) -> dict[str, float]:
+    """The GCI of two solutions refined by ``ratio`` at an assumed ``order`` (the formal one):
+    Roache's two-grid estimate with his factor of 3 (no third solution to show the order).
+
+    >>> round(two_level_gci(1.01, 1.02, 2.0, 1.0)["gci_fine"], 6)
+    0.029703
+    """
+    error = abs((fine - coarse) / fine)
+    return {
+        "apparent_order": order,
+        "extrapolated": fine + (fine - coarse) / (ratio**order - 1),
+        "gci_fine": safety * error / (ratio**order - 1),
+        "oscillatory": False,
+        "safety_factor": safety,
+    }
+
+
 def numerical_uncertainty(*gcis: float) -> float:
     """The total numerical uncertainty of a figure [relative]: the root sum of squares of its
     independent GCIs (grid, time step), as the parts of U_num in Celik et al. (2008)."""
