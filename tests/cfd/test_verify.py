@@ -120,3 +120,13 @@ def test_the_cost_of_a_run_begun_at_breakaway_is_all_moving(tmp_path):
         assert timing["cpu_time_s"] == 5.0
         assert timing["held_cpu_s_per_ms"] == (pytest.approx(held) if held else None)
         assert timing["moving_cpu_s_per_ms"] == (pytest.approx(moving) if moving else None)
+
+
+def test_the_inflow_is_held_at_its_last_value_after_the_lumped_run():
+    """A CFD robot slower than the lumped one is still fed at the table's last value (the case's
+    tables are held after their last row): the balance counts that gas too."""
+    from pneulaunch.cfd.balances import _let_in
+
+    time = np.array([0.0, 1.0, 2.0])
+    flow = np.array([0.0, 2.0, 2.0])
+    assert _let_in(np.array([1.0, 2.0, 3.5]), time, flow).tolist() == [1.0, 3.0, 6.0]

@@ -47,6 +47,14 @@ def _integral(flow: np.ndarray, time: np.ndarray) -> np.ndarray:
     return np.concatenate([[0.0], np.cumsum(0.5 * (flow[1:] + flow[:-1]) * np.diff(time))])
 
 
+def _let_in(t: np.ndarray, time: np.ndarray, flow: np.ndarray) -> np.ndarray:
+    """What the breech let in by the times ``t``: the integral of the inflow table ``flow`` at
+    ``time``, which the case holds at its last value after the lumped run's end (a CFD robot
+    slower than the lumped one is still fed, :func:`pneulaunch.cfd.fields._table`)."""
+    total = np.interp(t, time, _integral(flow, time))
+    return total + np.clip(t - time[-1], 0.0, None) * flow[-1]
+
+
 def _up_to_exit(launch: CFDLaunch, t: np.ndarray) -> np.ndarray:
     """Which record times are at or before the exit (all of them in a run that did not exit)."""
     exit_ = launch.exit()
@@ -98,7 +106,7 @@ def gas_mass_balance(case: Path, launch: CFDLaunch, lumped: Result) -> dict[str,
     keep = _up_to_exit(launch, t)
     t, mass = t[keep], values[keep, 0] / share
     initial = float(lumped["tube_gas_mass"][0])
-    gained = np.interp(t, lumped["time"], _integral(lumped["valve_mass_flow"], lumped["time"]))
+    gained = _let_in(t, lumped["time"], lumped["valve_mass_flow"])
     error = (mass - initial - gained) / (initial + gained)
     result = {
         "gas_mass_balance_error": float(np.max(np.abs(error))),
@@ -132,8 +140,7 @@ def gas_energy_balance(
     gamma = species.kappa
     internal = pressure_volume / (gamma - 1.0)
     lt = lumped["time"]
-    enthalpy = _integral(lumped["valve_mass_flow"] * species.cp * lumped["cylinder_temperature"], lt)
-    enthalpy_in = np.interp(t, lt, enthalpy)
+    enthalpy_in = _let_in(t, lt, lumped["valve_mass_flow"] * species.cp * lumped["cylinder_temperature"])
     mean_pressure = pressure_volume / gas_volume
     # the work from the start: the gas at t = 0 fills the chamber at the lumped initial state
     initial_volume = float(lumped["tube_gas_volume"][0])
