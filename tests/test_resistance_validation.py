@@ -16,12 +16,19 @@ import pneulaunch
 
 DATA = Path(__file__).resolve().parents[1] / "docs" / "data" / "cfd-resistance"
 SUMMARY = json.loads((DATA / "summary.json").read_text())
+# issue 24: the same five designs re-run on the corrected CFD (the wedge's share, the records,
+# the inflow's step cap), all on the coarse grid
+RERUN = DATA.parent / "cfd-resistance-issue24"
+RERUN_SUMMARY = json.loads((RERUN / "summary.json").read_text())
+RUNS = [(DATA, SUMMARY, name) for name in sorted(SUMMARY)] + [
+    (RERUN, RERUN_SUMMARY, name) for name in sorted(RERUN_SUMMARY)
+]
 
 
-@pytest.mark.parametrize("name", sorted(SUMMARY))
-def test_refined_resistance_is_within_2_percent_of_the_cfd(name):
-    row = SUMMARY[name]
-    config = pneulaunch.load_config(DATA / f"{name}.toml", overrides=["robot.resistance_model=refined"])
+@pytest.mark.parametrize(("data", "summary", "name"), RUNS, ids=[f"{d.name}-{n}" for d, _, n in RUNS])
+def test_refined_resistance_is_within_2_percent_of_the_cfd(data, summary, name):
+    row = summary[name]
+    config = pneulaunch.load_config(data / f"{name}.toml", overrides=["robot.resistance_model=refined"])
     result = pneulaunch.simulate(config)
     cfd = row["cfd"]["exit_velocity_m_s"]
     assert result.summary["exit_velocity_m_s"] == pytest.approx(cfd, rel=0.02)
