@@ -423,6 +423,9 @@ snGradSchemes { default corrected; }
 wallDist { method meshWave; }
 """
 
+# T (and U, k, epsilon) solved to 1e-11 in every corrector: with relTol 0.1 on the non-final
+# ones the gas lost energy with the number of steps (at fixed 5e-5 s the chamber was 5 K cold
+# and 1.5 % low at 0.1 s against 1e-4 s; solved tight the two agree to 0.01 K: docs/cfd.md)
 FV_SOLUTION = """solvers
 {
     "alpha.water.*" { nAlphaCorr 1; nAlphaSubCycles 1; cAlpha 1; }
@@ -430,7 +433,7 @@ FV_SOLUTION = """solvers
     p_rgh { %(p_rgh)s }
     p_rghFinal { $p_rgh; relTol 0; }
     "pcorr.*" { %(pcorr)s }
-    "(U|k|epsilon|T)" { solver smoothSolver; smoother symGaussSeidel; tolerance 1e-8; relTol 0.1; }
+    "(U|k|epsilon|T)" { solver smoothSolver; smoother symGaussSeidel; tolerance 1e-11; relTol 0; }
     "(U|k|epsilon|T)Final" { $U; tolerance 1e-8; relTol 0; }
 }
 PIMPLE
