@@ -54,6 +54,21 @@ LAGRANGE_AHEAD_PRESSURE = 1e3  # [Pa] the near vacuum ahead of the piston (air)
 LAGRANGE_MAX_STEP = 1e-5  # [s] the rarefaction is resolved in time: c0 dt / dx = 0.7 (5 mm cells)
 
 
+def _sealed_piston(
+    diameter: float, length: float, mass: float, friction_coefficient: float = 0.0, seal_friction: float = 0.0
+) -> dict[str, Any]:
+    """The ``[robot]`` table of a canonical case [SI]: a piston with a tail seal, frictionless
+    unless given."""
+    return {
+        "diameter": diameter,
+        "length": length,
+        "mass": mass,
+        "friction_coefficient": friction_coefficient,
+        "seal_friction": seal_friction,
+        "tail_seal": True,
+    }
+
+
 def lagrange_config(
     pressure: float = 1e6,
     chamber_volume: float = 2e-3,
@@ -75,14 +90,7 @@ def lagrange_config(
         "cylinder": {"pressure": pressure, "volume": 1e-3, "temperature": temperature, "gas": "air"},
         "valve": {"area": 1e-6, "opening_time": 0.0, "opening_law": "instant"},
         "tube": {"diameter": bore, "length": tube_length, "dead_volume": chamber_volume},
-        "robot": {
-            "diameter": bore - 0.002,
-            "length": piston_length,
-            "mass": piston_mass,
-            "friction_coefficient": 0.0,
-            "seal_friction": 0.0,
-            "tail_seal": True,
-        },
+        "robot": _sealed_piston(bore - 0.002, piston_length, piston_mass),
         "environment": {"medium": "air", "ambient_pressure": LAGRANGE_AHEAD_PRESSURE},
     }
     return load_config(data)
@@ -101,14 +109,7 @@ def air_launcher_config(mass: float, ahead_model: str = "gas_dynamic") -> Launch
         "cylinder": {"pressure": 40e5, "volume": 10e-3, "temperature": 293.15, "gas": "air"},
         "valve": {"area": 1e-4, "opening_time": 5e-3, "discharge_coefficient": 0.7, "opening_law": "cosine"},
         "tube": {"diameter": 0.051, "length": 1.0, "dead_volume": 1e-4},
-        "robot": {
-            "diameter": 0.05,
-            "length": 0.15,
-            "mass": mass,
-            "friction_coefficient": 0.2,
-            "seal_friction": 20.0,
-            "tail_seal": True,
-        },
+        "robot": _sealed_piston(0.05, 0.15, mass, friction_coefficient=0.2, seal_friction=20.0),
         "environment": {"medium": "air", "ahead_model": ahead_model},
     }
     return load_config(data)
@@ -128,14 +129,7 @@ def slug_config(
         "cylinder": {"pressure": pressure, "volume": 1e-3, "temperature": 293.15, "gas": "air"},
         "valve": {"area": 1e-6, "opening_time": 0.0, "opening_law": "instant"},
         "tube": {"diameter": 0.102, "length": 0.8, "dead_volume": chamber_volume},
-        "robot": {
-            "diameter": 0.1,
-            "length": 0.02,
-            "mass": piston_mass,
-            "friction_coefficient": 0.0,
-            "seal_friction": 0.0,
-            "tail_seal": True,
-        },
+        "robot": _sealed_piston(0.1, 0.02, piston_mass),
         "environment": {"medium": "water", "depth": 14.0},
     }
     return load_config(data)
