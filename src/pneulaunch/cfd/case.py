@@ -19,6 +19,7 @@ lumped model, in rooms of their own:
 from __future__ import annotations
 
 import dataclasses
+import math
 import shutil
 from dataclasses import dataclass
 from pathlib import Path
@@ -40,7 +41,8 @@ from pneulaunch.cfd.dictionaries import (
     write_system,
 )
 from pneulaunch.cfd.fields import FieldSpec, Turbulence, write_fields
-from pneulaunch.cfd.geometry import RESOLUTIONS, WEDGE_SHARE, WedgeGeometry
+from pneulaunch.cfd.geometry import RESOLUTIONS, WEDGE_SHARE, CaseShape, WedgeGeometry
+from pneulaunch.cfd.inlet import JetInlet
 from pneulaunch.cfd.metadata import CONFIG_FILE, CaseMetadata
 from pneulaunch.cfd.support import choked_until, refusal, unchoked_refusal
 from pneulaunch.config import LaunchConfig
@@ -90,6 +92,7 @@ def write_case(
     allow_unchoked: bool = False,
     fixed_delta_t: float | None = None,
     charge: Charge | None = None,
+    shape: CaseShape | None = None,
 ) -> CaseInfo:
     """Write a complete OpenFOAM case for ``config`` into ``case`` (run it with ``./Allrun``).
 
@@ -120,6 +123,9 @@ def write_case(
     runs every stage at that fixed step instead of the Courant-limited one (a time study:
     docs/cfd.md, "Time step"). ``charge``: the chamber starts charged and the breech is
     closed (no inflow; the Lagrange ballistic problem, :mod:`pneulaunch.cfd.canonical`).
+    ``shape``: the assumptions shared with the lumped model, to measure them
+    (:class:`~pneulaunch.cfd.geometry.CaseShape`: cells across the gap, an orifice jet inlet, a
+    tube-end muzzle); default one gap cell, the bore inlet, a flat muzzle wall.
     ``turbulence``: ``laminar`` or ``realizableKE`` (the paper's). ``motion``: ``coupled``
     (6-DOF along the axis, mass scaled to the wedge) or ``prescribed`` (the robot follows the
     lumped model's displacement). ``robot.tail_seal`` chooses the robot, in the case as in the
@@ -148,6 +154,12 @@ def write_case(
     if not 0.0 < max_density_change < 1.0:
         raise ValueError(f"max_density_change: must be a share > 0 and < 1, got {max_density_change!r}")
     _check_domain(config, past, far_lengths, far_radii)
+    shape = shape or CaseShape()
+    if shape.gap_cells > 1 and config.robot.tail_seal:
+        raise ValueError(
+            "gap_cells: more than one cell across the gap needs robot.tail_seal = false (the seal "
+            "force is read from the one radial bin of a one-cell seal ring; docs/cfd.md)"
+        )
     if (refused := refusal(config)) is not None:
         raise ValueError(refused)
     case = Path(case)
@@ -165,7 +177,7 @@ def write_case(
         start = "rest"  # nothing holds the robot: the run begins moving
     with writing(case):  # one setup at a time; cfd run holds it too
         geometry = write_mesh_dictionaries(
-            config, case, resolution, far_lengths=far_lengths, far_radii=far_radii
+            config, case, resolution, far_lengths=far_lengths, far_radii=far_radii, shape=shape
         )
         steps = _largest_steps(result, stages.motion_start, max_delta_t, max_density_change)
         inputs = _turbulence_inputs(config, result, turbulence, turbulence_intensity, turbulence_length)
@@ -182,13 +194,26 @@ def write_case(
             steps,
             fixed_delta_t,
             charge,
+            _jet_inlet(config, geometry),
         )
         begin = 0.0
         if start == "breakaway":
             begin = stages.motion_start
             _write_breakaway_state(case, geometry, result, begin)
         metadata = _metadata(config, geometry, result, stages, inputs, resolution, turbulence, motion, steps)
-        dataclasses.replace(metadata, start=start, begin_time=begin, fixed_delta_t=fixed_delta_t).write(case)
+        jet = _jet_inlet(config, geometry)
+        dataclasses.replace(
+            metadata,
+            start=start,
+            begin_time=begin,
+            fixed_delta_t=fixed_delta_t,
+            gap_cells=shape.gap_cells,
+            inlet=shape.inlet,
+            inlet_radius=geometry.r_inlet,
+            inlet_momentum_ratio=jet.momentum_ratio(result) if jet is not None else None,
+            muzzle=shape.muzzle,
+            tube_outer_radius=geometry.r_outer,
+        ).write(case)
         write_text(case / CONFIG_FILE, config.to_toml())
         return CaseInfo(case, geometry, resolution, turbulence, motion, *stages.of_case_info())
 
@@ -361,10 +386,11 @@ def _write_dictionaries(
     steps: tuple[float, float],
     fixed_delta_t: float | None = None,
     charge: Charge | None = None,
+    jet: JetInlet | None = None,
 ) -> None:
     """Write the field files, ``constant``, ``system`` and ``Allrun``; ``steps``: the largest
     time steps at rest and moving [s]; ``fixed_delta_t`` [s] a fixed step instead; ``charge``
-    a chamber charged at t = 0 behind a closed breech."""
+    a chamber charged at t = 0 behind a closed breech; ``jet`` an orifice inlet."""
     spec = FieldSpec(
         ambient_pressure(config),
         config.cylinder.temperature,
@@ -375,6 +401,7 @@ def _write_dictionaries(
         stages.hold_until,
         inputs,
         inflow=charge is None,
+        jet=jet,
     )
     write_fields(case, config, geometry, result, spec)
     write_constant(case, config, turbulence, at_rest_first=stages.motion_start > 0.0)
@@ -391,6 +418,17 @@ def _write_dictionaries(
         chamber_state=None if charge is None else (charge.pressure, config.cylinder.temperature),
     )
     write_allrun(case, stages.end_time, stages.motion_start, coupled=motion == "coupled")
+
+
+def _jet_inlet(config: LaunchConfig, geometry: WedgeGeometry) -> JetInlet | None:
+    """The orifice inlet of a case whose geometry has one (its disc's area, the gas's R and
+    kappa), else None."""
+    if geometry.r_inlet is None:
+        return None
+    from pneulaunch.physics.gas import get_gas
+
+    gas = get_gas(config.cylinder.gas)
+    return JetInlet(math.pi * geometry.r_inlet**2, gas.R, gas.kappa)
 
 
 def _metadata(

@@ -15,7 +15,7 @@ import math
 from pathlib import Path
 
 from pneulaunch.cfd.functions import seal_forces, verification_functions
-from pneulaunch.cfd.geometry import HALF_WEDGE, RESOLUTIONS, WedgeGeometry
+from pneulaunch.cfd.geometry import HALF_WEDGE, RESOLUTIONS, CaseShape, WedgeGeometry
 from pneulaunch.cfd.motion import (  # noqa: F401 (the case's motion, written here; re-exported)
     DYNAMIC_MESH,
     FRICTION_ANCHOR,
@@ -88,6 +88,7 @@ def _cells(length: float, size: float) -> int:
 # The patches of the wedge and their types, in the order blockMeshDict lists them
 PATCH_TYPES = {
     "breech": "wall",
+    "breechWall": "wall",  # the breech around an orifice inlet (absent with the bore inlet)
     "body": "wall",
     "couple1": "patch",
     "couple2": "patch",
@@ -134,7 +135,9 @@ def block_mesh_dict(geometry: WedgeGeometry, resolution: str = "coarse") -> str:
 def _column_blocks(blocks: _Blocks, g: WedgeGeometry, n_radial: int) -> None:
     """The moving column from the breech to the far end, in four segments (behind the robot,
     beside it, ahead of it in the tube, beyond the muzzle): a core under the robot radius
-    (absent beside the robot: the robot is there) and the gap strip out to the bore."""
+    (absent beside the robot: the robot is there) and the gap strip out to the bore
+    (``g.gap_cells`` cells across). With an orifice inlet the chamber's core is cut at the
+    inlet radius (:func:`_chamber_core`)."""
     faces = blocks.faces
     segments = [
         (g.x_breech, g.x_tail),
@@ -144,51 +147,123 @@ def _column_blocks(blocks: _Blocks, g: WedgeGeometry, n_radial: int) -> None:
     ]
     zones = ("rear", "beside", "front", "front")  # the moving column's three motion regions
     for k, (xa, xb) in enumerate(segments):
-        if k != 1:
+        if k == 0:
+            _chamber_core(blocks, g, n_radial)
+        elif k != 1:
             core = blocks.add(xa, xb, 0.0, g.r_robot, "col", n_radial, "simpleGrading (1 1 1)", zones[k])
-            if k == 0:
-                faces["breech"].append([core[0], core[4], core[7], core[3]])
-                faces["body"].append([core[1], core[2], core[6], core[5]])  # the robot's tail
             if k == 2:
                 faces["body"].append([core[0], core[4], core[7], core[3]])  # the robot's head
             if k == 3:
                 faces["outlet"].append([core[1], core[2], core[6], core[5]])
-        strip = blocks.add(xa, xb, g.r_robot, g.r_bore, "col", 1, "simpleGrading (1 1 1)", zones[k])
+        strip = blocks.add(xa, xb, g.r_robot, g.r_bore, "col", g.gap_cells, "simpleGrading (1 1 1)", zones[k])
         faces["couple1"].append([strip[3], strip[7], strip[6], strip[2]])
         if k == 0:
-            faces["breech"].append([strip[0], strip[4], strip[7], strip[3]])
+            breech = "breech" if g.r_inlet is None else "breechWall"  # the gas enters the gap too
+            faces[breech].append([strip[0], strip[4], strip[7], strip[3]])
         if k == 1:
             faces["body"].append([strip[0], strip[1], strip[5], strip[4]])  # the robot's side
         if k == 3:
             faces["outlet"].append([strip[1], strip[2], strip[6], strip[5]])
 
 
+INLET_CELLS = 4  # radial cells across an orifice inlet's radius
+
+
+def _chamber_core(blocks: _Blocks, g: WedgeGeometry, n_radial: int) -> None:
+    """The chamber's core, breech to tail under the robot radius: one block, or with an orifice
+    inlet two, the inlet disc (:data:`INLET_CELLS` uniform cells across its radius, the
+    ``breech`` patch) and the ring outside it (``breechWall``), graded from the inlet's cell
+    size to the core's."""
+    faces = blocks.faces
+    if g.r_inlet is None:
+        core = blocks.add(
+            g.x_breech, g.x_tail, 0.0, g.r_robot, "col", n_radial, "simpleGrading (1 1 1)", "rear"
+        )
+        faces["breech"].append([core[0], core[4], core[7], core[3]])
+        faces["body"].append([core[1], core[2], core[6], core[5]])  # the robot's tail
+        return
+    disc = blocks.add(
+        g.x_breech, g.x_tail, 0.0, g.r_inlet, "col", INLET_CELLS, "simpleGrading (1 1 1)", "rear"
+    )
+    first, width = g.r_inlet / INLET_CELLS, g.r_robot - g.r_inlet
+    n_ring = max(2, n_radial)
+    ratio = _expansion_for(width, first, n_ring)
+    ring = blocks.add(
+        g.x_breech, g.x_tail, g.r_inlet, g.r_robot, "col", n_ring, f"simpleGrading (1 {ratio:.6g} 1)", "rear"
+    )
+    faces["breech"].append([disc[0], disc[4], disc[7], disc[3]])
+    faces["breechWall"].append([ring[0], ring[4], ring[7], ring[3]])
+    for block in (disc, ring):
+        faces["body"].append([block[1], block[2], block[6], block[5]])  # the robot's tail
+
+
+def _expansion_for(length: float, first: float, cells: int) -> float:
+    """blockMesh's expansion ratio (last cell over first) of ``cells`` geometric cells over
+    ``length`` [m] whose first is ``first`` [m] (1 when uniform cells are already that small)."""
+    if first * cells >= length:
+        return 1.0
+    lo, hi = 1.0, 10.0  # the growth per cell, by bisection on the series' sum
+    for _ in range(100):
+        q = 0.5 * (lo + hi)
+        lo, hi = (q, hi) if first * (q**cells - 1.0) / (q - 1.0) < length else (lo, q)
+    return lo ** (cells - 1)
+
+
 def _open_water_block(blocks: _Blocks, g: WedgeGeometry, n_radial: int) -> None:
     """The static open water beyond the muzzle, outside the bore radius (joined to the
-    column's last strip by the ``couple`` pair), graded so that its first cell is about the gap."""
+    column's last strip by the ``couple`` pair), graded so that its first cell is about a gap
+    cell. At a tube-end muzzle (``g.r_outer``) the tube wall's end (``muzzleWall``) sits between
+    the bore and the outer radius, and water surrounds the tube back to ``g.x_back``."""
     n_far_radial = max(4, round(n_radial * 1.5))
-    far_grading = (g.r_far - g.r_bore) / (g.r_bore - g.r_robot) / n_far_radial  # first cell ~ gap
+    gap_cell = (g.r_bore - g.r_robot) / g.gap_cells
+    faces = blocks.faces
+    inner = g.r_bore if g.r_outer is None else g.r_outer
+    far_grading = (g.r_far - inner) / gap_cell / n_far_radial  # first cell ~ a gap cell
     water = blocks.add(
         g.x_muzzle,
         g.x_far,
-        g.r_bore,
+        inner,
         g.r_far,
         "out",
         n_far_radial,
         f"simpleGrading (1 {far_grading:.6g} 1)",
         "outer",
     )
-    faces = blocks.faces
-    faces["couple2"].append([water[0], water[1], water[5], water[4]])
-    faces["muzzleWall"].append([water[0], water[4], water[7], water[3]])
     faces["outlet"].append([water[1], water[2], water[6], water[5]])
     faces["outlet"].append([water[3], water[7], water[6], water[2]])
+    if g.r_outer is None:
+        faces["couple2"].append([water[0], water[1], water[5], water[4]])
+        faces["muzzleWall"].append([water[0], water[4], water[7], water[3]])
+        return
+    n_wall = max(1, round((g.r_outer - g.r_bore) / gap_cell))
+    lip = blocks.add(
+        g.x_muzzle, g.x_far, g.r_bore, g.r_outer, "out", n_wall, "simpleGrading (1 1 1)", "outer"
+    )
+    faces["couple2"].append([lip[0], lip[1], lip[5], lip[4]])
+    faces["muzzleWall"].append([lip[0], lip[4], lip[7], lip[3]])  # the tube wall's end
+    faces["outlet"].append([lip[1], lip[2], lip[6], lip[5]])
+    x_back = g.x_back if g.x_back is not None else g.x_muzzle - (g.r_far - g.r_outer)
+    around = blocks.add(
+        x_back,
+        g.x_muzzle,
+        g.r_outer,
+        g.r_far,
+        "out",
+        n_far_radial,
+        f"simpleGrading (1 {far_grading:.6g} 1)",
+        "outer",
+    )
+    faces["muzzleWall"].append([around[0], around[1], around[5], around[4]])  # the tube's outside
+    faces["outlet"].append([around[0], around[4], around[7], around[3]])  # behind the muzzle
+    faces["outlet"].append([around[3], around[7], around[6], around[2]])
 
 
 def _block_mesh_text(blocks: _Blocks) -> str:
     """The blockMeshDict of the blocks: vertices, blocks and the boundary's patches."""
     boundary = []
     for name, face_list in blocks.faces.items():
+        if not face_list:
+            continue  # a patch this shape has not got (breechWall with the bore inlet)
         body = "\n".join(f"            ({' '.join(map(str, f))})" for f in face_list)
         kind = PATCH_TYPES[name]
         boundary.append(
@@ -457,11 +532,12 @@ def write_mesh_dictionaries(
     *,
     far_lengths: float = 3.0,
     far_radii: float = 10.0,
+    shape: CaseShape | None = None,
 ) -> WedgeGeometry:
     """Write ``system/blockMeshDict`` (and the folders of a case) for ``config``; the water
     domain reaches ``far_lengths`` tube lengths past the muzzle and ``far_radii`` robot
-    diameters out (see :meth:`WedgeGeometry.from_config`)."""
-    geometry = WedgeGeometry.from_config(config, far_lengths=far_lengths, far_radii=far_radii)
+    diameters out, ``shape`` the shared assumptions (see :meth:`WedgeGeometry.from_config`)."""
+    geometry = WedgeGeometry.from_config(config, far_lengths=far_lengths, far_radii=far_radii, shape=shape)
     (case / "system").mkdir(parents=True, exist_ok=True)
     (case / "constant").mkdir(parents=True, exist_ok=True)
     write_text(case / "system" / "blockMeshDict", block_mesh_dict(geometry, resolution))

@@ -15,12 +15,14 @@ import numpy as np
 
 from pneulaunch.cfd.dictionaries import body_motion, write_dictionary
 from pneulaunch.cfd.geometry import WedgeGeometry
+from pneulaunch.cfd.inlet import JetInlet
 from pneulaunch.config import LaunchConfig
 from pneulaunch.output import write_text
 from pneulaunch.result import Result
 
 PATCHES = (
     "breech",
+    "breechWall",  # only with an orifice inlet; a field's entry for an absent patch is unused
     "body",
     "ACMI1_couple",
     "ACMI1_blockage",
@@ -31,7 +33,7 @@ PATCHES = (
     "front",
     "back",
 )
-WALLS = ("breech", "body", "ACMI1_blockage", "ACMI2_blockage", "muzzleWall")
+WALLS = ("breech", "breechWall", "body", "ACMI1_blockage", "ACMI2_blockage", "muzzleWall")
 TABLE_POINTS = 400  # rows of the time tables taken from the lumped model
 
 
@@ -139,6 +141,7 @@ class FieldSpec:
     hold_until: float
     turbulence_inputs: Turbulence | None = None  # realizableKE: its k and epsilon
     inflow: bool = True  # False: the breech is a closed adiabatic wall (a chamber charged at t = 0)
+    jet: JetInlet | None = None  # an orifice inlet (the breech patch its disc); None: the whole bore
 
 
 def write_fields(
@@ -155,11 +158,25 @@ def write_fields(
 def _write_flow_fields(case: Path, result: Result, spec: FieldSpec) -> None:
     """The phase fraction, pressures, temperatures and velocity: the domain at rest at the
     ambient pressure, the breech's inflow the wedge's share of the lumped valve flow at the
-    lumped cylinder temperature (the gas chamber itself is set by setFields)."""
+    lumped cylinder temperature (the gas chamber itself is set by setFields), or with an
+    orifice inlet the throat's state (:mod:`pneulaunch.cfd.inlet`)."""
     p_h, t0 = spec.ambient_pressure, spec.temperature
     time = result["time"]
     inflow = _table(time, result["valve_mass_flow"] * spec.wedge_share)  # the wedge's share of the flow
-    inflow_temperature = _table(time, result["cylinder_temperature"])
+    inlet = {  # the bore inlet: the mass flow at the cylinder temperature (slow: static = total)
+        "U": f"type flowRateInletVelocity; massFlowRate {inflow}; rhoInlet 1; value uniform (0 0 0);",
+        "T": f"type uniformFixedValue; uniformValue {_table(time, result['cylinder_temperature'])}; "
+        f"value uniform {t0};",
+    }
+    if spec.jet is not None:  # the orifice's sonic jet: pressure, velocity and temperature fixed
+        pressure, velocity, temperature = spec.jet.face_state(result)
+        inlet = {
+            "U": f"type uniformFixedValue; uniformValue {_table(time, velocity, vector=True)}; "
+            "value uniform (0 0 0);",
+            "T": f"type uniformFixedValue; uniformValue {_table(time, temperature)}; value uniform {t0};",
+            "p_rgh": f"type uniformFixedValue; uniformValue {_table(time, pressure)}; "
+            f"value uniform {p_h:.10g};",
+        }
     bcs = {
         "wall": "type zeroGradient;",
         "breech": "type fixedValue; value uniform 0;",
@@ -170,6 +187,8 @@ def _write_flow_fields(case: Path, result: Result, spec: FieldSpec) -> None:
         "wall": f"type fixedFluxPressure; value uniform {p_h:.10g};",
         "outlet": f"type fixedValue; value uniform {p_h:.10g};",
     }
+    if spec.inflow and "p_rgh" in inlet:
+        bcs["breech"] = inlet["p_rgh"]
     _field(case, "p_rgh", "volScalarField", "[1 -1 -2 0 0 0 0]", f"uniform {p_h:.10g}", bcs)
     bcs = {"wall": f"type calculated; value uniform {p_h:.10g};"}
     _field(case, "p", "volScalarField", "[1 -1 -2 0 0 0 0]", f"uniform {p_h:.10g}", bcs)
@@ -177,14 +196,12 @@ def _write_flow_fields(case: Path, result: Result, spec: FieldSpec) -> None:
     for name in ("T", "T.air", "T.water"):
         bcs = {"wall": "type zeroGradient;", "outlet": outlet_t}
         if name == "T" and spec.inflow:
-            bcs["breech"] = f"type uniformFixedValue; uniformValue {inflow_temperature}; value uniform {t0};"
+            bcs["breech"] = inlet["T"]
         _field(case, name, "volScalarField", "[0 0 0 1 0 0 0]", f"uniform {t0}", bcs)
     bcs = {
         "wall": "type noSlip;",
         "body": "type movingWallVelocity; value uniform (0 0 0);",
-        "breech": f"type flowRateInletVelocity; massFlowRate {inflow}; rhoInlet 1; value uniform (0 0 0);"
-        if spec.inflow
-        else "type noSlip;",
+        "breech": inlet["U"] if spec.inflow else "type noSlip;",
         "outlet": "type pressureInletOutletVelocity; value uniform (0 0 0);",
     }
     _field(case, "U", "volVectorField", "[0 1 -1 0 0 0 0]", "uniform (0 0 0)", bcs)

@@ -11,6 +11,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+from pneulaunch.cfd.inlet import INLETS, orifice_radius
 from pneulaunch.config import LaunchConfig
 
 WEDGE_ANGLE_DEG = 5.0
@@ -48,14 +49,25 @@ class WedgeGeometry:
     r_robot: float
     r_bore: float
     r_far: float
+    gap_cells: int = 1  # radial cells across the gap
+    r_inlet: float | None = None  # the gas inlet's radius at the breech (None: the whole bore)
+    r_outer: float | None = None  # the tube's outer radius at a tube-end muzzle (None: a flat wall)
+    x_back: float | None = None  # where the water outside a tube-end muzzle ends behind it
 
     @classmethod
     def from_config(
-        cls, config: LaunchConfig, far_lengths: float = 3.0, far_radii: float = 10.0
+        cls,
+        config: LaunchConfig,
+        far_lengths: float = 3.0,
+        far_radii: float = 10.0,
+        shape: CaseShape | None = None,
     ) -> WedgeGeometry:
         """Chamber length = dead volume / bore area; water domain ``far_lengths`` tube
         lengths beyond the muzzle and ``far_radii`` robot diameters in radius (so the robot can
-        leave the tube by a tube length and the far boundary stays away from the jet)."""
+        leave the tube by a tube length and the far boundary stays away from the jet).
+        ``shape``: the shared assumptions as :class:`CaseShape` sets them (default: one cell
+        across the gap, the inflow over the whole bore, the muzzle in a flat wall)."""
+        shape = shape or CaseShape()
         r_bore = 0.5 * config.tube.diameter
         r_robot = 0.5 * config.robot.diameter
         chamber = config.tube.dead_volume / (math.pi * r_bore**2)
@@ -69,7 +81,51 @@ class WedgeGeometry:
             r_robot=r_robot,
             r_bore=r_bore,
             r_far=far_radii * config.robot.diameter,
+            gap_cells=shape.gap_cells,
+            r_inlet=orifice_radius(config.valve.area, config.valve.discharge_coefficient)
+            if shape.inlet == "orifice"
+            else None,
+            r_outer=r_bore + shape.wall_thickness(config.tube.diameter)
+            if shape.muzzle == "tube-end"
+            else None,
+            # the water around the tube reaches back as far as the far field reaches out
+            x_back=length - min(length, far_radii * config.robot.diameter - r_bore)
+            if shape.muzzle == "tube-end"
+            else None,
         )
+
+
+MUZZLES = ("wall", "tube-end")
+
+
+@dataclass(frozen=True)
+class CaseShape:
+    """The assumptions the CFD shares with the lumped model, as options that measure them
+    (docs/cfd.md, "Shared assumptions"): ``gap_cells`` radial cells across the gap (1 by
+    default); ``inlet`` ``"bore"`` (the valve flow over the whole bore) or ``"orifice"`` (a
+    jet through the orifice's effective area at the axis: :mod:`pneulaunch.cfd.inlet`);
+    ``muzzle`` ``"wall"`` (the muzzle in an infinite flat wall) or ``"tube-end"`` (the tube
+    ends in open water, its wall ``tube_wall`` [m] thick, default a tenth of the bore
+    diameter, with water around it)."""
+
+    gap_cells: int = 1
+    inlet: str = "bore"
+    muzzle: str = "wall"
+    tube_wall: float | None = None
+
+    def __post_init__(self) -> None:
+        if not (isinstance(self.gap_cells, int) and 1 <= self.gap_cells <= 64):
+            raise ValueError(f"gap_cells: must be a whole number from 1 to 64, got {self.gap_cells!r}")
+        if self.inlet not in INLETS:
+            raise ValueError(f"inlet: must be one of {', '.join(INLETS)}, got {self.inlet!r}")
+        if self.muzzle not in MUZZLES:
+            raise ValueError(f"muzzle: must be one of {', '.join(MUZZLES)}, got {self.muzzle!r}")
+        if self.tube_wall is not None and not self.tube_wall > 0.0:
+            raise ValueError(f"tube_wall: must be a thickness > 0 m, got {self.tube_wall!r}")
+
+    def wall_thickness(self, bore: float) -> float:
+        """The tube wall's thickness [m] at a tube-end muzzle of a ``bore`` [m] tube."""
+        return self.tube_wall if self.tube_wall is not None else 0.1 * bore
 
 
 def wedge_mass(mass: float) -> float:

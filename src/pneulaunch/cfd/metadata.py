@@ -65,6 +65,15 @@ class CaseMetadata:
     start: str = "rest"  # "rest": from t = 0; "breakaway": from the lumped state just before breakaway
     begin_time: float = 0.0  # [s] where the run begins: 0, or with "breakaway" the lumped breakaway
     fixed_delta_t: float | None = None  # [s], a fixed time step (a time study); None: Courant-limited
+    # the shared assumptions (pneulaunch.cfd.geometry.CaseShape): cells across the gap, the inlet
+    # ("bore" or "orifice", its radius [m] and its jet's impulse over the real orifice's [-]),
+    # the muzzle ("wall" or "tube-end", the tube's outer radius [m])
+    gap_cells: int = 1
+    inlet: str = "bore"
+    inlet_radius: float | None = None
+    inlet_momentum_ratio: float | None = None
+    muzzle: str = "wall"
+    tube_outer_radius: float | None = None
     version: int = VERSION
 
     def write(self, case: str | Path) -> Path:

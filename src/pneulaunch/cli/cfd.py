@@ -77,6 +77,23 @@ def setup(
         str | None,
         typer.Option(help="realizableKE: turbulence length scale, e.g. '7 mm' (default 0.07 bore)"),
     ] = None,
+    gap_cells: Annotated[
+        int, typer.Option("--gap-cells", help="radial cells across the gap (a gap-resolution study)", min=1)
+    ] = 1,
+    inlet: Annotated[
+        str,
+        typer.Option(
+            help="bore (the valve flow over the whole bore) | orifice (a jet through the valve's "
+            "effective area at the axis)"
+        ),
+    ] = "bore",
+    muzzle: Annotated[
+        str, typer.Option(help="wall (the muzzle in a flat wall) | tube-end (the tube ends in open water)")
+    ] = "wall",
+    tube_wall: Annotated[
+        str | None,
+        typer.Option("--tube-wall", help="tube-end: the wall thickness, e.g. '5 mm' (default 0.1 bore)"),
+    ] = None,
     force: Annotated[
         bool, typer.Option("--force", help="empty a case folder that holds an earlier run")
     ] = False,
@@ -84,9 +101,12 @@ def setup(
     """Write a complete OpenFOAM case for a design (run it with `pneulaunch cfd run` or ./Allrun)."""
     # long: one Typer option for each knob of write_case; the body passes them on.
     from pneulaunch.cfd.case import write_case
+    from pneulaunch.cfd.geometry import CaseShape
 
     launch = load(config, preset, set_)
     try:
+        wall = None if tube_wall is None else length("--tube-wall", tube_wall)
+        shape = CaseShape(gap_cells=gap_cells, inlet=inlet, muzzle=muzzle, tube_wall=wall)
         info = write_case(
             launch,
             case,
@@ -107,6 +127,7 @@ def setup(
             turbulence_length=None
             if turbulence_length is None
             else length("--turbulence-length", turbulence_length),
+            shape=shape,
         )
     except (ValueError, OutputBusyError) as error:
         fail(str(error))
@@ -117,6 +138,13 @@ def setup(
         f"wrote {case} ({resolution}, {turbulence}, {motion} motion, end {info.end_time:.4g} s; "
         f"lumped valve {valve})"
     )
+    if inlet == "orifice":
+        typer.echo(
+            "warning: --inlet orifice is experimental: the pressure equation sets its face flux, and on the "
+            "minirobot it let in about 9 % more gas than the valve over its first 0.6 ms; read the case's "
+            "gas_mass_balance_error (docs/cfd.md, 'Shared assumptions')",
+            err=True,
+        )
 
 
 @app.command("run")
