@@ -457,3 +457,22 @@ def test_the_largest_moving_step_is_the_cases(config, tmp_path):
     assert foamlib.FoamFile(control)["maxDeltaT"] == MAX_DELTA_T_AT_REST
     _set_stage_numerics(info.path, P_RGH_MOVING, 4e-4)
     assert foamlib.FoamFile(control)["maxDeltaT"] == 4e-4
+
+
+def test_the_inflow_table_lets_in_the_lumped_gas_step_by_step():
+    """flowRateInletVelocity lets in table(t_n) x rho_n / rho_(n-1) x dt in the step to t_n;
+    with the table of step_inflow that is the lumped inflow's integral over the step (a rising
+    flow into a density growing as e^(k t): to the interpolation of the lumped samples)."""
+    from pneulaunch.cfd.fields import step_inflow
+
+    t = np.linspace(0.0, 0.05, 20001)
+    density = np.exp(40.0 * t)
+    flow = 0.01 + 4.0 * t**2
+    dt = 1e-3
+    table = step_inflow(t, flow, density, np.full_like(t, dt))
+    steps = np.arange(dt, 0.05 + 1e-12, dt)
+    at = np.interp(steps, t, table)
+    let_in = at * np.interp(steps, t, density) / np.interp(steps - dt, t, density) * dt
+    exact = 0.01 * dt + 4.0 * (steps**3 - (steps - dt) ** 3) / 3.0
+    assert let_in == pytest.approx(exact, rel=1e-6)
+    assert np.sum(let_in) == pytest.approx(0.01 * 0.05 + 4.0 * 0.05**3 / 3.0, rel=1e-6)

@@ -179,7 +179,11 @@ def write_case(
         geometry = write_mesh_dictionaries(
             config, case, resolution, far_lengths=far_lengths, far_radii=far_radii, shape=shape
         )
-        steps = _largest_steps(result, stages.motion_start, max_delta_t, max_density_change)
+        jet = _jet_inlet(config, geometry)
+        courant = _courant_step_at_rest(
+            config, result, stages.motion_start, RESOLUTIONS[resolution][0], max_courant, jet
+        )
+        steps = _largest_steps(result, stages.motion_start, max_delta_t, max_density_change, courant)
         inputs = _turbulence_inputs(config, result, turbulence, turbulence_intensity, turbulence_length)
         _write_dictionaries(
             case,
@@ -194,19 +198,19 @@ def write_case(
             steps,
             fixed_delta_t,
             charge,
-            _jet_inlet(config, geometry),
+            jet,
         )
         begin = 0.0
         if start == "breakaway":
             begin = stages.motion_start
             _write_breakaway_state(case, geometry, result, begin)
         metadata = _metadata(config, geometry, result, stages, inputs, resolution, turbulence, motion, steps)
-        jet = _jet_inlet(config, geometry)
         dataclasses.replace(
             metadata,
             start=start,
             begin_time=begin,
             fixed_delta_t=fixed_delta_t,
+            fixed_step_at_rest=config.robot.tail_seal and stages.motion_start > 0.0,
             gap_cells=shape.gap_cells,
             inlet=shape.inlet,
             inlet_radius=geometry.r_inlet,
@@ -327,11 +331,16 @@ def _write_breakaway_state(case: Path, geometry: WedgeGeometry, result: Result, 
 
 
 def _largest_steps(
-    result: Result, motion_start: float, max_delta_t: float, max_density_change: float
+    result: Result,
+    motion_start: float,
+    max_delta_t: float,
+    max_density_change: float,
+    courant_at_rest: float = float("inf"),
 ) -> tuple[float, float]:
-    """The largest time steps at rest and moving [s]: the defaults (moving: ``max_delta_t``),
+    """The time steps [s]: at rest the (fixed) step, moving the largest (``max_delta_t``),
     each capped so that the lumped chamber's density changes by at most ``max_density_change``
-    in one step of its stage (the fastest change of the stage sets it)."""
+    in one step of its stage (the fastest change of the stage sets it); the step at rest also
+    at ``courant_at_rest`` [s], where the fastest flow at rest keeps to the Courant limit."""
     time = result["time"]
     density = result["tube_gas_mass"] / result["tube_gas_volume"]
     rate = np.abs(np.gradient(np.log(density), time)) if len(time) > 1 else np.zeros(1)
@@ -341,7 +350,39 @@ def _largest_steps(
         return min(default, max_density_change / fastest) if fastest > 0.0 else default
 
     at_rest = time <= motion_start if motion_start > 0.0 else np.zeros(len(time), dtype=bool)
-    return capped(MAX_DELTA_T_AT_REST, at_rest), capped(max_delta_t, ~at_rest)
+    return min(capped(MAX_DELTA_T_AT_REST, at_rest), courant_at_rest), capped(max_delta_t, ~at_rest)
+
+
+def _courant_step_at_rest(
+    config: LaunchConfig,
+    result: Result,
+    motion_start: float,
+    cell: float,
+    max_courant: float,
+    jet: JetInlet | None,
+) -> float:
+    """The step [s] at which the fastest lumped flow while the robot is at rest (the breech
+    inflow, m_dot / (rho A) at the chamber's pressure and the inflow's temperature, or an
+    orifice jet's face velocity; with an open gap the water leaving it) crosses 0.8 of the
+    Courant limit of an axial ``cell`` [m] (the inlets' faces carry a uniform velocity)."""
+    from pneulaunch.physics.gas import get_gas
+
+    time = result["time"]
+    rest = time <= motion_start
+    if motion_start <= 0.0 or not rest.any():
+        return float("inf")
+    bore = math.pi * config.tube.diameter**2 / 4.0
+    if jet is not None:
+        speed = jet.face_state(result)[1]
+    else:
+        gas = get_gas(config.cylinder.gas)
+        face_density = result["tube_pressure"] / (gas.R * result["cylinder_temperature"])
+        speed = result["valve_mass_flow"] / (face_density * bore)
+    fastest = float(np.max(speed[rest]))
+    if not config.robot.tail_seal:
+        gap = bore - math.pi * config.robot.diameter**2 / 4.0
+        fastest = max(fastest, float(np.max(np.abs(result["gap_volume_flow"][rest]))) / gap)
+    return 0.8 * max_courant * cell / fastest if fastest > 0.0 else float("inf")
 
 
 def _stages(config: LaunchConfig, result: Result, motion: str, past: float) -> _Stages:
@@ -402,6 +443,12 @@ def _write_dictionaries(
         inputs,
         inflow=charge is None,
         jet=jet,
+        inflow_steps=(fixed_delta_t, fixed_delta_t)
+        if fixed_delta_t
+        else steps
+        if config.robot.tail_seal
+        else None,
+        motion_start=stages.motion_start,
     )
     write_fields(case, config, geometry, result, spec)
     write_constant(case, config, turbulence, at_rest_first=stages.motion_start > 0.0)
@@ -416,6 +463,7 @@ def _write_dictionaries(
         max_delta_t_at_rest=steps[0],
         fixed_delta_t=fixed_delta_t,
         chamber_state=None if charge is None else (charge.pressure, config.cylinder.temperature),
+        fixed_at_rest=config.robot.tail_seal,
     )
     write_allrun(case, stages.end_time, stages.motion_start, coupled=motion == "coupled")
 

@@ -341,15 +341,21 @@ def write_system(
     max_delta_t_at_rest: float = MAX_DELTA_T_AT_REST,
     fixed_delta_t: float | None = None,
     chamber_state: tuple[float, float] | None = None,
+    fixed_at_rest: bool = False,
 ) -> None:
     """The ``system`` dictionaries; ``sealed``: the robot has a tail seal ring (a baffle
     across the gap at its tail, part of the ``body`` patch), else its gap is open;
     ``max_courant``: the Courant number the time step keeps to (``maxCo``);
-    ``max_delta_t_at_rest`` [s] the largest step of the first stage, the robot at rest;
+    ``max_delta_t_at_rest`` [s] the largest step of the first stage, the robot at rest, and
+    with ``fixed_at_rest`` its fixed step;
     ``fixed_delta_t`` [s] a fixed time step instead of the Courant-limited one (a time study);
     ``chamber_state``: the chamber's initial (pressure [Pa], temperature [K]), else ambient."""
     stage_end = motion_start if motion_start > 0.0 else end_time  # the first stage: at rest
     interval = write_interval(stage_end)
+    # a fixed step at rest: the inflow table is made for it (fields.step_inflow)
+    at_rest_fixed = fixed_at_rest and motion_start > 0.0
+    fixed = fixed_delta_t is not None or at_rest_fixed
+    first_step = fixed_delta_t or (max_delta_t_at_rest if at_rest_fixed else 1e-5)
     _write_baffles(case, geometry, sealed)
     chamber = {"alpha.water": 0.0} | (chamber_values(*chamber_state) if chamber_state else {})
     write_dictionary(
@@ -357,9 +363,9 @@ def write_system(
     )
     text = (
         f"application compressibleInterDyMFoam;\nstartFrom latestTime;\nstartTime 0;\nstopAt endTime;\n"
-        f"endTime {stage_end:.10g};\ndeltaT {fixed_delta_t or 1e-5:.10g};\nwriteControl adjustable;\nwriteInterval {interval:.10g};\n"
+        f"endTime {stage_end:.10g};\ndeltaT {first_step:.10g};\nwriteControl adjustable;\nwriteInterval {interval:.10g};\n"
         "purgeWrite 0;\nwriteFormat ascii;\nwritePrecision 10;\nwriteCompression off;\ntimeFormat general;\n"
-        f"timePrecision 8;\nrunTimeModifiable true;\nadjustTimeStep {'no' if fixed_delta_t else 'yes'};\nmaxCo {max_courant:g};\nmaxAlphaCo {MAX_ALPHA_CO:g};\n"
+        f"timePrecision 8;\nrunTimeModifiable true;\nadjustTimeStep {'no' if fixed else 'yes'};\nmaxCo {max_courant:g};\nmaxAlphaCo {MAX_ALPHA_CO:g};\n"
         f"maxDeltaT {max_delta_t_at_rest if motion_start > 0.0 else MAX_DELTA_T_MOVING:.6g};\nlibs (sixDoFRigidBodyMotion);\n"
         "// see edits to this file (stopAt writeNow) at once, not 10 s later\n"
         "OptimisationSwitches { fileModificationSkew 0; }\n"

@@ -142,6 +142,11 @@ class FieldSpec:
     turbulence_inputs: Turbulence | None = None  # realizableKE: its k and epsilon
     inflow: bool = True  # False: the breech is a closed adiabatic wall (a chamber charged at t = 0)
     jet: JetInlet | None = None  # an orifice inlet (the breech patch its disc); None: the whole bore
+    # the time steps [s] at rest (before ``motion_start`` [s]) and moving, by which the bore
+    # inlet's mass flow table is made for (:func:`step_inflow`);
+    # None: the table is the lumped flow as it is
+    inflow_steps: tuple[float, float] | None = None
+    motion_start: float = 0.0
 
 
 def write_fields(
@@ -162,7 +167,11 @@ def _write_flow_fields(case: Path, result: Result, spec: FieldSpec) -> None:
     orifice inlet the throat's state (:mod:`pneulaunch.cfd.inlet`)."""
     p_h, t0 = spec.ambient_pressure, spec.temperature
     time = result["time"]
-    inflow = _table(time, result["valve_mass_flow"] * spec.wedge_share)  # the wedge's share of the flow
+    flow = result["valve_mass_flow"] * spec.wedge_share  # the wedge's share of the flow
+    if spec.inflow_steps is not None:
+        steps = np.where(time <= spec.motion_start, *spec.inflow_steps)
+        flow = step_inflow(time, flow, result["tube_pressure"] / result["cylinder_temperature"], steps)
+    inflow = _table(time, flow)
     inlet = {  # the bore inlet: the mass flow at the cylinder temperature (slow: static = total)
         "U": f"type flowRateInletVelocity; massFlowRate {inflow}; rhoInlet 1; value uniform (0 0 0);",
         "T": f"type uniformFixedValue; uniformValue {_table(time, result['cylinder_temperature'])}; "
@@ -205,6 +214,28 @@ def _write_flow_fields(case: Path, result: Result, spec: FieldSpec) -> None:
         "outlet": "type pressureInletOutletVelocity; value uniform (0 0 0);",
     }
     _field(case, "U", "volVectorField", "[0 1 -1 0 0 0 0]", "uniform (0 0 0)", bcs)
+
+
+def step_inflow(time: np.ndarray, mass_flow: np.ndarray, density: np.ndarray, step: np.ndarray) -> np.ndarray:
+    """The mass flow table [kg/s] that makes OpenFOAM's ``flowRateInletVelocity`` let in the
+    lumped ``mass_flow`` [kg/s] over ``time`` [s] when it runs at steps ``step`` [s].
+
+    Two things sit between a table and the gas a step lets in (docs/cfd.md, "Balances"):
+
+    - the table is read at the step's end, t_n, and held over the step: a rising flow lets in
+      m_dot(t_n) dt, not its integral (on the minirobot's 20 ms valve opening 1.2 % too much of
+      the gas let in at 2.8e-4 s steps). The table is the step's mean flow,
+      (M(t) - M(t - dt)) / dt with M the lumped inflow's integral;
+    - the condition makes the face velocity from the face density of the step before,
+      rho_{n-1}, and the flux then carries the new step's, rho_n: a step lets in
+      m_dot rho_n / rho_{n-1}. The table is multiplied by rho(t - dt) / rho(t), with ``density``
+      the face's density over ``time`` up to a constant (the lumped tube pressure over the
+      cylinder temperature: the face's pressure is the chamber's, its temperature the inflow's).
+
+    What remains is of second order in the step."""
+    let_in = np.concatenate([[0.0], np.cumsum(0.5 * (mass_flow[1:] + mass_flow[:-1]) * np.diff(time))])
+    mean = (let_in - np.interp(time - step, time, let_in)) / step
+    return mean * np.interp(time - step, time, density) / density
 
 
 def _write_point_displacement(

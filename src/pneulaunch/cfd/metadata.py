@@ -65,6 +65,10 @@ class CaseMetadata:
     start: str = "rest"  # "rest": from t = 0; "breakaway": from the lumped state just before breakaway
     begin_time: float = 0.0  # [s] where the run begins: 0, or with "breakaway" the lumped breakaway
     fixed_delta_t: float | None = None  # [s], a fixed time step (a time study); None: Courant-limited
+    # the step at rest is fixed at max_delta_t_at_rest (a sealed robot: the inflow table is made
+    # for it); False: Courant-limited up to it (an open gap, whose flow at rest the lumped
+    # model does not know; cases written before)
+    fixed_step_at_rest: bool = False
     # the shared assumptions (pneulaunch.cfd.geometry.CaseShape): cells across the gap, the inlet
     # ("bore" or "orifice", its radius [m] and its jet's impulse over the real orifice's [-]),
     # the muzzle ("wall" or "tube-end", the tube's outer radius [m])

@@ -10,6 +10,7 @@ also cuts the case for a parallel run.
 from __future__ import annotations
 
 import os
+import re
 import shutil
 import subprocess
 from collections.abc import Callable
@@ -307,7 +308,13 @@ def _run(
     # may move back and on (the flow decides)
     holds = info.friction_force > 0.0
     if _held(case):  # coupled, first stage: held until the flow's force beats the friction
-        _set_stage_numerics(case, P_RGH_AT_REST, max_delta_t_at_rest=info.max_delta_t_at_rest)
+        _set_stage_numerics(
+            case,
+            P_RGH_AT_REST,
+            max_delta_t_at_rest=info.max_delta_t_at_rest,
+            fixed_delta_t=info.fixed_delta_t,
+            fixed_at_rest=info.fixed_step_at_rest,
+        )
         release = info.friction_force * info.wedge_share
         watcher = LaunchWatcher(case, None, centre, release_force=release)
         _stage(case, processes, log, watcher, progress, stop)
@@ -317,16 +324,26 @@ def _run(
         # last written time before it and run (held) to the crossing itself, where it is freed
         crossing = watcher.crossing
         if rewind(case, crossing) < crossing * (1 - TIME_TOLERANCE):
-            _stage(case, processes, log, LaunchWatcher(case, None, centre), progress, crossing)
+            fixed = info.fixed_delta_t or (info.max_delta_t_at_rest if info.fixed_step_at_rest else None)
+            if fixed:
+                _onto_the_crossing(case, processes, log, centre, progress, crossing, fixed)
+            else:
+                _stage(case, processes, log, LaunchWatcher(case, None, centre), progress, crossing)
         release_body(case, latest_time(case))
         (case / RELEASED).write_text(f"{latest_time(case):.10g}\n")
     elif latest_time(case) < start * (1 - TIME_TOLERANCE):  # prescribed, first stage: at rest
-        _set_stage_numerics(case, P_RGH_AT_REST, max_delta_t_at_rest=info.max_delta_t_at_rest)
+        _set_stage_numerics(
+            case,
+            P_RGH_AT_REST,
+            max_delta_t_at_rest=info.max_delta_t_at_rest,
+            fixed_delta_t=info.fixed_delta_t,
+            fixed_at_rest=info.fixed_step_at_rest,
+        )
         _stage(case, processes, log, LaunchWatcher(case, None, centre), progress, min(start, stop))
     if latest_time(case) >= start * (1 - TIME_TOLERANCE):
         start_moving_mesh(case, latest_time(case))
     if latest_time(case) < stop * (1 - TIME_TOLERANCE):
-        _set_stage_numerics(case, P_RGH_MOVING, info.max_delta_t_moving)
+        _set_stage_numerics(case, P_RGH_MOVING, info.max_delta_t_moving, fixed_delta_t=info.fixed_delta_t)
         if body_is_six_dof(case, latest_time(case)) and _has_friction(case, latest_time(case)):
             # second stage: in the tube, against the seal's friction, until the tail is out
             watcher = LaunchWatcher(case, info.tube_length, centre, stop_on_reversal=holds)
@@ -356,13 +373,23 @@ def _set_stage_numerics(
     settings: str,
     max_delta_t_moving: float | None = None,
     max_delta_t_at_rest: float | None = None,
+    fixed_delta_t: float | None = None,
+    fixed_at_rest: bool = False,
 ) -> None:
     """Set a stage's numerics: the p_rgh solver (see :data:`pneulaunch.cfd.case.P_RGH_AT_REST`)
-    and the largest time step (at rest or moving: the case's own, else the default)."""
+    and the time step: the Courant-limited one up to the case's largest (else the defaults),
+    at rest with ``fixed_at_rest`` that largest as a fixed step (the inflow table is made for
+    it, :func:`pneulaunch.cfd.fields.step_inflow`); a time study's ``fixed_delta_t`` [s]
+    throughout."""
     at_rest = settings == P_RGH_AT_REST
     moving = max_delta_t_moving or dictionaries.MAX_DELTA_T_MOVING
     rest = max_delta_t_at_rest or dictionaries.MAX_DELTA_T_AT_REST
-    _set_control(case, maxDeltaT=rest if at_rest else moving)
+    if fixed_delta_t:
+        _set_control(case, maxDeltaT=fixed_delta_t, deltaT=fixed_delta_t, adjustTimeStep=False)
+    elif at_rest and fixed_at_rest:
+        _set_control(case, maxDeltaT=rest, deltaT=rest, adjustTimeStep=False)
+    else:
+        _set_control(case, maxDeltaT=rest if at_rest else moving, adjustTimeStep=True)
     FoamFile = foamlib().FoamFile  # noqa: N806
 
     entries: dict[str, bool | int | float | str] = {}
@@ -373,6 +400,37 @@ def _set_stage_numerics(
     solution = FoamFile(case / "system" / "fvSolution")
     if "solvers" in solution and "p_rgh" in solution["solvers"]:  # else the solver will say what is wrong
         solution["solvers"]["p_rgh"] = entries
+
+
+def _onto_the_crossing(
+    case: Path,
+    processes: int,
+    log: Path,
+    centre: float,
+    progress: Callable[[float, float], None] | None,
+    crossing: float,
+    step: float,
+) -> None:
+    """Run a fixed-step held stage from its latest written time onto ``crossing`` [s]: at the
+    fixed ``step`` [s] the inflow table is made for, to one or two steps short of it (a
+    fixed-step run stops at the step nearest its end time), then adjustable steps onto it (they
+    land on a write time); a run takes no step shorter than half its last one to reach its end,
+    so a last gap under that is one step of its own length (set in ``uniform/time``)."""
+    if crossing - 1.51 * step > latest_time(case):
+        _stage(case, processes, log, LaunchWatcher(case, None, centre), progress, crossing - 1.51 * step)
+    remaining = crossing - latest_time(case)
+    if remaining <= crossing * TIME_TOLERANCE:
+        return
+    if remaining < 0.55 * step:
+        for folder in _time_folders(case, latest_time(case)):
+            path = folder / "uniform" / "time"
+            if path.exists():
+                text = re.sub(r"\n(deltaT0?)\s+[^;]+;", rf"\n\1 {remaining:.12g};", path.read_text())
+                path.write_text(text)
+        _set_control(case, adjustTimeStep=False, deltaT=remaining)
+    else:
+        _set_control(case, adjustTimeStep=True)
+    _stage(case, processes, log, LaunchWatcher(case, None, centre), progress, crossing)
 
 
 def _held(case: Path) -> bool:
