@@ -451,12 +451,37 @@ def test_the_largest_moving_step_is_the_cases(config, tmp_path):
     from pneulaunch.cfd.run import _set_stage_numerics
 
     info = write_case(config, tmp_path / "fast", max_delta_t=4e-4, max_density_change=0.5)  # no cap
-    assert CaseMetadata.read(info.path).max_delta_t_moving == 4e-4
+    meta = CaseMetadata.read(info.path)
+    assert meta.max_delta_t_moving == 4e-4
     control = info.path / "system" / "controlDict"
-    _set_stage_numerics(info.path, P_RGH_AT_REST)
-    assert foamlib.FoamFile(control)["maxDeltaT"] == MAX_DELTA_T_AT_REST
-    _set_stage_numerics(info.path, P_RGH_MOVING, 4e-4)
+    _set_stage_numerics(info.path, P_RGH_AT_REST, meta)
+    # an open gap: adjustable steps at rest, up to the inflow's Courant step (no density cap)
+    assert foamlib.FoamFile(control)["maxDeltaT"] == pytest.approx(meta.max_delta_t_at_rest)
+    assert meta.max_delta_t_at_rest < MAX_DELTA_T_AT_REST
+    assert foamlib.FoamFile(control)["adjustTimeStep"] is True
+    _set_stage_numerics(info.path, P_RGH_MOVING, meta)
     assert foamlib.FoamFile(control)["maxDeltaT"] == 4e-4
+
+
+def test_a_sealed_robots_held_stage_runs_at_its_fixed_step(tmp_path):
+    """A robot with a tail seal is held at a fixed step (its inflow table is made for it), the
+    density cap's or the inflow's Courant step, whichever is smaller; moving, the steps adjust."""
+    foamlib = pytest.importorskip("foamlib")
+    from pneulaunch.cfd.case import write_case
+    from pneulaunch.cfd.dictionaries import P_RGH_AT_REST, P_RGH_MOVING
+    from pneulaunch.cfd.metadata import CaseMetadata
+    from pneulaunch.cfd.run import _set_stage_numerics
+
+    sealed = pneulaunch.load_config(preset="minirobot", overrides=["robot.tail_seal=true"])
+    info = write_case(sealed, tmp_path / "sealed")
+    meta = CaseMetadata.read(info.path)
+    control = foamlib.FoamFile(info.path / "system" / "controlDict")
+    assert meta.fixed_step_at_rest and control["adjustTimeStep"] is False
+    assert control["deltaT"] == pytest.approx(meta.max_delta_t_at_rest) and meta.max_delta_t_at_rest < 1e-3
+    _set_stage_numerics(info.path, P_RGH_MOVING, meta)
+    assert foamlib.FoamFile(info.path / "system" / "controlDict")["adjustTimeStep"] is True
+    _set_stage_numerics(info.path, P_RGH_AT_REST, meta)
+    assert foamlib.FoamFile(info.path / "system" / "controlDict")["adjustTimeStep"] is False
 
 
 def test_the_inflow_table_lets_in_the_lumped_gas_step_by_step():

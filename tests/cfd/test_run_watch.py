@@ -89,11 +89,12 @@ def test_a_robot_freed_at_the_friction_may_step_back_once(case):
 def test_the_pressure_solver_switches_to_gamg_when_the_robot_moves(tmp_path):
     from pneulaunch.cfd.case import write_case
     from pneulaunch.cfd.dictionaries import P_RGH_MOVING
+    from pneulaunch.cfd.metadata import CaseMetadata
     from pneulaunch.cfd.run import _set_stage_numerics
     from pneulaunch.config import load_config
 
     info = write_case(load_config(preset="minirobot"), tmp_path / "case")
-    _set_stage_numerics(info.path, P_RGH_MOVING)
+    _set_stage_numerics(info.path, P_RGH_MOVING, CaseMetadata.read(info.path))
     solvers = FoamFile(info.path / "system" / "fvSolution")["solvers"]
     assert solvers["p_rgh"]["solver"] == "GAMG" and solvers["p_rgh"]["nPostSweeps"] == 2
     assert solvers["p_rgh"]["cacheAgglomeration"] is True

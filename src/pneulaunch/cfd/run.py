@@ -308,13 +308,7 @@ def _run(
     # may move back and on (the flow decides)
     holds = info.friction_force > 0.0
     if _held(case):  # coupled, first stage: held until the flow's force beats the friction
-        _set_stage_numerics(
-            case,
-            P_RGH_AT_REST,
-            max_delta_t_at_rest=info.max_delta_t_at_rest,
-            fixed_delta_t=info.fixed_delta_t,
-            fixed_at_rest=info.fixed_step_at_rest,
-        )
+        _set_stage_numerics(case, P_RGH_AT_REST, info)
         release = info.friction_force * info.wedge_share
         watcher = LaunchWatcher(case, None, centre, release_force=release)
         _stage(case, processes, log, watcher, progress, stop)
@@ -332,18 +326,12 @@ def _run(
         release_body(case, latest_time(case))
         (case / RELEASED).write_text(f"{latest_time(case):.10g}\n")
     elif latest_time(case) < start * (1 - TIME_TOLERANCE):  # prescribed, first stage: at rest
-        _set_stage_numerics(
-            case,
-            P_RGH_AT_REST,
-            max_delta_t_at_rest=info.max_delta_t_at_rest,
-            fixed_delta_t=info.fixed_delta_t,
-            fixed_at_rest=info.fixed_step_at_rest,
-        )
+        _set_stage_numerics(case, P_RGH_AT_REST, info)
         _stage(case, processes, log, LaunchWatcher(case, None, centre), progress, min(start, stop))
     if latest_time(case) >= start * (1 - TIME_TOLERANCE):
         start_moving_mesh(case, latest_time(case))
     if latest_time(case) < stop * (1 - TIME_TOLERANCE):
-        _set_stage_numerics(case, P_RGH_MOVING, info.max_delta_t_moving, fixed_delta_t=info.fixed_delta_t)
+        _set_stage_numerics(case, P_RGH_MOVING, info)
         if body_is_six_dof(case, latest_time(case)) and _has_friction(case, latest_time(case)):
             # second stage: in the tube, against the seal's friction, until the tail is out
             watcher = LaunchWatcher(case, info.tube_length, centre, stop_on_reversal=holds)
@@ -368,25 +356,18 @@ def _number(text: str) -> bool | int | float | str:
     return text
 
 
-def _set_stage_numerics(
-    case: Path,
-    settings: str,
-    max_delta_t_moving: float | None = None,
-    max_delta_t_at_rest: float | None = None,
-    fixed_delta_t: float | None = None,
-    fixed_at_rest: bool = False,
-) -> None:
+def _set_stage_numerics(case: Path, settings: str, info: CaseMetadata) -> None:
     """Set a stage's numerics: the p_rgh solver (see :data:`pneulaunch.cfd.case.P_RGH_AT_REST`)
     and the time step: the Courant-limited one up to the case's largest (else the defaults),
-    at rest with ``fixed_at_rest`` that largest as a fixed step (the inflow table is made for
-    it, :func:`pneulaunch.cfd.fields.step_inflow`); a time study's ``fixed_delta_t`` [s]
+    at rest with ``info.fixed_step_at_rest`` that largest as a fixed step (the inflow table is
+    made for it, :func:`pneulaunch.cfd.fields.step_inflow`); a time study's fixed step
     throughout."""
     at_rest = settings == P_RGH_AT_REST
-    moving = max_delta_t_moving or dictionaries.MAX_DELTA_T_MOVING
-    rest = max_delta_t_at_rest or dictionaries.MAX_DELTA_T_AT_REST
-    if fixed_delta_t:
-        _set_control(case, maxDeltaT=fixed_delta_t, deltaT=fixed_delta_t, adjustTimeStep=False)
-    elif at_rest and fixed_at_rest:
+    moving = info.max_delta_t_moving or dictionaries.MAX_DELTA_T_MOVING
+    rest = info.max_delta_t_at_rest or dictionaries.MAX_DELTA_T_AT_REST
+    if info.fixed_delta_t:
+        _set_control(case, maxDeltaT=info.fixed_delta_t, deltaT=info.fixed_delta_t, adjustTimeStep=False)
+    elif at_rest and info.fixed_step_at_rest:
         _set_control(case, maxDeltaT=rest, deltaT=rest, adjustTimeStep=False)
     else:
         _set_control(case, maxDeltaT=rest if at_rest else moving, adjustTimeStep=True)
