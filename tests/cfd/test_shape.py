@@ -178,7 +178,7 @@ def test_each_shape_meshes_and_checks_with_openfoam(tmp_path, options):
 
     from typer.testing import CliRunner
 
-    from pneulaunch.cfd.run import openfoam_available
+    from pneulaunch.cfd.run import environment, openfoam_available
     from pneulaunch.cli import app
 
     if not openfoam_available():
@@ -188,7 +188,7 @@ def test_each_shape_meshes_and_checks_with_openfoam(tmp_path, options):
     assert result.exit_code == 0, result.output
     assert ("experimental" in result.output) == ("orifice" in options)
     for tool in ("blockMesh", "checkMesh"):
-        run = subprocess.run([tool], cwd=case, capture_output=True, text=True, check=False)
+        run = subprocess.run([tool], cwd=case, capture_output=True, text=True, check=False, env=environment())
         assert run.returncode == 0, run.stdout[-2000:]
     assert "Mesh OK." in run.stdout
     boundary = (case / "constant" / "polyMesh" / "boundary").read_text()
