@@ -62,8 +62,8 @@ def test_openfoams_gas_constant_is_matched_by_the_molar_weight():
 def test_each_stage_step_keeps_the_density_change_per_step(config):
     """The largest steps: the defaults, capped where the lumped chamber's density changes fast
     (the breech inflow lags the density by a step)."""
-    from pneulaunch.cfd.case import _largest_steps
     from pneulaunch.cfd.dictionaries import MAX_DELTA_T_AT_REST, MAX_DELTA_T_MOVING
+    from pneulaunch.cfd.steps import largest_steps as _largest_steps
     from pneulaunch.simulation import simulate
 
     result = simulate(config)

@@ -19,7 +19,6 @@ lumped model, in rooms of their own:
 from __future__ import annotations
 
 import dataclasses
-import math
 import shutil
 from dataclasses import dataclass
 from pathlib import Path
@@ -31,7 +30,6 @@ from pneulaunch.cfd.constant import write_constant
 from pneulaunch.cfd.dictionaries import (
     DENSITY_CHANGE_PER_STEP,
     MAX_CO,
-    MAX_DELTA_T_AT_REST,
     MAX_DELTA_T_MOVING,
     chamber_values,
     set_fields_text,
@@ -42,8 +40,9 @@ from pneulaunch.cfd.dictionaries import (
 )
 from pneulaunch.cfd.fields import FieldSpec, Turbulence, write_fields
 from pneulaunch.cfd.geometry import RESOLUTIONS, WEDGE_SHARE, CaseShape, WedgeGeometry
-from pneulaunch.cfd.inlet import JetInlet
+from pneulaunch.cfd.inlet import JetInlet, jet_inlet
 from pneulaunch.cfd.metadata import CONFIG_FILE, CaseMetadata
+from pneulaunch.cfd.steps import courant_step_at_rest, largest_steps
 from pneulaunch.cfd.support import choked_until, refusal, unchoked_refusal
 from pneulaunch.config import LaunchConfig
 from pneulaunch.parameters import ambient_pressure, friction
@@ -179,11 +178,11 @@ def write_case(
         geometry = write_mesh_dictionaries(
             config, case, resolution, far_lengths=far_lengths, far_radii=far_radii, shape=shape
         )
-        jet = _jet_inlet(config, geometry)
-        courant = _courant_step_at_rest(
+        jet = jet_inlet(config, geometry.r_inlet)
+        courant = courant_step_at_rest(
             config, result, stages.motion_start, RESOLUTIONS[resolution][0], max_courant, jet
         )
-        steps = _largest_steps(result, stages.motion_start, max_delta_t, max_density_change, courant)
+        steps = largest_steps(result, stages.motion_start, max_delta_t, max_density_change, courant)
         inputs = _turbulence_inputs(config, result, turbulence, turbulence_intensity, turbulence_length)
         _write_dictionaries(
             case,
@@ -330,61 +329,6 @@ def _write_breakaway_state(case: Path, geometry: WedgeGeometry, result: Result, 
     write_dictionary(case, "system/setFieldsDict.breakaway", "dictionary", text)
 
 
-def _largest_steps(
-    result: Result,
-    motion_start: float,
-    max_delta_t: float,
-    max_density_change: float,
-    courant_at_rest: float = float("inf"),
-) -> tuple[float, float]:
-    """The time steps [s]: at rest the (fixed) step, moving the largest (``max_delta_t``),
-    each capped so that the lumped chamber's density changes by at most ``max_density_change``
-    in one step of its stage (the fastest change of the stage sets it); the step at rest also
-    at ``courant_at_rest`` [s], where the fastest flow at rest keeps to the Courant limit."""
-    time = result["time"]
-    density = result["tube_gas_mass"] / result["tube_gas_volume"]
-    rate = np.abs(np.gradient(np.log(density), time)) if len(time) > 1 else np.zeros(1)
-
-    def capped(default: float, stage: np.ndarray) -> float:
-        fastest = float(np.max(rate[stage])) if stage.any() else 0.0
-        return min(default, max_density_change / fastest) if fastest > 0.0 else default
-
-    at_rest = time <= motion_start if motion_start > 0.0 else np.zeros(len(time), dtype=bool)
-    return min(capped(MAX_DELTA_T_AT_REST, at_rest), courant_at_rest), capped(max_delta_t, ~at_rest)
-
-
-def _courant_step_at_rest(
-    config: LaunchConfig,
-    result: Result,
-    motion_start: float,
-    cell: float,
-    max_courant: float,
-    jet: JetInlet | None,
-) -> float:
-    """The step [s] at which the fastest lumped flow while the robot is at rest (the breech
-    inflow, m_dot / (rho A) at the chamber's pressure and the inflow's temperature, or an
-    orifice jet's face velocity; with an open gap the water leaving it) crosses 0.8 of the
-    Courant limit of an axial ``cell`` [m] (the inlets' faces carry a uniform velocity)."""
-    from pneulaunch.physics.gas import get_gas
-
-    time = result["time"]
-    rest = time <= motion_start
-    if motion_start <= 0.0 or not rest.any():
-        return float("inf")
-    bore = math.pi * config.tube.diameter**2 / 4.0
-    if jet is not None:
-        speed = jet.face_state(result)[1]
-    else:
-        gas = get_gas(config.cylinder.gas)
-        face_density = result["tube_pressure"] / (gas.R * result["cylinder_temperature"])
-        speed = result["valve_mass_flow"] / (face_density * bore)
-    fastest = float(np.max(speed[rest]))
-    if not config.robot.tail_seal:
-        gap = bore - math.pi * config.robot.diameter**2 / 4.0
-        fastest = max(fastest, float(np.max(np.abs(result["gap_volume_flow"][rest]))) / gap)
-    return 0.8 * max_courant * cell / fastest if fastest > 0.0 else float("inf")
-
-
 def _stages(config: LaunchConfig, result: Result, motion: str, past: float) -> _Stages:
     """The case's timeline from the lumped run ``result``: the end is the lumped estimate of the
     tail's reaching ``past`` beyond the muzzle (with a margin for a coupled run, whose robot
@@ -466,17 +410,6 @@ def _write_dictionaries(
         fixed_at_rest=config.robot.tail_seal,
     )
     write_allrun(case, stages.end_time, stages.motion_start, coupled=motion == "coupled")
-
-
-def _jet_inlet(config: LaunchConfig, geometry: WedgeGeometry) -> JetInlet | None:
-    """The orifice inlet of a case whose geometry has one (its disc's area, the gas's R and
-    kappa), else None."""
-    if geometry.r_inlet is None:
-        return None
-    from pneulaunch.physics.gas import get_gas
-
-    gas = get_gas(config.cylinder.gas)
-    return JetInlet(math.pi * geometry.r_inlet**2, gas.R, gas.kappa)
 
 
 def _metadata(

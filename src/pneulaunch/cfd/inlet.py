@@ -41,6 +41,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 if TYPE_CHECKING:
+    from pneulaunch.config import LaunchConfig
     from pneulaunch.result import Result
 
 INLETS = ("bore", "orifice")
@@ -152,3 +153,14 @@ class JetInlet:
             self.kappa,
             self.gas_constant,
         )
+
+
+def jet_inlet(config: LaunchConfig, radius: float | None) -> JetInlet | None:
+    """The orifice inlet of a case whose inlet disc has ``radius`` [m] (the geometry's
+    ``r_inlet``): its area and the gas's R and kappa; None for the bore inlet (no radius)."""
+    if radius is None:
+        return None
+    from pneulaunch.physics.gas import get_gas
+
+    gas = get_gas(config.cylinder.gas)
+    return JetInlet(math.pi * radius**2, gas.R, gas.kappa)
