@@ -209,7 +209,7 @@ def write_case(
             start=start,
             begin_time=begin,
             fixed_delta_t=fixed_delta_t,
-            fixed_step_at_rest=config.robot.tail_seal and stages.motion_start > 0.0,
+            fixed_step_at_rest=_fixed_at_rest(config, stages),
             gap_cells=shape.gap_cells,
             inlet=shape.inlet,
             inlet_radius=geometry.r_inlet,
@@ -390,7 +390,7 @@ def _write_dictionaries(
         inflow_steps=(fixed_delta_t, fixed_delta_t)
         if fixed_delta_t
         else steps
-        if config.robot.tail_seal
+        if _fixed_at_rest(config, stages)
         else None,
         motion_start=stages.motion_start,
     )
@@ -407,9 +407,16 @@ def _write_dictionaries(
         max_delta_t_at_rest=steps[0],
         fixed_delta_t=fixed_delta_t,
         chamber_state=None if charge is None else (charge.pressure, config.cylinder.temperature),
-        fixed_at_rest=config.robot.tail_seal,
+        fixed_at_rest=_fixed_at_rest(config, stages),
     )
     write_allrun(case, stages.end_time, stages.motion_start, coupled=motion == "coupled")
+
+
+def _fixed_at_rest(config: LaunchConfig, stages: _Stages) -> bool:
+    """Whether the held stage runs at a fixed step with an inflow table made for it: a robot
+    with a tail seal (its held chamber is fed by the inflow alone) that is held at all; an open
+    gap's water leaves at a speed the lumped model does not know (docs/cfd.md, "Balances")."""
+    return config.robot.tail_seal and stages.motion_start > 0.0
 
 
 def _metadata(

@@ -15,7 +15,7 @@ import numpy as np
 
 from pneulaunch.cfd.dictionaries import body_motion, write_dictionary
 from pneulaunch.cfd.geometry import WedgeGeometry
-from pneulaunch.cfd.inlet import JetInlet
+from pneulaunch.cfd.inlet import JetInlet, bore_face_density
 from pneulaunch.config import LaunchConfig
 from pneulaunch.output import write_text
 from pneulaunch.result import Result
@@ -170,7 +170,7 @@ def _write_flow_fields(case: Path, result: Result, spec: FieldSpec) -> None:
     flow = result["valve_mass_flow"] * spec.wedge_share  # the wedge's share of the flow
     if spec.inflow_steps is not None:
         steps = np.where(time <= spec.motion_start, *spec.inflow_steps)
-        flow = step_inflow(time, flow, result["tube_pressure"] / result["cylinder_temperature"], steps)
+        flow = step_inflow(time, flow, bore_face_density(result, 1.0), steps)  # up to a constant
     inflow = _table(time, flow)
     inlet = {  # the bore inlet: the mass flow at the cylinder temperature (slow: static = total)
         "U": f"type flowRateInletVelocity; massFlowRate {inflow}; rhoInlet 1; value uniform (0 0 0);",
@@ -233,7 +233,9 @@ def step_inflow(time: np.ndarray, mass_flow: np.ndarray, density: np.ndarray, st
       cylinder temperature: the face's pressure is the chamber's, its temperature the inflow's).
 
     What remains is of second order in the step."""
-    let_in = np.concatenate([[0.0], np.cumsum(0.5 * (mass_flow[1:] + mass_flow[:-1]) * np.diff(time))])
+    from scipy.integrate import cumulative_trapezoid
+
+    let_in = cumulative_trapezoid(mass_flow, time, initial=0.0)
     mean = (let_in - np.interp(time - step, time, let_in)) / step
     return mean * np.interp(time - step, time, density) / density
 

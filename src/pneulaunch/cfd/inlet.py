@@ -40,11 +40,28 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from pneulaunch.physics.gas import critical_pressure_ratio
+
 if TYPE_CHECKING:
     from pneulaunch.config import LaunchConfig
     from pneulaunch.result import Result
 
 INLETS = ("bore", "orifice")
+
+
+def bore_face_density(lumped: Result, gas_constant: float) -> np.ndarray:
+    """The bore inlet's face density [kg/m^3] over the lumped run's times: the chamber's
+    pressure (the face's) at the cylinder's temperature (the inflow's)."""
+    return lumped["tube_pressure"] / (gas_constant * lumped["cylinder_temperature"])
+
+
+def _sonic(
+    cylinder_temperature: np.ndarray, kappa: float, gas_constant: float
+) -> tuple[np.ndarray, np.ndarray]:
+    """The throat's temperature T* = 2 T_0 / (kappa + 1) [K] and velocity u* = sqrt(kappa R T*)
+    [m/s] of a choked orifice fed at ``cylinder_temperature`` [K] (Anderson, eq. 5.20)."""
+    t_star = 2.0 * np.asarray(cylinder_temperature, dtype=float) / (kappa + 1.0)
+    return t_star, np.sqrt(kappa * gas_constant * t_star)  # physics.gas.speed_of_sound, on arrays
 
 
 def orifice_radius(valve_area: float, discharge_coefficient: float) -> float:
@@ -66,8 +83,7 @@ def throat_state(
     temperature of the cylinder's ``cylinder_temperature`` [K], the pressure never below the
     ``chamber_pressure`` [Pa]."""
     flow = np.asarray(mass_flow, dtype=float)
-    t_star = 2.0 * np.asarray(cylinder_temperature, dtype=float) / (kappa + 1.0)
-    u_star = np.sqrt(kappa * gas_constant * t_star)
+    t_star, u_star = _sonic(cylinder_temperature, kappa, gas_constant)
     pressure = np.maximum(
         flow * gas_constant * t_star / (u_star * area), np.asarray(chamber_pressure, dtype=float)
     )
@@ -88,9 +104,8 @@ def orifice_thrust(
     p* = p_0 (2 / (kappa + 1))^(kappa / (kappa - 1)) and A* = m_dot / (rho* u*) (Birch et al.
     1987's notional nozzle; Anderson, eq. 5.20)."""
     flow = np.asarray(mass_flow, dtype=float)
-    t_star = 2.0 * np.asarray(cylinder_temperature, dtype=float) / (kappa + 1.0)
-    u_star = np.sqrt(kappa * gas_constant * t_star)
-    p_star = np.asarray(cylinder_pressure, dtype=float) * (2.0 / (kappa + 1.0)) ** (kappa / (kappa - 1.0))
+    t_star, u_star = _sonic(cylinder_temperature, kappa, gas_constant)
+    p_star = np.asarray(cylinder_pressure, dtype=float) * critical_pressure_ratio(kappa)
     area_star = flow * gas_constant * t_star / (p_star * u_star)
     return flow * u_star + (p_star - np.asarray(pressure, dtype=float)) * area_star
 

@@ -10,7 +10,6 @@ also cuts the case for a parallel run.
 from __future__ import annotations
 
 import os
-import re
 import shutil
 import subprocess
 from collections.abc import Callable
@@ -404,10 +403,9 @@ def _onto_the_crossing(
         return
     if remaining < 0.55 * step:
         for folder in _time_folders(case, latest_time(case)):
-            path = folder / "uniform" / "time"
-            if path.exists():
-                text = re.sub(r"\n(deltaT0?)\s+[^;]+;", rf"\n\1 {remaining:.12g};", path.read_text())
-                path.write_text(text)
+            for entry in ("deltaT", "deltaT0"):
+                path = str((folder / "uniform" / "time").resolve())
+                _utility(case, "foamDictionary", "-entry", entry, "-set", f"{remaining:.12g}", path)
         _set_control(case, adjustTimeStep=False, deltaT=remaining)
     else:
         _set_control(case, adjustTimeStep=True)

@@ -10,6 +10,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from pneulaunch.cfd.dictionaries import MAX_DELTA_T_AT_REST
+from pneulaunch.cfd.inlet import bore_face_density
 
 if TYPE_CHECKING:
     from pneulaunch.cfd.inlet import JetInlet
@@ -63,8 +64,7 @@ def courant_step_at_rest(
         speed = jet.face_state(result)[1]
     else:
         gas = get_gas(config.cylinder.gas)
-        face_density = result["tube_pressure"] / (gas.R * result["cylinder_temperature"])
-        speed = result["valve_mass_flow"] / (face_density * bore)
+        speed = result["valve_mass_flow"] / (bore_face_density(result, gas.R) * bore)
     fastest = float(np.max(speed[rest]))
     if not config.robot.tail_seal:
         gap = bore - math.pi * config.robot.diameter**2 / 4.0
