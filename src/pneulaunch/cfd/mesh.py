@@ -177,11 +177,11 @@ def _expansion_for(length: float, first: float, cells: int) -> float:
     ``length`` [m] whose first is ``first`` [m] (1 when uniform cells are already that small)."""
     if first * cells >= length:
         return 1.0
-    lo, hi = 1.0, 10.0  # the growth per cell, by bisection on the series' sum
-    for _ in range(100):
-        q = 0.5 * (lo + hi)
-        lo, hi = (q, hi) if first * (q**cells - 1.0) / (q - 1.0) < length else (lo, q)
-    return lo ** (cells - 1)
+    from scipy.optimize import brentq
+
+    # the growth per cell q > 1 whose series first (q^n - 1) / (q - 1) spans the length
+    growth = brentq(lambda q: first * (q**cells - 1.0) / (q - 1.0) - length, 1.0 + 1e-12, 10.0, xtol=1e-14)
+    return growth ** (cells - 1)
 
 
 def _open_water_block(blocks: _Blocks, g: WedgeGeometry, n_radial: int) -> None:
@@ -217,9 +217,9 @@ def _open_water_block(blocks: _Blocks, g: WedgeGeometry, n_radial: int) -> None:
     faces["couple2"].append([lip[0], lip[1], lip[5], lip[4]])
     faces["muzzleWall"].append([lip[0], lip[4], lip[7], lip[3]])  # the tube wall's end
     faces["outlet"].append([lip[1], lip[2], lip[6], lip[5]])
-    x_back = g.x_back if g.x_back is not None else g.x_muzzle - (g.r_far - g.r_outer)
+    assert g.x_back is not None  # set with r_outer (WedgeGeometry.from_config)
     around = blocks.add(
-        x_back,
+        g.x_back,
         g.x_muzzle,
         g.r_outer,
         g.r_far,
