@@ -44,12 +44,10 @@ def test_the_held_chamber_is_the_lumped_chamber(held_case, checks):
     0.138 % low at 20 ms, the deficit growing with the enthalpy let in (the gas's first-law
     error below; before the inflow table was made for the step, a 0.09 % excess of gas hid it).
     The issue's goal is 0.05 % (docs/cfd.md, "Balances")."""
-    from pneulaunch.cfd.metadata import CaseMetadata
     from pneulaunch.cfd.post import read_launch
 
     launch = read_launch(held_case)
-    step = CaseMetadata.read(held_case).max_delta_t_at_rest  # the held stage's fixed step
-    assert abs(launch.chamber_time[-1] - HELD_UNTIL) <= 0.5 * step * (1 + 1e-6)  # the step nearest --until
+    assert launch.chamber_time[-1] == pytest.approx(HELD_UNTIL, rel=1e-6)  # landed on --until
     assert np.max(launch.displacement) == 0.0  # still held
     assert abs(checks["held_chamber_pressure_deviation"]) < 2e-3
 
@@ -69,7 +67,6 @@ def test_a_restarted_run_reads_each_record_once(held_case, tmp_path):
     import shutil
 
     from pneulaunch.cfd import records
-    from pneulaunch.cfd.metadata import CaseMetadata
     from pneulaunch.cfd.run import latest_time
 
     case = shutil.copytree(held_case, tmp_path / "restarted", symlinks=True)
@@ -80,11 +77,13 @@ def test_a_restarted_run_reads_each_record_once(held_case, tmp_path):
     result = runner.invoke(app, ["cfd", "run", str(case), "--until", str(HELD_UNTIL + 0.002)])
     assert result.exit_code == 0, result.output
     passes = records.passes(case, "gasMass/*/volFieldValue.dat")
-    assert float(passes[-1][0]) == pytest.approx(back, rel=1e-6)
+    starts = [float(start) for start, _ in passes]
+    # the restart's pass is the last one from back (an earlier one from there is abandoned)
+    restart = max(i for i, start in enumerate(starts) if start == pytest.approx(back, rel=1e-6))
+    assert all(start > back for start in starts[restart + 1 :])  # the landing's pass comes after
     t, _ = records.records(case, "gasMass/*/volFieldValue.dat")
     assert np.all(np.diff(t) > 0)  # none twice
-    # past the restart every record is the new pass's own
-    new = {row[0] for row in records._rows(passes[-1][1])}
+    # past the restart every record is one of the new passes' own
+    new = {row[0] for _, path in passes[restart:] for row in records._rows(path)}
     assert all(time in new for time in t[t > back + 1e-12])
-    step = CaseMetadata.read(case).max_delta_t_at_rest  # the held stage's fixed step
-    assert abs(t[-1] - (HELD_UNTIL + 0.002)) <= 0.5 * step * (1 + 1e-6)
+    assert t[-1] == pytest.approx(HELD_UNTIL + 0.002, rel=1e-6)  # landed on --until

@@ -310,18 +310,22 @@ def _run(
         _set_stage_numerics(case, P_RGH_AT_REST, info)
         release = info.friction_force * info.wedge_share
         watcher = LaunchWatcher(case, None, centre, release_force=release)
-        _stage(case, processes, log, watcher, progress, stop)
+        fixed = info.fixed_delta_t or (info.max_delta_t_at_rest if info.fixed_step_at_rest else None)
+        if fixed:  # a fixed step stops at the step nearest stop: land on it
+            _fixed_onto(case, processes, log, watcher, progress, stop, fixed)
+        else:
+            _stage(case, processes, log, watcher, progress, stop)
         if not watcher.released or watcher.crossing is None:
             return _finish(case, processes, log)  # still held at the end: it never broke away
         # the solver saw the crossing a step late and wrote the step after: go back to the
         # last written time before it and run (held) to the crossing itself, where it is freed
         crossing = watcher.crossing
         if rewind(case, crossing) < crossing * (1 - TIME_TOLERANCE):
-            fixed = info.fixed_delta_t or (info.max_delta_t_at_rest if info.fixed_step_at_rest else None)
+            onto = LaunchWatcher(case, None, centre)
             if fixed:
-                _onto_the_crossing(case, processes, log, centre, progress, crossing, fixed)
+                _fixed_onto(case, processes, log, onto, progress, crossing, fixed)
             else:
-                _stage(case, processes, log, LaunchWatcher(case, None, centre), progress, crossing)
+                _stage(case, processes, log, onto, progress, crossing)
         release_body(case, latest_time(case))
         (case / RELEASED).write_text(f"{latest_time(case):.10g}\n")
     elif latest_time(case) < start * (1 - TIME_TOLERANCE):  # prescribed, first stage: at rest
@@ -382,24 +386,27 @@ def _set_stage_numerics(case: Path, settings: str, info: CaseMetadata) -> None:
         solution["solvers"]["p_rgh"] = entries
 
 
-def _onto_the_crossing(
+def _fixed_onto(
     case: Path,
     processes: int,
     log: Path,
-    centre: float,
+    watcher: LaunchWatcher,
     progress: Callable[[float, float], None] | None,
-    crossing: float,
+    target: float,
     step: float,
 ) -> None:
-    """Run a fixed-step held stage from its latest written time onto ``crossing`` [s]: at the
-    fixed ``step`` [s] the inflow table is made for, to one or two steps short of it (a
-    fixed-step run stops at the step nearest its end time), then adjustable steps onto it (they
-    land on a write time); a run takes no step shorter than half its last one to reach its end,
-    so a last gap under that is one step of its own length (set in ``uniform/time``)."""
-    if crossing - 1.51 * step > latest_time(case):
-        _stage(case, processes, log, LaunchWatcher(case, None, centre), progress, crossing - 1.51 * step)
-    remaining = crossing - latest_time(case)
-    if remaining <= crossing * TIME_TOLERANCE:
+    """Run a fixed-step held stage from its latest written time onto ``target`` [s] (the
+    crossing, or the run's end): at the fixed ``step`` [s] the inflow table is made for, to one
+    or two steps short of it (a fixed-step run stops at the step nearest its end time), then
+    adjustable steps onto it (they land on a write time); a run takes no step shorter than half
+    its last one to reach its end, so a last gap under that is one step of its own length (set
+    in ``uniform/time``). Stops early where the ``watcher`` stops the solver."""
+    if target - 1.51 * step > latest_time(case):
+        _stage(case, processes, log, watcher, progress, target - 1.51 * step)
+        if watcher.stopping or watcher.released:
+            return
+    remaining = target - latest_time(case)
+    if remaining <= target * TIME_TOLERANCE:
         return
     if remaining < 0.55 * step:
         for folder in _time_folders(case, latest_time(case)):
@@ -409,7 +416,7 @@ def _onto_the_crossing(
         _set_control(case, adjustTimeStep=False, deltaT=remaining)
     else:
         _set_control(case, adjustTimeStep=True)
-    _stage(case, processes, log, LaunchWatcher(case, None, centre), progress, crossing)
+    _stage(case, processes, log, watcher, progress, target)
 
 
 def _held(case: Path) -> bool:
