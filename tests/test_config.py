@@ -67,7 +67,10 @@ def test_bad_values_give_one_line_naming_the_key(minirobot_data, table, key, val
 
 def test_missing_key_and_unknown_table(minirobot_data):
     del minirobot_data["valve"]["area"]
-    with pytest.raises(pneulaunch.ConfigError, match=r"^valve\.area: required key is missing$"):
+    with pytest.raises(
+        pneulaunch.ConfigError,
+        match=r"^valve\.area: give the valve's full opening area or its diameter \(one of them\)$",
+    ):
         parse_config(minirobot_data)
     minirobot_data["valve"]["area"] = 1e-4
     minirobot_data["nozzle"] = {}

@@ -63,8 +63,8 @@ def test_plot_has_six_labelled_panels(result):
     figure = result.plot()
     labels = [ax.get_ylabel() for ax in figure.axes]
     assert labels == [
-        "cylinder pressure [MPa]",
-        "tube pressure [MPa]",
+        "cylinder pressure [MPa abs]",
+        "tube pressure [MPa abs]",
         "tube gas temperature [K]",
         "robot velocity [m/s]",
         "robot displacement [m]",
@@ -72,7 +72,7 @@ def test_plot_has_six_labelled_panels(result):
     ]
     assert all(ax.get_xlabel() == "time [s]" for ax in figure.axes[3:])
     imperial = [ax.get_ylabel() for ax in result.plot("imperial").axes]
-    assert imperial[:3] == ["cylinder pressure [psi]", "tube pressure [psi]", "tube gas temperature [degF]"]
+    assert imperial[:3] == ["cylinder pressure [psia]", "tube pressure [psia]", "tube gas temperature [degF]"]
     # the cylinder's 2 MPa is 290.08 psi
     assert max(result.plot("imperial").axes[0].lines[0].get_ydata()) == pytest.approx(290.075, abs=1e-3)
 

@@ -24,7 +24,7 @@ PACKAGE = Path(__file__).resolve().parent
 
 # The layers, bottom up: a group may import the groups of lower layers only.
 LAYERS: tuple[tuple[str, ...], ...] = (
-    ("parts",),  # the declaration of the model's parts: read by the physics, imports none of it
+    ("parts", "notices"),  # the model's parts (read by the physics); the front ends' hooks
     ("physics", "errors", "units", "output"),
     ("gastables", "thermo"),
     ("model",),
@@ -32,7 +32,7 @@ LAYERS: tuple[tuple[str, ...], ...] = (
     ("presets", "plotting", "overrides", "quantities"),
     ("settings", "config_errors"),
     ("config",),
-    ("parameters",),
+    ("parameters", "keys"),
     ("result",),
     ("solvers",),
     ("designs", "simulation"),

@@ -72,7 +72,10 @@ class ValveConfig(BaseModel):
     model_config = strict()
     area: Annotated[float, quantity("m^2", gt=0, le=1)] = Field(
         description="full opening area A_i [m^2]; at most 1 m^2 (larger ones equalise in nanoseconds and "
-        "only make the integration stiff)"
+        "only make the integration stiff); or give diameter"
+    )
+    diameter: Annotated[float | None, quantity("m", gt=0)] = Field(
+        None, description="bore of the full opening d_i [m] (valves are sold by bore): area = pi d_i^2 / 4"
     )
     opening_time: Annotated[float, quantity("s", ge=0)] = Field(
         0.02, description="time to full opening t_i [s]; 0 opens at once (the 'instant' law)"
@@ -89,6 +92,28 @@ class ValveConfig(BaseModel):
     table: (
         list[tuple[Annotated[float, quantity("s", ge=0)], Annotated[float, quantity("", ge=0, le=1)]]] | None
     ) = Field(None, description="(time [s], open fraction [-]) pairs for opening_law = 'table'")
+
+    @model_validator(mode="before")
+    @classmethod
+    def _area_of_bore(cls, data: Any) -> Any:
+        """``diameter`` gives ``area`` = pi d^2 / 4; the two are one input, given once (a resolved
+        config writes both, which agree)."""
+        if not isinstance(data, dict):
+            return data
+        if data.get("diameter") is None:
+            if data.get("area") is None:
+                raise ValueError("area: give the valve's full opening area or its diameter (one of them)")
+            return data
+        bore = _check_field(_BORE, "diameter", data["diameter"])
+        area = math.pi * bore**2 / 4.0
+        if data.get("area") is not None and not math.isclose(
+            _check_field(_OPENING, "area", data["area"]), area, rel_tol=1e-9
+        ):
+            raise ValueError(
+                f"diameter: give the valve's area or its diameter, not both (a {bore * 1e3:.6g} mm bore "
+                f"opens {area:.6g} m^2)"
+            )
+        return {**data, "area": area}
 
     @model_validator(mode="after")
     def _check_table(self) -> ValveConfig:
@@ -107,6 +132,18 @@ class ValveConfig(BaseModel):
         return self
 
 
+_BORE = quantity("m", gt=0).func
+_OPENING = quantity("m^2", gt=0, le=1).func
+
+
+def _check_field(convert: Any, name: str, value: Any) -> float:
+    """``value`` through a field's unit converter, its error named by ``name``."""
+    try:
+        return convert(value)
+    except ValueError as error:
+        raise ValueError(f"{name}: {error}") from None
+
+
 class TubeConfig(BaseModel):
     """``[tube]``: the launch tube."""
 
@@ -120,6 +157,21 @@ class TubeConfig(BaseModel):
         0.0,
         description="angle of the tube above horizontal [rad]; '90 deg' vertical upward, negative downward",
     )
+
+    @field_validator("elevation", mode="before")
+    @classmethod
+    def _bare_degrees(cls, value: Any) -> Any:
+        """A bare number past +-pi/2 was meant in degrees: say how to write it."""
+        try:
+            number = float(value) if not isinstance(value, bool) else None
+        except (TypeError, ValueError):
+            return value
+        if number is not None and abs(number) > 0.5 * math.pi and abs(number) <= 90.0:
+            raise ValueError(
+                f"must be between -90 deg and 90 deg, got {math.degrees(number):.6g} deg: a bare number "
+                f"is in radians; write '{number:g} deg' for degrees"
+            )
+        return value
 
     @field_validator("elevation")
     @classmethod
@@ -370,45 +422,6 @@ def _drop_none(data: Any) -> Any:
     if isinstance(data, list | tuple):
         return [_drop_none(v) for v in data]
     return data
-
-
-def unit_of(key: str) -> str:
-    """The SI unit of a numeric config key such as ``"cylinder.pressure"`` ("Pa"); "-" if none."""
-    table, _, name = key.partition(".")
-    section = LaunchConfig.model_fields.get(table)
-    model = getattr(section, "annotation", None)
-    field = getattr(model, "model_fields", {}).get(name)
-    if field is None:
-        raise ConfigError(f"{key}: not a config key")
-    for item in field.metadata:
-        unit = getattr(getattr(item, "func", None), "si_unit", None)
-        if unit is not None:
-            return unit or "-"
-    return "-"
-
-
-def resolve_bounds(config: LaunchConfig, key: str, pair: Any, where: str) -> tuple[float, float]:
-    """The (lower, upper) SI bounds of a numeric config ``key`` from ``pair`` (units allowed),
-    each validated as the key's value on top of ``config``; errors name ``where`` (e.g.
-    ``optimize.variables.valve.area`` or ``--fit valve.area``)."""
-    if not isinstance(pair, list | tuple) or len(pair) != 2:
-        raise ConfigError(f"{where}: give [lower, upper], got {pair!r}")
-    data = config.to_dict()
-    data.pop("optimize", None)
-    values = []
-    for bound in pair:
-        try:
-            resolved = parse_config(apply_overrides(data, [f"{key}={bound!r}"]))
-        except ConfigError as error:
-            raise ConfigError(f"{where}: bound {bound!r}: {error}") from None
-        table, _, name = key.partition(".")
-        values.append(getattr(getattr(resolved, table), name))
-    low, high = values
-    if not isinstance(low, float | int) or isinstance(low, bool):
-        raise ConfigError(f"{where}: not a numeric config key")
-    if not high > low:
-        raise ConfigError(f"{where}: the upper bound must exceed the lower, got {list(pair)}")
-    return float(low), float(high)
 
 
 def parse_config(data: dict[str, Any]) -> LaunchConfig:

@@ -27,8 +27,9 @@ from typing import Any
 
 import numpy as np
 
-from pneulaunch.config import LaunchConfig, parse_config, unit_of
+from pneulaunch.config import LaunchConfig, parse_config
 from pneulaunch.errors import ConfigError
+from pneulaunch.keys import unit_of
 from pneulaunch.model import LaunchParameters, parameters_to_row
 from pneulaunch.overrides import with_values
 from pneulaunch.parameters import parameters_from_config

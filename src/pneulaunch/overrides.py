@@ -62,12 +62,15 @@ def _key_path(tree: dict[str, Any]) -> list[str]:
 ALTERNATIVES = {
     ("cylinder", "pressure"): ("cylinder", "fill_mass"),
     ("cylinder", "fill_mass"): ("cylinder", "pressure"),
+    ("valve", "area"): ("valve", "diameter"),
+    ("valve", "diameter"): ("valve", "area"),
 }
 
 
 def apply_overrides(data: dict[str, Any], assignments: list[str]) -> dict[str, Any]:
     """Return a copy of the config mapping with each ``table.key=value`` override applied
-    (``cylinder.pressure`` and ``cylinder.fill_mass`` replace each other)."""
+    (``cylinder.pressure`` and ``cylinder.fill_mass``, ``valve.area`` and ``valve.diameter``
+    replace each other)."""
     import copy
 
     result = copy.deepcopy(data)

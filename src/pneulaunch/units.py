@@ -132,9 +132,62 @@ def _parse(text: str, unit: str) -> float:
         raise UnitError(f"cannot read {text!r} as a quantity (write e.g. '2 MPa', '30 L')") from None
     target = ureg.Quantity(1.0, unit.replace("^", "**")) if unit else ureg.Quantity(1.0)
     if quantity.dimensionality != target.dimensionality:
-        what = SI_UNITS.get(unit, unit)
-        raise UnitError(f"{text!r} is not a {what} (expected units convertible to {unit or '1'})")
+        raise UnitError(_mismatch(text, unit, _dimension_name(quantity.dimensionality)))
     return float(quantity.to(target.units).magnitude)
+
+
+# Units to suggest in an error, per SI unit of the wanted quantity.
+EXAMPLES: dict[str, str] = {
+    "Pa": "'2 MPa', '20 bar', '300 psi', '19 barg'",
+    "m^3": "'30 L', '0.03 m^3', '500 mL'",
+    "m^2": "'96.8 mm^2', '1 cm^2', '0.15 in^2'",
+    "m": "'1.5 m', '20 mm', '1.5 in'",
+    "s": "'0.02 s', '20 ms'",
+    "K": "'293.15 K', '20 degC', '68 degF'",
+    "kg": "'3.3 kg', '150 g', '2 lb'",
+    "N": "'40 N', '10 lbf'",
+    "kg/m^3": "'1025 kg/m^3'",
+    "m/s^2": "'9.81 m/s^2'",
+    "m/s": "'10 m/s', '30 ft/s'",
+    "rad": "'30 deg', '0.5 rad'",
+    "W/(m^2 K)": "'25 W/(m^2 K)'",
+}
+# Dimensions a wrong unit may have, named for the error (pint's dimensionality as text).
+_DIMENSIONS = {
+    "[current] * [time]": "an electric charge (C is coulomb)",
+    "[length]": "a length",
+    "[length] ** 2": "an area",
+    "[length] ** 3": "a volume",
+    "[mass]": "a mass",
+    "[time]": "a time",
+    "[temperature]": "a temperature",
+    "[mass] / [length] / [time] ** 2": "a pressure",
+    "[length] * [mass] / [time] ** 2": "a force",
+    "[length] / [time]": "a velocity",
+    "dimensionless": "a plain number",
+}
+
+
+def _dimension_name(dimensionality: Any) -> str | None:
+    return _DIMENSIONS.get(str(dimensionality))
+
+
+def article(noun: str) -> str:
+    """``noun`` with its indefinite article ("an area", "a pressure")."""
+    return f"{'an' if noun[:1] in 'aeiou' else 'a'} {noun}"
+
+
+def _mismatch(text: str, unit: str, found: str | None) -> str:
+    """The one-line error of a quantity of the wrong dimension: what was expected (with
+    examples), what it is, and the common slips (C for degC)."""
+    what = SI_UNITS.get(unit, unit)
+    message = f"{text!r} is not {article(what)}"
+    if found is not None:
+        message += f" but {found}"
+    if unit == "K" and re.fullmatch(r"\s*[-+0-9.eE]+\s*C\s*", text):
+        return message + f"; write {text.strip()[:-1].strip() + ' degC'!r} for degrees Celsius"
+    expected = EXAMPLES.get(unit, f"units convertible to {unit or '1'}")
+    return message + f" (write {article(what)} such as {expected})"
 
 
 # Gauge pressure units: read relative to the atmosphere where the gauge is read
@@ -171,12 +224,12 @@ def gauge_pressure(value: Any) -> float | None:
 _FT, _LB, _LBF, _PSI = 0.3048, 0.45359237, 4.4482216152605, 6894.757293168361
 DISPLAY_SYSTEMS: dict[str, dict[str, tuple[str, float, float]]] = {
     "si": {
-        "Pa": ("MPa", 1e-6, 0.0),
+        "Pa": ("MPa abs", 1e-6, 0.0),  # every pressure shown is absolute, and says so
         "m^3": ("L", 1e3, 0.0),
         "m^2": ("mm^2", 1e6, 0.0),
     },
     "imperial": {
-        "Pa": ("psi", 1.0 / _PSI, 0.0),
+        "Pa": ("psia", 1.0 / _PSI, 0.0),
         "m": ("ft", 1.0 / _FT, 0.0),
         "m/s": ("ft/s", 1.0 / _FT, 0.0),
         "m/s^2": ("ft/s^2", 1.0 / _FT, 0.0),
@@ -200,8 +253,48 @@ def shown_unit(unit: str, system: str = "si") -> tuple[str, float, float]:
     Examples
     --------
     >>> shown_unit("Pa", "imperial")[0], round(2e6 * shown_unit("Pa", "imperial")[1], 1)
-    ('psi', 290.1)
+    ('psia', 290.1)
     >>> unit, factor, offset = shown_unit("K", "imperial"); round(293.15 * factor + offset, 2)
     68.0
     """
     return DISPLAY_SYSTEMS[system].get(unit, (unit, 1.0, 0.0))
+
+
+# SI quantities inside a message ("reaches 254 m/s", "peak 0.51 MPa"): (SI unit, factor to it)
+_TEXT_UNITS = {
+    "m/s^2": ("m/s^2", 1.0),
+    "m/s": ("m/s", 1.0),
+    "kg/m^3": ("kg/m^3", 1.0),
+    "m^3": ("m^3", 1.0),
+    "m^2": ("m^2", 1.0),
+    "MPa": ("Pa", 1e6),
+    "kPa": ("Pa", 1e3),
+    "Pa": ("Pa", 1.0),
+    "kg": ("kg", 1.0),
+    "m": ("m", 1.0),
+    "N": ("N", 1.0),
+    "K": ("K", 1.0),
+    "J": ("J", 1.0),
+}
+_QUANTITY_IN_TEXT = re.compile(
+    r"(?<![\w.])([-+]?\d+(?:\.\d+)?(?:[eE][-+]?\d+)?) ("
+    + "|".join(re.escape(u) for u in _TEXT_UNITS)
+    + r")(?![\w/^*])"
+)
+
+
+def shown_text(text: str, system: str = "si") -> str:
+    """A message (a warning, a reason) with its SI quantities shown in a display ``system``.
+
+    >>> shown_text("the projectile reaches 254 m/s at 0.51 MPa", "imperial")
+    'the projectile reaches 833.3 ft/s at 73.97 psia'
+    """
+    if system == "si":
+        return text
+
+    def convert(match: re.Match[str]) -> str:
+        unit, factor = _TEXT_UNITS[match.group(2)]
+        shown, to_shown, offset = shown_unit(unit, system)
+        return f"{float(match.group(1)) * factor * to_shown + offset:.4g} {shown}"
+
+    return _QUANTITY_IN_TEXT.sub(convert, text)

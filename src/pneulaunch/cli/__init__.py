@@ -25,7 +25,7 @@ import sys
 import typer
 
 from pneulaunch.cli import cfd, experiment, launch, optimize, studies
-from pneulaunch.cli.common import INVALID_INPUT, SOLVER_FAILED
+from pneulaunch.cli.common import INTERRUPTED, INVALID_INPUT, SOLVER_FAILED, interrupted
 from pneulaunch.errors import ConfigError, MissingExtraError
 
 app = typer.Typer(
@@ -52,6 +52,11 @@ def _main(
     ),
 ) -> None:
     """Interior ballistics of pneumatic launchers: simulate, optimize and CFD from a config file."""
+    from pneulaunch import notices
+    from pneulaunch.cli.common import compile_notice
+
+    if compile_notice not in notices.COMPILE_NOTICE:
+        notices.COMPILE_NOTICE.append(compile_notice)
 
 
 app.command()(launch.simulate)
@@ -77,6 +82,12 @@ def main() -> None:
     except (ConfigError, MissingExtraError) as error:  # raised outside the loaders (a preset
         typer.echo(f"error: {error}", err=True)  # file) or by a feature of an extra not installed
         sys.exit(INVALID_INPUT)
+    except SystemExit as done:  # typer turns Ctrl-C into a silent exit 130: say what it left
+        cause = getattr(done.__context__, "__cause__", None)
+        if done.code == INTERRUPTED and isinstance(cause, KeyboardInterrupt):
+            command = next((arg for arg in sys.argv[1:] if not arg.startswith("-")), None)
+            typer.echo(interrupted(command), err=True)
+        raise
 
 
 __all__ = ["INVALID_INPUT", "SOLVER_FAILED", "app", "main"]

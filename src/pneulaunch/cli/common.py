@@ -81,13 +81,31 @@ def format_value(value: Any, unit: str) -> tuple[str, str]:
         return (f"{value:.2e}" if abs(value) < 1e-3 else f"{value:.4g}"), "-"
     shown, factor, offset = shown_unit(unit, UNITS["system"])
     number = value * factor + offset
-    return (f"{number:.4f}" if shown == "MPa" else f"{number:.4g}"), shown
+    return (f"{number:.4f}" if shown.startswith("MPa") else f"{number:.4g}"), shown
+
+
+def format_cell(value: Any, unit: str) -> tuple[str, str]:
+    """:func:`format_value` for a table's cell: an acceleration also in g (standard gravity,
+    9.80665 m/s^2), which is how a payload's load is specified."""
+    number, shown = format_value(value, unit)
+    if unit == "m/s^2" and isinstance(value, int | float) and not isinstance(value, bool):
+        from pneulaunch.physics.environment import STANDARD_GRAVITY
+
+        number = f"{number} ({value / STANDARD_GRAVITY:.3g} g)"
+    return number, shown
+
+
+def localized(message: str) -> str:
+    """A message with its SI quantities in this command's unit system (``--units``)."""
+    from pneulaunch.units import shown_text
+
+    return shown_text(message, UNITS["system"])
 
 
 def display(key: str) -> tuple[str, float]:
     """(display unit, factor from SI) of a numeric config key in the chosen system (bounds and
     design values, which have no offset units)."""
-    from pneulaunch.config import unit_of
+    from pneulaunch.keys import unit_of
     from pneulaunch.units import shown_unit
 
     unit, factor, _ = shown_unit(unit_of(key), UNITS["system"])
@@ -142,12 +160,24 @@ def emit(result: Any, out: Path | None, as_json: bool, show: Any) -> None:
         show(result)
 
 
+_SHOWN: dict[str, Any] = {}  # the progress bar on screen, if any (a compile notice goes into it)
+
+
 def progress_bar() -> Any:
     """A rich progress bar on stderr (stdout stays clean for --json)."""
     from rich.console import Console
     from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
 
-    return Progress(
+    class Bar(Progress):
+        def __enter__(self) -> Bar:
+            _SHOWN["bar"] = self
+            return super().__enter__()  # type: ignore[return-value]
+
+        def __exit__(self, *exc: Any) -> None:
+            _SHOWN.pop("bar", None)
+            super().__exit__(*exc)
+
+    return Bar(
         TextColumn("{task.description}"),
         BarColumn(),
         MofNCompleteColumn(),
@@ -156,3 +186,52 @@ def progress_bar() -> Any:
         console=Console(stderr=True),
         transient=True,
     )
+
+
+# The first compile of the default part set, measured (issue 22's benchmarks, empty cache):
+# 29 s on a quiet 2-core machine, 33 s with one other job, 2 min 08 s on a loaded one.
+COMPILE_TIME = "about 30 s, up to 2 min on a busy machine"
+
+
+@contextlib.contextmanager
+def compile_notice(part_set: Any) -> Iterator[None]:
+    """Said once, on stderr, while a part set's kernel compiles (the first run of a kind of
+    launch): what is happening, how long it takes, that it is kept; a spinner meanwhile (the
+    progress bar's pulsing task, or a status line without a bar)."""
+    import time
+
+    from rich.console import Console
+
+    from pneulaunch.solvers.compiled import cache_folder
+
+    message = (
+        f"compiling the launch kernel for the parts '{part_set.key}' (first use: {COMPILE_TIME}; "
+        f"kept in {cache_folder()} for later runs)"
+    )
+    start = time.perf_counter()
+    bar = _SHOWN.get("bar")
+    console = bar.console if bar is not None else Console(stderr=True)
+    console.print(message, markup=False, highlight=False)
+    if bar is not None:
+        task = bar.add_task("compiling", total=None, status="")
+        try:
+            yield
+        finally:
+            bar.remove_task(task)
+    else:
+        with console.status("compiling the launch kernel"):
+            yield
+    console.print(f"compiled in {time.perf_counter() - start:.0f} s", markup=False, highlight=False)
+
+
+# What Ctrl-C leaves behind, per command (optimize says it itself: its checkpoint).
+INTERRUPT_NOTES = {
+    "cfd": "the case keeps what the solver wrote; 'pneulaunch cfd run CASE' resumes from its last write",
+}
+DEFAULT_INTERRUPT_NOTE = "nothing was saved (--out files are written when a run completes)"
+
+
+def interrupted(command: str | None) -> str:
+    """The one line shown when Ctrl-C stops ``command``."""
+    note = INTERRUPT_NOTES.get(command or "", DEFAULT_INTERRUPT_NOTE)
+    return f"interrupted (Ctrl-C){f' during {command}' if command else ''}: {note}"

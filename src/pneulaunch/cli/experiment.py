@@ -8,7 +8,7 @@ from typing import Annotated, Any
 
 import typer
 
-from pneulaunch.cli.common import emit, fail, format_value, holding, load, progress_bar, use_units
+from pneulaunch.cli.common import emit, fail, format_value, holding, load, localized, progress_bar, use_units
 from pneulaunch.cli.options import ConfigArg, JsonOpt, PresetOpt, SetOpt, UnitsOpt, out_option
 from pneulaunch.errors import ConfigError
 
@@ -69,7 +69,7 @@ def calibrate(
         except ConfigError as error:
             fail(str(error))
     for warning in result.warnings:
-        typer.echo(f"warning: {warning}", err=True)
+        typer.echo(f"warning: {localized(warning)}", err=True)
     emit(result, out, as_json, print_calibration)
 
 

@@ -8,7 +8,16 @@ from typing import Annotated, Any
 
 import typer
 
-from pneulaunch.cli.common import SOLVER_FAILED, emit, fail, format_value, load, use_units
+from pneulaunch.cli.common import (
+    SOLVER_FAILED,
+    emit,
+    fail,
+    format_cell,
+    format_value,
+    load,
+    localized,
+    use_units,
+)
 from pneulaunch.cli.options import ConfigArg, JsonOpt, OutOpt, PresetOpt, SetOpt, UnitsOpt, out_option
 from pneulaunch.output import OutputBusyError
 
@@ -27,7 +36,7 @@ def simulate(
     use_units(units)
     result = run(load(config, preset, set_))
     for warning in result.warnings:
-        typer.echo(f"warning: {warning}", err=True)
+        typer.echo(f"warning: {localized(warning)}", err=True)
     emit(result, out, as_json, print_summary)
     if result.outcome == "failed":
         raise typer.Exit(SOLVER_FAILED)
@@ -48,11 +57,11 @@ def print_summary(result: Any) -> None:
     table.add_column("value", justify="right")
     table.add_column("unit")
     table.add_row("outcome", f"[{colour}]{result.outcome}[/{colour}]", "")
-    table.add_row("reason", result.reason, "")
+    table.add_row("reason", localized(result.reason), "")
     if s.get("gas_limit"):
         table.add_row("real-gas limit reached", s["gas_limit"], "")
     for key, (label, unit) in SUMMARY_FIELDS.items():
-        table.add_row(label, *format_value(s.get(key), unit))
+        table.add_row(label, *format_cell(s.get(key), unit))
         if key == "cylinder_temperature_at_exit_k" and s.get("cylinder_phase_at_exit"):
             table.add_row("cylinder phase at exit", s["cylinder_phase_at_exit"].replace("_", "-"), "")
     console.print(table)
@@ -132,7 +141,7 @@ def print_comparison(report: dict[str, Any]) -> None:
         name, unit = SUMMARY_FIELDS[key]
         cells = []
         for run in report["runs"]:
-            number, _ = format_value(run[key], unit)
+            number, _ = format_cell(run[key], unit)
             difference = run["relative_difference"][key]
             first = run is report["runs"][0]
             cells.append(number if difference is None or first else f"{number} ({difference:+.1%})")
@@ -140,10 +149,26 @@ def print_comparison(report: dict[str, Any]) -> None:
     Console().print(table)
 
 
-def presets() -> None:
-    """List the shipped presets."""
-    from pneulaunch.presets import list_presets
+def presets(as_json: JsonOpt = False) -> None:
+    """List the shipped presets (``--json``: their names, descriptions, media and gases)."""
+    from pneulaunch.config import parse_config
+    from pneulaunch.presets import list_presets, preset_data
 
+    if as_json:
+        rows = []
+        for name, description in list_presets().items():
+            config = parse_config(preset_data(name))
+            rows.append(
+                {
+                    "name": name,
+                    "description": description,
+                    "medium": config.environment.medium,
+                    "gas": config.cylinder.gas,
+                    "gas_model": config.cylinder.gas_model,
+                }
+            )
+        typer.echo(json.dumps({"presets": rows}))
+        return
     for name, description in list_presets().items():
         typer.echo(f"{name:20s} {description}")
 

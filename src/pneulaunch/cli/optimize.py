@@ -12,9 +12,11 @@ from pneulaunch.cli.common import (
     display,
     emit,
     fail,
+    format_cell,
     format_value,
     holding,
     load,
+    localized,
     progress_bar,
     use_units,
 )
@@ -36,6 +38,7 @@ def optimize(
     as_json: JsonOpt = False,
     out: Annotated[Path | None, out_option("summary, convergence, plots")] = None,
     resume: Annotated[bool, typer.Option(help="continue from the checkpoint in --out")] = False,
+    fresh: Annotated[bool, typer.Option(help="start over, replacing the checkpoint in --out")] = False,
     units: UnitsOpt = "si",
 ) -> None:
     """Optimize the design variables of the \\[optimize] table (default: the paper's Table 1 and PSO)."""
@@ -48,6 +51,13 @@ def optimize(
     if resume and (algorithm or launch.optimize.algorithm) != "pso":
         fail("--resume: only the PSO keeps checkpoints (--algorithm pso)")
     checkpoint = out / "checkpoint.json" if out is not None else None
+    if resume and fresh:
+        fail("--resume and --fresh: choose one (continue the checkpoint, or start over)")
+    if checkpoint is not None and checkpoint.exists() and not (resume or fresh):
+        fail(
+            f"--out {out}: {checkpoint} holds an earlier run; "
+            "continue it with --resume, or start over with --fresh"
+        )
     total = generations or launch.optimize.generations
     with holding(out), progress_bar() as bar:
         task = bar.add_task(f"{algorithm or launch.optimize.algorithm} generations", total=total, status="")
@@ -104,14 +114,17 @@ def print_optimum(result: Any) -> None:
     table = Table(
         title=f"{result.algorithm.upper()} optimum of {result.problem.config.name}", title_justify="left"
     )
-    for column in ("design variable", "start", "optimum", "lower", "upper", "unit"):
-        table.add_column(column, justify="left" if column == "design variable" else "right")
+    for column in ("design variable", "start", "optimum", "lower", "upper", "unit", "at bound"):
+        table.add_column(column, justify="left" if column in ("design variable", "at bound") else "right")
     start = result.problem.variables_of(result.problem.config)
+    sides = result.at_bound()
     for j, name in enumerate(result.problem.names):
         shown, scale = display(name)
         values = (start[j], result.best[name], result.problem.lower[j], result.problem.upper[j])
-        table.add_row(name, *(f"{v * scale:.5g}" for v in values), shown)
+        table.add_row(name, *(f"{v * scale:.5g}" for v in values), shown, sides[name] or "")
     console.print(table)
+    for warning in result.warnings():
+        console.print(f"[yellow]warning: {escape(localized(warning))}[/yellow]")
     objective = "-" if result.objective is None else f"{result.objective:.6g}"
     console.print(
         f"objective ({escape(result.problem.objective_label)}): {objective}; feasible: {result.feasible}; "
@@ -132,8 +145,8 @@ def print_optimum(result: Any) -> None:
         "gas_used_kg",
     ):
         label, unit = SUMMARY_FIELDS[key]
-        a, _ = format_value(result.start_result.summary[key], unit)
-        b, shown = format_value(result.summary[key], unit)
+        a, _ = format_cell(result.start_result.summary[key], unit)
+        b, shown = format_cell(result.summary[key], unit)
         summary.add_row(label, a, b, shown)
     console.print(summary)
 
@@ -202,6 +215,8 @@ def print_front(result: Any) -> None:
         )
     console = Console()
     console.print(table)
+    for warning in result.warnings():
+        console.print(f"[yellow]warning: {escape(localized(warning))}[/yellow]")
     if result.reference is not None:
         r = result.reference
         console.print(

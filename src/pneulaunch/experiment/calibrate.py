@@ -28,9 +28,10 @@ from typing import Any
 
 import numpy as np
 
-from pneulaunch.config import LaunchConfig, apply_overrides, parse_config, resolve_bounds
+from pneulaunch.config import LaunchConfig, apply_overrides, parse_config
 from pneulaunch.errors import ConfigError
 from pneulaunch.experiment.measurement import Measurement, read_time_series
+from pneulaunch.keys import resolve_bounds
 
 SERIES_KEYS = {"name", "set", "exit_velocity", "exit_time", "history", "exited"}
 RELATIVE_FLOOR = 0.01  # the smallest scatter assumed for a shot: 1 % of its velocity
@@ -116,14 +117,17 @@ def read_experiment(path: str | Path, config: LaunchConfig) -> list[Series]:
 
 
 def _shots(entry: dict[str, Any], key: str, unit: str, where: str) -> np.ndarray | None:
-    """The per-shot values of ``key`` in a series (one number or a list, each > 0), or None."""
+    """The per-shot values of ``key`` in a series (one number [``unit``] or quantity such as
+    ``"229 ft/s"``, or a list of them, each > 0), or None."""
+    from pneulaunch.units import UnitError, to_si
+
     if key not in entry:
         return None
     values = entry[key] if isinstance(entry[key], list) else [entry[key]]
     try:
-        shots = np.array([float(v) for v in values])
-    except (TypeError, ValueError):
-        raise ConfigError(f"{where}: {key}: give numbers in {unit}, got {values!r}") from None
+        shots = np.array([to_si(v, unit) for v in values])
+    except UnitError as error:
+        raise ConfigError(f"{where}: {key}: {error}") from None
     if shots.size == 0 or not (np.isfinite(shots).all() and (shots > 0).all()):
         raise ConfigError(f"{where}: {key}: give values > 0 {unit}, one per shot")
     return shots

@@ -66,11 +66,39 @@ class OptimizationResult(RunResult):
                     self.problem.names, self.problem.lower, self.problem.upper, strict=True
                 )
             },
+            "at_bound": self.at_bound(),
+            "warnings": self.warnings(),
             "summary": self.summary,
             "start_summary": self.start_result.summary if self.start_result else None,
             **self.run_info(),
             **self.extra,
         }
+
+    def at_bound(self) -> dict[str, str | None]:
+        """Each design variable's place at the optimum: ``"lower"`` or ``"upper"`` within 1 % of
+        the range of that bound, else None (:func:`pneulaunch.keys.at_bound`)."""
+        from pneulaunch.keys import at_bound
+
+        names, lower, upper = self.problem.names, self.problem.lower, self.problem.upper
+        return {n: at_bound(self.best[n], lo, hi) for n, lo, hi in zip(names, lower, upper, strict=True)}
+
+    def warnings(self) -> list[str]:
+        """What a reader of the optimum should know: variables at their bounds, and a velocity
+        that peaks inside the tube (the tube is longer than the launch can use)."""
+        from pneulaunch.keys import bound_advice
+
+        found = [bound_advice(name, side) for name, side in self.at_bound().items() if side]
+        summary = self.best_result.summary if self.best_result is not None else {}
+        if summary.get("velocity_peaks_in_tube"):
+            s = summary
+            shorter = s["final_displacement_m"] - s["peak_velocity_displacement_m"]
+            found.append(
+                f"the optimum's velocity peaks inside the tube: {s['peak_velocity_m_s']:.4g} m/s at "
+                f"{s['peak_velocity_displacement_m']:.4g} m of travel, {s['exit_velocity_m_s']:.4g} m/s at "
+                f"the muzzle (a tube about {shorter:.3g} m "
+                "shorter would let the robot out near its peak)"
+            )
+        return found
 
     def history_frame(self) -> Any:
         """The convergence history as a pandas DataFrame (one row per generation)."""

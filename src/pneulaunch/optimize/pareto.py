@@ -46,8 +46,42 @@ class ParetoResult(RunResult):
         columns.update(self.objectives)
         return pd.DataFrame(columns)
 
+    def bound_shares(self) -> dict[str, dict[str, float]]:
+        """Each design variable's share of the front within 1 % of the range of its lower and of
+        its upper bound (:func:`pneulaunch.keys.at_bound`)."""
+        from pneulaunch.keys import at_bound
+
+        shares = {}
+        for j, name in enumerate(self.problem.names):
+            lo, hi = self.problem.lower[j], self.problem.upper[j]
+            sides = [at_bound(v, lo, hi) for v in self.designs[:, j]]
+            n = max(1, len(sides))
+            shares[name] = {side: sides.count(side) / n for side in ("lower", "upper")}
+        return shares
+
+    def at_bound(self) -> dict[str, str | None]:
+        """Each design variable's bound where at least half of the front sits, else None."""
+        return {
+            name: next((side for side, share in shares.items() if share >= 0.5), None)
+            for name, shares in self.bound_shares().items()
+        }
+
+    def warnings(self) -> list[str]:
+        """The variables that half the front or more has at a bound, and which way to widen."""
+        from pneulaunch.keys import bound_advice
+
+        shares = self.bound_shares()
+        return [
+            f"{bound_advice(name, side)} ({shares[name][side]:.0%} of the front)"
+            for name, side in self.at_bound().items()
+            if side
+        ]
+
     def to_dict(self) -> dict[str, Any]:
         return {
+            "at_bound": self.at_bound(),
+            "at_bound_share": self.bound_shares(),
+            "warnings": self.warnings(),
             "front": self.to_dataframe().to_dict(orient="records"),
             "reference": self.reference,
             "reference_design": self.reference_design,
@@ -59,7 +93,7 @@ class ParetoResult(RunResult):
         return super().save(directory, units)
 
     def _save_into(self, out: Path, units: str) -> dict[str, Path]:
-        from pneulaunch.config import unit_of
+        from pneulaunch.keys import unit_of
         from pneulaunch.plotting import plot_pareto, save_figure
 
         paths = {"front": out / "pareto.csv", "summary": out / "pareto.json", "plot": out / "pareto.png"}

@@ -21,8 +21,9 @@ from typing import Any
 
 import numpy as np
 
-from pneulaunch.config import ConstraintsConfig, LaunchConfig, parse_config, resolve_bounds
+from pneulaunch.config import ConstraintsConfig, LaunchConfig, parse_config
 from pneulaunch.designs import DesignSpace
+from pneulaunch.keys import resolve_bounds
 from pneulaunch.overrides import with_values
 from pneulaunch.solvers.batch import BatchResult
 

@@ -168,10 +168,12 @@ def run_rows(
     :func:`threads_for` threads, on the kernel compiled for the parts the rows use
     (:func:`pneulaunch.parts.masks_of_rows`, :func:`pneulaunch.solvers.compiled.compiled_modules`)."""
     from pneulaunch import parts
+    from pneulaunch.solvers.compiled import first_call
 
     masks = parts.masks_of_rows(rows, tables)
-    kernel = _kernel(parts.part_set(masks))
-    with _threads(threads_for(len(rows))):
+    part_set = parts.part_set(masks)
+    kernel = _kernel(part_set)
+    with _threads(threads_for(len(rows))), first_call(part_set):
         return kernel.integrate_rows(rows, masks, tables, rtol, atol, max_time)
 
 

@@ -34,7 +34,7 @@ from typing import Any
 
 from numba.np.unsafe.ndarray import to_fixed_tuple
 
-from pneulaunch import events, model, parts, summary, thermo
+from pneulaunch import events, model, notices, parts, summary, thermo
 from pneulaunch.physics import (
     ahead,
     cylinder,
@@ -120,6 +120,31 @@ def part_set_folder(part_set: parts.PartSet) -> Path:
     unowned = importlib.import_module("pneulaunch.solvers._unowned")
     this = importlib.import_module(__name__)  # how the twins are made is part of their code
     return cache_folder() / source_hash((*solvers, unowned, this)) / part_set.key
+
+
+_READY: set[parts.PartSet] = set()  # part sets whose kernel this process has run
+
+
+def kernel_cached(part_set: parts.PartSet) -> bool:
+    """Whether the batch kernel of ``part_set`` is in the disk cache (its first call loads it
+    in about a second instead of compiling it)."""
+    try:
+        return any(part_set_folder(part_set).rglob("_kernel.integrate_rows__*.nbi"))
+    except OSError:
+        return False
+
+
+@contextlib.contextmanager
+def first_call(part_set: parts.PartSet) -> Iterator[None]:
+    """Around a call of the batch kernel: the first in this process of a part set that is not
+    cached compiles it, under the :data:`pneulaunch.notices.COMPILE_NOTICE` (if one is installed)."""
+    if part_set in _READY or not notices.COMPILE_NOTICE or kernel_cached(part_set):
+        _READY.add(part_set)
+        yield
+        return
+    with notices.COMPILE_NOTICE[0](part_set):
+        yield
+    _READY.add(part_set)
 
 
 @contextlib.contextmanager

@@ -31,7 +31,7 @@ def _plt() -> Any:
 
 def scale(key: str, units: str) -> tuple[str, float, float]:
     """(label with its unit, factor, offset) of a config key or a summary key in ``units``."""
-    from pneulaunch.config import unit_of
+    from pneulaunch.keys import unit_of
     from pneulaunch.summary import SUMMARY_FIELDS
     from pneulaunch.units import shown_unit
 

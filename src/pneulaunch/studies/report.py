@@ -20,7 +20,8 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from pneulaunch.config import LaunchConfig, unit_of
+from pneulaunch.config import LaunchConfig
+from pneulaunch.keys import unit_of
 
 STYLE = """
 body { font-family: system-ui, sans-serif; max-width: 1100px; margin: 2em auto; padding: 0 1em;

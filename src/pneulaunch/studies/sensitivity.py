@@ -28,8 +28,9 @@ from typing import Any
 
 import numpy as np
 
-from pneulaunch.config import LaunchConfig, unit_of
+from pneulaunch.config import LaunchConfig
 from pneulaunch.errors import ConfigError
+from pneulaunch.keys import unit_of
 from pneulaunch.studies.executor import Progress, evaluate
 from pneulaunch.studies.result import StudyResult, common
 from pneulaunch.studies.spec import Range, unique

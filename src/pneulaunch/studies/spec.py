@@ -7,8 +7,9 @@ from __future__ import annotations
 import re
 from dataclasses import dataclass
 
-from pneulaunch.config import LaunchConfig, resolve_bounds, unit_of
+from pneulaunch.config import LaunchConfig
 from pneulaunch.errors import ConfigError
+from pneulaunch.keys import quantity_of, resolve_bounds, unit_of
 
 DISTRIBUTIONS = {"normal": ("mean", "sd"), "uniform": ("lo", "hi"), "triangular": ("lo", "mode", "hi")}
 
@@ -86,14 +87,12 @@ def parse_range(option: str, text: str, config: LaunchConfig, grid: bool) -> Ran
     return Range(key, low, high, count)
 
 
-def _quantity(option: str, key: str, text: str) -> float:
-    from pneulaunch.units import UnitError, to_si
-
-    unit = unit_of(key)
-    try:
-        return to_si(text.strip(), "" if unit == "-" else unit)
-    except UnitError as error:
-        raise ConfigError(f"{option} {key}: {error}") from None
+def _quantity(
+    option: str, key: str, text: str, config: LaunchConfig | None, difference: bool = False
+) -> float:
+    """A distribution's number as the config reads it (units, gauge pressures); ``difference``
+    for a spread (:func:`pneulaunch.keys.quantity_of`)."""
+    return quantity_of(key, text.strip(), f"{option} {key}", config, difference=difference)
 
 
 def _check_numeric(option: str, key: str, value: float, config: LaunchConfig) -> None:
@@ -128,7 +127,10 @@ def parse_distribution(option: str, text: str, config: LaunchConfig | None = Non
         raise ConfigError(
             f"{option} {key}: {kind} takes {len(names)} numbers ({', '.join(names)}), got {rest!r}"
         )
-    params = tuple(_quantity(option, key, v) for v in values)
+    params = tuple(
+        _quantity(option, key, v, config, difference=kind == "normal" and i == 1)
+        for i, v in enumerate(values)
+    )
     if kind == "normal" and not params[1] > 0:
         raise ConfigError(f"{option} {key}: the standard deviation must be > 0, got {values[1].strip()!r}")
     if kind == "uniform" and not params[1] > params[0]:
