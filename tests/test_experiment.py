@@ -124,7 +124,7 @@ def series_from_the_model(truth, pressures, shots=5, noise=0.15, seed=0):
 def test_calibration_recovers_a_known_parameter_and_predicts_the_others():
     series = series_from_the_model(0.8, ["1.6 MPa", "2 MPa", "2.4 MPa", "2.8 MPa", "3 MPa"])
     fit = calibrate(pneulaunch.load_config(), series, {"robot.thrust_efficiency": [0.3, 1.0]},
-                    train=["1.6 MPa", "2 MPa", "2.4 MPa"], bootstrap=40)  # fmt: skip
+                    train=["1.6 MPa", "2 MPa", "2.4 MPa"])  # fmt: skip
     low, high = fit.interval_95["robot.thrust_efficiency"]
     assert low < 0.8 < high and high - low < 0.05
     held_out = [s for s in fit.series if not s["train"]]
@@ -132,22 +132,92 @@ def test_calibration_recovers_a_known_parameter_and_predicts_the_others():
     assert fit.warnings == []
 
 
-def test_the_interval_covers_the_truth_at_about_its_rate():
-    covered = 0
-    trials = 12
-    for seed in range(trials):
-        series = series_from_the_model(0.7, ["1.8 MPa", "2.4 MPa"], shots=6, noise=0.2, seed=seed)
-        fit = calibrate(pneulaunch.load_config(), series, {"robot.thrust_efficiency": [0.3, 1.0]},
-                        bootstrap=30, seed=seed)  # fmt: skip
-        low, high = fit.interval_95["robot.thrust_efficiency"]
-        covered += low <= 0.7 <= high
-    assert covered >= 9  # a 95 % interval: 11.4 of 12 expected; a bootstrap of 6 shots runs a little narrow
+TRUTH = 0.55  # the thrust efficiency that makes the data of the interval tests
+KEY = "robot.thrust_efficiency"
+
+
+def exact_velocities(pressures, **keys):
+    """The model's exit velocity [m/s] at each pressure, with ``keys`` (config key -> value)."""
+    keys = {KEY: TRUTH} | keys
+    return {p: simulate_batch(pneulaunch.load_config(overrides=[f"cylinder.pressure={p}"]
+                                                     + [f"{k}={v}" for k, v in keys.items()]))
+            .exit_velocity_m_s[0] for p in pressures}  # fmt: skip
+
+
+def test_the_intervals_cover_the_truth_at_their_rate():
+    """Issue 25: one series of three shots, each 3 % off the model made with a known thrust
+    efficiency, trains; a second pressure is held out. Over 160 draws, the key's interval covers
+    the truth, the held-out series' one-shot interval a fresh shot of it, and its mean interval
+    its measured mean, each within the binomial 99.9 % band of 95 % (142-159 of 160). The
+    bootstrap over three shots covered 66 % (docs/experiment.md), a known-scatter interval would
+    cover 81 % (t with 2 degrees of freedom inside 1.96): both below the band."""
+    from scipy.stats import binom
+
+    draws, relative = 160, 0.03
+    exact = exact_velocities(["2 MPa", "2.6 MPa"])
+    covered = np.zeros(3, dtype=int)
+    for seed in range(draws):
+        rng = np.random.default_rng(seed)
+        series = [
+            Series(p, {"cylinder.pressure": p}, v * (1 + rng.normal(0.0, relative, 3)))
+            for p, v in exact.items()
+        ]
+        fresh = exact["2.6 MPa"] * (1 + rng.normal(0.0, relative))
+        fit = calibrate(pneulaunch.load_config(), series, {KEY: [0.3, 1.0]}, train=["2 MPa"])
+        low, high = fit.interval_95[KEY]
+        held_out = fit.series[1]
+        one_low, one_high = held_out["predicted_interval_95_m_s"]
+        covered += [low <= TRUTH <= high, one_low <= fresh <= one_high, held_out["measured_within_95"]]
+    least, most = binom.interval(0.999, draws, 0.95)
+    assert all(least <= c <= most for c in covered), f"covered {covered} of {draws}, band {least:g}-{most:g}"
+
+
+def test_one_series_interval_is_students_t_of_its_mean():
+    """With one key and one series, the profile interval is exact: the model's velocity at its
+    ends is the mean of the shots -+ t(2; 0.975) s / sqrt(3), t = 4.303 for three shots."""
+    from scipy.stats import t
+
+    shots = np.array([8.31, 8.62, 8.90])  # m/s
+    fit = calibrate(pneulaunch.load_config(), [Series("a", {}, shots)], {KEY: [0.3, 1.0]})
+    ends = [exact_velocities(["2 MPa"], **{KEY: e})["2 MPa"] for e in fit.interval_95[KEY]]
+    half = t.ppf(0.975, 2) * shots.std(ddof=1) / np.sqrt(3)
+    assert ends == pytest.approx([shots.mean() - half, shots.mean() + half], abs=2e-3 * half)
+    assert fit.intervals["degrees_of_freedom"] == 2 and fit.intervals["scatter"] == "estimated from the shots"
+    assert fit.intervals["shot_scatter_relative"] == pytest.approx(shots.std(ddof=1) / shots.mean(), rel=1e-6)
+    assert fit.bootstrap_interval_95 == {} and fit.warnings == []
+
+
+def test_a_fitted_value_at_a_bound_is_flagged_with_the_way_to_widen():
+    """Issue 25: shots 5 % faster than the model allows at no seal friction fit the friction on
+    its bound of 0 N; a thrust efficiency whose truth is above the range fits on its upper bound."""
+    frictionless = exact_velocities(["2 MPa"], **{KEY: 1.0, "robot.seal_friction": 0.0})["2 MPa"]
+    fast = [Series("fast", {}, frictionless * np.array([1.04, 1.05, 1.06]))]
+    fit = calibrate(pneulaunch.load_config(), fast, {"robot.seal_friction": ["0 N", "2000 N"]})
+    friction = fit.to_dict()["parameters"]["robot.seal_friction"]
+    assert friction["at_bound"] == "lower" and friction["bounds"] == [0.0, 2000.0] and friction["unit"] == "N"
+    assert friction["interval_95"][0] == 0.0 < friction["interval_95"][1]
+    assert any("lower bound" in w and "widen the range below 0 N" in w for w in fit.warnings)
+    strong = [Series("2 MPa", {}, np.array([8.5, 8.6, 8.7]) * exact_velocities(["2 MPa"])["2 MPa"] / 8.6)]
+    inside = calibrate(pneulaunch.load_config(), strong, {KEY: [0.3, 0.7]})
+    assert inside.parameters[KEY]["at_bound"] is None  # 0.55 in [0.3, 0.7]
+    above = calibrate(pneulaunch.load_config(), strong, {KEY: [0.3, 0.5]})
+    assert above.parameters[KEY]["at_bound"] == "upper"
+    assert any("widen the range above 0.5" in w for w in above.warnings)
+
+
+def test_the_bootstrap_on_request_says_three_shots_cannot_support_it():
+    shots = exact_velocities(["2 MPa"])["2 MPa"] * np.array([0.97, 1.0, 1.02])
+    fit = calibrate(pneulaunch.load_config(), [Series("a", {}, shots)], {KEY: [0.3, 1.0]}, bootstrap=12)
+    (low, high), (b_low, b_high) = fit.interval_95[KEY], fit.bootstrap_interval_95[KEY]
+    assert low < b_low and b_high < high  # the bootstrap's percentiles run narrow
+    assert any(w.startswith("bootstrap_interval_95: a bootstrap over 3 shot(s)") for w in fit.warnings)
+    assert fit.to_dict()["bootstrap"] == 12
 
 
 def test_a_key_the_data_cannot_see_is_reported():
     series = series_from_the_model(1.0, ["2 MPa"], shots=4)
     # a valve that closes seconds after the launch is over: the exit cannot tell when
-    fit = calibrate(pneulaunch.load_config(), series, {"valve.closing_time": ["5 s", "10 s"]}, bootstrap=5)
+    fit = calibrate(pneulaunch.load_config(), series, {"valve.closing_time": ["5 s", "10 s"]})
     assert any("not identifiable" in w for w in fit.warnings)
 
 
@@ -163,12 +233,23 @@ def test_the_paper_experiment_and_the_cli_contract(tmp_path):
     assert set(series) >= {"name", "train", "shots", "measured_mean_m_s", "measured_std_m_s", "predicted_m_s",
                            "error", "exited"}  # fmt: skip
     assert series["measured_mean_m_s"] == 7.3 and series["train"] is True
+    # issue 25: a prediction interval per series, the method and each key's place in its range
+    low, high = series["predicted_interval_95_m_s"]
+    assert low < series["predicted_m_s"] < high and series["predicted_exit_time_interval_95_s"] is not None
+    assert data["intervals"]["degrees_of_freedom"] == 1  # velocity and time, one key
+    assert data["parameters"]["robot.thrust_efficiency"]["at_bound"] is None
     assert (tmp_path / "cal" / "calibrated_config.toml").exists()
     both = runner.invoke(app, ["calibrate", "--preset", "minirobot", "--data", str(EXAMPLE), "--json",
                                "--fit", "robot.thrust_efficiency=[0.2, 1]",
                                "--fit", 'robot.seal_friction=["200 N", "2000 N"]'])  # fmt: skip
     assert both.exit_code == 0
     assert "not separately identifiable" in both.output
+    assert "the shots' scatter cannot be estimated (2 figures measured, 2 keys fitted)" in both.output
+    at_bound = runner.invoke(app, ["calibrate", "--preset", "minirobot", "--data", str(EXAMPLE),
+                                   "--fit", "robot.thrust_efficiency=[0.6, 1]"])  # fmt: skip
+    assert at_bound.exit_code == 0
+    (line,) = [w for w in at_bound.output.splitlines() if "at the lower bound of its range" in w]
+    assert line.startswith("warning: robot.thrust_efficiency = 0.6 ") and "widen the range below 0.6" in line
 
 
 def test_an_experiment_naming_an_unknown_key_is_a_one_line_error(tmp_path):
@@ -234,7 +315,7 @@ def test_calibration_with_a_history_and_a_series_that_did_not_exit(tmp_path):
     )
     series = read_experiment(tmp_path / "exp.toml", pneulaunch.load_config())
     assert series[0].history.exited and not series[1].exited
-    fit = calibrate(pneulaunch.load_config(), series, {"robot.thrust_efficiency": [0.3, 1.0]}, bootstrap=10)
+    fit = calibrate(pneulaunch.load_config(), series, {"robot.thrust_efficiency": [0.3, 1.0]})
     assert fit.fitted["robot.thrust_efficiency"] == pytest.approx(0.8, abs=0.02)
     weak = fit.series[1]
     assert weak["exited"] is False and weak["predicted_m_s"] is None and weak["error"] is None

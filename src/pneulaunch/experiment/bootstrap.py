@@ -1,5 +1,5 @@
-"""The bootstrap over shots (the intervals of calibrations before issue 25; kept on request,
-``bootstrap=N``, beside the profile-likelihood intervals of :mod:`.intervals`).
+"""The bootstrap over shots: the intervals of calibrations before issue 25, kept on request
+(``bootstrap=N``) beside the profile-likelihood intervals of :mod:`.intervals`.
 
 The shots of each series are resampled (a series' shots are repeated trials, so they are what
 may be resampled; the samples of one time series are not), a record's exit figures are redrawn
@@ -8,13 +8,14 @@ within their uncertainty, and the fit is repeated.
 
 from __future__ import annotations
 
-import math
 from typing import Any
 
 import numpy as np
 
 from pneulaunch.experiment.fitting import RELATIVE_FLOOR, Fit, targets_of
 from pneulaunch.experiment.series import Series
+
+ENOUGH_SHOTS = 10  # fewer shots in a series, and its bootstrap's 95 % interval runs narrow
 
 
 def _resample(rng: np.random.Generator, shots: np.ndarray | None) -> np.ndarray | None:
@@ -57,31 +58,28 @@ def _resampled_targets(rng: np.random.Generator, s: Series) -> dict[str, Any]:
     return targets_of(s, velocities, history, times)
 
 
-def spread(
-    names: list[str], samples: np.ndarray
-) -> tuple[dict[str, list[float]], list[list[float]], list[str]]:
-    """The 95 % intervals and the correlation matrix of the bootstrap ``samples`` (NaN off the
-    diagonal with fewer than two refits), and a warning for each pair of keys whose
-    correlation is above 0.95 in size."""
-    intervals: dict[str, list[float]] = {}
-    correlation = [[1.0 if i == j else math.nan for j in range(len(names))] for i in range(len(names))]
-    warnings = []
-    if len(samples) > 1:
-        for j, name in enumerate(names):
-            intervals[name] = [float(v) for v in np.percentile(samples[:, j], [2.5, 97.5])]
-        if len(names) > 1:
-            with np.errstate(invalid="ignore", divide="ignore"):
-                correlation = np.corrcoef(samples.T).tolist()
-            for i in range(len(names)):
-                for j in range(i + 1, len(names)):
-                    r = correlation[i][j]
-                    if math.isfinite(r) and abs(r) > 0.95:
-                        warnings.append(
-                            f"{names[i]} and {names[j]} are not separately identifiable from these series "
-                            f"(bootstrap correlation {r:+.2f}): fit one of them, or add series that tell "
-                            "them apart"
-                        )
-    return intervals, correlation, warnings
+def percentiles(names: list[str], samples: np.ndarray) -> dict[str, list[float]]:
+    """The 2.5 and 97.5 percentiles of each key over the bootstrap ``samples`` (none with
+    fewer than two refits)."""
+    if len(samples) < 2:
+        return {}
+    return {
+        name: [float(v) for v in np.percentile(samples[:, j], [2.5, 97.5])] for j, name in enumerate(names)
+    }
 
 
-__all__ = ["bootstrap", "spread"]
+def too_few_shots(series: list[Series]) -> str | None:
+    """A warning when a training series has fewer than :data:`ENOUGH_SHOTS` shots to
+    resample, or None."""
+    few = [s for s in series if s.velocities is not None and s.velocities.size < ENOUGH_SHOTS]
+    if not few:
+        return None
+    least = min(few, key=lambda s: s.shots)
+    return (
+        f"bootstrap_interval_95: a bootstrap over {least.shots} shot(s) of series {least.name!r} cannot "
+        f"support a 95 % interval (fewer than {ENOUGH_SHOTS} shots run narrow: docs/experiment.md); "
+        "read interval_95, the profile likelihood's"
+    )
+
+
+__all__ = ["ENOUGH_SHOTS", "bootstrap", "percentiles", "too_few_shots"]
