@@ -14,6 +14,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 if TYPE_CHECKING:
+    from matplotlib.axes import Axes
     from matplotlib.figure import Figure
 
     from pneulaunch.events import Event
@@ -142,29 +143,52 @@ def plot_measurement(
 
 def plot_calibration(series: Sequence[Mapping[str, object]], units: str = "si") -> Figure:
     """Measured exit velocity of each series (mean, and the shot scatter as error bars) against
-    the calibrated model's prediction; series trained on and left out marked apart."""
+    the calibrated model's prediction, with its 95 % prediction bands (one new shot, and the
+    mean of the series' shots); series trained on and left out marked apart."""
     fig, axes = _figure(1, 1, (max(6.0, 1.1 * len(series) + 3), 4.5))
     ax = axes
     shown, factor, _ = _scaled("m/s", units)
     for k, s in enumerate(series):
         colour = "C0" if s["train"] else "C3"
+        _prediction_bands(ax, k, s, colour, factor)
         if s["measured_mean_m_s"] is not None:
             scatter = float(s["measured_std_m_s"] or 0.0) * factor
             mean = float(s["measured_mean_m_s"]) * factor
-            ax.errorbar(k, mean, yerr=scatter, fmt="o", color="0.2", capsize=4, label="measured")
+            ax.errorbar(
+                k, mean, yerr=scatter, fmt="o", color="0.2", capsize=4, label="measured (shot scatter)"
+            )
         if s["predicted_m_s"] is not None:
             label = "model, trained on" if s["train"] else "model, predicted"
             ax.plot(
                 k, float(s["predicted_m_s"]) * factor, marker="D", ls="none", color=colour, ms=8, label=label
             )
     ax.set_xticks(range(len(series)), [str(s["name"]) for s in series], rotation=20)
+    ax.set_xlim(-0.6, len(series) - 0.4)
     ax.set_ylabel(f"exit velocity [{shown}]")
     ax.grid(alpha=0.3)
+    from matplotlib.patches import Patch
+
     handles, labels = ax.get_legend_handles_labels()
     unique = dict(zip(labels, handles, strict=True))
-    ax.legend(unique.values(), unique.keys())
-    fig.suptitle("calibration: measured against the calibrated model")
+    for label in unique:  # a band's entry in grey: it is drawn in each series' colour
+        if label.startswith("95 %"):
+            unique[label] = Patch(color="0.45", alpha=unique[label].get_alpha(), lw=0)
+    ax.legend(unique.values(), unique.keys(), fontsize="small")
+    fig.suptitle("calibration: measured against the calibrated model, 95 % prediction bands")
     return fig
+
+
+def _prediction_bands(ax: Axes, k: int, s: Mapping[str, object], colour: str, factor: float) -> None:
+    """The 95 % bands of series ``k``'s prediction: one new shot (light, wide) and the mean of
+    its shots (darker, narrow), in the display unit (``factor`` from m/s)."""
+    for key, width, alpha, label in (
+        ("predicted_interval_95_m_s", 0.32, 0.15, "95 % prediction, one new shot"),
+        ("predicted_mean_interval_95_m_s", 0.16, 0.3, "95 % prediction, mean of the series' shots"),
+    ):
+        band = s.get(key)
+        if band is not None:
+            low, high = (float(v) * factor for v in band)  # type: ignore[union-attr]
+            ax.fill_between([k - width, k + width], low, high, color=colour, alpha=alpha, lw=0, label=label)
 
 
 def matplotlib_ticker():

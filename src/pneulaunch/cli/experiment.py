@@ -26,8 +26,13 @@ def calibrate(
         list[str] | None, typer.Option("--train", help="a series to fit on (repeatable; default: all)")
     ] = None,
     bootstrap: Annotated[
-        int, typer.Option(help="bootstrap refits over shots for the 95 % intervals", min=0)
-    ] = 40,
+        int,
+        typer.Option(
+            help="also this many bootstrap refits over shots (bootstrap_interval_95, for comparison; "
+            "the 95 % intervals are the profile likelihood's)",
+            min=0,
+        ),
+    ] = 0,
     seed: Annotated[int, typer.Option(help="random seed of the bootstrap", min=0)] = 0,
     preset: PresetOpt = None,
     set_: SetOpt = None,
@@ -55,7 +60,7 @@ def calibrate(
     except ConfigError as error:
         fail(str(error))
     with holding(out), progress_bar() as bar:
-        task = bar.add_task("bootstrap refits", total=bootstrap, status="")
+        task = bar.add_task("profiles and refits", total=len(bounds) + bootstrap, status="")
         try:
             result = run(
                 launch,
@@ -64,7 +69,7 @@ def calibrate(
                 train=train,
                 bootstrap=bootstrap,
                 seed=seed,
-                progress=lambda done, total: bar.update(task, completed=done),
+                progress=lambda done, total: bar.update(task, completed=done, total=total),
             )
         except ConfigError as error:
             fail(str(error))
@@ -82,26 +87,41 @@ def print_calibration(result: Any) -> None:
 
     console = Console()
     table = Table(title="calibrated", title_justify="left")
-    for column in ("key", "fitted", "95 % low", "95 % high", "unit"):
-        table.add_column(column, justify="left" if column == "key" else "right")
+    for column in ("key", "fitted", "95 % low", "95 % high", "unit", "note"):
+        table.add_column(column, justify="left" if column in ("key", "note") else "right")
+    notes = {"lower": "at the lower bound: widen it below", "upper": "at the upper bound: widen it above"}
     for key, value in result.fitted.items():
         unit, factor = display(key)
         low, high = result.interval_95.get(key, (None, None))
         cells = [f"{v * factor:.5g}" if v is not None else "-" for v in (value, low, high)]
-        table.add_row(key, *cells, unit)
+        side = result.parameters.get(key, {}).get("at_bound")
+        table.add_row(key, *cells, unit, notes.get(side, ""))
     console.print(table)
+    console.print(_series_table(result.series))
+
+
+def _series_table(rows: list[dict[str, Any]]) -> Any:
+    """Each series measured against the calibrated model, with the 95 % prediction interval
+    of one new shot."""
+    from rich.table import Table
+
     series = Table(title="series: measured exit velocity against the calibrated model", title_justify="left")
-    for column in ("series", "trained on", "shots", "measured", "scatter", "predicted", "error", "unit"):
+    columns = ("series", "trained on", "shots", "measured", "scatter", "predicted", "95 % one shot", "error")
+    for column in (*columns, "unit"):
         series.add_column(column, justify="left" if column == "series" else "right")
-    for s in result.series:
+    for s in rows:
         shown = [
             format_value(s[key], "m/s")[0]
-            for key in ("measured_mean_m_s", "measured_std_m_s", "predicted_m_s", "error")
+            for key in ("measured_mean_m_s", "measured_std_m_s", "predicted_m_s")
         ]
+        band = s.get("predicted_interval_95_m_s")
+        interval = "-" if band is None else " - ".join(format_value(v, "m/s")[0] for v in band)
+        error = format_value(s["error"], "m/s")[0]
+        unit = format_value(1.0, "m/s")[1]
         series.add_row(
-            s["name"], "yes" if s["train"] else "no", str(s["shots"]), *shown, format_value(1.0, "m/s")[1]
+            s["name"], "yes" if s["train"] else "no", str(s["shots"]), *shown, interval, error, unit
         )
-    console.print(series)
+    return series
 
 
 def _scale(text: str) -> float:
