@@ -174,7 +174,7 @@ def plot_calibration(series: Sequence[Mapping[str, object]], units: str = "si") 
         if label.startswith("95 %"):
             unique[label] = Patch(color="0.45", alpha=unique[label].get_alpha(), lw=0)
     ax.legend(unique.values(), unique.keys(), fontsize="small")
-    fig.suptitle("calibration: measured against the calibrated model, 95 % prediction bands")
+    fig.suptitle("calibration: measured against the calibrated model\nshaded: its 95 % prediction intervals")
     return fig
 
 
