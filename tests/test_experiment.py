@@ -187,6 +187,18 @@ def test_one_series_interval_is_students_t_of_its_mean():
     assert fit.bootstrap_interval_95 == {} and fit.warnings == []
 
 
+def test_the_three_shot_example_holds_its_truth_where_the_bootstrap_did_not():
+    """The user's case (docs/experiment.md): three shots made at a thrust efficiency of 0.55."""
+    path = EXAMPLE.parents[1] / "three_shots" / "experiment.toml"
+    series = read_experiment(path, pneulaunch.load_config())
+    fit = calibrate(pneulaunch.load_config(), series, {KEY: [0.3, 1.0]}, train=["2 MPa"], bootstrap=40)
+    assert fit.interval_95[KEY] == pytest.approx([0.5332, 0.5595], abs=2e-4)
+    assert fit.bootstrap_interval_95[KEY][1] < TRUTH  # [0.5409, 0.5497]
+    held_out = fit.series[1]
+    assert held_out["predicted_interval_95_m_s"] == pytest.approx([10.77, 11.51], abs=0.01)
+    assert held_out["measured_within_95"] is True
+
+
 def test_a_fitted_value_at_a_bound_is_flagged_with_the_way_to_widen():
     """Issue 25: shots 5 % faster than the model allows at no seal friction fit the friction on
     its bound of 0 N; a thrust efficiency whose truth is above the range fits on its upper bound."""
