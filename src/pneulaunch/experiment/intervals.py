@@ -25,8 +25,8 @@ threshold is cut there: the data do not bound it on that side.
 **The predictions** (:func:`prediction_interval`). A series' exit figure f(theta_hat) +-
 sqrt(threshold (g' C g + u^2 / n)), g its gradient in the keys, C = (J'J)^-1 of the training
 residuals, u the scatter unit of one shot (1 % of the figure) and n the shots predicted: the
-parameters' uncertainty and the shots' scatter together (Bates & Watts 1988, sec. 2.3.2;
-Seber & Wild 1989, sec. 5.1). For one new shot n = 1; for the mean of a series' shots n is
+parameters' uncertainty and the shots' scatter together (Bates & Watts 1988, sec. 2.3;
+Seber & Wild 1989, ch. 5). For one new shot n = 1; for the mean of a series' shots n is
 their count.
 """
 
@@ -174,13 +174,13 @@ def profile_intervals(
     :class:`Linearisation`)."""
     ends = np.empty((best.size, 2))
     for k in range(best.size):
-        found = {float(best[k]): best}
+        found: dict[float, tuple[float, np.ndarray]] = {float(best[k]): (least, best)}
 
-        def rise(z_k: float, k: int = k, found: dict[float, np.ndarray] = found) -> float:
-            start = found[min(found, key=lambda a: abs(a - z_k))]
-            cost, z = problem.profile(targets, k, z_k, start)
-            found[z_k] = z
-            return cost - least
+        def rise(z_k: float, k: int = k, found: dict[float, tuple[float, np.ndarray]] = found) -> float:
+            if z_k not in found:  # refitted from the nearest point profiled
+                start = found[min(found, key=lambda a: abs(a - z_k))][1]
+                found[z_k] = problem.profile(targets, k, z_k, start)
+            return found[z_k][0] - least
 
         step = math.sqrt(threshold * covariance[k, k]) if covariance[k, k] > 0 else 0.05
         step = min(max(step, 1e-4), 0.5)
@@ -220,7 +220,7 @@ def prediction_interval(
     """The interval [low, high] of the mean of ``shots`` new shots of an exit figure ``value``
     with ``gradient`` in the scaled keys (their ``covariance`` C), one shot scattering by
     ``unit`` [the figure's unit] times the pooled scatter: value +- sqrt(threshold (g' C g +
-    unit^2 / shots)) (Bates & Watts 1988, sec. 2.3.2)."""
+    unit^2 / shots)) (Bates & Watts 1988, sec. 2.3)."""
     half = math.sqrt(threshold * (float(gradient @ covariance @ gradient) + unit**2 / max(shots, 1)))
     return [value - half, value + half]
 
@@ -236,12 +236,12 @@ def at_bound(value: float, lower: float, upper: float, share: float = AT_BOUND) 
     return None
 
 
-def heterogeneity(targets_shots: list[np.ndarray]) -> float | None:
+def heterogeneity(groups: list[np.ndarray]) -> float | None:
     """Bartlett's p that the groups of relative shots (each a series' shots over their mean)
     share one scatter (scipy ``bartlett``), or None for fewer than two groups of two shots."""
     from scipy.stats import bartlett
 
-    groups = [g for g in targets_shots if g.size > 1 and np.ptp(g) > 0]
+    groups = [g for g in groups if g.size > 1 and np.ptp(g) > 0]
     if len(groups) < 2:
         return None
     return float(bartlett(*groups).pvalue)
