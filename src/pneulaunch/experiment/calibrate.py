@@ -21,13 +21,13 @@ from typing import Any
 import numpy as np
 
 from pneulaunch.config import LaunchConfig, apply_overrides, parse_config
-from pneulaunch.keys import resolve_bounds
 from pneulaunch.errors import ConfigError
 from pneulaunch.experiment import intervals as stats
 from pneulaunch.experiment.bootstrap import bootstrap as run_bootstrap
 from pneulaunch.experiment.bootstrap import percentiles, too_few_shots
 from pneulaunch.experiment.fitting import NO_EXIT_SCALE, RELATIVE_FLOOR, Fit, Model, targets_of
 from pneulaunch.experiment.series import Series, config_of, measured_time, read_experiment
+from pneulaunch.keys import resolve_bounds
 
 CORRELATED = 0.95  # keys correlated more than this in size are not separately identifiable
 
@@ -184,7 +184,7 @@ def _parameters(
 ) -> dict[str, dict[str, Any]]:
     """Per fitted key: its ``value``, ``interval_95``, ``bounds`` (the --fit range), ``unit``
     (SI) and ``at_bound`` (``"lower"``, ``"upper"`` or None: within 1 % of the range of it)."""
-    from pneulaunch.config import unit_of
+    from pneulaunch.keys import unit_of
 
     return {
         name: {
