@@ -1,15 +1,36 @@
 """Following a launched body through a high-speed video or an image sequence (OpenCV).
 
-The body is the region of interest given on the first frame. In every later frame it is found
-by normalised cross-correlation with that first template (``cv2.matchTemplate``,
-``TM_CCOEFF_NORMED``), searched in a window around where a constant-velocity prediction puts
-it. The correlation peak is refined to a fraction of a pixel by fitting a parabola through it
-and its two neighbours along each axis. The template is never updated, so the position does not
-drift.
+The body is the region of interest given on the first frame; that first region is the
+template, and it is never updated, so the position does not drift. Each later frame is searched
+around where the motion of the trusted frames so far puts the body (a parabola through the
+last 30, :func:`pneulaunch.experiment.motion.predict`, the prediction of a constant-
+acceleration Kalman filter):
 
-A frame whose best correlation is poor (below :data:`MIN_CORRELATION`: the body hidden behind a
-bubble cloud, or out of the picture) is not trusted. Its position is interpolated from the
-trusted frames around it, and it is marked in the output's ``trusted`` column.
+1. **The whole template** (:func:`~pneulaunch.experiment.matching.match_template`): normalised
+   cross-correlation in a window ``margin`` around the prediction, the peak refined to a
+   fraction of a pixel. A match of at least :data:`STRONG_CORRELATION` is taken anywhere in it.
+2. **Its parts** (:func:`~pneulaunch.experiment.matching.match_parts`), when the whole matches
+   less well: the textured patches of the body vote for its place, and the largest group of
+   votes that agree gives it. A body partly hidden by a bubble, or in front of a background
+   that changed, is found by what can still be seen of it. Parts are taken only within the
+   gate (:data:`GATE` of the prediction), and they win over a weaker whole match when they
+   score clearly better (by :data:`PARTS_BETTER`). The first :data:`CHECKS` frames the whole
+   template finds strongly check the parts; a part that agreed in fewer than half of them
+   (it held a bubble on the first frame) is dropped.
+3. **A weaker whole match**, down to :data:`MIN_CORRELATION`, is taken only within
+   :data:`GATE` of a prediction from the frame just before: a bubble's edge that correlates
+   at 0.6 elsewhere, or a peak a cloud of bubbles pulled aside, is not the body.
+4. **Re-acquisition.** A frame where nothing is taken is lost. For every frame lost in a row
+   the window widens by :data:`GROWTH` and the parts' gate by :data:`GATE_GROWTH`, around a
+   prediction that keeps the acceleration, until the body is found again (``reacquired``). A
+   re-acquisition that the next frame does not confirm is withdrawn.
+5. **A check of the whole record**: a trusted frame that no smooth motion through its
+   neighbours passes (:func:`~pneulaunch.experiment.motion.jumps`) is not trusted after all.
+
+A frame not found is not trusted. Its position is filled from the trusted frames
+(:func:`~pneulaunch.experiment.motion.fill_gaps`): ``interpolated`` between them, or
+``predicted`` after the last one. Each frame's ``found_by`` says which of these it was:
+``template``, ``parts``, ``reacquired``, ``interpolated`` or ``predicted``.
 
 Why not OpenCV's trackers: opencv-python 5 no longer ships CSRT and KCF, and a launch's body is
 a rigid, high-contrast shape whose appearance hardly changes, which template matching follows
@@ -24,20 +45,34 @@ from pathlib import Path
 import numpy as np
 
 from pneulaunch.errors import ConfigError, require
+from pneulaunch.experiment.matching import Match, Part, agreeing, match_parts, match_template, parts_of
+from pneulaunch.experiment.motion import fill_gaps, jumps, predict
 
-MIN_CORRELATION = 0.5  # below this a frame's match is not trusted
+MIN_CORRELATION = 0.5  # below this a frame's match is not trusted [-]
+STRONG_CORRELATION = 0.8  # a match at least this good is taken anywhere in the window [-]
+PARTS_BETTER = 0.1  # the parts win when they score this much above the whole template [-]
+GATE = 1.5  # a weaker match is taken only this near the prediction [px] ...
+GATE_GROWTH = 0.5  # ... widened by this for each frame lost [px/frame]
+GROWTH = 2.0  # the search window widens by this for each frame lost [px/frame]
+SLACK = 2.0  # the parts are searched this beyond the gate [px]
+CHECKS = 8  # frames the whole template finds strongly that check the parts [-]
 IMAGE_SUFFIXES = (".png", ".jpg", ".jpeg", ".tif", ".tiff", ".bmp")
+FOUND_BY = ("template", "parts", "reacquired", "interpolated", "predicted")
 
 
 @dataclass(frozen=True)
 class Track:
     """The body's position along the axis in each frame: ``frames`` (numbers), ``position``
-    [px] (subpixel), ``correlation`` [-] of the match, ``trusted`` (bool)."""
+    [px] (subpixel, of the region's corner), ``correlation`` [-] of the match, ``trusted``
+    (bool), ``found_by`` (one of :data:`FOUND_BY` a frame) and ``across`` [px] (the corner
+    across the axis)."""
 
     frames: np.ndarray
     position: np.ndarray
     correlation: np.ndarray
     trusted: np.ndarray
+    found_by: np.ndarray | None = None
+    across: np.ndarray | None = None
 
 
 def _cv2():
@@ -71,37 +106,10 @@ def read_frames(source: str | Path) -> list[np.ndarray]:
     return frames
 
 
-def _subpixel(scores: np.ndarray, row: int, col: int) -> tuple[float, float]:
-    """The peak of a correlation map refined by a parabola through it and its neighbours."""
-
-    def vertex(minus: float, centre: float, plus: float) -> float:
-        curvature = minus - 2.0 * centre + plus
-        return 0.0 if curvature >= 0.0 else 0.5 * (minus - plus) / curvature
-
-    dy = (
-        vertex(scores[row - 1, col], scores[row, col], scores[row + 1, col])
-        if 0 < row < scores.shape[0] - 1
-        else 0.0
-    )
-    dx = (
-        vertex(scores[row, col - 1], scores[row, col], scores[row, col + 1])
-        if 0 < col < scores.shape[1] - 1
-        else 0.0
-    )
-    return row + dy, col + dx
-
-
-def track(
-    frames: list[np.ndarray], roi: tuple[int, int, int, int], axis: str = "x", margin: int = 40
-) -> Track:
-    """Follow the body in ``roi`` = (x, y, width, height) of the first frame [px] along
-    ``axis`` (``x`` or ``y``) through ``frames``; ``margin`` [px] is how far around the
-    predicted place a frame is searched."""
-    cv2 = _cv2()
-    if axis not in ("x", "y"):
-        raise ConfigError(f"--axis: must be 'x' or 'y', got {axis!r}")
+def _check_roi(first: np.ndarray, roi: tuple[int, int, int, int]) -> np.ndarray:
+    """The template: ``roi`` = (x, y, width, height) [px] of the first frame, or a one-line
+    error naming ``--roi``."""
     x0, y0, w, h = roi
-    first = frames[0].astype(np.float32)
     if w < 4 or h < 4 or x0 < 0 or y0 < 0 or x0 + w > first.shape[1] or y0 + h > first.shape[0]:
         raise ConfigError(
             f"--roi: {roi} is not a region of at least 4 x 4 px inside the "
@@ -110,37 +118,108 @@ def track(
     template = first[y0 : y0 + h, x0 : x0 + w]
     if float(template.std()) < 1.0:
         raise ConfigError(f"--roi: {roi} is uniform on the first frame; include the body's edges in it")
-    positions = np.empty((len(frames), 2))  # (y, x) of the region's corner
-    scores = np.ones(len(frames))
-    positions[0] = (y0, x0)
-    velocity = np.zeros(2)
-    for k in range(1, len(frames)):
+    return template
+
+
+def _near(match: Match | None, guess: np.ndarray, gate: float) -> bool:
+    """Whether a match is within ``gate`` [px] of the prediction ``guess``."""
+    return match is not None and float(np.hypot(*(match.position - guess))) <= gate
+
+
+def locate(
+    image: np.ndarray, template: np.ndarray, parts: list[Part], guess: np.ndarray, radius: float, lost: int
+) -> tuple[Match | None, str, float]:
+    """The body in one frame near the prediction ``guess`` (row, column) [px], searched within
+    ``radius`` [px], ``lost`` frames after the last trusted one: the match taken (or None),
+    ``template`` or ``parts`` for how, and the whole template's best score [-].
+
+    A strong whole match is taken anywhere in the window; the parts' within the gate
+    (:data:`GATE`, widened by :data:`GATE_GROWTH` a frame lost); a weaker whole match, at
+    least :data:`MIN_CORRELATION`, only within :data:`GATE` of a prediction from the frame just
+    before (not to re-acquire: a cloud of bubbles beside the body pulls such a peak off it)."""
+    whole = match_template(image, template, guess, radius)
+    score = whole.score if whole is not None else 0.0
+    if score >= STRONG_CORRELATION:
+        return whole, "template", score
+    gate = GATE + GATE_GROWTH * lost
+    by_parts = match_parts(image, parts, guess, gate + SLACK)
+    by_parts = by_parts if _near(by_parts, guess, gate) else None
+    weak = match_template(image, template, guess, GATE) if lost == 0 else None
+    weak = weak if weak is not None and weak.score >= MIN_CORRELATION and _near(weak, guess, GATE) else None
+    if by_parts is not None and (weak is None or by_parts.score >= weak.score + PARTS_BETTER):
+        return by_parts, "parts", score
+    if weak is not None:
+        return weak, "template", score
+    return None, "", score
+
+
+def _checked(parts: list[Part], checks: list[np.ndarray]) -> list[Part]:
+    """The parts that agreed with the whole template in at least half of the :data:`CHECKS`
+    frames, once there have been that many (all of them before); ``checks`` is emptied of
+    the parts left out."""
+    if len(checks) < CHECKS:
+        return parts
+    keep = np.mean(checks, axis=0) >= 0.5
+    checks[:] = [c[keep] for c in checks]
+    return [part for part, k in zip(parts, keep, strict=True) if k]
+
+
+def _search(
+    image: np.ndarray,
+    template: np.ndarray,
+    parts: list[Part],
+    corner: np.ndarray,
+    seen: list[int],
+    k: int,
+    margin: float,
+) -> tuple[Match | None, str, float]:
+    """:func:`locate` in frame ``k``, around the prediction from the corners [px] of the trusted
+    frames ``seen``, the window and the gate widened for the frames lost since the last."""
+    lost = k - seen[-1] - 1
+    guess = predict(np.array(seen, float), corner[seen], k)
+    return locate(image, template, parts, guess, margin + GROWTH * lost, lost)
+
+
+def track(
+    frames: list[np.ndarray], roi: tuple[int, int, int, int], axis: str = "x", margin: int = 40
+) -> Track:
+    """Follow the body in ``roi`` = (x, y, width, height) of the first frame [px] along
+    ``axis`` (``x`` or ``y``) through ``frames``; ``margin`` [px] is how far around the
+    predicted place a frame is searched while the body is in sight (it widens while lost)."""
+    _cv2()
+    if axis not in ("x", "y"):
+        raise ConfigError(f"--axis: must be 'x' or 'y', got {axis!r}")
+    template = _check_roi(frames[0].astype(np.float32), roi)
+    parts = parts_of(frames[0], roi)
+    count = len(frames)
+    corner = np.full((count, 2), np.nan)  # (row, column) of the region's corner
+    corner[0] = (roi[1], roi[0])
+    scores = np.ones(count)
+    found_by = np.full(count, "", dtype=object)
+    found_by[0] = "template"
+    seen = [0]
+    checks: list[np.ndarray] = []
+    for k in range(1, count):
         image = frames[k].astype(np.float32)
-        guess = positions[k - 1] + velocity
-        top = int(max(0, np.floor(guess[0]) - margin))
-        left = int(max(0, np.floor(guess[1]) - margin))
-        bottom = int(min(image.shape[0], np.ceil(guess[0]) + h + margin))
-        right = int(min(image.shape[1], np.ceil(guess[1]) + w + margin))
-        window = image[top:bottom, left:right]
-        if window.shape[0] < h or window.shape[1] < w:
-            positions[k], scores[k] = guess, 0.0
-            continue
-        correlation = cv2.matchTemplate(window, template, cv2.TM_CCOEFF_NORMED)
-        _, best, _, (col, row) = cv2.minMaxLoc(correlation)
-        r, c = _subpixel(correlation, row, col)
-        positions[k] = (top + r, left + c)
-        scores[k] = best
-        if best >= MIN_CORRELATION:
-            velocity = positions[k] - positions[k - 1]
-        else:
-            positions[k] = guess  # hidden: keep the prediction until it is seen again
-    trusted = scores >= MIN_CORRELATION
-    along = positions[:, 1] if axis == "x" else positions[:, 0]
-    frames_index = np.arange(len(frames), dtype=float)
-    if trusted.sum() >= 2 and not trusted.all():
-        along = along.copy()
-        along[~trusted] = np.interp(frames_index[~trusted], frames_index[trusted], along[trusted])
-    return Track(frames_index, along, scores, trusted)
+        match, how, scores[k] = _search(image, template, parts, corner, seen, k, margin)
+        if match is None and found_by[k - 1] == "reacquired":  # not confirmed: withdraw it
+            found_by[k - 1] = ""
+            seen.pop()
+            match, how, scores[k] = _search(image, template, parts, corner, seen, k, margin)
+        if match is not None:
+            corner[k], scores[k] = match.position, match.score
+            found_by[k] = "reacquired" if k - seen[-1] > 1 else how
+            seen.append(k)
+            if how == "template" and match.score >= STRONG_CORRELATION and len(checks) < CHECKS:
+                checks.append(agreeing(image, parts, match.position))
+                parts = _checked(parts, checks)
+    index = np.arange(count, dtype=float)
+    found_by[jumps(index, corner, found_by != "")] = ""
+    trusted = found_by != ""
+    corner, filled = fill_gaps(index, corner, trusted)
+    found_by[~trusted] = filled[~trusted]
+    along, across = (1, 0) if axis == "x" else (0, 1)
+    return Track(index, corner[:, along], scores, trusted, found_by, corner[:, across])
 
 
 def write_track(
@@ -152,8 +231,8 @@ def write_track(
     axis: str = "x",
 ) -> Path:
     """Track the body of ``source`` and write ``out``: a CSV of ``time [s]``, ``displacement [m]``
-    along the axis, ``velocity [m/s]`` (the smoothing differentiator's), ``correlation [-]`` and
-    ``trusted [-]``. ``fps`` [1/s], ``scale`` [px/m]."""
+    along the axis, ``velocity [m/s]`` (the smoothing differentiator's), ``correlation [-]``,
+    ``trusted [-]`` and ``found_by``. ``fps`` [1/s], ``scale`` [px/m]. Returns the CSV's path."""
     import pandas as pd
 
     from pneulaunch.experiment.measurement import from_pixels
@@ -171,10 +250,11 @@ def write_track(
         columns["velocity [m/s]"] = measured["velocity"]
     columns["correlation [-]"] = found.correlation
     columns["trusted [-]"] = found.trusted.astype(int)
+    columns["found_by"] = found.found_by
     frame = pd.DataFrame(columns)
     path = Path(out)
     path.parent.mkdir(parents=True, exist_ok=True)
     return write_with(path, lambda t: frame.to_csv(t, index=False, float_format="%.9g"))
 
 
-__all__ = ["Track", "read_frames", "track", "write_track"]
+__all__ = ["FOUND_BY", "Track", "locate", "read_frames", "track", "write_track"]
