@@ -1,6 +1,8 @@
 """The video tracker on a sequence it renders itself, with a known motion, noise, bubbles and a
 partial occlusion (issue 11)."""
 
+import re
+
 import numpy as np
 import pandas as pd
 import pytest
@@ -67,6 +69,7 @@ def test_the_tracker_recovers_a_synthetic_motion_to_a_tenth_of_a_pixel(tmp_path)
         (["--roi", "400,45,60,30"], "is not a region"),
         (["--scale", "fast"], "--scale: write pixels per length"),
         (["--axis", "z"], "--axis: must be 'x' or 'y'"),
+        (["--overlay", "lock.jpg"], "--overlay: must be a .png file"),
     ],
 )
 def test_bad_tracking_input_is_a_one_line_error(tmp_path, args, message):
@@ -180,6 +183,54 @@ def test_a_hidden_body_is_reacquired_and_its_frames_say_how_they_were_found():
     assert np.abs(found.position[hidden] - truth[hidden]).max() < 0.5  # the gap filled by the motion
 
 
+def test_track_prints_the_final_speed_and_the_trusted_share_and_draws_the_box(tmp_path):
+    """The command as a user runs it on the bubble sequence: the speed at the last trusted
+    frames is the true 0.04 x 119 px/frame = 14.28 m/s at 1500 frames/s and 500 px/m."""
+    import matplotlib.image
+
+    frames, _ = sequence("bubble")
+    folder = tmp_path / "frames"
+    folder.mkdir()
+    for k, image in enumerate(frames):
+        cv2.imwrite(str(folder / f"frame{k:04d}.png"), image)
+    out = tmp_path / "run" / "track.csv"
+    command = [
+        "track",
+        str(folder),
+        "--fps",
+        "1500",
+        "--scale",
+        "500 px/m",
+        "--roi",
+        "20,45,60,30",
+        "--out",
+        str(out),
+    ]
+    result = runner.invoke(app, command)
+    assert result.exit_code == 0, result.output
+    speed = re.search(
+        r"speed at the last trusted frames \((\d+)-(\d+)\): ([0-9.]+) \+- ([0-9.e-]+) m/s", result.output
+    )
+    assert speed and int(speed.group(2)) == 119
+    assert float(speed.group(3)) == pytest.approx(0.04 * 119 * 1500 / 500, abs=0.3)
+    table = pd.read_csv(out)
+    share = re.search(r"trusted: (\d+) of 120 frames \(([0-9.]+) %\); found by (.*)", result.output)
+    assert share and int(share.group(1)) == table["trusted [-]"].sum()
+    assert float(share.group(2)) == pytest.approx(100 * table["trusted [-]"].mean(), abs=0.05)
+    assert "reacquired" in share.group(3) and "interpolated" in share.group(3)
+    assert list(table.columns) == [
+        "time [s]", "displacement [m]", "velocity [m/s]", "correlation [-]", "trusted [-]", "found_by"
+    ]  # fmt: skip
+    assert set(table["found_by"]) == {"template", "parts", "reacquired", "interpolated"}
+    overlay = out.with_suffix(".png")
+    assert f"wrote {overlay}" in result.output
+    picture = matplotlib.image.imread(overlay)
+    assert picture.shape[0] > 300 and picture.shape[1] > 600
+    custom = tmp_path / "pictures" / "lock.png"
+    again = runner.invoke(app, [*command, "--overlay", str(custom)])
+    assert again.exit_code == 0 and custom.exists()
+
+
 def test_the_motion_fills_gaps_and_gives_the_final_speed_of_a_parabola():
     from pneulaunch.experiment.motion import fill_gaps, final_speed, jumps
 
@@ -198,3 +249,11 @@ def test_the_motion_fills_gaps_and_gives_the_final_speed_of_a_parabola():
     assert np.flatnonzero(jumps(k, noisy, np.ones(80, dtype=bool))).tolist() == [20]
     start = np.where(k < 30, 10.0, 10.0 + 0.15 * (k - 30) ** 2)  # at rest, then a hard launch
     assert not jumps(k, start + np.random.default_rng(2).normal(0.0, 0.1, 80), np.ones(80, dtype=bool)).any()
+
+
+def test_the_overlay_shows_where_the_lock_was_lost_and_found_again():
+    from pneulaunch.experiment.overlay import shown_frames
+
+    found_by = np.array(["template"] * 40 + ["interpolated"] * 10 + ["reacquired"] + ["parts"] * 49)
+    chosen = shown_frames(found_by, 8)
+    assert {0, 99, 40, 50} <= set(chosen) and len(chosen) <= 8

@@ -3,6 +3,7 @@ measured series, predict the others)."""
 
 from __future__ import annotations
 
+import math
 from pathlib import Path
 from typing import Annotated, Any
 
@@ -147,9 +148,16 @@ def track(
     axis: Annotated[
         str, typer.Option("--axis", help="x | y: the direction of the launch in the image")
     ] = "x",
+    overlay: Annotated[
+        Path | None,
+        typer.Option(
+            "--overlay", help="the PNG of the tracked box on a few frames [default: the CSV's name, .png]"
+        ),
+    ] = None,
 ) -> None:
-    """Follow the body through a video: time and displacement along the axis (and velocity) as CSV."""
-    from pneulaunch.experiment.tracking import write_track
+    """Follow the body through a video: time and displacement along the axis (and velocity) as
+    CSV, the speed at the last trusted frames, and a picture of the box on a few frames."""
+    from pneulaunch.experiment.tracking import track_video
 
     try:
         region = tuple(int(v) for v in roi.split(","))
@@ -157,10 +165,42 @@ def track(
         fail(f"--roi: give X,Y,W,H in pixels, got {roi!r}")
     if len(region) != 4:
         fail(f"--roi: give X,Y,W,H in pixels, got {roi!r}")
+    picture = overlay if overlay is not None else _overlay_beside(out)
+    if picture.suffix.lower() != ".png":
+        fail(f"--overlay: must be a .png file, got {str(picture)!r}")
     try:
-        path = write_track(source, fps, _scale(scale), region, out, axis)  # type: ignore[arg-type]
+        report = track_video(source, fps, _scale(scale), region, out, axis, picture)  # type: ignore[arg-type]
     except ConfigError as error:
         fail(str(error))
     except ModuleNotFoundError as error:
         fail(str(error))
-    typer.echo(f"wrote {path}")
+    typer.echo(f"wrote {report.csv}")
+    typer.echo(f"wrote {report.overlay} (the tracked box on a few frames: check the lock)")
+    for line in track_summary(report):
+        typer.echo(line)
+
+
+def _overlay_beside(out: Path) -> Path:
+    """The overlay's default path: the CSV's, ending in .png (``_overlay.png`` if it already did)."""
+    return (
+        out.with_name(f"{out.stem}_overlay.png") if out.suffix.lower() == ".png" else out.with_suffix(".png")
+    )
+
+
+def track_summary(report: Any) -> list[str]:
+    """The lines ``track`` prints: the speed at the last trusted frames [m/s] (and in
+    px/frame), and how many frames were trusted and how each frame was found."""
+    found = report.track
+    first, last = report.speed_frames
+    speed = "speed at the last trusted frames: not measured (fewer than two trusted frames)"
+    if math.isfinite(report.speed):
+        error = f" +- {report.speed_error:.2g}" if math.isfinite(report.speed_error) else ""
+        pixels = report.speed * report.scale / report.fps
+        speed = (
+            f"speed at the last trusted frames ({first}-{last}): {report.speed:.4g}{error} m/s"
+            f" ({pixels:.4g} px/frame)"
+        )
+    ways = ", ".join(f"{how} {list(found.found_by).count(how)}" for how in dict.fromkeys(found.found_by))
+    trusted = int(found.trusted.sum())
+    share = f"trusted: {trusted} of {len(found.trusted)} frames ({100 * report.trusted_fraction:.1f} %)"
+    return [speed, f"{share}; found by {ways}"]

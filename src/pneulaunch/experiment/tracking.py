@@ -222,6 +222,86 @@ def track(
     return Track(index, corner[:, along], scores, trusted, found_by, corner[:, across])
 
 
+@dataclass(frozen=True)
+class TrackReport:
+    """What tracking a video gave: the ``csv`` and ``overlay`` written (the overlay None when
+    not asked for), the :class:`Track`, and the ``speed`` [m/s] at the last trusted frame with
+    its standard error ``speed_error`` [m/s] (nan when not measurable), fitted over the trusted
+    frames ``speed_frames`` (first, last); ``fps`` [1/s] and ``scale`` [px/m] as given."""
+
+    csv: Path
+    overlay: Path | None
+    track: Track
+    speed: float
+    speed_error: float
+    speed_frames: tuple[int, int]
+    fps: float
+    scale: float
+
+    @property
+    def trusted_fraction(self) -> float:
+        """The share of the frames where the body was found [-]."""
+        return float(np.mean(self.track.trusted))
+
+
+def _table(found: Track, name: str, fps: float, scale: float):
+    """The CSV's columns: ``time [s]``, ``displacement [m]``, ``velocity [m/s]`` (from 9
+    frames), ``correlation [-]``, ``trusted [-]`` and ``found_by`` (one of :data:`FOUND_BY`)."""
+    import pandas as pd
+
+    from pneulaunch.experiment.measurement import from_pixels
+
+    displacement = (found.position - found.position[0]) / scale
+    columns = {"time [s]": found.frames / fps, "displacement [m]": displacement}
+    if len(found.frames) >= 9:
+        measured = from_pixels(name, found.frames, found.position, fps, scale=scale)
+        columns["velocity [m/s]"] = measured["velocity"]
+    columns["correlation [-]"] = found.correlation
+    columns["trusted [-]"] = found.trusted.astype(int)
+    columns["found_by"] = found.found_by
+    return pd.DataFrame(columns)
+
+
+def track_video(
+    source: str | Path,
+    fps: float,
+    scale: float,
+    roi: tuple[int, int, int, int],
+    out: str | Path,
+    axis: str = "x",
+    overlay: str | Path | None = None,
+) -> TrackReport:
+    """Track the body of ``source`` (a video or a folder of frames) from ``roi`` = (x, y,
+    width, height) [px] of its first frame along ``axis``; write the CSV ``out``
+    (:func:`write_track`'s columns) and, if given, the ``overlay`` PNG of the box on a few
+    frames (:func:`pneulaunch.experiment.overlay.write_overlay`). ``fps`` [1/s], ``scale``
+    [px/m]."""
+    from pneulaunch.experiment.motion import final_speed
+    from pneulaunch.experiment.overlay import write_overlay
+    from pneulaunch.output import write_with
+
+    if not fps > 0:
+        raise ConfigError(f"--fps: must be > 0 frames per second, got {fps!r}")
+    if not scale > 0:
+        raise ConfigError(f"--scale: must be > 0 px/m, got {scale!r}")
+    frames = read_frames(source)
+    found = track(frames, roi, axis)
+    table = _table(found, Path(source).name, fps, scale)
+    path = Path(out)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    write_with(path, lambda t: table.to_csv(t, index=False, float_format="%.9g"))
+    picture = None
+    if overlay is not None:
+        Path(overlay).parent.mkdir(parents=True, exist_ok=True)
+        xy = np.column_stack(
+            [found.position, found.across] if axis == "x" else [found.across, found.position]
+        )
+        picture = write_overlay(frames, xy, (roi[2], roi[3]), found.found_by, found.correlation, overlay)
+    speed, error, first, last = final_speed(found.frames, found.position, found.trusted)
+    per = fps / scale  # px/frame -> m/s
+    return TrackReport(path, picture, found, speed * per, error * per, (first, last), fps, scale)
+
+
 def write_track(
     source: str | Path,
     fps: float,
@@ -233,28 +313,7 @@ def write_track(
     """Track the body of ``source`` and write ``out``: a CSV of ``time [s]``, ``displacement [m]``
     along the axis, ``velocity [m/s]`` (the smoothing differentiator's), ``correlation [-]``,
     ``trusted [-]`` and ``found_by``. ``fps`` [1/s], ``scale`` [px/m]. Returns the CSV's path."""
-    import pandas as pd
-
-    from pneulaunch.experiment.measurement import from_pixels
-    from pneulaunch.output import write_with
-
-    if not fps > 0:
-        raise ConfigError(f"--fps: must be > 0 frames per second, got {fps!r}")
-    if not scale > 0:
-        raise ConfigError(f"--scale: must be > 0 px/m, got {scale!r}")
-    found = track(read_frames(source), roi, axis)
-    displacement = (found.position - found.position[0]) / scale
-    columns = {"time [s]": found.frames / fps, "displacement [m]": displacement}
-    if len(found.frames) >= 9:
-        measured = from_pixels(Path(source).name, found.frames, found.position, fps, scale=scale)
-        columns["velocity [m/s]"] = measured["velocity"]
-    columns["correlation [-]"] = found.correlation
-    columns["trusted [-]"] = found.trusted.astype(int)
-    columns["found_by"] = found.found_by
-    frame = pd.DataFrame(columns)
-    path = Path(out)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    return write_with(path, lambda t: frame.to_csv(t, index=False, float_format="%.9g"))
+    return track_video(source, fps, scale, roi, out, axis).csv
 
 
-__all__ = ["FOUND_BY", "Track", "locate", "read_frames", "track", "write_track"]
+__all__ = ["FOUND_BY", "Track", "TrackReport", "locate", "read_frames", "track", "track_video", "write_track"]
