@@ -155,8 +155,8 @@ def sequence(kind, accel=ACCEL, n=120, seed=0):
 )
 def test_the_body_is_followed_to_the_end_through_occlusion_and_a_changing_background(kind, roi, accel):
     """Measured (issue 25), RMS / largest error, before -> after: bubble 84 / 218 px (lost for
-    good at frame 58) -> 0.13 / 0.41 px; cloud 3.1 / 14 px -> 0.20 / 0.64 px; background
-    6.7 / 32 px -> 0.12 / 0.38 px."""
+    good at frame 58) -> 0.12 / 0.41 px; cloud 3.1 / 14 px -> 0.12 / 0.38 px; background
+    7.1 / 32 px -> 0.087 / 0.25 px."""
     from pneulaunch.experiment.tracking import track
 
     frames, truth = sequence(kind, accel)
