@@ -257,3 +257,23 @@ def test_the_overlay_shows_where_the_lock_was_lost_and_found_again():
     found_by = np.array(["template"] * 40 + ["interpolated"] * 10 + ["reacquired"] + ["parts"] * 49)
     chosen = shown_frames(found_by, 8)
     assert {0, 99, 40, 50} <= set(chosen) and len(chosen) <= 8
+
+
+def test_a_body_that_stopped_while_hidden_is_found_again_in_the_whole_frame():
+    """A 25-frame flash hides the body just as a net stops it: the prediction runs on from
+    4.8 px/frame, 145 px past it by the end of the flash and beyond the widening window. After
+    ten frames lost the whole frame is searched, and the motion starts afresh from there."""
+    from pneulaunch.experiment.tracking import track
+
+    rng = np.random.default_rng(3)
+    k = np.arange(120, dtype=float)
+    truth = np.where(k < 60, 20.0 + 0.04 * k**2, 164.0 + 0.2 * (k - 60))
+    flat = np.full((120, 420), 30.0)
+    frames = [
+        np.clip(_body(x, flat) + rng.normal(0.0, 8.0, flat.shape), 0, 255).astype(np.uint8) for x in truth
+    ]
+    frames[60:85] = [np.full((120, 420), 255, np.uint8)] * 25
+    found = track(frames, TIGHT)
+    assert set(found.found_by[60:85]) == {"interpolated"} and "reacquired" in set(found.found_by[85:])
+    assert found.trusted[-30:].all()
+    assert np.abs(found.position - truth)[found.trusted].max() < 0.5

@@ -22,8 +22,9 @@ acceleration Kalman filter):
    at 0.6 elsewhere, or a peak a cloud of bubbles pulled aside, is not the body.
 4. **Re-acquisition.** A frame where nothing is taken is lost. For every frame lost in a row
    the window widens by :data:`GROWTH` and the parts' gate by :data:`GATE_GROWTH`, around a
-   prediction that keeps the acceleration, until the body is found again (``reacquired``). A
-   re-acquisition that the next frame does not confirm is withdrawn.
+   prediction that keeps the acceleration, until the body is found again (``reacquired``);
+   after :data:`EVERYWHERE` frames lost, a strong whole match is looked for in the whole
+   frame. A re-acquisition that the next frame does not confirm is withdrawn.
 5. **A check of the whole record**: a trusted frame that no smooth motion through its
    neighbours passes (:func:`~pneulaunch.experiment.motion.jumps`) is not trusted after all.
 
@@ -39,6 +40,7 @@ best.
 
 from __future__ import annotations
 
+import bisect
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -46,14 +48,15 @@ import numpy as np
 
 from pneulaunch.errors import ConfigError, require
 from pneulaunch.experiment.matching import Match, Part, agreeing, match_parts, match_template, parts_of
-from pneulaunch.experiment.motion import fill_gaps, jumps, predict
+from pneulaunch.experiment.motion import FIT_FRAMES, fill_gaps, jumps, predict
 
 MIN_CORRELATION = 0.5  # below this a frame's match is not trusted [-]
 STRONG_CORRELATION = 0.8  # a match at least this good is taken anywhere in the window [-]
 PARTS_BETTER = 0.1  # the parts win when they score this much above the whole template [-]
 GATE = 1.5  # a weaker match is taken only this near the prediction [px] ...
 GATE_GROWTH = 0.5  # ... widened by this for each frame lost [px/frame]
-GROWTH = 2.0  # the search window widens by this for each frame lost [px/frame]
+GROWTH = 2.0  # the search window widens by this for each frame lost [px/frame] ...
+EVERYWHERE = 10  # ... and is the whole frame once this many are lost in a row [-]
 SLACK = 2.0  # the parts are searched this beyond the gate [px]
 CHECKS = 8  # frames the whole template finds strongly that check the parts [-]
 IMAGE_SUFFIXES = (".png", ".jpg", ".jpeg", ".tif", ".tiff", ".bmp")
@@ -169,15 +172,66 @@ def _search(
     template: np.ndarray,
     parts: list[Part],
     corner: np.ndarray,
-    seen: list[int],
+    history: list[int],
     k: int,
     margin: float,
-) -> tuple[Match | None, str, float]:
+) -> tuple[Match | None, str, float, bool]:
     """:func:`locate` in frame ``k``, around the prediction from the corners [px] of the trusted
-    frames ``seen``, the window and the gate widened for the frames lost since the last."""
-    lost = k - seen[-1] - 1
-    guess = predict(np.array(seen, float), corner[seen], k)
-    return locate(image, template, parts, guess, margin + GROWTH * lost, lost)
+    frames ``history``, the window and the gate widened for the frames lost since the last (the
+    window the whole frame after :data:`EVERYWHERE` of them); and whether the match taken lies
+    off the gate (the motion before the loss no longer holds)."""
+    lost = k - history[-1] - 1
+    guess = predict(np.array(history, float), corner[history], k)
+    radius = margin + GROWTH * lost if lost < EVERYWHERE else float(max(image.shape))
+    match, how, score = locate(image, template, parts, guess, radius, lost)
+    off = match is not None and float(np.hypot(*(match.position - guess))) > GATE + GATE_GROWTH * lost
+    return match, how, score, off
+
+
+def _history(seen: list[int], since: int) -> list[int]:
+    """The last :data:`~pneulaunch.experiment.motion.FIT_FRAMES` trusted frames ``seen``
+    (increasing) from frame ``since`` on: what the prediction is fitted to."""
+    return seen[max(bisect.bisect_left(seen, since), len(seen) - FIT_FRAMES) :]
+
+
+def _follow(
+    frames: list[np.ndarray], roi: tuple[int, int, int, int], margin: float
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The corners (row, column) [px], scores [-] and ``found_by`` of the frames (``""`` where
+    not found) before the check of the record. A body found again off the gate after a loss
+    starts a new stretch of motion (the prediction no longer reaches back before it); a
+    re-acquisition that the next frame does not confirm is withdrawn."""
+    template = _check_roi(frames[0].astype(np.float32), roi)
+    parts = parts_of(frames[0], roi)
+    count = len(frames)
+    corner = np.full((count, 2), np.nan)
+    corner[0] = (roi[1], roi[0])
+    scores = np.ones(count)
+    found_by = np.full(count, "", dtype=object)
+    found_by[0] = "template"
+    seen, since, before = [0], 0, 0  # trusted frames; the first of this stretch; and of the last
+    checks: list[np.ndarray] = []
+    for k in range(1, count):
+        image = frames[k].astype(np.float32)
+        match, how, scores[k], off = _search(image, template, parts, corner, _history(seen, since), k, margin)
+        if match is None and found_by[k - 1] == "reacquired":  # not confirmed: withdraw it
+            found_by[k - 1] = ""
+            seen.pop()
+            since = before if since == k - 1 else since
+            match, how, scores[k], off = _search(
+                image, template, parts, corner, _history(seen, since), k, margin
+            )
+        if match is None:
+            continue
+        if off and k - seen[-1] > 1:
+            since, before = k, since
+        corner[k], scores[k] = match.position, match.score
+        found_by[k] = "reacquired" if k - seen[-1] > 1 else how
+        seen.append(k)
+        if how == "template" and match.score >= STRONG_CORRELATION and len(checks) < CHECKS:
+            checks.append(agreeing(image, parts, match.position))
+            parts = _checked(parts, checks)
+    return corner, scores, found_by
 
 
 def track(
@@ -189,31 +243,8 @@ def track(
     _cv2()
     if axis not in ("x", "y"):
         raise ConfigError(f"--axis: must be 'x' or 'y', got {axis!r}")
-    template = _check_roi(frames[0].astype(np.float32), roi)
-    parts = parts_of(frames[0], roi)
-    count = len(frames)
-    corner = np.full((count, 2), np.nan)  # (row, column) of the region's corner
-    corner[0] = (roi[1], roi[0])
-    scores = np.ones(count)
-    found_by = np.full(count, "", dtype=object)
-    found_by[0] = "template"
-    seen = [0]
-    checks: list[np.ndarray] = []
-    for k in range(1, count):
-        image = frames[k].astype(np.float32)
-        match, how, scores[k] = _search(image, template, parts, corner, seen, k, margin)
-        if match is None and found_by[k - 1] == "reacquired":  # not confirmed: withdraw it
-            found_by[k - 1] = ""
-            seen.pop()
-            match, how, scores[k] = _search(image, template, parts, corner, seen, k, margin)
-        if match is not None:
-            corner[k], scores[k] = match.position, match.score
-            found_by[k] = "reacquired" if k - seen[-1] > 1 else how
-            seen.append(k)
-            if how == "template" and match.score >= STRONG_CORRELATION and len(checks) < CHECKS:
-                checks.append(agreeing(image, parts, match.position))
-                parts = _checked(parts, checks)
-    index = np.arange(count, dtype=float)
+    corner, scores, found_by = _follow(frames, roi, margin)
+    index = np.arange(len(frames), dtype=float)
     found_by[jumps(index, corner, found_by != "")] = ""
     trusted = found_by != ""
     corner, filled = fill_gaps(index, corner, trusted)
