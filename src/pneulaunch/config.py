@@ -14,7 +14,7 @@ import tomllib
 from pathlib import Path
 from typing import Annotated, Any, Literal
 
-from pydantic import BaseModel, Field, ValidationError, field_validator, model_validator
+from pydantic import BaseModel, Field, PrivateAttr, ValidationError, field_validator, model_validator
 
 from pneulaunch import gastables
 from pneulaunch.config_errors import format_error
@@ -325,6 +325,15 @@ class LaunchConfig(BaseModel):
     solver: SolverConfig = Field(default_factory=SolverConfig)
     coast: CoastConfig = Field(default_factory=CoastConfig)
     optimize: OptimizeConfig = Field(default_factory=OptimizeConfig)
+    _given: dict[str, Any] = PrivateAttr(default_factory=dict)  # set by parse_config
+
+    @property
+    def given(self) -> dict[str, Any]:
+        """The mapping :func:`parse_config` validated, as typed ({} if built otherwise; read only)."""
+        return self._given
+
+    def __eq__(self, other: object) -> bool:  # the same design, however it was typed (given)
+        return isinstance(other, LaunchConfig) and self.__dict__ == other.__dict__
 
     @model_validator(mode="before")
     @classmethod
@@ -427,9 +436,11 @@ def _drop_none(data: Any) -> Any:
 def parse_config(data: dict[str, Any]) -> LaunchConfig:
     """Validate a config mapping (as read from TOML) into a :class:`LaunchConfig`."""
     try:
-        return LaunchConfig.model_validate(data)
+        config = LaunchConfig.model_validate(data)
     except ValidationError as error:
         raise ConfigError(format_error(error, LaunchConfig)) from None
+    config._given = data
+    return config
 
 
 def read_toml(path: str | Path) -> dict[str, Any]:
@@ -479,11 +490,4 @@ def load_config(
     return parse_config(data)
 
 
-__all__ = [
-    "ConfigError",
-    "LaunchConfig",
-    "apply_overrides",
-    "load_config",
-    "parse_config",
-    "parse_override",
-]
+__all__ = ["ConfigError", "LaunchConfig", "apply_overrides", "load_config", "parse_config", "parse_override"]

@@ -136,3 +136,11 @@ def bound_advice(key: str, side: str | None) -> str:
         return ""
     way = "lower its lower" if side == "lower" else "raise its upper"
     return f"{key} is at its {side} bound: the optimum may lie beyond; {way} bound to see"
+
+
+def given(config: LaunchConfig, key: str) -> Any:
+    """The value of the config ``key`` (``"cylinder.pressure"``) as the user gave it, units and
+    gauge suffix as typed (``"8 barg"``; :attr:`LaunchConfig.given`), None where not given."""
+    table, _, name = key.partition(".")
+    section = config.given.get(table)
+    return section.get(name) if isinstance(section, dict) else None

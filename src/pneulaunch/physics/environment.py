@@ -14,6 +14,15 @@ AIR_DENSITY = 1.204  # [kg/m^3], 20 degC, 1 atm
 DEFAULT_DENSITY = {"water": SEAWATER_DENSITY, "air": AIR_DENSITY}  # by medium [kg/m^3]
 
 
+def in_g(acceleration: float) -> str:
+    """An acceleration [m/s^2] in standard gravities, as a payload's load is specified.
+
+    >>> in_g(98.0665)
+    '10 g'
+    """
+    return f"{acceleration / STANDARD_GRAVITY:.3g} g"
+
+
 def hydrostatic_pressure(
     surface_pressure: float, density: float, depth: float, gravity: float = STANDARD_GRAVITY
 ) -> float:
