@@ -278,7 +278,7 @@ def sweep(
             "--max-cpus", help="CPUs running cases may use at once (default: cores; Slurm: all)", min=1
         ),
     ] = None,
-    until: Annotated[float | None, typer.Option(help="stop every case at this simulated time [s]")] = None,
+    until: Annotated[float | None, typer.Option(help="stop every case at this simulated time \\[s]")] = None,
     setup_only: Annotated[
         bool, typer.Option("--setup-only", help="write the cases, do not run them")
     ] = False,

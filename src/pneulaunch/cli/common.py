@@ -55,6 +55,28 @@ def load(config: Path | None, preset: str | None, overrides: list[str] | None) -
         fail(str(error))
 
 
+def need_variables(config: Any, option: str) -> None:
+    """A one-line error where ``option`` searches the design variables but the config gives no
+    ``[optimize.variables]``: the default (the paper's Table 1) is the minirobot's box, which
+    says nothing of another launcher."""
+    if "variables" not in config.optimize.model_fields_set:
+        fail(
+            f"{option}: {config.name!r} has no [optimize.variables]: give the design variables and their "
+            'bounds in its config, e.g. [optimize.variables] "cylinder.pressure" = ["1.5 MPa", "3 MPa"]'
+        )
+
+
+def fit_bounds(items: list[str] | None) -> dict[str, Any]:
+    """``--fit KEY=[LO, HI]`` options as key -> bounds (as typed; units allowed)."""
+    from pneulaunch.overrides import parse_override
+
+    bounds: dict[str, Any] = {}
+    for item in items or []:
+        path, value = parse_override(item)
+        bounds[".".join(path)] = value
+    return bounds
+
+
 UNITS = {"system": "si"}  # how this command shows quantities (--units); files and JSON stay SI
 
 
@@ -89,9 +111,9 @@ def format_cell(value: Any, unit: str) -> tuple[str, str]:
     9.80665 m/s^2), which is how a payload's load is specified."""
     number, shown = format_value(value, unit)
     if unit == "m/s^2" and isinstance(value, int | float) and not isinstance(value, bool):
-        from pneulaunch.physics.environment import STANDARD_GRAVITY
+        from pneulaunch.physics.environment import in_g
 
-        number = f"{number} ({value / STANDARD_GRAVITY:.3g} g)"
+        number = f"{number} ({in_g(value)})"
     return number, shown
 
 

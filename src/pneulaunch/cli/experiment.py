@@ -9,7 +9,17 @@ from typing import Annotated, Any
 
 import typer
 
-from pneulaunch.cli.common import emit, fail, format_value, holding, load, localized, progress_bar, use_units
+from pneulaunch.cli.common import (
+    emit,
+    fail,
+    fit_bounds,
+    format_value,
+    holding,
+    load,
+    localized,
+    progress_bar,
+    use_units,
+)
 from pneulaunch.cli.options import ConfigArg, JsonOpt, PresetOpt, SetOpt, UnitsOpt, out_option
 from pneulaunch.errors import ConfigError
 
@@ -46,16 +56,12 @@ def calibrate(
     """Fit config keys to measured series (bounded least squares), then predict every series."""
     from pneulaunch.experiment.calibrate import calibrate as run
     from pneulaunch.experiment.calibrate import read_experiment
-    from pneulaunch.overrides import parse_override
 
     use_units(units)
     if data is None:
         fail("--data: give the experiment file (TOML) that lists the series")
     launch = load(config, preset, set_)
-    bounds: dict[str, Any] = {}
-    for item in fit or []:
-        path, value = parse_override(item)
-        bounds[".".join(path)] = value
+    bounds = fit_bounds(fit)
     try:
         series = read_experiment(data, launch)
     except ConfigError as error:
@@ -143,7 +149,7 @@ def track(
     source: Annotated[Path, typer.Argument(help="a high-speed video, or a folder of its frames as images")],
     fps: Annotated[float, typer.Option("--fps", help="frames per second of the recording")],
     scale: Annotated[str, typer.Option("--scale", help="pixels per length, e.g. '2500 px/m'")],
-    roi: Annotated[str, typer.Option("--roi", help="X,Y,W,H: the body's region on the first frame [px]")],
+    roi: Annotated[str, typer.Option("--roi", help="X,Y,W,H: the body's region on the first frame \\[px]")],
     out: Annotated[Path, typer.Option("--out", "-o", help="the CSV to write")] = Path("track.csv"),
     axis: Annotated[
         str, typer.Option("--axis", help="x | y: the direction of the launch in the image")

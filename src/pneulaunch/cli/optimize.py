@@ -17,6 +17,7 @@ from pneulaunch.cli.common import (
     holding,
     load,
     localized,
+    need_variables,
     progress_bar,
     use_units,
 )
@@ -46,6 +47,7 @@ def optimize(
 
     use_units(units)
     launch = load(config, preset, set_)
+    need_variables(launch, "optimize")
     if resume and out is None:
         fail("--resume needs --out DIR (the checkpoint is DIR/checkpoint.json)")
     if resume and (algorithm or launch.optimize.algorithm) != "pso":
@@ -168,6 +170,7 @@ def pareto(
     from pneulaunch.optimize.problem import DesignProblem
 
     launch = load(config, preset, set_)
+    need_variables(launch, "pareto")
     try:
         problem = DesignProblem(launch)
     except ConfigError as error:
