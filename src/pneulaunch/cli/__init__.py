@@ -4,7 +4,8 @@
 - :mod:`.optimize`: ``optimize``, ``pareto``;
 - :mod:`.cfd`: ``cfd setup``, ``cfd run``, ``cfd post``;
 - :mod:`.experiment`: ``track``, ``calibrate``;
-- :mod:`.studies`: ``sweep``, ``sensitivity``, ``uncertainty``, ``salvo``, ``report``;
+- :mod:`.studies`: ``sweep``, ``sensitivity``, ``uncertainty``, ``salvo``;
+- :mod:`.report`: ``report``;
 - :mod:`.options` and :mod:`.common`: the shared option aliases, loading, errors and output.
 
 Exit codes: 0 for a completed simulation whatever its outcome (exited or stalled), 2 for invalid
@@ -24,7 +25,7 @@ import sys
 
 import typer
 
-from pneulaunch.cli import cfd, experiment, launch, optimize, studies
+from pneulaunch.cli import cfd, experiment, launch, optimize, report, studies
 from pneulaunch.cli.common import INTERRUPTED, INVALID_INPUT, SOLVER_FAILED, interrupted
 from pneulaunch.errors import ConfigError, MissingExtraError
 
@@ -67,7 +68,7 @@ app.command()(studies.sweep)
 app.command()(studies.sensitivity)
 app.command()(studies.uncertainty)
 app.command()(studies.salvo)
-app.command()(studies.report)
+app.command()(report.report)
 app.add_typer(cfd.app, name="cfd")
 app.command()(experiment.track)
 app.command()(experiment.calibrate)

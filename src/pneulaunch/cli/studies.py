@@ -1,4 +1,5 @@
-"""Study commands: ``sweep``, ``sensitivity``, ``uncertainty``, ``salvo`` and ``report``.
+"""Study commands: ``sweep``, ``sensitivity``, ``uncertainty`` and ``salvo`` (``report`` is
+:mod:`.report`).
 
 Each is a thin face of :mod:`pneulaunch.studies`: it reads the options into SI (units allowed),
 opens the executor (``--executor local|dask``, ``--scheduler``), shows a progress bar on
@@ -57,7 +58,8 @@ def running(
         fail(str(error))
 
 
-def _study(call: Any) -> Any:
+def checked(call: Any) -> Any:
+    """``call()``, a :class:`ConfigError` from it a one-line error (exit 2)."""
     try:
         return call()
     except ConfigError as error:
@@ -95,11 +97,11 @@ def sweep(
     if maximize and minimize:
         fail("--maximize and --minimize: give one")
     goal = maximize or minimize or "exit_velocity_m_s"
-    ranges = _study(lambda: [parse_range("--vary", text, launch, grid=True) for text in vary])
-    _study(lambda: check_goal(goal))
+    ranges = checked(lambda: [parse_range("--vary", text, launch, grid=True) for text in vary])
+    checked(lambda: check_goal(goal))
     with holding(out):
         with running(launch, executor, scheduler, workers, "sweep designs") as (ex, progress):
-            result = _study(
+            result = checked(
                 lambda: run(
                     launch, ranges, goal=goal, maximize=minimize is None, executor=ex, progress=progress
                 )
@@ -192,12 +194,12 @@ def sensitivity(
 
     use_units(units)
     launch = load(config, preset, set_)
-    ranges = _study(lambda: [parse_range("--vary", text, launch, grid=False) for text in vary])
+    ranges = checked(lambda: [parse_range("--vary", text, launch, grid=False) for text in vary])
     outputs = tuple(output or OUTPUTS)
-    _study(lambda: check(method, samples, ranges, outputs))
+    checked(lambda: check(method, samples, ranges, outputs))
     with holding(out):
         with running(launch, executor, scheduler, workers, f"{method} designs") as (ex, progress):
-            result = _study(
+            result = checked(
                 lambda: run(
                     launch,
                     ranges,
@@ -286,11 +288,11 @@ def uncertainty(
 
     use_units(units)
     launch = load(config, preset, set_)
-    distributions = _study(lambda: [parse_distribution("--dist", text, launch) for text in dist])
+    distributions = checked(lambda: [parse_distribution("--dist", text, launch) for text in dist])
     outputs = tuple(output or OUTPUTS)
     with holding(out):
         with running(launch, executor, scheduler, workers, "Monte Carlo samples") as (ex, progress):
-            result = _study(
+            result = checked(
                 lambda: run(
                     launch,
                     distributions,
@@ -373,7 +375,7 @@ def salvo(
             fail(f"--design-velocity: {error}")
     with holding(out):
         with running(launch, executor, scheduler, workers, "launches") as (ex, progress):
-            result = _study(
+            result = checked(
                 lambda: run(
                     launch,
                     launches,
@@ -418,64 +420,4 @@ def print_salvo(result: Any) -> None:
     )
 
 
-def report(
-    config: ConfigArg = None,
-    preset: PresetOpt = None,
-    set_: SetOpt = None,
-    out: Annotated[Path, typer.Option("--out", "-o", help="the HTML file to write")] = ...,  # type: ignore[assignment]
-    optimize: Annotated[bool, typer.Option("--optimize", help="add the optimum of [optimize]")] = False,
-    sensitivity: Annotated[
-        bool, typer.Option("--sensitivity", help="add Sobol' indices over [optimize.variables]")
-    ] = False,
-    samples: Annotated[
-        int, typer.Option(help="Sobol' base samples of --sensitivity (a power of two)")
-    ] = 1024,
-    executor: ExecutorOpt = "local",
-    scheduler: SchedulerOpt = None,
-    workers: WorkersOpt = None,
-    as_json: JsonOpt = False,
-    units: UnitsOpt = "si",
-) -> None:
-    """One self-contained HTML design report: inputs, the launch, and the studies asked for."""
-    import json
-
-    from pneulaunch.studies.report import report as build
-    from pneulaunch.studies.sensitivity import check_samples
-
-    use_units(units)
-    launch = load(config, preset, set_)
-    if out.suffix.lower() not in (".html", ".htm"):
-        fail(f"--out: give a file ending in .html, got {str(out)!r}")
-    if not out.parent.is_dir():
-        fail(f"--out: the folder {str(out.parent)!r} does not exist")
-    if sensitivity:
-        _study(lambda: check_samples("sobol", samples))
-    steps = 1 + optimize + sensitivity
-    with running(launch, executor, scheduler, workers, "report") as (ex, progress):
-        done = iter(range(steps + 1))
-
-        def step(name: str) -> None:
-            progress(next(done), steps, name)
-
-        page = _study(
-            lambda: build(
-                launch,
-                optimize=optimize,
-                sensitivity=sensitivity,
-                samples=samples,
-                units=units,
-                executor=ex,
-                progress=step,
-            )
-        )
-    try:
-        page.save(out)
-    except OSError as error:
-        fail(f"--out {out}: cannot write ({error.strerror or error})")
-    if as_json:
-        typer.echo(json.dumps({**page.to_dict(), "path": str(out)}))
-    else:
-        typer.echo(f"wrote {out} ({', '.join(page.sections)}; {len(page.html) / 1e3:.0f} kB)")
-
-
-__all__ = ["report", "salvo", "sensitivity", "sweep", "uncertainty"]
+__all__ = ["checked", "running", "salvo", "sensitivity", "sweep", "uncertainty"]
