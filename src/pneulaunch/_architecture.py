@@ -45,7 +45,10 @@ LAYERS: tuple[tuple[str, ...], ...] = (
 RANK = {group: rank for rank, groups in enumerate(LAYERS) for group in groups}
 # Names kept where users' scripts import them after they moved up a layer, forwarded by a
 # module-level __getattr__ on first use: not a dependency of the module, left out of the graph.
-FORWARDS: dict[str, set[str]] = {"pneulaunch.solvers.batch": {"pneulaunch.designs"}}
+FORWARDS: dict[str, set[str]] = {
+    "pneulaunch.solvers.batch": {"pneulaunch.designs"},
+    "pneulaunch.config": {"pneulaunch.keys"},
+}
 BEGIN, END = "<!-- module graph: begin -->", "<!-- module graph: end -->"
 MAX_FUNCTION_LINES = 80  # a function's length: the end line of its last statement less its def line
 LONG_REASON = re.compile(r"#\s*long:\s*\S")  # "# long: why this function stays whole"

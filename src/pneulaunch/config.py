@@ -27,7 +27,7 @@ from pneulaunch.physics.environment import (
     muzzle_pressure,
 )
 from pneulaunch.physics.gas import GASES, STANDARD_TEMPERATURE
-from pneulaunch.quantities import Length, Pressure, Volume, quantity, strict
+from pneulaunch.quantities import Length, Pressure, Volume, field_value, quantity, strict
 from pneulaunch.units import UnitError, gauge_pressure, to_si
 
 GasName = Literal["air", "nitrogen", "helium", "carbon_dioxide"]
@@ -104,10 +104,10 @@ class ValveConfig(BaseModel):
             if data.get("area") is None:
                 raise ValueError("area: give the valve's full opening area or its diameter (one of them)")
             return data
-        bore = _check_field(_BORE, "diameter", data["diameter"])
+        bore = field_value("diameter", data["diameter"], "m", gt=0)
         area = math.pi * bore**2 / 4.0
         if data.get("area") is not None and not math.isclose(
-            _check_field(_OPENING, "area", data["area"]), area, rel_tol=1e-9
+            field_value("area", data["area"], "m^2", gt=0, le=1), area, rel_tol=1e-9
         ):
             raise ValueError(
                 f"diameter: give the valve's area or its diameter, not both (a {bore * 1e3:.6g} mm bore "
@@ -130,18 +130,6 @@ class ValveConfig(BaseModel):
         elif self.table is not None:
             raise ValueError("table: only allowed with opening_law = 'table'")
         return self
-
-
-_BORE = quantity("m", gt=0).func
-_OPENING = quantity("m^2", gt=0, le=1).func
-
-
-def _check_field(convert: Any, name: str, value: Any) -> float:
-    """``value`` through a field's unit converter, its error named by ``name``."""
-    try:
-        return convert(value)
-    except ValueError as error:
-        raise ValueError(f"{name}: {error}") from None
 
 
 class TubeConfig(BaseModel):
@@ -488,6 +476,16 @@ def load_config(
     if overrides:
         data = apply_overrides(data, overrides)
     return parse_config(data)
+
+
+def __getattr__(name: str) -> Any:
+    """``unit_of`` and ``resolve_bounds``, which moved to :mod:`pneulaunch.keys` (issue 25),
+    for scripts that call them from here (``pneulaunch.config.unit_of``)."""
+    if name in ("unit_of", "resolve_bounds", "quantity_of"):
+        from pneulaunch import keys
+
+        return getattr(keys, name)
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 
 __all__ = ["ConfigError", "LaunchConfig", "apply_overrides", "load_config", "parse_config", "parse_override"]

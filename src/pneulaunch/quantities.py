@@ -54,6 +54,15 @@ def quantity(
     return BeforeValidator(convert)
 
 
+def field_value(name: str, value: Any, unit: str, **bounds: float) -> float:
+    """``value`` read as a field of ``unit`` within ``bounds`` (:func:`quantity`'s), outside a
+    field (a model validator that derives one input from another); errors are named ``name``."""
+    try:
+        return quantity(unit, **bounds).func(value)
+    except ValueError as error:
+        raise ValueError(f"{name}: {error}") from None
+
+
 def strict() -> ConfigDict:
     """A table's pydantic settings: unknown keys are errors, assignments are validated."""
     return ConfigDict(extra="forbid", validate_assignment=True)

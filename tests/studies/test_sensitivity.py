@@ -104,7 +104,7 @@ def test_indices_the_samples_cannot_pin_down_are_flagged_unreliable(config, sobo
             assert values["ST"] > 1 or wide
             assert "> " in why
     assert few.to_dict()["unreliable"] == flagged
-    from pneulaunch.studies.report import sensitivity_section
+    from pneulaunch.studies.report_sections import sensitivity_section
 
     assert "unreliable (" in sensitivity_section(few)
     assert "valve.area" not in sobol.unreliable().get("exit_velocity_m_s", {})

@@ -174,8 +174,11 @@ def track(
     picture = overlay if overlay is not None else _overlay_beside(out)
     if picture.suffix.lower() != ".png":
         fail(f"--overlay: must be a .png file, got {str(picture)!r}")
-    try:
-        report = track_video(source, fps, _scale(scale), region, out, axis, picture)  # type: ignore[arg-type]
+    from rich.console import Console
+
+    try:  # frame by frame, with no count known before the video is read: a spinner, not a bar
+        with Console(stderr=True).status(f"tracking the body through {source}"):
+            report = track_video(source, fps, _scale(scale), region, out, axis, picture)  # type: ignore[arg-type]
     except ConfigError as error:
         fail(str(error))
     except ModuleNotFoundError as error:
