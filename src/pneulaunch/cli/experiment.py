@@ -157,7 +157,7 @@ def track(
     overlay: Annotated[
         Path | None,
         typer.Option(
-            "--overlay", help="the PNG of the tracked box on a few frames [default: the CSV's name, .png]"
+            "--overlay", help="the PNG of the tracked box on a few frames (default: the CSV's name, .png)"
         ),
     ] = None,
 ) -> None:
