@@ -54,6 +54,8 @@ def test_an_ideal_charge_above_saturation_is_refused_naming_the_real_gas():
 def test_an_ideal_co2_cylinder_below_its_triple_point_warns():
     fast = ["cylinder.pressure=5 MPa", "cylinder.volume=0.5 L", "valve.area=3e-4 m^2"]
     result = pneulaunch.simulate(pneulaunch.load_config(preset="minirobot", overrides=[*CO2, *fast]))
+    # the check reads the coldest gas over the integrator's steps: no histories sampled for it
+    assert not result.histories.computed
     coldest = float(result["cylinder_temperature"].min())
     assert coldest < gas.CO2_TRIPLE_TEMPERATURE
     assert any(

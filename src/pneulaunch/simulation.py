@@ -53,7 +53,8 @@ def simulate(config: LaunchConfig) -> Result:
 def validity_warnings(config: LaunchConfig, params: LaunchParameters, run: ReferenceRun) -> list[str]:
     """The run's :func:`pneulaunch.physics.validity.warnings_for`: the cylinder gas at the start
     and at the end, the robot against the speed of sound in the tube gas behind it (the largest
-    Mach number over the integrator's steps)."""
+    Mach number over the integrator's steps), the coldest gas over the steps against the triple
+    point; the histories are sampled here only for a heat model's check."""
     from pneulaunch.physics import validity
 
     mach, speed = run.largest_mach
@@ -62,12 +63,12 @@ def validity_warnings(config: LaunchConfig, params: LaunchParameters, run: Refer
         sound = math.sqrt(params.ahead_kappa * params.ambient_pressure / params.medium_density)
         ahead = validity.ahead_warning(ahead_model(config), float(run.summary["peak_velocity_m_s"]), sound)
         found += [ahead] if ahead else []
-    histories = run.histories()
-    found += heat_warnings(config, params, histories)
+    if any(config.heat_transfer.model_of(vessel) != "adiabatic" for vessel in ("cylinder", "tube")):
+        found += heat_warnings(config, params, run.histories())  # sampled only for a heat model
     if thermo.is_real(params):  # no ideal-gas check, only the lumped tube's
         return found + validity.warnings_for(config.cylinder.gas, [], mach, speed)
-    for vessel in ("cylinder", "tube"):
-        cold = validity.below_triple_point(config.cylinder.gas, vessel, histories[f"{vessel}_temperature"])
+    for vessel in ("cylinder", "tube"):  # the coldest gas over the integrator's steps
+        cold = validity.below_triple_point(config.cylinder.gas, vessel, np.array([run.coldest[vessel]]))
         found += [cold] if cold else []
     states = [("cylinder at the start", params.cylinder_pressure, params.initial_temperature)]
     y = run.final_state

@@ -35,6 +35,7 @@ from pneulaunch.model import (
     M_B,
     N_BASE,
     STATE_NAMES,
+    T_B,
     LaunchParameters,
     V,
     X,
@@ -111,6 +112,9 @@ class _Peaks:
         start_peak(self.velocity, 0.0, float(y[V]))
         self.where = np.full(2, float(y[X]))
         self.mach = (0.0, 0.0)  # the largest Mach number over the steps, and the speed there [m/s]
+        # the coldest cylinder and tube gas over the steps [K] (the ideal gas's triple-point check)
+        start = {"cylinder": float(y[T_B]), "tube": float(q.tube_temperature)}
+        self.coldest = {vessel: t if math.isfinite(t) else math.inf for vessel, t in start.items()}
 
     def restart(self, t: float, y: np.ndarray, moving: bool) -> None:
         """The robot changed mode at t: its acceleration jumps (no parabola across it)."""
@@ -130,6 +134,9 @@ class _Peaks:
             )
         if len(times) > 1:
             temperature = table[:, DERIVED_NAMES.index("tube_temperature")]
+            for vessel, column in (("cylinder", states[T_B, 1:]), ("tube", temperature)):
+                if np.isfinite(column).any():
+                    self.coldest[vessel] = min(self.coldest[vessel], float(np.nanmin(column)))
             with np.errstate(all="ignore"):
                 mach = states[v, 1:] / np.sqrt(self.params.kappa * self.params.R * temperature)
             if np.isfinite(mach).any() and np.nanmax(mach) > self.mach[0]:
@@ -179,6 +186,7 @@ class ReferenceRun:
     solver: dict[str, Any]
     final_state: np.ndarray
     largest_mach: tuple[float, float]  # the robot's largest Mach number in the tube gas, its speed
+    coldest: dict[str, float]  # the coldest "cylinder" and "tube" gas over the steps [K]
     _pieces: list[tuple[Any, float, float, bool]] = field(repr=False, default_factory=list)
     _interval: float = 1e-4
     _derived: Any = None
@@ -404,6 +412,7 @@ class _Launch:
             solver,
             y,
             self.peaks.mach,
+            self.peaks.coldest,
             self.pieces,
             self.options.output_interval,
             self.parts.derived,
