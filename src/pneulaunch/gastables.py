@@ -456,7 +456,7 @@ def _real_charge_pressure(
                 f"cylinder.pressure: {pressure:g} Pa is the saturation pressure of {name} at "
                 f"{temperature:g} K, a two-phase state: give cylinder.fill_mass instead"
             )
-        if not math.isfinite(realgas.density_from_pressure(pressure, temperature, *g)):
+        if pressure > realgas.densest_pressure(temperature, *g):  # density_from_pressure's NaN
             raise ValueError(
                 f"cylinder.pressure: {pressure:g} Pa is beyond the {name} table at {temperature:g} K"
             )

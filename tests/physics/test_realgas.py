@@ -442,3 +442,41 @@ def test_a_batch_pressure_replaces_the_base_fill_mass():
     single = pneulaunch.simulate(minirobot("cylinder.pressure=2 MPa"))
     assert batch.figures["initial_gas_mass_kg"][0] == pytest.approx(single.summary["initial_gas_mass_kg"])
     assert batch.exit_velocity_m_s[0] == pytest.approx(single.summary["exit_velocity_m_s"], rel=1e-5)
+
+
+def _bisected_density(target: float, temperature: float, g: gastables.GasTable) -> float:
+    """The lowest density with P >= target by plain bisection in ln rho (the search before the
+    bracketed regula falsi of realgas.density_from_pressure)."""
+    lo = g.grid[realgas.G_LR0] - 30.0
+    hi = math.log(realgas.highest_density(g.grid))
+    if realgas.pressure(temperature, math.exp(hi), *g) < target:
+        return math.nan
+    while hi - lo > 1e-13:
+        mid = 0.5 * (lo + hi)
+        if realgas.pressure(temperature, math.exp(mid), *g) < target:
+            lo = mid
+        else:
+            hi = mid
+    return math.exp(hi)
+
+
+@pytest.mark.parametrize("name", ["air", "carbon_dioxide", "nitrogen"])
+def test_the_density_search_finds_the_bisections_root(name):
+    """The regula falsi search (about 20 table lookups a density, 50 bisecting) lands where the
+    bisection does: in the gas, the liquid and, at the saturation pressure, on the vapour side of
+    the flat dome."""
+    g = gastables.table(name)
+    cases = [(1e5, 293.15), (2e6, 250.0), (20e6, 300.0), (0.244e6, 200.0)]
+    if name == "carbon_dioxide":
+        p_sat = realgas.saturation(280.0, g.grid, g.sat)[0]
+        cases += [(p_sat, 280.0), (8e6, 280.0)]
+    for target, temperature in cases:
+        found = realgas.density_from_pressure(target, temperature, *g)
+        expected = _bisected_density(target, temperature, g)
+        assert math.isnan(found) == math.isnan(expected), (target, temperature)
+        assert math.isnan(found) or found == pytest.approx(expected, rel=1e-12), (target, temperature)
+    if name == "carbon_dioxide":
+        rho_v = realgas.saturation(280.0, g.grid, g.sat)[2]
+        assert realgas.density_from_pressure(p_sat, 280.0, *g) == pytest.approx(rho_v, rel=1e-9)
+        # below the triple point the table's densest state (on the sublimation line) is at 155 kPa
+        assert math.isnan(realgas.density_from_pressure(0.244e6, 200.0, *g))

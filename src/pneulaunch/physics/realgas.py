@@ -324,24 +324,63 @@ def pressure(
     return bilinear(props, Z, i, j, s, r) * density * grid[G_R] * temperature
 
 
+def densest_pressure(temperature: float, grid: np.ndarray, props: np.ndarray, sat: np.ndarray) -> float:
+    """P [Pa] of the table's densest state at T [K]: the highest pressure the table holds there
+    (:func:`density_from_pressure` is NaN above it)."""
+    return pressure(temperature, highest_density(grid), grid, props, sat)
+
+
+def illinois_step(lo: float, hi: float, f_lo: float, f_hi: float, k: int) -> float:
+    """Step ``k`` of a bracketed root search on [lo, hi] with f(lo) < 0 <= f(hi): the regula
+    falsi point, kept 1e-3 of the bracket off its ends; every third step, and where f is not
+    finite or not rising across the bracket, the bisection (so that a flat stretch, such as the
+    pressure across the dome, halves the bracket at least every third step).
+
+    Written here rather than scipy's brentq because it is compiled into the batch kernel with
+    the searches below, each of which keeps its own invariant and stopping rule. The callers
+    halve the kept end's value at each repeat (the Illinois rule; Dowell & Jarratt, BIT 11
+    (1971) 168), which makes the convergence superlinear from both sides.
+    """
+    width = hi - lo
+    point = hi - f_hi * width / (f_hi - f_lo) if f_hi > f_lo else math.nan
+    if k % 3 == 2 or not lo <= point <= hi:  # NaN compares False: the bisection
+        return 0.5 * (lo + hi)
+    return min(max(point, lo + 1e-3 * width), hi - 1e-3 * width)
+
+
+def illinois_narrow(
+    lo: float, hi: float, f_lo: float, f_hi: float, kept: int, mid: float, miss: float
+) -> tuple[float, float, float, float, int]:
+    """The bracket (lo, hi, f_lo, f_hi, kept) after f(mid) = ``miss`` (:func:`illinois_step`):
+    mid replaces the end on its side; the other end, kept twice in a row, has its value halved
+    (``kept``: -1 lo was kept last, 1 hi, 0 neither yet)."""
+    if miss < 0.0:
+        return mid, hi, miss, 0.5 * f_hi if kept == 1 else f_hi, 1
+    return lo, mid, 0.5 * f_lo if kept == -1 else f_lo, miss, -1
+
+
 def density_from_pressure(
     target: float, temperature: float, grid: np.ndarray, props: np.ndarray, sat: np.ndarray
 ) -> float:
-    """The density [kg/m^3] at which the fluid at T [K] has the pressure ``target`` [Pa]
-    (bisection in ln rho: P rises with density at constant T, flat across the dome, where the
-    vapour side is returned). NaN above the table's densest state."""
+    """The density [kg/m^3] at which the fluid at T [K] has the pressure ``target`` [Pa]: the
+    lowest with P >= target, so the vapour side across the dome, where P is flat (P rises with
+    density at constant T). A bracketed search in ln rho on ln P (nearly linear in the gas;
+    :func:`illinois_step`) to 1e-13 in ln rho. NaN above the table's densest state."""
     lo = grid[G_LR0] - 30.0  # far into the dilute gas
     hi = grid[G_LR0] + (grid[G_NR] - 1.0) * grid[G_DLR]
-    if pressure(temperature, math.exp(hi), grid, props, sat) < target:
+    top = densest_pressure(temperature, grid, props, sat)
+    if top < target:
         return math.nan
-    for _ in range(200):
-        mid = 0.5 * (lo + hi)
-        if pressure(temperature, math.exp(mid), grid, props, sat) < target:
-            lo = mid
-        else:
-            hi = mid
+    log_target = math.log(target)
+    f_lo = math.log(max(pressure(temperature, math.exp(lo), grid, props, sat), 1e-300)) - log_target
+    f_hi = math.log(top) - log_target
+    kept = 0  # which end the last step kept: -1 lo, 1 hi (Illinois)
+    for k in range(200):
         if hi - lo < 1e-13:
             break
+        mid = illinois_step(lo, hi, f_lo, f_hi, k)
+        miss = math.log(max(pressure(temperature, math.exp(mid), grid, props, sat), 1e-300)) - log_target
+        lo, hi, f_lo, f_hi, kept = illinois_narrow(lo, hi, f_lo, f_hi, kept, mid, miss)
     return math.exp(hi)
 
 
@@ -361,20 +400,23 @@ def entropy(
 def _isentrope_at(
     target_pressure: float, s0: float, grid: np.ndarray, props: np.ndarray, sat: np.ndarray
 ) -> tuple[float, float]:
-    """(T [K], rho [kg/m^3]) on the isentrope s0 at ``target_pressure`` [Pa], bisecting in T
-    (s rises with T at constant P); NaN where it lies below the lowest fluid temperature (the
-    table's lowest, or the triple point where the table reaches below it)."""
+    """(T [K], rho [kg/m^3]) on the isentrope s0 at ``target_pressure`` [Pa], a bracketed search
+    in T (s rises with T at constant P; :func:`illinois_step`) to 1e-9 K; NaN where it lies
+    below the lowest fluid temperature (the table's lowest, or the triple point where the table
+    reaches below it)."""
     lo, hi = max(grid[G_T0], grid[G_TTRIPLE]), highest_temperature(grid)
-    rho_lo = density_from_pressure(target_pressure, lo, grid, props, sat)
-    if entropy(lo, rho_lo, grid, props, sat) > s0:
+    f_lo = entropy(lo, density_from_pressure(target_pressure, lo, grid, props, sat), grid, props, sat) - s0
+    if f_lo > 0.0:
         return math.nan, math.nan
-    for _ in range(100):
-        mid = 0.5 * (lo + hi)
+    f_hi = entropy(hi, density_from_pressure(target_pressure, hi, grid, props, sat), grid, props, sat) - s0
+    if not f_hi >= 0.0:  # s0 beyond the table's hottest state at this pressure: the bisection's end
+        f_hi = 0.0
+    kept = 0  # bracketed on s - s0 (:func:`illinois_step`, as density_from_pressure)
+    for k in range(100):
+        mid = illinois_step(lo, hi, f_lo, f_hi, k)
         rho = density_from_pressure(target_pressure, mid, grid, props, sat)
-        if entropy(mid, rho, grid, props, sat) < s0:
-            lo = mid
-        else:
-            hi = mid
+        miss = entropy(mid, rho, grid, props, sat) - s0
+        lo, hi, f_lo, f_hi, kept = illinois_narrow(lo, hi, f_lo, f_hi, kept, mid, miss)
         if hi - lo < 1e-9:
             break
     t = 0.5 * (lo + hi)
