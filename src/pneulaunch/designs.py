@@ -21,14 +21,17 @@ resolved to model parameters once.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 
+from pneulaunch import parts
 from pneulaunch.config import LaunchConfig, parse_config
 from pneulaunch.errors import ConfigError
+from pneulaunch.gastables import GasTable, charge_pressure
 from pneulaunch.keys import unit_of
 from pneulaunch.model import LaunchParameters, parameters_to_row
 from pneulaunch.overrides import with_values
@@ -76,18 +79,46 @@ class DesignKey:
 
 
 def resolve_key(config: LaunchConfig, key: str) -> DesignKey:
-    """``key`` resolved on ``config``; raises :class:`ConfigError` if it is not a config key."""
+    """``key`` resolved on ``config``; raises :class:`ConfigError` if it is not a config key.
+
+    A key of :data:`DIRECT_KEYS` is written straight into the rows only where, on this config,
+    its value moves its own parameter alone (:func:`_moves_alone`): ``tube.length`` with the
+    refined resistance also moves where the slug shelters the head, ``cylinder.volume`` with a
+    heat model the bottle's wall area; such keys take the validated path, a config per design.
+    """
     table, _, name = key.partition(".")
-    if key in DIRECT_KEYS and not _table_closing(config, key) and not _real_state(config, key):
+    if key in DIRECT_KEYS and not _table_closing(config, key) and _moves_alone(config, key):
         return DesignKey(key, (table, name), FIELD_INDEX[DIRECT_KEYS[key]])
     unit_of(key)  # raises "KEY: not a config key"
     return DesignKey(key, (table, name), None)
 
 
-def _real_state(config: LaunchConfig, key: str) -> bool:
-    """A real gas's allowed charges are not an interval (a pressure range can hold the saturation
-    pressure, which is refused), so its cylinder keys take the validated path, row by row."""
-    return config.cylinder.gas_model == "real" and key.startswith("cylinder.")
+# Columns a direct key may move besides its own: the kernel reads the charge from fill_mass where
+# it is given (thermo.initial_charge), and the real gas's pressure is found per design (_charges).
+_CHARGE_COLUMNS = {FIELD_INDEX["cylinder_pressure"], FIELD_INDEX["fill_mass"]}
+
+
+def _moves_alone(config: LaunchConfig, key: str) -> bool:
+    """Whether a 5 % change of ``key`` on ``config`` changes, of the parameters the config's
+    parts use (:data:`pneulaunch.parts.PARAMETER_PART`), its own and no other (cylinder keys:
+    the charge's too). A probe that fails validation (a value with no room above it) leaves the
+    key direct: its dependents are found by the rule."""
+    column = FIELD_INDEX[DIRECT_KEYS[key]]
+    params = parameters_from_config(config)
+    base = parameters_to_row(params)
+    value = float(base[column])
+    if not math.isfinite(value) or value == 0.0:
+        return True
+    table, _, name = key.partition(".")
+    try:
+        probe = parse_config(with_values(config.to_dict(), {(table, name): value * 1.05}))
+    except ConfigError:
+        return True
+    moved = parameters_to_row(parameters_from_config(probe))
+    used = {part.name for part in parts.PARTS if part.on(params)}
+    allowed = {column} | (_CHARGE_COLUMNS if table == "cylinder" else set())
+    changed = np.flatnonzero((moved != base) & ~(np.isnan(moved) & np.isnan(base)))
+    return all(i in allowed or parts.PARAMETER_PART[LaunchParameters._fields[i]] not in used for i in changed)
 
 
 def _table_closing(config: LaunchConfig, key: str) -> bool:
@@ -96,6 +127,10 @@ def _table_closing(config: LaunchConfig, key: str) -> bool:
 
 
 _FILL_MASS = FIELD_INDEX["fill_mass"]
+_PRESSURE = FIELD_INDEX["cylinder_pressure"]
+_TEMPERATURE = FIELD_INDEX["initial_temperature"]
+_VOLUME = FIELD_INDEX["cylinder_volume"]
+_AMBIENT = FIELD_INDEX["ambient_pressure"]
 
 
 class DesignSpace:
@@ -155,6 +190,8 @@ class DesignSpace:
                 rows[:, key.column] = values
                 if key.key == "cylinder.pressure":  # it replaces a base fill mass (overrides.ALTERNATIVES)
                     rows[:, _FILL_MASS] = 0.0
+        if any(key.direct and key.path[0] == "cylinder" for key in self.keys):
+            self._charges(rows, valid, errors)
         indirect = [key for key in self.keys if not key.direct]
         if indirect:
             ordered = [*indirect, *(key for key in self.keys if key.direct)]
@@ -168,6 +205,29 @@ class DesignSpace:
                     continue
                 rows[i] = parameters_to_row(parameters_from_config(design))
         return rows, valid, errors
+
+    def _charges(self, rows: np.ndarray, valid: np.ndarray, errors: dict[int, str]) -> None:
+        """Each valid design's initial cylinder pressure, found as the config finds it
+        (:func:`pneulaunch.gastables.charge_pressure`: a real gas's on its table, whose allowed
+        charges are not an interval), written into its row; a charge it refuses marks the design
+        invalid with the config's message."""
+        c = self.config.cylinder
+        table = (
+            GasTable(self.base.gas_grid, self.base.gas_props, self.base.gas_sat)
+            if c.gas_model == "real"
+            else None
+        )
+        for i in np.flatnonzero(valid):
+            row = rows[i]
+            fill = float(row[_FILL_MASS])
+            given = (None, fill) if fill > 0.0 else (float(row[_PRESSURE]), None)
+            try:
+                row[_PRESSURE] = charge_pressure(
+                    c.gas, table, *given, float(row[_TEMPERATURE]), float(row[_VOLUME]), float(row[_AMBIENT])
+                )
+            except ValueError as error:
+                valid[i] = False
+                errors.setdefault(int(i), str(error))  # the config's own message
 
     def _invalid_rows(self, key: DesignKey, values: np.ndarray) -> dict[int, str]:
         """The rows of a directly written column that fail validation, with the reason of each.

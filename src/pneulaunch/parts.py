@@ -308,6 +308,7 @@ SCALAR_NAMES: tuple[str, ...] = tuple(q.name for q in PARAMETERS if q.kind != "a
 ARRAY_NAMES: tuple[str, ...] = tuple(q.name for q in PARAMETERS if q.kind == "array")
 N_SCALARS = len(SCALAR_NAMES)
 COLUMN_OF: dict[str, int] = {name: i for i, name in enumerate(SCALAR_NAMES)}  # kernel's columns
+PARAMETER_PART: dict[str, str] = {q.name: part.name for part in PARTS for q in part.parameters}
 
 LaunchParameters = NamedTuple(  # type: ignore[misc]
     "LaunchParameters",

@@ -64,6 +64,54 @@ def test_direct_and_validated_keys_agree(minirobot):
     assert "valve.area" in DIRECT_KEYS
 
 
+@pytest.mark.parametrize(
+    ("overrides", "key", "values"),
+    [
+        # the refined resistance's slug shelter moves with the tube length
+        (["robot.resistance_model=refined"], "tube.length", [0.8, 1.6]),
+        # a heat model's bottle wall moves with the volume
+        (["heat_transfer.model=convective"], "cylinder.volume", [0.03, 0.005]),
+        # the real gas's charge: a pressure on its table, a fill mass's pressure found per design
+        (["cylinder.gas_model=real"], "cylinder.pressure", [1.5e6, 3e6]),
+        (
+            ["cylinder.gas=carbon_dioxide", "cylinder.gas_model=real", "cylinder.fill_mass=0.4 kg"],
+            "cylinder.volume",
+            [0.01, 0.02],
+        ),
+    ],
+)
+def test_a_key_with_dependents_gives_the_single_runs_figures(overrides, key, values):
+    """A direct key moves its own parameter only where nothing else of the config depends on it:
+    varied in a batch, each design's exit velocity is its own config's (tube.length with the
+    refined resistance was 19 % off, its shelter left at the base's tube)."""
+    base = pneulaunch.load_config(preset="minirobot", overrides=overrides)
+    batch = simulate_batch(base, {key: values})
+    for value, velocity in zip(values, batch.exit_velocity_m_s, strict=True):
+        single = pneulaunch.simulate(
+            pneulaunch.load_config(preset="minirobot", overrides=[*overrides, f"{key}={value}"])
+        )
+        assert velocity == pytest.approx(single.summary["exit_velocity_m_s"], rel=1e-4), (key, value)
+
+
+def test_a_real_charge_is_checked_design_by_design(minirobot):
+    """The real gas's allowed charges are not an interval: the saturation pressure inside a
+    range is refused with the config's message, its neighbours run."""
+    base = pneulaunch.load_config(
+        preset="minirobot",
+        overrides=["cylinder.gas=carbon_dioxide", "cylinder.gas_model=real", "cylinder.pressure=3 MPa"],
+    )
+    from pneulaunch.gastables import table
+    from pneulaunch.physics import realgas
+
+    g = table("carbon_dioxide")
+    p_sat = realgas.saturation(base.cylinder.temperature, g.grid, g.sat)[0]
+    batch = simulate_batch(base, {"cylinder.pressure": [3e6, p_sat, 4e6]})
+    assert list(batch.outcome[[0, 2]]) == ["exited", "exited"]
+    assert batch.outcome[1] == "invalid"
+    assert "is the saturation pressure of carbon_dioxide" in batch.errors[1]
+    assert DesignSpace(base, ["cylinder.pressure"]).keys[0].direct
+
+
 def test_invalid_designs_are_reported_not_raised(minirobot):
     batch = simulate_batch(minirobot, {"robot.diameter": [0.1, 0.2]})
     assert list(batch.outcome) == ["exited", "invalid"]
