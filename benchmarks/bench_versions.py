@@ -55,7 +55,7 @@ TABLE_1 = {
 # discharge coefficient), in air. The robot and environment tables are replaced whole: the preset's
 # seal friction, wall friction, drag and depth belong to the underwater robot (a dart in air has
 # the defaults: none). Unstated, chosen here: 1 mL of dead volume behind the dart. The ahead model
-# is left to the default (gas_dynamic in air, on versions that have the key).
+# is gas_dynamic, the row's subject (it was the default in air until b8d17d2 made it the column).
 DART = [
     "cylinder.pressure=273694 Pa",
     "cylinder.volume=18 mL",
@@ -66,7 +66,7 @@ DART = [
     "tube.length=0.3048 m",
     "tube.dead_volume=1 mL",
     'robot={diameter="13.39 mm", length="20 mm", mass="0.98 g"}',
-    'environment={medium="air"}',
+    'environment={medium="air", ahead_model="gas_dynamic"}',
     "leakage.gap_flow_coefficient=0",
 ]
 
