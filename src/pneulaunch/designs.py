@@ -190,7 +190,8 @@ class DesignSpace:
                 rows[:, key.column] = values
                 if key.key == "cylinder.pressure":  # it replaces a base fill mass (overrides.ALTERNATIVES)
                     rows[:, _FILL_MASS] = 0.0
-        if any(key.direct and key.path[0] == "cylinder" for key in self.keys):
+        real = self.config.cylinder.gas_model == "real"  # the ideal gas's charges: intervals
+        if real and any(key.direct and key.path[0] == "cylinder" for key in self.keys):
             self._charges(rows, valid, errors)
         indirect = [key for key in self.keys if not key.direct]
         if indirect:
@@ -207,16 +208,12 @@ class DesignSpace:
         return rows, valid, errors
 
     def _charges(self, rows: np.ndarray, valid: np.ndarray, errors: dict[int, str]) -> None:
-        """Each valid design's initial cylinder pressure, found as the config finds it
-        (:func:`pneulaunch.gastables.charge_pressure`: a real gas's on its table, whose allowed
-        charges are not an interval), written into its row; a charge it refuses marks the design
-        invalid with the config's message."""
+        """Each valid design's initial cylinder pressure of a real gas, found as the config finds
+        it (:func:`pneulaunch.gastables.charge_pressure`, on its table: its allowed charges are
+        not an interval), written into its row; a charge it refuses marks the design invalid with
+        the config's message."""
         c = self.config.cylinder
-        table = (
-            GasTable(self.base.gas_grid, self.base.gas_props, self.base.gas_sat)
-            if c.gas_model == "real"
-            else None
-        )
+        table = GasTable(self.base.gas_grid, self.base.gas_props, self.base.gas_sat)
         for i in np.flatnonzero(valid):
             row = rows[i]
             fill = float(row[_FILL_MASS])
