@@ -310,7 +310,10 @@ def integrate(p, mask, rtol, atol_fraction, max_time, out):
     kinks = valve.law_breakpoints(p.opening_law, p.opening_time, p.closing_time, p.table_time)
     gap_open = p.gap_flow_coefficient > 0.0
     t = 0.0
-    moving = False
+    # the mode and the last event as run-time values, not literals: numba specialises a call on a
+    # literal argument, so `moving = False` and `= True` compiled evaluate_into three times (for
+    # False, True and bool) and earliest_event twice (-1 and int), 5.5 of the first compile's 47 s
+    moving = np.bool_(False)
     head_out = p.robot_length >= p.tube_length
     started = -1.0
     outcome = summary.STALLED
@@ -331,7 +334,7 @@ def integrate(p, mask, rtol, atol_fraction, max_time, out):
     start_peaks(peaks, where, t, q, y)
     n_steps = 0
     k = 0
-    last_kind = -1  # the event of the last accepted step, if any
+    last_kind = np.int64(-1)  # the event of the last accepted step, if any
     # the event functions at the start of the step (known: computed as the last accepted step's
     # end values, which the state has not changed since) and at the end of the trial step
     g_start = np.empty(events.N_LOCATED)
@@ -344,7 +347,7 @@ def integrate(p, mask, rtol, atol_fraction, max_time, out):
             k += 1
         segment_end = kinks[k] if k < kinks.size and kinks[k] < max_time else max_time
         if not moving and events.moves_at_segment_start(moving, model.breakaway_margin(t, y, p)):
-            moving = True
+            moving = np.bool_(True)
             log_event(out, events.START, t, y[model.X])
             if started < 0.0:
                 started = t
