@@ -94,7 +94,7 @@ def test_the_first_compile_is_announced_once(monkeypatch):
         with compile_notice(part_set):
             yield
 
-    monkeypatch.setattr(compiled, "kernel_cached", lambda part_set: False)  # as on an empty cache
+    monkeypatch.setattr(compiled, "kernel_cached", lambda part_set, entry: False)  # an empty cache
     monkeypatch.setattr(compiled, "_READY", set())
     monkeypatch.setattr(notices, "COMPILE_NOTICE", [notice])
     designs = {"cylinder.pressure": [1.8e6, 2.2e6]}

@@ -255,7 +255,10 @@ def test_a_batch_computes_the_figures_asked_for_only(minirobot, monkeypatch):
         simulate_batch(minirobot, figures=["colour"])
 
 
-def test_small_batches_run_on_one_thread_and_leave_the_setting_as_it_was(minirobot, monkeypatch):
+def test_small_batches_run_one_design_after_another_and_leave_the_threads_alone(minirobot, monkeypatch):
+    """Below SERIAL_BELOW designs the kernel's serial entry runs (compiled apart, so that an
+    optimizer's first compile skips the parallel loop), at or above it the parallel one; the
+    thread setting is never touched and the numbers are the same."""
     import numba
 
     from pneulaunch.solvers import batch
@@ -266,16 +269,16 @@ def test_small_batches_run_on_one_thread_and_leave_the_setting_as_it_was(minirob
         def __init__(self, part_set):
             self.kernel = real(part_set)
 
-        def integrate_rows(self, *args):
-            seen.append(numba.get_num_threads())
-            return self.kernel.integrate_rows(*args)
+        def __getattr__(self, name):
+            seen.append(name)
+            return getattr(self.kernel, name)
 
     monkeypatch.setattr(batch, "_kernel", Spy)
     monkeypatch.setattr(batch, "SERIAL_BELOW", 200)
     before = numba.get_num_threads()
     small = simulate_batch(minirobot, {"valve.area": np.full(3, 1e-4)})
     large = simulate_batch(minirobot, {"valve.area": np.full(batch.SERIAL_BELOW, 1e-4)})
-    assert seen == [1, before]
+    assert seen == ["integrate_rows_serial", "integrate_rows"]
     assert numba.get_num_threads() == before
-    for key, values in small.figures.items():  # the threads change no number
+    for key, values in small.figures.items():  # the entries change no number
         assert np.array_equal(values[0], large.figures[key][-1], equal_nan=True), key

@@ -454,15 +454,30 @@ def integrate_rows(rows, masks, tables, rtol, atol, max_time):
     """Summaries of many designs, one per row of parameters, in parallel (prange); ``masks``: the
     part mask of each row (:func:`pneulaunch.parts.masks_of_rows`); ``tables``: the valve table's
     two arrays and the real gas's three, shared by all rows."""
-    n = rows.shape[0]
-    out = np.empty((n, N_COLUMNS))
+    out = np.empty((rows.shape[0], N_COLUMNS))
+    for i in prange(rows.shape[0]):
+        integrate_row(rows[i], masks[i], tables, rtol, atol, max_time, out[i])
+    return out
+
+
+def integrate_rows_serial(rows, masks, tables, rtol, atol, max_time):
+    """:func:`integrate_rows` one design after another: what a batch too small for threads runs
+    (``solvers.batch.SERIAL_BELOW``: the optimizers' populations), compiled apart so that their
+    first compile skips the parallel loop's passes (about 6 s of the paper's part set's 40)."""
+    out = np.empty((rows.shape[0], N_COLUMNS))
+    for i in range(rows.shape[0]):
+        integrate_row(rows[i], masks[i], tables, rtol, atol, max_time, out[i])
+    return out
+
+
+def integrate_row(row, mask, tables, rtol, atol, max_time, out):
+    """One design of :func:`integrate_rows`: its parameters from the row and the shared tables,
+    its summary into ``out``."""
     # views without reference counts, shared by every design (solvers/_unowned.py says why)
     table_time, table_fraction = unowned(tables[0]), unowned(tables[1])
     gas_grid, gas_props, gas_sat = unowned(tables[2]), unowned(tables[3]), unowned(tables[4])
-    for i in prange(n):
-        p = model.parameters_from_row(rows[i], table_time, table_fraction, gas_grid, gas_props, gas_sat)
-        integrate(p, masks[i], rtol, atol, max_time, out[i])
-    return out
+    p = model.parameters_from_row(row, table_time, table_fraction, gas_grid, gas_props, gas_sat)
+    integrate(p, mask, rtol, atol, max_time, out)
 
 
 integrate_rows.parallel = True  # compiled with numba's parallel=True (see compiled.py)

@@ -18,7 +18,6 @@ velocity within 1.9e-4 relative, exit time within 7e-6, medians 5e-8 (``docs/phy
 
 from __future__ import annotations
 
-import contextlib
 import os
 from collections.abc import Iterable, Iterator, Mapping
 from dataclasses import dataclass, field
@@ -164,17 +163,19 @@ def run_rows(
     rows: np.ndarray, tables: tuple[np.ndarray, ...], rtol: float, atol: float, max_time: float
 ) -> np.ndarray:
     """The kernel's output rows for parameter ``rows`` (C-contiguous) sharing ``tables``
-    (:func:`tables_of`): every call of the compiled kernel goes through here. Runs on
-    :func:`threads_for` threads, on the kernel compiled for the parts the rows use
-    (:func:`pneulaunch.parts.masks_of_rows`, :func:`pneulaunch.solvers.compiled.compiled_modules`)."""
+    (:func:`tables_of`): every call of the compiled kernel goes through here. A batch below
+    :data:`SERIAL_BELOW` designs runs one design after another (the kernel's
+    ``integrate_rows_serial``, compiled apart), a larger one in parallel, on the kernel
+    compiled for the parts the rows use (:func:`pneulaunch.parts.masks_of_rows`,
+    :func:`pneulaunch.solvers.compiled.compiled_modules`)."""
     from pneulaunch import parts
     from pneulaunch.solvers.compiled import first_call
 
     masks = parts.masks_of_rows(rows, tables)
     part_set = parts.part_set(masks)
-    kernel = _kernel(part_set)
-    with _threads(threads_for(len(rows))), first_call(part_set):
-        return kernel.integrate_rows(rows, masks, tables, rtol, atol, max_time)
+    entry = kernel_entry(len(rows))
+    with first_call(part_set, entry):
+        return getattr(_kernel(part_set), entry)(rows, masks, tables, rtol, atol, max_time)
 
 
 def _kernel(part_set: Any) -> Any:
@@ -184,29 +185,11 @@ def _kernel(part_set: Any) -> Any:
     return compiled_modules(part_set)["pneulaunch.solvers._kernel"]
 
 
-def threads_for(designs: int) -> int | None:
-    """The kernel threads for a batch of ``designs``: one below :data:`SERIAL_BELOW`, else
-    None (as many as numba is set to use)."""
-    return 1 if designs < SERIAL_BELOW else None
-
-
-@contextlib.contextmanager
-def _threads(count: int | None) -> Iterator[None]:
-    """numba's threads set to at most ``count`` (None: unchanged) inside, restored after."""
-    if count is None:
-        yield
-        return
-    import numba
-
-    before = numba.get_num_threads()
-    if count >= before:
-        yield
-        return
-    numba.set_num_threads(count)
-    try:
-        yield
-    finally:
-        numba.set_num_threads(before)
+def kernel_entry(designs: int) -> str:
+    """The kernel function for a batch of ``designs``: ``integrate_rows_serial`` below
+    :data:`SERIAL_BELOW` (one thread: on a shared machine the threads' wake-up and spin cost more
+    than they give a small batch, docs/performance.md), else ``integrate_rows`` (numba's threads)."""
+    return "integrate_rows_serial" if designs < SERIAL_BELOW else "integrate_rows"
 
 
 def tables_of(p: LaunchParameters) -> tuple[np.ndarray, ...]:

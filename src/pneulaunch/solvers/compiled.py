@@ -122,29 +122,32 @@ def part_set_folder(part_set: parts.PartSet) -> Path:
     return cache_folder() / source_hash((*solvers, unowned, this)) / part_set.key
 
 
-_READY: set[parts.PartSet] = set()  # part sets whose kernel this process has run
+_READY: set[tuple[parts.PartSet, str]] = set()  # (part set, kernel entry) this process has run
 
 
-def kernel_cached(part_set: parts.PartSet) -> bool:
-    """Whether the batch kernel of ``part_set`` is in the disk cache (its first call loads it
-    in about a second instead of compiling it)."""
+def kernel_cached(part_set: parts.PartSet, entry: str = "integrate_rows") -> bool:
+    """Whether the batch kernel's ``entry`` (``integrate_rows`` or ``integrate_rows_serial``)
+    of ``part_set`` is in the disk cache (its first call loads it in about a second instead of
+    compiling it)."""
     try:
-        return any(part_set_folder(part_set).rglob("_kernel.integrate_rows__*.nbi"))
+        return any(part_set_folder(part_set).rglob(f"_kernel.{entry}__*.nbi"))
     except OSError:
         return False
 
 
 @contextlib.contextmanager
-def first_call(part_set: parts.PartSet) -> Iterator[None]:
-    """Around a call of the batch kernel: the first in this process of a part set that is not
-    cached compiles it, under the :data:`pneulaunch.notices.COMPILE_NOTICE` (if one is installed)."""
-    if part_set in _READY or not notices.COMPILE_NOTICE or kernel_cached(part_set):
-        _READY.add(part_set)
+def first_call(part_set: parts.PartSet, entry: str = "integrate_rows") -> Iterator[None]:
+    """Around a call of the batch kernel's ``entry``: the first in this process of one that is
+    not cached compiles it, under the :data:`pneulaunch.notices.COMPILE_NOTICE` (if one is
+    installed)."""
+    key = (part_set, entry)
+    if key in _READY or not notices.COMPILE_NOTICE or kernel_cached(part_set, entry):
+        _READY.add(key)
         yield
         return
     with notices.COMPILE_NOTICE[0](part_set):
         yield
-    _READY.add(part_set)
+    _READY.add(key)
 
 
 @contextlib.contextmanager
