@@ -6,13 +6,14 @@ design per row on top of a base config and returns their summaries, a
 parameter rows built here through the compiled kernel.
 
 Any numeric config key can be varied. Each key is resolved once (:class:`DesignSpace`): a key
-that maps one to one onto a model parameter (:data:`DIRECT_KEYS`) becomes a column of the
-parameter rows, its values written straight in as floats; any other key (and a direct key whose
-allowed values are not an interval on this config) becomes the path of its value in the config's
-mapping, and each design gets a config of its own, built from the base mapping with the values set
-at their paths (:func:`pneulaunch.overrides.with_values`, nothing parsed) and validated (about
-0.15 ms each). Designs that fail validation come back with the outcome ``invalid`` and their
-error message.
+that maps one to one onto a model parameter (:data:`DIRECT_KEYS`) and, on this config, moves no
+other parameter of the parts in use (:func:`_moves_alone`) becomes a column of the parameter
+rows, its values written straight in as floats (a real gas's cylinder keys with each design's
+charge checked and found on its table, :meth:`DesignSpace._charges`); any other key becomes the
+path of its value in the config's mapping, and each design gets a config of its own, built
+from the base mapping with the values set at their paths
+(:func:`pneulaunch.overrides.with_values`, nothing parsed) and validated (about 0.15 ms each).
+Designs that fail validation come back with the outcome ``invalid`` and their error message.
 
 A caller that evaluates many batches of the same keys (an optimizer) builds one
 :class:`DesignSpace` and calls its :meth:`~DesignSpace.simulate` for each: the base config is
