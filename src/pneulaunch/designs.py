@@ -79,16 +79,17 @@ class DesignKey:
         return self.column is not None
 
 
-def resolve_key(config: LaunchConfig, key: str) -> DesignKey:
+def resolve_key(config: LaunchConfig, key: str, params: LaunchParameters | None = None) -> DesignKey:
     """``key`` resolved on ``config``; raises :class:`ConfigError` if it is not a config key.
 
     A key of :data:`DIRECT_KEYS` is written straight into the rows only where, on this config,
     its value moves its own parameter alone (:func:`_moves_alone`): ``tube.length`` with the
     refined resistance also moves where the slug shelters the head, ``cylinder.volume`` with a
     heat model the bottle's wall area; such keys take the validated path, a config per design.
+    ``params``: the config's parameters, where the caller has them already.
     """
     table, _, name = key.partition(".")
-    if key in DIRECT_KEYS and not _table_closing(config, key) and _moves_alone(config, key):
+    if key in DIRECT_KEYS and not _table_closing(config, key) and _moves_alone(config, key, params):
         return DesignKey(key, (table, name), FIELD_INDEX[DIRECT_KEYS[key]])
     unit_of(key)  # raises "KEY: not a config key"
     return DesignKey(key, (table, name), None)
@@ -99,13 +100,13 @@ def resolve_key(config: LaunchConfig, key: str) -> DesignKey:
 _CHARGE_COLUMNS = {FIELD_INDEX["cylinder_pressure"], FIELD_INDEX["fill_mass"]}
 
 
-def _moves_alone(config: LaunchConfig, key: str) -> bool:
+def _moves_alone(config: LaunchConfig, key: str, params: LaunchParameters | None = None) -> bool:
     """Whether a 5 % change of ``key`` on ``config`` changes, of the parameters the config's
     parts use (:data:`pneulaunch.parts.PARAMETER_PART`), its own and no other (cylinder keys:
     the charge's too). A probe that fails validation (a value with no room above it) leaves the
     key direct: its dependents are found by the rule."""
     column = FIELD_INDEX[DIRECT_KEYS[key]]
-    params = parameters_from_config(config)
+    params = parameters_from_config(config) if params is None else params
     base = parameters_to_row(params)
     value = float(base[column])
     if not math.isfinite(value) or value == 0.0:
@@ -140,8 +141,8 @@ class DesignSpace:
 
     def __init__(self, config: LaunchConfig, keys: Iterable[str]) -> None:
         self.config = config
-        self.keys = tuple(resolve_key(config, key) for key in dict.fromkeys(keys))
         self.base: LaunchParameters = parameters_from_config(config)
+        self.keys = tuple(resolve_key(config, key, self.base) for key in dict.fromkeys(keys))
         self.base_row = parameters_to_row(self.base)
         self.tables = tables_of(self.base)
         self._data: dict[str, Any] | None = None

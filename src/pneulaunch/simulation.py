@@ -12,7 +12,7 @@ import math
 
 import numpy as np
 
-from pneulaunch import thermo
+from pneulaunch import parts, thermo
 from pneulaunch.config import LaunchConfig
 from pneulaunch.model import T_B, cylinder_pressure
 from pneulaunch.parameters import ahead_model, parameters_from_config
@@ -63,8 +63,8 @@ def validity_warnings(config: LaunchConfig, params: LaunchParameters, run: Refer
         sound = math.sqrt(params.ahead_kappa * params.ambient_pressure / params.medium_density)
         ahead = validity.ahead_warning(ahead_model(config), float(run.summary["peak_velocity_m_s"]), sound)
         found += [ahead] if ahead else []
-    if any(config.heat_transfer.model_of(vessel) != "adiabatic" for vessel in ("cylinder", "tube")):
-        found += heat_warnings(config, params, run.histories())  # sampled only for a heat model
+    if parts.PARTS_BY_NAME["heat"].on(params):  # the histories sampled only for a heat model
+        found += heat_warnings(config, params, run.histories())
     if thermo.is_real(params):  # no ideal-gas check, only the lumped tube's
         return found + validity.warnings_for(config.cylinder.gas, [], mach, speed)
     for vessel in ("cylinder", "tube"):  # the coldest gas over the integrator's steps
