@@ -71,6 +71,7 @@ SOLVER_MODULES = (
     "pneulaunch.solvers.steps",
     "pneulaunch.solvers.integrand",
     KERNEL_MODULE,
+    "pneulaunch.solvers.explicit",
 )  # compiled after the model, in order
 # Options of every compiled function. error_model="numpy": a division by zero gives inf or NaN
 # (which the integrator rejects as a failed step) instead of the cost of Python's zero check.

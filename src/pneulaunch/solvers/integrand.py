@@ -3,12 +3,14 @@
 Every launch integrates the Python model (:func:`pneulaunch.model.derivative`) with the
 configured scipy method, except one with the gas-dynamic air ahead, whose 120 cell states are
 integrated with RK45 (:data:`GAS_DYNAMIC_METHOD`, for the default LSODA) and the compiled model
-of its part set, and whose column is held once it has rung down at rest while the robot is held
-(``tests/solvers/test_reference_methods.py``; docs/performance.md, "Issue 22").
+of its part set, RK45's steps taken in compiled code too (:mod:`pneulaunch.solvers.explicit`), and
+whose column is held once it has rung down at rest while the robot is held
+(``tests/solvers/test_reference_methods.py``, ``test_explicit.py``; docs/performance.md, "Issue 22").
 """
 
 from __future__ import annotations
 
+from functools import partial
 from typing import Any, NamedTuple
 
 import numpy as np
@@ -30,6 +32,7 @@ from pneulaunch.model import (
 )
 from pneulaunch.parts import LaunchParameters
 from pneulaunch.physics import ahead
+from pneulaunch.solvers import steps
 
 
 class Integrand(NamedTuple):
@@ -46,6 +49,12 @@ class Integrand(NamedTuple):
     held: Integrand | None = None
     departure: Any = None  # (y) -> float, :func:`_column_departure`
     event: Any = events.value  # (kind, t, y, params) -> float, :func:`pneulaunch.events.value`
+    # RK45's steps in compiled code (pneulaunch.solvers.explicit.segment), None: solve_ivp's:
+    # (span, y0, rtol, atol, event kinds, settling threshold, moving) -> a solve_ivp-like result
+    stepper: Any = None
+    # what tracks the peaks over the steps (track_series, track_series_where): pneulaunch.solvers.steps
+    # or, with the compiled model, its twin (an air dart's 4,000 steps cost 0.1 s in Python)
+    tracks: Any = steps
 
 
 # The method for the gas-dynamic column where the configured one is the default LSODA (measured in
@@ -78,7 +87,8 @@ def integrand(params: LaunchParameters, method: str) -> Integrand:
         return Integrand(derivative, evaluate, derived, method, {})
     from pneulaunch.solvers.compiled import compiled_modules
 
-    twin = compiled_modules(parts.in_use(params))["pneulaunch.solvers.integrand"]
+    twins = compiled_modules(parts.in_use(params))
+    twin, tracks = twins["pneulaunch.solvers.integrand"], twins["pneulaunch.solvers.steps"]
     row = parameters_to_row(params)
     arrays = tuple(np.ascontiguousarray(a) for a in params[N_SCALARS:])
 
@@ -103,7 +113,9 @@ def integrand(params: LaunchParameters, method: str) -> Integrand:
 
     if not gas_dynamic(params):  # the real gas: compiled (its table lookups and the tube's phase
         # solve cost about 1 ms a call in Python), with the configured method
-        return Integrand(twin_derivative, twin_evaluate, twin_derived, method, {}, event=twin_event)
+        return Integrand(
+            twin_derivative, twin_evaluate, twin_derived, method, {}, event=twin_event, tracks=tracks
+        )
     method = GAS_DYNAMIC_METHOD if method == "LSODA" else method
     options: dict[str, Any] = {}
     if method in ("BDF", "Radau"):
@@ -111,9 +123,26 @@ def integrand(params: LaunchParameters, method: str) -> Integrand:
     held = None
     if params.blowby_coefficient <= 0.0:  # gas blown by feeds the column: it never holds still
         band = {"lband": N_BASE - 1, "uband": N_BASE - 1}  # the held cells' rows and columns are zero
-        held = Integrand(twin_held, twin_evaluate, twin_derived, "LSODA", band, event=twin_event)
+        held = Integrand(
+            twin_held, twin_evaluate, twin_derived, "LSODA", band, event=twin_event, tracks=tracks
+        )
+    stepper = None
+    if method == "RK45":  # scipy's steps cost 0.4 ms of Python each; these some microseconds
+        from pneulaunch.solvers import explicit
+
+        stepper = partial(explicit.segment, twins["pneulaunch.solvers.explicit"], row, arrays)
+
     return Integrand(
-        twin_derivative, twin_evaluate, twin_derived, method, options, held, twin_departure, twin_event
+        twin_derivative,
+        twin_evaluate,
+        twin_derived,
+        method,
+        options,
+        held,
+        twin_departure,
+        twin_event,
+        stepper,
+        tracks,
     )
 
 

@@ -14,7 +14,9 @@ The default tolerances (rtol = atol = 1e-9 on scaled states, LSODA, which switch
 stiff method where cylinder and tube pressures equalise) converge the exit velocity of the
 ``minirobot`` preset to 5e-10 relative (``tests/test_model.py``,
 ``test_exit_velocity_converges_to_1e6``). What is integrated is chosen by the parts in use
-(:mod:`pneulaunch.solvers.integrand`). The solver takes parameters and options, no config:
+(:mod:`pneulaunch.solvers.integrand`): with the gas-dynamic column, RK45 whose steps are taken in
+compiled code (:mod:`pneulaunch.solvers.explicit`, the same method and solution object as
+``solve_ivp``'s). The solver takes parameters and options, no config:
 :func:`pneulaunch.simulation.simulate` makes a :class:`~pneulaunch.result.Result` of a config.
 Histories are sampled from the dense output only when asked for (:meth:`ReferenceRun.histories`).
 """
@@ -57,8 +59,6 @@ from pneulaunch.summary import (
     restart_peak,
     run_summary,
     start_peak,
-    track_peak,
-    track_peak_where,
 )
 
 MAX_SEGMENTS = 2_000  # a robot that sticks and slips more often than this is reported stalled
@@ -102,6 +102,7 @@ class _Peaks:
         self.params = params
         self.evaluate = parts.evaluate
         self.derived = parts.derived
+        self.tracks = parts.tracks
         self.buffers = {name: np.empty(PEAK_BUFFER) for name in self.QUANTITIES}
         self.segments: list[tuple[np.ndarray, Any, bool]] = []  # step times, dense output, moving
         q = self.evaluate(0.0, y, params, False)
@@ -124,24 +125,22 @@ class _Peaks:
         """Take the accepted steps of a segment (without its first point, the last one's end)."""
         self.segments.append((times, dense, moving))
         table = self.derived(times[1:], states[:, 1:], moving)
-        columns = [(self.buffers[name], table[:, DERIVED_NAMES.index(name)]) for name in self.QUANTITIES]
-        v = V
-        for k in range(1, len(times)):
-            for buffer, column in columns:
-                track_peak(buffer, float(times[k]), float(column[k - 1]))
-            track_peak_where(
-                self.velocity, self.where, float(times[k]), float(states[v, k]), float(states[X, k])
-            )
+        after = np.ascontiguousarray(times[1:], dtype=float)
+        for name in self.QUANTITIES:
+            column = np.ascontiguousarray(table[:, DERIVED_NAMES.index(name)])
+            self.tracks.track_series(self.buffers[name], after, column)
+        v, x = (np.ascontiguousarray(states[i, 1:], dtype=float) for i in (V, X))
+        self.tracks.track_series_where(self.velocity, self.where, after, v, x)
         if len(times) > 1:
             temperature = table[:, DERIVED_NAMES.index("tube_temperature")]
             for vessel, column in (("cylinder", states[T_B, 1:]), ("tube", temperature)):
                 if np.isfinite(column).any():
                     self.coldest[vessel] = min(self.coldest[vessel], float(np.nanmin(column)))
             with np.errstate(all="ignore"):
-                mach = states[v, 1:] / np.sqrt(self.params.kappa * self.params.R * temperature)
+                mach = v / np.sqrt(self.params.kappa * self.params.R * temperature)
             if np.isfinite(mach).any() and np.nanmax(mach) > self.mach[0]:
                 k = int(np.nanargmax(mach))
-                self.mach = (float(mach[k]), float(states[v, k + 1]))
+                self.mach = (float(mach[k]), float(v[k]))
 
     def refine(self) -> dict[str, tuple[float, float]]:
         """(peak, time [s]) of each quantity, from the dense output around the steps' peak."""
@@ -273,19 +272,25 @@ class _Launch:
                 f"the state is not finite at t = {self.t:.6g} s (an input far outside the model's range?)"
             )
         active, watchers = self.integrand_and_watchers(watched)
+        span = (self.t, segment_end)
         try:
-            solution = solve_ivp(
-                active.derivative,
-                (self.t, segment_end),
-                self.y,
-                method=active.method,
-                rtol=options.rtol,
-                atol=self.atol,
-                events=watchers,
-                dense_output=True,
-                args=(p, self.moving),
-                **active.options,
-            )
+            if active.stepper is not None:  # RK45 in compiled code, the same watchers in order
+                settling = options.rtol if len(watchers) > len(watched) else 0.0
+                rtol, moving = options.rtol, self.moving
+                solution = active.stepper(span, self.y, rtol, self.atol, watched, settling, moving)
+            else:
+                solution = solve_ivp(
+                    active.derivative,
+                    span,
+                    self.y,
+                    method=active.method,
+                    rtol=options.rtol,
+                    atol=self.atol,
+                    events=watchers,
+                    dense_output=True,
+                    args=(p, self.moving),
+                    **active.options,
+                )
         except (ValueError, ArithmeticError) as error:  # NaN rates, a step that underflows t
             return self.fail(f"integrator failed at t = {self.t:.6g} s: {error}")
         self.evaluations += solution.nfev

@@ -1,4 +1,4 @@
-"""What both drivers do alike: the rule after a located event, and the record of a run.
+"""What both drivers do alike: the rule after a located event, the record of a run, the peaks over steps.
 
 The reference solver (:mod:`pneulaunch.solvers.reference`, scipy) and the compiled batch kernel
 (:mod:`pneulaunch.solvers._kernel`, numba) integrate the same model with different integrators;
@@ -123,3 +123,18 @@ def run_record(
 
 # Inlined into the kernel by the compiled solver (it takes the parameters by value otherwise).
 INLINED = ("after_event",)
+
+
+def track_series(buffer: np.ndarray, times: np.ndarray, values: np.ndarray) -> None:
+    """:func:`pneulaunch.summary.track_peak` over a series of accepted steps (times [s], values)."""
+    for k in range(times.size):
+        summary.track_peak(buffer, times[k], values[k])
+
+
+def track_series_where(
+    buffer: np.ndarray, where: np.ndarray, times: np.ndarray, values: np.ndarray, xs: np.ndarray
+) -> None:
+    """:func:`pneulaunch.summary.track_peak_where` over a series of accepted steps (times [s],
+    values, x [m])."""
+    for k in range(times.size):
+        summary.track_peak_where(buffer, where, times[k], values[k], xs[k])
