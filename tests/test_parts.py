@@ -109,6 +109,36 @@ def test_masks_of_rows_match_each_design(case: str) -> None:
     assert parts.part_set(masks) == parts.in_use(p)
 
 
+def test_masks_of_mixed_rows_are_each_designs() -> None:
+    """Designs of different parts in one batch: each row gets its own mask (the shortcut for
+    designs that agree on the switch columns must not apply)."""
+    cases = sorted(CASES)
+    ps = [params(case) for case in cases]
+    rows = np.array([model.parameters_to_row(p) for p in ps])
+    arrays = [getattr(ps[0], name) for name in parts.ARRAY_NAMES]
+    masks = parts.masks_of_rows(rows, arrays)
+    for mask, p, case in zip(masks, ps, cases, strict=True):
+        assert (mask == parts.part_mask(p)).all(), case
+
+
+@pytest.mark.parametrize("case", sorted(CASES))
+def test_only_the_switch_columns_decide_the_parts(case: str) -> None:
+    """Every scalar outside parts.SWITCH_COLUMNS, set to 0, 1, -1, 1e6 or NaN, leaves every
+    part's switch as it was: the shortcut of masks_of_rows reads only those columns."""
+    p = params(case)
+    row = model.parameters_to_row(p)
+    arrays = [getattr(p, name) for name in parts.ARRAY_NAMES]
+    expected = parts.part_mask(p)
+    others = [i for i in range(len(row)) if i not in set(parts.SWITCH_COLUMNS.tolist())]
+    for value in (0.0, 1.0, -1.0, 1e6, np.nan):
+        rows = np.tile(row, (len(others), 1))
+        rows[np.arange(len(others)), others] = value
+        for k, column in enumerate(others):  # one row a call: each switch computed from its row
+            mask = parts.masks_of_rows(rows[k : k + 1], arrays)[0]
+            assert (mask == expected).all(), (case, parts.SCALAR_NAMES[column], value)
+    assert {parts.SCALAR_NAMES[i] for i in parts.SWITCH_COLUMNS} >= {"tail_seal", "gas_model", "ahead_model"}
+
+
 def test_part_sets_name_the_parts_in_use() -> None:
     assert parts.in_use(params("minirobot")).key == "gap_leakage"
     assert parts.in_use(params("seal")).key == "tail_seal"

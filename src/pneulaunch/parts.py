@@ -26,6 +26,7 @@ has a worked example).
 from __future__ import annotations
 
 from collections.abc import Callable, Iterable
+from functools import lru_cache
 from typing import Any, NamedTuple
 
 import numpy as np
@@ -368,10 +369,57 @@ class _Columns:
         return self._arrays[name]
 
 
+class _Reads:
+    """Parameters that record which of them are read (:data:`SWITCH_COLUMNS`)."""
+
+    def __init__(self) -> None:
+        self.names: set[str] = set()
+
+    def __getattr__(self, name: str) -> Any:
+        self.names.add(name)
+        return np.float64(0.0)
+
+
+def _switch_columns() -> np.ndarray:
+    """The kernel's columns that some part's ``on`` reads."""
+    reads = _Reads()
+    for part in PARTS:
+        part.on(reads)
+    return np.array(sorted(COLUMN_OF[name] for name in reads.names))
+
+
+SWITCH_COLUMNS = _switch_columns()  # what decides a design's parts (the rest never does)
+
+
 def masks_of_rows(rows: np.ndarray, arrays: Iterable[np.ndarray]) -> np.ndarray:
-    """:func:`part_mask` of each design, given as float rows of the scalars: (designs, parts)."""
-    columns = _Columns(rows, tuple(arrays))
+    """:func:`part_mask` of each design, given as float rows of the scalars: (designs, parts).
+    ``arrays`` (the shared tables) are not read: no part's switch depends on them.
+
+    Where the designs agree on every column of :data:`SWITCH_COLUMNS` (an optimizer's
+    population, a sweep of a pressure), one mask, kept by those columns' values, serves them
+    all: the parts' switches cost about 0.6 ms a call however few the rows, the comparison of
+    the switch columns some microseconds."""
+    switches = rows[:, SWITCH_COLUMNS]
+    if (switches == switches[:1]).all():  # a NaN differs from itself: the general path
+        return np.tile(_mask_of_switches(tuple(switches[0].tolist())), (len(rows), 1))
+    return _masks(rows)
+
+
+def _masks(rows: np.ndarray) -> np.ndarray:
+    """:func:`masks_of_rows` computed (no part's ``on`` reads the arrays: only the scalars of
+    :data:`SWITCH_COLUMNS`)."""
+    columns = _Columns(rows, tuple(np.empty(0) for _ in ARRAY_NAMES))
     return np.column_stack([np.broadcast_to(part.on(columns), (rows.shape[0],)) for part in PARTS])
+
+
+@lru_cache(maxsize=256)
+def _mask_of_switches(values: tuple[float, ...]) -> np.ndarray:
+    """The mask of designs whose :data:`SWITCH_COLUMNS` hold ``values``."""
+    row = np.zeros((1, len(SCALAR_NAMES)))
+    row[0, SWITCH_COLUMNS] = values
+    mask = _masks(row)[0]
+    mask.flags.writeable = False
+    return mask
 
 
 def part_set(masks: np.ndarray) -> PartSet:
