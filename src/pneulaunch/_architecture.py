@@ -38,7 +38,7 @@ LAYERS: tuple[tuple[str, ...], ...] = (
     ("designs", "simulation"),
     ("optimize", "cfd", "experiment"),
     ("studies",),
-    ("compare",),
+    ("compare", "explore"),
     ("cli",),
     ("facade",),  # pneulaunch/__init__.py and __main__.py
 )

@@ -24,6 +24,7 @@ EXTRAS: dict[str, tuple[str, str]] = {
     "distributed": ("dask.distributed", "cluster"),
     "dask_jobqueue": ("dask-jobqueue", "cluster"),
     "playwright": ("playwright", "browser"),
+    "dash": ("dash", "explore"),
 }
 
 

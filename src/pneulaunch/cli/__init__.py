@@ -25,7 +25,7 @@ import sys
 
 import typer
 
-from pneulaunch.cli import cfd, experiment, launch, optimize, report, studies
+from pneulaunch.cli import cfd, experiment, explore, launch, optimize, report, studies
 from pneulaunch.cli.common import INTERRUPTED, INVALID_INPUT, SOLVER_FAILED, interrupted
 from pneulaunch.errors import ConfigError, MissingExtraError
 
@@ -69,6 +69,7 @@ app.command()(studies.sensitivity)
 app.command()(studies.uncertainty)
 app.command()(studies.salvo)
 app.command()(report.report)
+app.command()(explore.explore)
 app.add_typer(cfd.app, name="cfd")
 app.command()(experiment.track)
 app.command()(experiment.calibrate)
