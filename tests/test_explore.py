@@ -261,3 +261,29 @@ def test_two_browsers_do_not_see_each_others_designs(browser, url):
     assert second.input_value('[id=\'{"key":"tube.length","type":"field"}\']') == "800 mm"
     first.context.close()
     second.context.close()
+
+
+def test_a_slider_and_its_field_follow_each_other(browser, url):
+    page = open_page(browser, url)
+    slider = page.locator('[id=\'{"key":"cylinder.pressure","type":"slider"}\'] [role=slider]').first
+    assert float(slider.get_attribute("aria-valuenow")) == 2.0e6
+    type_into(page, "cylinder.pressure", "2.5 MPa")
+    page.wait_for_function(
+        "(s) => s.getAttribute('aria-valuenow') === '2500000'", arg=slider.element_handle()
+    )
+    box = '[id=\'{"key":"cylinder.pressure","type":"field"}\']'
+    assert page.input_value(box) == "2.5 MPa"  # as typed: the slider did not rewrite it
+    slider.focus()
+    page.keyboard.press("ArrowRight")  # one step of the keyboard's
+    page.wait_for_function(
+        "(s) => s.getAttribute('aria-valuenow') !== '2500000'", arg=slider.element_handle()
+    )
+    moved = float(slider.get_attribute("aria-valuenow"))
+    assert 2.5e6 < moved < 2.6e6
+    page.wait_for_function(f"() => document.querySelector(`{box}`).value === '{moved:.6g} Pa'")
+    page.wait_for_function(
+        "(v) => document.querySelector('#exit-velocity').dataset.value !== v",
+        arg=repr(exit_velocity("cylinder.pressure='2.5 MPa'")),
+    )
+    assert shown_velocity(page) == pytest.approx(exit_velocity(f"cylinder.pressure={moved!r}"), rel=1e-9)
+    page.context.close()

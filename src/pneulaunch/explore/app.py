@@ -219,31 +219,53 @@ def _callbacks(app: Any, explorer: Explorer) -> None:
 
 def _design_callbacks(app: Any, explorer: Explorer, units: dict[str, str]) -> None:
     """The fields into the design (each field's error beside it), the sliders into the fields."""
-    from dash import ALL, MATCH, Input, Output, ctx, no_update
+    from dash import ALL, MATCH, Input, Output, State, ctx, no_update
 
     @app.callback(
         Output("design", "data"),
         Output({"type": "error", "key": ALL}, "children"),
         Output("design-error", "children"),
+        Output({"type": "slider", "key": ALL}, "value"),
         Input({"type": "field", "key": ALL}, "value"),
+        State({"type": "slider", "key": ALL}, "value"),
     )
-    def collect(texts: list[Any]) -> Any:
+    def collect(texts: list[Any], shown: list[Any]) -> Any:
         keys = [item["id"]["key"] for item in ctx.inputs_list[0]]
         values = {key: "" if text is None else str(text) for key, text in zip(keys, texts, strict=True)}
         built = explorer.build(values)
         errors = [built.errors.get(key, "") for key in keys]
-        return (values if built.config is not None else no_update), errors, built.error
+        sliders = [item["id"]["key"] for item in ctx.states_list[0]]
+        moved = [
+            _slider_value(explorer, built.config, key, now) for key, now in zip(sliders, shown, strict=True)
+        ]
+        return (values if built.config is not None else no_update), errors, built.error, moved
 
     @app.callback(
         Output({"type": "field", "key": MATCH}, "value"),
         Input({"type": "slider", "key": MATCH}, "value"),
+        State({"type": "field", "key": MATCH}, "value"),
         prevent_initial_call=True,
     )
-    def slide(value: float | None) -> Any:
-        if value is None:
-            return no_update
-        unit = units[ctx.triggered_id["key"]]
+    def slide(value: float | None, text: str | None) -> Any:
+        key = ctx.triggered_id["key"]
+        if value is None or _same(explorer.quantity(key, text or ""), value):
+            return no_update  # the field put the slider there: leave the field as typed
+        unit = units[key]
         return f"{value:.6g}" + ("" if unit == "-" else f" {unit}")
+
+
+def _same(a: float | None, b: float | None) -> bool:
+    return a is not None and b is not None and abs(a - b) <= 1e-9 * max(abs(a), abs(b), 1e-300)
+
+
+def _slider_value(explorer: Explorer, config: Any, key: str, shown: Any) -> Any:
+    """Where a slider goes after its field changed: the design's value, unless it is there."""
+    from dash import no_update
+
+    value = None if config is None else explorer.value(key, config)
+    if not isinstance(value, int | float) or _same(value, shown):
+        return no_update
+    return value
 
 
 def _launch_callbacks(app: Any, explorer: Explorer) -> None:

@@ -210,6 +210,14 @@ class Explorer:
         table, _, name = key.partition(".")
         return getattr(getattr(config or self.base, table), name)
 
+    def quantity(self, key: str, text: str) -> float | None:
+        """The SI value of a numeric field's text (units and gauge pressures as the config reads
+        them), None where it is not one."""
+        try:
+            return keys.quantity_of(key, text, key, self.base)
+        except (ConfigError, ValueError):
+            return None
+
     def build(self, values: dict[str, str]) -> Built:
         return build(self.base, values)
 
