@@ -120,6 +120,19 @@ def test_a_sweep_marks_the_designs_that_do_not_leave(explorer):
         explorer.sweep(values, "cylinder.gas")
 
 
+def test_launches_from_many_threads_are_each_designs_own(explorer):
+    """The server answers browsers in threads: four designs launched at once give what each
+    gives alone."""
+    from concurrent.futures import ThreadPoolExecutor
+
+    designs = [{**explorer.start, "cylinder.volume": f"{v} L"} for v in (21, 23, 27, 33)]
+    with ThreadPoolExecutor(4) as pool:
+        results = list(pool.map(lambda values: explorer.launch(values)[1], designs))
+    for values, result in zip(designs, results, strict=True):
+        alone = exit_velocity(f"cylinder.volume='{values['cylinder.volume']}'")
+        assert result.summary["exit_velocity_m_s"] == alone
+
+
 def test_the_command_refuses_a_port_it_cannot_have():
     """A port out of range is refused by the option; a port in use in one line, no traceback."""
     out_of_range = subprocess.run(

@@ -317,7 +317,9 @@ def _download_callbacks(app: Any, explorer: Explorer) -> None:
 
         def download(_: int, values: dict[str, str], text_of: Any = text_of, suffix: str = suffix) -> Any:
             config = explorer.build(values).config
-            return dcc.send_string(text_of(config), f"{config.name}.{suffix}")
+            with explorer.solving:  # the report launches the design (Explorer.launch says why)
+                text = text_of(config)
+            return dcc.send_string(text, f"{config.name}.{suffix}")
 
         app.callback(
             Output(target, "data"),

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import copy
 import math
+import threading
 import tomllib
 import typing
 from functools import lru_cache
@@ -204,6 +205,7 @@ class Explorer:
         self.fields = fields(base)
         self.start = initial_values(base)
         self._launch = lru_cache(maxsize=64)(self._launch_of)
+        self.solving = threading.Lock()  # held while a reference launch runs (launch)
 
     def value(self, key: str, config: LaunchConfig | None = None) -> Any:
         """The value of ``key`` in ``config`` (default the base) [SI]."""
@@ -222,8 +224,12 @@ class Explorer:
         return build(self.base, values)
 
     def launch(self, values: dict[str, str]) -> tuple[Built, Any]:
-        """(the built design, its :func:`pneulaunch.simulate` result or None if it has errors)."""
-        return self._launch(tuple(sorted(values.items())))
+        """(the built design, its :func:`pneulaunch.simulate` result or None if it has errors).
+
+        One launch at a time: the server answers each browser in a thread of its own, and
+        scipy's LSODA was not thread-safe before scipy 1.17 (its Fortran common blocks)."""
+        with self.solving:
+            return self._launch(tuple(sorted(values.items())))
 
     def _launch_of(self, frozen: tuple[tuple[str, str], ...]) -> tuple[Built, Any]:
         from pneulaunch.simulation import simulate
