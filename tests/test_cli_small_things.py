@@ -126,14 +126,16 @@ def test_ctrl_c_says_what_it_left(tmp_path):
             "--vary",
             "tube.length=1 m:2 m",
             "--samples",
-            "8192",
+            "65536",  # 393,216 designs: seconds of work even on a quiet machine with the kernel cached
         ],
         stdout=subprocess.PIPE,
         stderr=subprocess.PIPE,
         text=True,
         env=dict(os.environ, PYTHONUNBUFFERED="1"),
     )
-    time.sleep(6)  # into the run (a loaded machine may still be importing: Ctrl-C is said either way)
+    # into the run (a loaded machine may still be importing: Ctrl-C is said either way); with
+    # 8192 samples and 6 s the study had finished before the signal on a fresh clone's full run
+    time.sleep(3)
     process.send_signal(signal.SIGINT)
     _, err = process.communicate(timeout=120)
     assert process.returncode == 130
