@@ -148,12 +148,14 @@ class Built(NamedTuple):
     error: str
 
 
-def data_of(base: LaunchConfig, values: dict[str, str]) -> dict[str, Any]:
+def data_of(
+    base: LaunchConfig, values: dict[str, str], start: dict[str, str] | None = None
+) -> dict[str, Any]:
     """The config mapping of a design: ``base``'s as given, each field that differs from
     ``base``'s own text set (an empty one removed: its default then applies), so that an
     untouched design is ``base`` itself. Keys outside :data:`TABLES` are refused."""
     data = copy.deepcopy(base.given)
-    start = initial_values(base)
+    start = initial_values(base) if start is None else start  # base's own texts
     for key, text in values.items():
         if text == start.get(key):
             continue
@@ -169,20 +171,20 @@ def data_of(base: LaunchConfig, values: dict[str, str]) -> dict[str, Any]:
     return data
 
 
-def build(base: LaunchConfig, values: dict[str, str]) -> Built:
+def build(base: LaunchConfig, values: dict[str, str], start: dict[str, str] | None = None) -> Built:
     """The config of a design, or the config's one-line errors: each changed field tried alone
     on ``base`` so that its error stands next to it."""
     try:
-        return Built(parse_config(data_of(base, values)), {}, "")
+        return Built(parse_config(data_of(base, values, start)), {}, "")
     except ConfigError as error:
         whole = str(error)
-    start = initial_values(base)
+    start = initial_values(base) if start is None else start
     errors = {}
     for key, text in values.items():
         if text == start.get(key):
             continue
         try:
-            parse_config(data_of(base, {key: text}))
+            parse_config(data_of(base, {key: text}, start))
         except ConfigError as error:
             errors[key] = str(error)
     return Built(None, errors, "" if errors else whole)
@@ -221,7 +223,7 @@ class Explorer:
             return None
 
     def build(self, values: dict[str, str]) -> Built:
-        return build(self.base, values)
+        return build(self.base, values, self.start)
 
     def launch(self, values: dict[str, str]) -> tuple[Built, Any]:
         """(the built design, its :func:`pneulaunch.simulate` result or None if it has errors).
