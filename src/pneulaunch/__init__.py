@@ -16,12 +16,15 @@ from typing import TYPE_CHECKING, Any
 __version__ = "0.1.0"
 
 if TYPE_CHECKING:
+    from collections.abc import Callable
+
     from pneulaunch.config import ConfigError, LaunchConfig, load_config
     from pneulaunch.presets import list_presets
     from pneulaunch.result import Result
 
 # The facade's names, imported on first use (PEP 562) from the module that defines them.
 _LAZY = {
+    "CancelledError": "pneulaunch.errors",
     "ConfigError": "pneulaunch.config",
     "LaunchConfig": "pneulaunch.config",
     "load_config": "pneulaunch.config",
@@ -31,18 +34,20 @@ _LAZY = {
 }
 
 
-def simulate(config: LaunchConfig | Any) -> Result:
+def simulate(config: LaunchConfig | Any, cancelled: Callable[[], bool] | None = None) -> Result:
     """Simulate one launch with the reference integrator.
 
     ``config``: a :class:`LaunchConfig`, or anything :func:`load_config` accepts (a path or
-    a mapping). Returns a :class:`~pneulaunch.result.Result`.
+    a mapping). Returns a :class:`~pneulaunch.result.Result`. ``cancelled``, where given, is
+    asked as the launch goes; once it answers True the launch stops with :class:`CancelledError`
+    (``threading.Event().is_set`` serves: an application's superseded run).
     """
     from pneulaunch.config import LaunchConfig, load_config
     from pneulaunch.simulation import simulate as reference_simulate
 
     if not isinstance(config, LaunchConfig):
         config = load_config(config)
-    return reference_simulate(config)
+    return reference_simulate(config, cancelled)
 
 
 def __getattr__(name: str) -> Any:
@@ -62,6 +67,7 @@ def __dir__() -> list[str]:
 
 
 __all__ = [
+    "CancelledError",
     "ConfigError",
     "LaunchConfig",
     "Result",

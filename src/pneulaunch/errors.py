@@ -11,6 +11,11 @@ class ConfigError(ValueError):
     """Invalid launch configuration; the message is one line: ``key: what is allowed``."""
 
 
+class CancelledError(Exception):
+    """A launch stopped by its caller before it ended (``simulate(config, cancelled=...)``):
+    not an outcome of the launch, so no result is made of it."""
+
+
 class MissingExtraError(ModuleNotFoundError):
     """An optional dependency is not installed; the message is one line naming the extra."""
 

@@ -9,6 +9,7 @@ name the configured gas). The histories are sampled when first read (``Result.hi
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 
 import numpy as np
 
@@ -27,16 +28,19 @@ def solver_options(config: LaunchConfig) -> SolverOptions:
     return SolverOptions(s.method, s.rtol, s.atol, s.max_time, s.output_interval)
 
 
-def simulate(config: LaunchConfig) -> Result:
+def simulate(config: LaunchConfig, cancelled: Callable[[], bool] | None = None) -> Result:
     """Simulate one launch with the reference integrator and return its :class:`Result`.
 
     A launch that fails physically (the robot never leaves the tube before
     ``solver.max_time``) is a result with ``outcome == "stalled"`` and a reason, not an error;
     one that fails numerically (an input far outside the model's range) has ``"failed"`` and
     the integrator's reason, and no floating-point warnings on the way.
+
+    ``cancelled``, where given, is asked as the launch goes (between the integrator's steps);
+    once it answers True the launch stops with :class:`~pneulaunch.errors.CancelledError`.
     """
     params = parameters_from_config(config)
-    run = integrate(params, solver_options(config), config.cylinder.gas)
+    run = integrate(params, solver_options(config), config.cylinder.gas, cancelled)
     return Result(
         config=config,
         outcome=Outcome(run.outcome),

@@ -197,6 +197,7 @@ def segment(
     kinds: list[int],
     threshold: float,
     moving: bool,
+    cancelled: Any = None,
 ) -> Segment:
     """Integrate from ``span[0]`` to ``span[1]`` or the first event, as ``solve_ivp`` with RK45.
 
@@ -206,7 +207,8 @@ def segment(
     events (:func:`pneulaunch.events.value`), all terminal and rising through zero; with
     ``threshold`` > 0, the column's settling after them (``settled`` of
     :mod:`pneulaunch.solvers.integrand`), so that ``t_events`` is ordered as the reference
-    solver's watchers.
+    solver's watchers. ``cancelled`` (a callable, or None) is asked between blocks of steps:
+    True raises :class:`~pneulaunch.errors.CancelledError`.
     """
     from scipy.optimize import brentq
 
@@ -220,6 +222,10 @@ def segment(
     times, states, denses, evaluations, t = [np.array([t0])], [y[None, :]], [], 2, t0
     status, g_old = STEPPING, g
     while status == STEPPING:
+        if cancelled is not None and cancelled():
+            from pneulaunch.errors import CancelledError
+
+            raise CancelledError(f"the launch was cancelled at t = {t:.6g} s")
         status, count, ts, ys, qs, h_abs, f, g_old, g, used = twin._advance(
             t, y, f, h_abs, t1, rtol, atol, row, arrays, moving, kind_array, threshold, g
         )

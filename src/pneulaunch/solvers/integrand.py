@@ -10,6 +10,7 @@ whose column is held once it has rung down at rest while the robot is held
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from functools import partial
 from typing import Any, NamedTuple
 
@@ -50,7 +51,7 @@ class Integrand(NamedTuple):
     departure: Any = None  # (y) -> float, :func:`_column_departure`
     event: Any = events.value  # (kind, t, y, params) -> float, :func:`pneulaunch.events.value`
     # RK45's steps in compiled code (pneulaunch.solvers.explicit.segment), None: solve_ivp's:
-    # (span, y0, rtol, atol, event kinds, settling threshold, moving) -> a solve_ivp-like result
+    # (span, y0, rtol, atol, event kinds, settling threshold, moving, cancelled) -> a solve_ivp-like result
     stepper: Any = None
     # what tracks the peaks over the steps (track_series, track_series_where): pneulaunch.solvers.steps
     # or, with the compiled model, its twin (an air dart's 4,000 steps cost 0.1 s in Python)
@@ -277,3 +278,18 @@ def _jacobian_sparsity(params: LaunchParameters) -> Any:
         rows = slice(N_BASE + 3 * i, N_BASE + 3 * i + 3)
         pattern[rows, N_BASE + 3 * max(i - 1, 0) : N_BASE + 3 * min(i + 2, ahead.N_CELLS)] = True
     return csc_matrix(pattern)
+
+
+def asking(derivative: Any, cancelled: Callable[[], bool] | None) -> Any:
+    """``derivative``, asking ``cancelled`` first at each evaluation (itself where None)."""
+    if cancelled is None:
+        return derivative
+
+    def asked(t: float, y: np.ndarray, *args: Any) -> np.ndarray:
+        if cancelled():
+            from pneulaunch.errors import CancelledError
+
+            raise CancelledError(f"the launch was cancelled at t = {t:.6g} s")
+        return derivative(t, y, *args)
+
+    return asked

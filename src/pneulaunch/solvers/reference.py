@@ -25,6 +25,7 @@ from __future__ import annotations
 
 import math
 import time as wallclock
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any, NamedTuple
 
@@ -32,6 +33,7 @@ import numpy as np
 
 from pneulaunch import events, thermo
 from pneulaunch.balances import budgets
+from pneulaunch.errors import CancelledError
 from pneulaunch.events import Event
 from pneulaunch.model import (
     M_B,
@@ -48,7 +50,7 @@ from pneulaunch.model import (
 )
 from pneulaunch.physics import ahead, valve
 from pneulaunch.solvers import steps
-from pneulaunch.solvers.integrand import DERIVED_NAMES, Integrand, integrand, settled
+from pneulaunch.solvers.integrand import DERIVED_NAMES, Integrand, asking, integrand, settled
 from pneulaunch.summary import (
     OUTCOME_NAMES,
     PEAK,
@@ -200,23 +202,36 @@ class ReferenceRun:
         return self._histories
 
 
-def integrate(params: LaunchParameters, options: SolverOptions, gas: str = "charge gas") -> ReferenceRun:
+def integrate(
+    params: LaunchParameters,
+    options: SolverOptions,
+    gas: str = "charge gas",
+    cancelled: Callable[[], bool] | None = None,
+) -> ReferenceRun:
     """Integrate one launch with the reference integrator.
 
     A launch that fails physically (the robot never leaves the tube before ``max_time``) has the
     outcome ``stalled`` and a reason, not an error; one that fails numerically (an input far
     outside the model's range) ``failed`` and the integrator's reason, and no floating-point
     warnings on the way. ``gas`` names the charge in a real-gas limit's reason.
+
+    ``cancelled``, where given, is asked between segments, at each right-hand-side evaluation
+    of scipy's integrators and between the compiled stepper's blocks of steps; once it answers
+    True the run stops with :class:`~pneulaunch.errors.CancelledError` (an explorer's superseded
+    run, a user's stop).
     """
     with np.errstate(all="ignore"):
-        return _Launch(params, options, gas).run()
+        return _Launch(params, options, gas, cancelled).run()
 
 
 class _Launch:
     """The state of one integration as it goes, segment by segment (:func:`integrate`)."""
 
-    def __init__(self, params: LaunchParameters, options: SolverOptions, gas: str) -> None:
+    def __init__(
+        self, params: LaunchParameters, options: SolverOptions, gas: str, cancelled: Callable[[], bool] | None
+    ) -> None:
         self.started = wallclock.perf_counter()
+        self.cancelled = cancelled
         self.params, self.options, self.gas = params, options, gas
         self.parts = integrand(params, options.method)
         self.y0 = initial_state(params)
@@ -241,6 +256,8 @@ class _Launch:
 
     def run(self) -> ReferenceRun:
         for _ in range(MAX_SEGMENTS):
+            if self.cancelled is not None and self.cancelled():
+                raise CancelledError(f"the launch was cancelled at t = {self.t:.6g} s")
             if self.segment():
                 break
         else:
@@ -277,10 +294,12 @@ class _Launch:
             if active.stepper is not None:  # RK45 in compiled code, the same watchers in order
                 settling = options.rtol if len(watchers) > len(watched) else 0.0
                 rtol, moving = options.rtol, self.moving
-                solution = active.stepper(span, self.y, rtol, self.atol, watched, settling, moving)
+                solution = active.stepper(
+                    span, self.y, rtol, self.atol, watched, settling, moving, self.cancelled
+                )
             else:
                 solution = solve_ivp(
-                    active.derivative,
+                    asking(active.derivative, self.cancelled),
                     span,
                     self.y,
                     method=active.method,
