@@ -21,10 +21,10 @@ import numpy as np
 import pytest
 
 import pneulaunch
-from pneulaunch.errors import ConfigError
+from pneulaunch.errors import CancelledError, ConfigError
 from pneulaunch.explore import design, server
 from pneulaunch.explore.design import Explorer, parse_text, to_toml
-from pneulaunch.explore.figures import sweep_figure
+from pneulaunch.explore.figures import map_figure, sweep_figure
 
 sys.path.insert(0, str(Path(__file__).parent / "studies"))
 from browser import CHROMIUM_ARGS, chromium
@@ -103,21 +103,92 @@ def test_the_exported_toml_re_simulates_to_the_same_figures(explorer, tmp_path):
         assert again.summary[key] == result.summary[key], key
 
 
-def test_a_sweep_marks_the_designs_that_do_not_leave(explorer):
-    values = {**explorer.start, "tube.length": "3 m"}  # a long tube: low pressures stall in it
-    grid, batch = explorer.sweep(values, "cylinder.pressure", points=12)
+def test_a_sweep_marks_the_designs_that_do_not_leave_or_peak_inside(explorer):
+    """In the preset's 0.8 m tube the lowest pressures' velocities peak inside it (the reference
+    launch says so too); in a 5 m tube with a small valve the lowest ones do not leave."""
+    grid, batch = explorer.sweep(explorer.start, "cylinder.pressure", points=12)
     assert len(grid) == 12 and grid[0] == 1.5e6 and grid[-1] == 3.0e6
+    fig = sweep_figure("cylinder.pressure", "Pa", grid, batch, 2.0e6)
+    marks = {trace.name: list(trace.x) for trace in fig.data}
+    inside = marks["velocity peaks inside the tube"]
+    assert 0 < len(inside) < 12 and "does not leave the tube" not in marks
+    for pressure, peaks in ((inside[0], True), (float(grid[-1]) / 1e6, False)):
+        launch = pneulaunch.simulate(
+            explorer.build({**explorer.start, "cylinder.pressure": f"{pressure} MPa"}).config
+        )
+        assert (
+            launch.summary["peak_velocity_m_s"] > launch.summary["exit_velocity_m_s"] * (1 + 1e-6)
+        ) is peaks
+    assert fig.layout.shapes[0].x0 == pytest.approx(2.0)  # the current design, in MPa
+    values = {**explorer.start, "tube.length": "5 m", "valve.area": "5e-5 m^2"}
+    grid, batch = explorer.sweep(values, "cylinder.pressure", points=12)
     single = pneulaunch.simulate(
         explorer.build({**values, "cylinder.pressure": f"{float(grid[-1])!r} Pa"}).config
     )
     assert batch.exit_velocity_m_s[-1] == pytest.approx(single.summary["exit_velocity_m_s"], rel=1e-5)
-    fig = sweep_figure("cylinder.pressure", "Pa", grid, batch, 2.0e6)
-    names = [trace.name for trace in fig.data]
     stalled = int(np.sum(batch.outcome != "exited"))
-    assert ("does not leave the tube" in names) == (stalled > 0)
-    assert fig.layout.shapes[0].x0 == pytest.approx(2.0)  # the current design, in MPa
+    fig = sweep_figure("cylinder.pressure", "Pa", grid, batch, 2.0e6)
+    assert stalled > 0 and len(next(t for t in fig.data if t.name == "does not leave the tube").x) == stalled
     with pytest.raises(ConfigError, match="not a numeric key"):
         explorer.sweep(values, "cylinder.gas")
+
+
+def test_a_map_of_two_keys_is_each_designs_launch(explorer):
+    """A 5 m tube: small valves at low pressure stall in it, larger ones peak inside it."""
+    values = {**explorer.start, "tube.length": "5 m"}
+    first, second, batch = explorer.map(values, "cylinder.pressure", "valve.area", points=5)
+    assert len(batch.outcome) == 25 and first[0] == 1.5e6 and first[-1] == 3.0e6
+    corner = {
+        **values,
+        "cylinder.pressure": f"{float(first[4])!r} Pa",
+        "valve.area": f"{float(second[1])!r} m^2",
+    }
+    single = pneulaunch.simulate(explorer.build(corner).config)
+    assert single.outcome == "exited"
+    assert batch.exit_velocity_m_s[4 * 5 + 1] == pytest.approx(single.summary["exit_velocity_m_s"], rel=1e-5)
+    fig = map_figure(("cylinder.pressure", "valve.area"), ("Pa", "m^2"), (first, second), batch, (2e6, 1e-4))
+    heat = fig.data[0]
+    assert (
+        heat.x[4] == pytest.approx(3.0) and heat.z[1][4] == batch.exit_velocity_m_s[4 * 5 + 1]
+    )  # MPa; z[y][x]
+    stalled = batch.outcome != "exited"
+    assert np.isnan(np.asarray(heat.z, dtype=float).T.ravel()[stalled]).all()
+    marks = {t.name: len(t.x) for t in fig.data[1:]}
+    assert marks["does not leave the tube"] == int(stalled.sum()) > 0
+    assert 0 < marks["velocity peaks inside the tube"] < 25 - int(stalled.sum()) + 1
+    assert fig.data[-1].name == "current design" and fig.data[-1].x[0] == pytest.approx(2.0)
+    assert fig.layout.xaxis.title.text == "cylinder.pressure [MPa abs]"
+    with pytest.raises(ConfigError, match="other than"):
+        explorer.map(values, "valve.area", "valve.area")
+
+
+def test_a_superseded_run_stops_and_frees_the_solver(explorer):
+    """A page's newer change stops its older run, running or waiting (Explorer.ticket)."""
+    values = {**explorer.start, "cylinder.volume": "29 L"}
+    asked = []
+
+    def newer_after_twenty() -> bool:
+        asked.append(1)
+        return len(asked) > 20
+
+    before = explorer.superseded
+    with pytest.raises(CancelledError):
+        explorer.launch(values, newer_after_twenty)
+    assert len(asked) == 21 and explorer.superseded == before + 1
+    _, result = explorer.launch(values)  # not kept as a launch: it runs whole now
+    assert result.summary["exit_velocity_m_s"] == exit_velocity("cylinder.volume='29 L'")
+
+    from concurrent.futures import ThreadPoolExecutor
+
+    first = explorer.ticket("page a")
+    with ThreadPoolExecutor(1) as pool, explorer.solving:  # the solver busy with another run
+        waiting = pool.submit(explorer.launch, {**explorer.start, "cylinder.volume": "31 L"}, first)
+        second = explorer.ticket("page a")  # the page's newer change
+        other = explorer.ticket("page b")
+    with pytest.raises(CancelledError, match="superseded before it started"):
+        waiting.result()
+    assert first() and not second() and not other()  # pages are their own
+    assert explorer.superseded == before + 2
 
 
 def test_launches_from_many_threads_are_each_designs_own(explorer):
@@ -299,4 +370,18 @@ def test_a_slider_and_its_field_follow_each_other(browser, url):
         arg=repr(exit_velocity("cylinder.pressure='2.5 MPa'")),
     )
     assert shown_velocity(page) == pytest.approx(exit_velocity(f"cylinder.pressure={moved!r}"), rel=1e-9)
+    page.context.close()
+
+
+def test_a_map_of_two_keys_in_the_page(browser, url, tmp_path):
+    page = open_page(browser, url)
+    page.click("#sweep-other")
+    page.keyboard.type("valve.area")
+    page.keyboard.press("Enter")
+    page.click("#sweep-run")
+    page.wait_for_selector("#sweep .heatmaplayer image", timeout=120_000)
+    assert page.inner_text("#sweep-error") == ""
+    page.locator("#sweep").screenshot(path=tmp_path / "map.png")
+    assert page.text_content("#sweep .ytitle") == "valve.area [mm^2]"  # shown as the CLI shows areas
+    page.locator("#sweep").screenshot(path=tmp_path / "map.png")
     page.context.close()

@@ -13,7 +13,7 @@ from __future__ import annotations
 from typing import Any
 
 from pneulaunch.explore.design import TITLES, Explorer, Field, to_toml
-from pneulaunch.explore.figures import G0, launch_figure, sweep_figure
+from pneulaunch.explore.figures import G0, launch_figure, map_figure, sweep_figure
 
 # The summary's rows: (summary key, label, SI unit)
 SUMMARY_ROWS = (
@@ -37,7 +37,8 @@ def make_app(explorer: Explorer) -> Any:
     import dash
 
     app = dash.Dash(__name__, title="pneulaunch explore", serve_locally=True, update_title=None)
-    app.layout = _layout(explorer)
+    page = _layout(explorer)
+    app.layout = lambda: _with_page(page)  # a function: Dash calls it for each page it serves
     _callbacks(app, explorer)
     return app
 
@@ -115,8 +116,10 @@ def _layout(explorer: Explorer) -> Any:
     results = [
         buttons,
         html.Div(id="design-error", style={"color": "#b00"}),
-        dcc.Loading(
-            [html.Div(id="summary"), dcc.Graph(id="launch", config={"displaylogo": False})], type="dot"
+        dcc.Loading(  # shown only for a launch that takes longer than the page's redraw
+            [html.Div(id="summary"), dcc.Graph(id="launch", config={"displaylogo": False})],
+            type="dot",
+            delay_show=250,
         ),
         html.H3("Pinned designs"),
         html.Div(id="pinned"),
@@ -124,9 +127,16 @@ def _layout(explorer: Explorer) -> Any:
         html.Div(
             [
                 dcc.Dropdown(numeric, numeric[0] if numeric else None, id="sweep-key", clearable=False),
+                dcc.Dropdown(
+                    [{"label": "(none: a 1-D sweep)", "value": ""}]
+                    + [{"label": k, "value": k} for k in numeric],
+                    "",
+                    id="sweep-other",
+                    clearable=False,
+                ),
                 html.Button("Sweep", id="sweep-run"),
             ],
-            style={"display": "grid", "gridTemplateColumns": "24em auto", "gap": "8px"},
+            style={"display": "grid", "gridTemplateColumns": "20em 20em auto", "gap": "8px"},
         ),
         html.Div(id="sweep-error", style={"color": "#b00"}),
         dcc.Loading(dcc.Graph(id="sweep", figure=_placeholder(), config={"displaylogo": False}), type="dot"),
@@ -145,13 +155,25 @@ def _layout(explorer: Explorer) -> Any:
     )
 
 
+def _with_page(layout: Any) -> Any:
+    """The page ``layout`` with a name of its own (``page``): the server stops a page's run
+    that a newer change of the same page has superseded (:meth:`Explorer.ticket`)."""
+    import uuid
+
+    from dash import dcc, html
+
+    return html.Div([layout, dcc.Store(id="page", data=uuid.uuid4().hex)])
+
+
 def _placeholder() -> Any:
     """The sweep's plot before the first sweep."""
     import plotly.graph_objects as go
 
     fig = go.Figure()
     fig.add_annotation(
-        text="choose a key and press Sweep: about 50 designs on the batch solver", showarrow=False
+        text="choose a key (and a second one for a map) and press Sweep: "
+        "50 designs, or a map of 21 x 21, on the batch solver",
+        showarrow=False,
     )
     fig.update_layout(height=200, xaxis={"visible": False}, yaxis={"visible": False})
     return fig
@@ -228,12 +250,18 @@ def _design_callbacks(app: Any, explorer: Explorer, units: dict[str, str]) -> No
         Output({"type": "slider", "key": ALL}, "value"),
         Input({"type": "field", "key": ALL}, "value"),
         State({"type": "slider", "key": ALL}, "value"),
+        State({"type": "error", "key": ALL}, "children"),
     )
-    def collect(texts: list[Any], shown: list[Any]) -> Any:
+    def collect(texts: list[Any], shown: list[Any], showing: list[Any]) -> Any:
         keys = [item["id"]["key"] for item in ctx.inputs_list[0]]
         values = {key: "" if text is None else str(text) for key, text in zip(keys, texts, strict=True)}
         built = explorer.build(values)
-        errors = [built.errors.get(key, "") for key in keys]
+        # only the errors and sliders that change are sent: the page redraws what it is sent
+        # (every error sent again cost the page's redraw about 40 ms here)
+        errors = [
+            no_update if (was or "") == (now := built.errors.get(key, "")) else now
+            for key, was in zip(keys, showing, strict=True)
+        ]
         sliders = [item["id"]["key"] for item in ctx.states_list[0]]
         moved = [
             _slider_value(explorer, built.config, key, now) for key, now in zip(sliders, shown, strict=True)
@@ -271,6 +299,9 @@ def _slider_value(explorer: Explorer, config: Any, key: str, shown: Any) -> Any:
 def _launch_callbacks(app: Any, explorer: Explorer) -> None:
     """The design and the pinned ones into the plots, the summary and the table of differences."""
     from dash import Input, Output, State
+    from dash.exceptions import PreventUpdate
+
+    from pneulaunch.errors import CancelledError
 
     @app.callback(
         Output("launch", "figure"),
@@ -278,14 +309,19 @@ def _launch_callbacks(app: Any, explorer: Explorer) -> None:
         Output("pinned", "children"),
         Input("design", "data"),
         Input("pins", "data"),
+        State("page", "data"),
     )
-    def draw(values: dict[str, str], pins: list[dict[str, Any]]) -> Any:
-        _, result = explorer.launch(values)
-        launches = [("current", result)]
-        for pin in pins:
-            pinned = explorer.launch(pin["values"])[1]
-            if pinned is not None:
-                launches.append((pin["label"], pinned))
+    def draw(values: dict[str, str], pins: list[dict[str, Any]], page: str) -> Any:
+        cancelled = explorer.ticket(page)  # a newer change of this page stops this run
+        try:
+            _, result = explorer.launch(values, cancelled)
+            launches = [("current", result)]
+            for pin in pins:
+                pinned = explorer.launch(pin["values"], cancelled)[1]
+                if pinned is not None:
+                    launches.append((pin["label"], pinned))
+        except CancelledError:
+            raise PreventUpdate from None  # the page keeps what it shows until the newer run
         return launch_figure(launches), _summary(result), _differences(explorer, values, pins)
 
     @app.callback(
@@ -330,7 +366,7 @@ def _download_callbacks(app: Any, explorer: Explorer) -> None:
 
 
 def _sweep_callbacks(app: Any, explorer: Explorer, units: dict[str, str]) -> None:
-    """A 1-D sweep of a key around the design."""
+    """A 1-D sweep of a key around the design, or a 2-D map of two."""
     from dash import Input, Output, State, no_update
 
     @app.callback(
@@ -338,15 +374,22 @@ def _sweep_callbacks(app: Any, explorer: Explorer, units: dict[str, str]) -> Non
         Output("sweep-error", "children"),
         Input("sweep-run", "n_clicks"),
         State("sweep-key", "value"),
+        State("sweep-other", "value"),
         State("design", "data"),
         prevent_initial_call=True,
     )
-    def sweep(_: int, key: str, values: dict[str, str]) -> Any:
+    def sweep(_: int, key: str, other: str, values: dict[str, str]) -> Any:
         from pneulaunch.errors import ConfigError
 
         try:
-            grid, batch = explorer.sweep(values, key)
+            if other:
+                first, second, batch = explorer.map(values, key, other)
+            else:
+                grid, batch = explorer.sweep(values, key)
         except ConfigError as error:
             return no_update, str(error)
-        current = explorer.value(key, explorer.build(values).config)
-        return sweep_figure(key, units[key], grid, batch, current), ""
+        config = explorer.build(values).config
+        if other:
+            current = (explorer.value(key, config), explorer.value(other, config))
+            return map_figure((key, other), (units[key], units[other]), (first, second), batch, current), ""
+        return sweep_figure(key, units[key], grid, batch, explorer.value(key, config)), ""

@@ -14,12 +14,13 @@ import math
 import threading
 import tomllib
 import typing
-from functools import lru_cache
+from collections import OrderedDict
+from collections.abc import Callable
 from typing import Any, NamedTuple
 
 from pneulaunch import keys
 from pneulaunch.config import LaunchConfig, parse_config
-from pneulaunch.errors import ConfigError
+from pneulaunch.errors import CancelledError, ConfigError
 
 # The tables a designer moves, in the page's order (solver, coast and optimize stay as given).
 TABLES = ("cylinder", "valve", "tube", "robot", "environment", "leakage", "heat_transfer")
@@ -202,12 +203,19 @@ class Explorer:
     """The designs of one base config: built, launched and swept, the last launches kept (a
     pinned design is drawn again with every change of the current one)."""
 
+    CACHE = 64  # launches kept, the least recently used dropped first
+    POINTS = 300  # the histories' points drawn over a launch as long as the base design's
+
     def __init__(self, base: LaunchConfig) -> None:
         self.base = base
         self.fields = fields(base)
         self.start = initial_values(base)
-        self._launch = lru_cache(maxsize=64)(self._launch_of)
+        self._launches: OrderedDict[tuple[tuple[str, str], ...], tuple[Built, Any]] = OrderedDict()
         self.solving = threading.Lock()  # held while a reference launch runs (launch)
+        self._guard = threading.Lock()  # over the tickets
+        self._tickets: dict[str, int] = {}  # page -> the number of its newest run
+        self.superseded = 0  # runs stopped because their page asked for a newer one
+        self._interval: float | None = None  # the drawn histories' spacing (display_interval)
 
     def value(self, key: str, config: LaunchConfig | None = None) -> Any:
         """The value of ``key`` in ``config`` (default the base) [SI]."""
@@ -225,34 +233,97 @@ class Explorer:
     def build(self, values: dict[str, str]) -> Built:
         return build(self.base, values, self.start)
 
-    def launch(self, values: dict[str, str]) -> tuple[Built, Any]:
+    def display_interval(self) -> float:
+        """The spacing of the histories the page draws [s]: the base design's launch (its
+        final time) in :data:`POINTS` steps, never finer than the config's
+        ``solver.output_interval``. The summary does not depend on it (the peaks come from the
+        integrator's own steps); sampling 2,000 points through the model took longer than the
+        launch, and the browser's redraw grows with them. Launched once, on first use."""
+        if self._interval is None:
+            from pneulaunch.simulation import simulate
+
+            final = simulate(self.base).summary["final_time_s"]
+            self._interval = max(self.base.solver.output_interval, final / self.POINTS)
+        return self._interval
+
+    def shown(self, config: LaunchConfig) -> LaunchConfig:
+        """``config`` as the page launches it: the histories at :meth:`display_interval` (the
+        TOML and the report keep the design's own)."""
+        solver = config.solver.model_copy(update={"output_interval": self.display_interval()})
+        return config.model_copy(update={"solver": solver})
+
+    def ticket(self, page: str) -> Callable[[], bool]:
+        """A new run for the browser page ``page``: a callable that answers True once the page
+        has asked for a newer run (the superseded one then stops, see :meth:`launch`)."""
+        with self._guard:
+            number = self._tickets[page] = self._tickets.get(page, 0) + 1
+        return lambda: self._tickets.get(page) != number
+
+    def launch(
+        self, values: dict[str, str], cancelled: Callable[[], bool] | None = None
+    ) -> tuple[Built, Any]:
         """(the built design, its :func:`pneulaunch.simulate` result or None if it has errors).
 
         One launch at a time: the server answers each browser in a thread of its own, and
-        scipy's LSODA was not thread-safe before scipy 1.17 (its Fortran common blocks)."""
-        with self.solving:
-            return self._launch(tuple(sorted(values.items())))
-
-    def _launch_of(self, frozen: tuple[tuple[str, str], ...]) -> tuple[Built, Any]:
+        scipy's LSODA was not thread-safe before scipy 1.17 (its Fortran common blocks). A run
+        whose ``cancelled`` (:meth:`ticket`) answers True, waiting or running, stops with
+        :class:`~pneulaunch.errors.CancelledError` and frees the solver for the newer one."""
         from pneulaunch.simulation import simulate
 
-        built = self.build(dict(frozen))
-        return built, None if built.config is None else simulate(built.config)
+        frozen = tuple(sorted(values.items()))
+        with self.solving:
+            if frozen in self._launches:
+                self._launches.move_to_end(frozen)
+                return self._launches[frozen]
+            built = self.build(values)
+            try:
+                if cancelled is not None and cancelled():
+                    raise CancelledError("superseded before it started")
+                result = None if built.config is None else simulate(self.shown(built.config), cancelled)
+            except CancelledError:
+                self.superseded += 1
+                raise
+            self._launches[frozen] = built, result
+            if len(self._launches) > self.CACHE:
+                self._launches.popitem(last=False)
+            return built, result
 
     def sweep(self, values: dict[str, str], key: str, points: int = 50) -> Any:
         """A 1-D sweep of the numeric ``key`` over its slider's range around a design, on the
         batch solver (:func:`pneulaunch.simulate_batch`): (the values [SI], the batch result)."""
+        from pneulaunch.designs import simulate_batch
+
+        config = self._swept(values)
+        grid = self.grid(key, config, points)
+        return grid, simulate_batch(config, {key: grid}, check_ranges=False)
+
+    def map(self, values: dict[str, str], key: str, other: str, points: int = 21) -> Any:
+        """A 2-D map of two numeric keys over their sliders' ranges, ``points`` x ``points``
+        designs on the batch solver: (``key``'s values, ``other``'s [SI], the batch result of
+        the designs in the order ``key`` slowest)."""
         import numpy as np
 
         from pneulaunch.designs import simulate_batch
 
+        if key == other:
+            raise ConfigError(f"{other}: choose a second key other than {key}")
+        config = self._swept(values)
+        first, second = self.grid(key, config, points), self.grid(other, config, points)
+        x, y = np.meshgrid(first, second, indexing="ij")
+        return first, second, simulate_batch(config, {key: x.ravel(), other: y.ravel()}, check_ranges=False)
+
+    def _swept(self, values: dict[str, str]) -> LaunchConfig:
         built = self.build(values)
         if built.config is None:
             raise ConfigError("the design has errors: mend them before sweeping it")
+        return built.config
+
+    def grid(self, key: str, config: LaunchConfig, points: int) -> Any:
+        """``points`` values of the numeric ``key`` over its slider's range [SI]."""
+        import numpy as np
+
         field = next((f for group in self.fields.values() for f in group if f.key == key), None)
         if field is None or field.kind != "number":
             raise ConfigError(f"{key}: not a numeric key of the design")
-        value = self.value(key, built.config)
-        low, high = field.bounds or _range(key, value) or (0.0, 1.0)
-        grid = np.linspace(low, high, points)
-        return grid, simulate_batch(built.config, {key: grid}, check_ranges=False)
+        low, high = field.bounds or _range(key, self.value(key, config)) or (0.0, 1.0)
+        return np.linspace(low, high, points)

@@ -1,6 +1,6 @@
 """The explorer's plots, as Plotly figures: the six panels of a launch (the panels of
-:data:`pneulaunch.plotting.LAUNCH_PANELS`, the current design and the pinned ones overlaid) and
-a sweep of one key around the design."""
+:data:`pneulaunch.plotting.LAUNCH_PANELS`, the current design and the pinned ones overlaid), a
+sweep of one key around the design and a map of two."""
 
 from __future__ import annotations
 
@@ -83,6 +83,15 @@ def _launch_layout(units: str) -> dict[str, Any]:
     return fig.to_plotly_json()["layout"]
 
 
+def peaks_inside(batch: Any) -> np.ndarray:
+    """Which designs of a batch leave the tube slower than their peak velocity inside it (by
+    more than 1e-6 relative: the batch solver's tolerance), the gas spent before the muzzle."""
+    figures = batch.figures
+    exit_velocity = np.asarray(figures["exit_velocity_m_s"], dtype=float)
+    peak = np.asarray(figures["peak_velocity_m_s"], dtype=float)
+    return np.asarray(batch.outcome == "exited") & (peak > exit_velocity * (1.0 + 1e-6))
+
+
 def sweep_figure(key: str, unit: str, grid: np.ndarray, batch: Any, current: float, units: str = "si") -> Any:
     """Exit velocity over a sweep of ``key`` [``unit`` SI]: the designs that do not leave the
     tube, or whose velocity peaks inside it, marked; the current design's value as a line."""
@@ -94,10 +103,9 @@ def sweep_figure(key: str, unit: str, grid: np.ndarray, batch: Any, current: flo
     figures = batch.figures
     velocity = np.asarray(figures["exit_velocity_m_s"], dtype=float) * v_factor
     exited = np.asarray(batch.outcome == "exited")
-    peaks = np.asarray(figures.get("velocity_peaks_in_tube", np.zeros(len(x), bool)), dtype=bool)
+    inside = peaks_inside(batch)
     fig = go.Figure()
     fig.add_scatter(x=x, y=velocity, mode="lines+markers", name="exit velocity", line={"color": COLOURS[0]})
-    inside = exited & peaks
     if inside.any():
         fig.add_scatter(
             x=x[inside],
@@ -121,5 +129,65 @@ def sweep_figure(key: str, unit: str, grid: np.ndarray, batch: Any, current: flo
         xaxis_title=f"{key} [{shown}]",
         yaxis_title=f"exit velocity [{velocity_unit}]",
         legend={"orientation": "h", "y": -0.25},
+    )
+    return fig
+
+
+def map_figure(
+    keys: tuple[str, str],
+    units: tuple[str, str],
+    grids: tuple[np.ndarray, np.ndarray],
+    batch: Any,
+    current: tuple[float, float],
+    system: str = "si",
+) -> Any:
+    """Exit velocity over a map of two keys (``grids``' values [SI]; the batch's designs with the
+    first key slowest): a heat map, blank where the design does not leave the tube (marked with
+    crosses), diamonds where the velocity peaks inside it, the current design as a star."""
+    import plotly.graph_objects as go
+
+    (key, other), (first, second) = keys, grids
+    (x_unit, x_factor, x_offset), (y_unit, y_factor, y_offset) = (shown_unit(u, system) for u in units)
+    velocity_unit, v_factor, _ = shown_unit("m/s", system)
+    x, y = np.asarray(first) * x_factor + x_offset, np.asarray(second) * y_factor + y_offset
+    shape = (len(x), len(y))
+    exited = np.asarray(batch.outcome == "exited").reshape(shape)
+    velocity = np.asarray(batch.figures["exit_velocity_m_s"], dtype=float).reshape(shape) * v_factor
+    peaks = peaks_inside(batch)
+    fig = go.Figure()
+    fig.add_heatmap(
+        x=x,
+        y=y,
+        z=np.where(exited, velocity, np.nan).T,  # z[row = second key, column = first key]
+        colorscale="Viridis",
+        colorbar={"title": {"text": f"exit velocity [{velocity_unit}]", "side": "right"}},
+        hovertemplate=f"{key} %{{x:.4g}} {x_unit}<br>{other} %{{y:.4g}} {y_unit}"
+        f"<br>exit velocity %{{z:.4g}} {velocity_unit}<extra></extra>",
+    )
+    cells = np.meshgrid(x, y, indexing="ij")
+    marks = (
+        (~exited, "does not leave the tube", {"color": COLOURS[3], "symbol": "x", "size": 7}),
+        (
+            peaks.reshape(shape),
+            "velocity peaks inside the tube",
+            {"color": "white", "symbol": "diamond", "size": 6, "line": {"color": "#333", "width": 0.5}},
+        ),
+    )
+    for where, name, marker in marks:
+        if where.any():
+            fig.add_scatter(x=cells[0][where], y=cells[1][where], mode="markers", name=name, marker=marker)
+    fig.add_scatter(
+        x=[current[0] * x_factor + x_offset],
+        y=[current[1] * y_factor + y_offset],
+        mode="markers",
+        name="current design",
+        marker={"color": "black", "symbol": "star", "size": 14, "line": {"color": "white", "width": 1}},
+    )
+    fig.update_layout(
+        height=460,
+        margin={"l": 60, "r": 20, "t": 30, "b": 40},
+        xaxis_title=f"{key} [{x_unit}]",
+        yaxis_title=f"{other} [{y_unit}]",
+        legend={"orientation": "h", "y": -0.2},
     )
     return fig
