@@ -191,6 +191,24 @@ def test_a_superseded_run_stops_and_frees_the_solver(explorer):
     assert explorer.superseded == before + 2
 
 
+def test_a_superseded_run_updates_nothing_on_the_page(explorer, monkeypatch):
+    """The page's callback: a run stopped by a newer change raises Dash's PreventUpdate (the
+    page keeps what it shows); a run that ends draws the figure, the summary and the pins."""
+    from dash.exceptions import PreventUpdate
+
+    from pneulaunch.explore import app
+
+    figure, summary, pinned = app._drawn(explorer, explorer.start, [], "page c")
+    assert len(figure["data"]) == 6 and "exit-velocity" in str(summary) and "none yet" in str(pinned)
+
+    def superseded(values, cancelled=None):
+        raise CancelledError("superseded before it started")
+
+    monkeypatch.setattr(explorer, "launch", superseded)
+    with pytest.raises(PreventUpdate):
+        app._drawn(explorer, explorer.start, [], "page c")
+
+
 def test_launches_from_many_threads_are_each_designs_own(explorer):
     """The server answers browsers in threads: four designs launched at once give what each
     gives alone."""

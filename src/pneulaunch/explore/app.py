@@ -299,9 +299,6 @@ def _slider_value(explorer: Explorer, config: Any, key: str, shown: Any) -> Any:
 def _launch_callbacks(app: Any, explorer: Explorer) -> None:
     """The design and the pinned ones into the plots, the summary and the table of differences."""
     from dash import Input, Output, State
-    from dash.exceptions import PreventUpdate
-
-    from pneulaunch.errors import CancelledError
 
     @app.callback(
         Output("launch", "figure"),
@@ -312,17 +309,7 @@ def _launch_callbacks(app: Any, explorer: Explorer) -> None:
         State("page", "data"),
     )
     def draw(values: dict[str, str], pins: list[dict[str, Any]], page: str) -> Any:
-        cancelled = explorer.ticket(page)  # a newer change of this page stops this run
-        try:
-            _, result = explorer.launch(values, cancelled)
-            launches = [("current", result)]
-            for pin in pins:
-                pinned = explorer.launch(pin["values"], cancelled)[1]
-                if pinned is not None:
-                    launches.append((pin["label"], pinned))
-        except CancelledError:
-            raise PreventUpdate from None  # the page keeps what it shows until the newer run
-        return launch_figure(launches), _summary(result), _differences(explorer, values, pins)
+        return _drawn(explorer, values, pins, page)
 
     @app.callback(
         Output("pins", "data"),
@@ -333,6 +320,28 @@ def _launch_callbacks(app: Any, explorer: Explorer) -> None:
     )
     def pin(_: int, values: dict[str, str], pins: list[dict[str, Any]]) -> Any:
         return [*pins, {"label": f"pin {len(pins) + 1}", "values": values}]
+
+
+def _drawn(
+    explorer: Explorer, values: dict[str, str], pins: list[dict[str, Any]], page: str
+) -> tuple[Any, ...]:
+    """The launch figure, the summary and the table of differences of a design and the pinned
+    ones; a run superseded by a newer change of the same page updates nothing."""
+    from dash.exceptions import PreventUpdate
+
+    from pneulaunch.errors import CancelledError
+
+    cancelled = explorer.ticket(page)  # a newer change of this page stops this run
+    try:
+        _, result = explorer.launch(values, cancelled)
+        launches = [("current", result)]
+        for pin in pins:
+            pinned = explorer.launch(pin["values"], cancelled)[1]
+            if pinned is not None:
+                launches.append((pin["label"], pinned))
+    except CancelledError:
+        raise PreventUpdate from None  # the page keeps what it shows until the newer run
+    return launch_figure(launches), _summary(result), _differences(explorer, values, pins)
 
 
 def _report_html(config: Any) -> str:
