@@ -403,3 +403,21 @@ def test_a_map_of_two_keys_in_the_page(browser, url, tmp_path):
     assert page.text_content("#sweep .ytitle") == "valve.area [mm^2]"  # shown as the CLI shows areas
     page.locator("#sweep").screenshot(path=tmp_path / "map.png")
     page.context.close()
+
+
+def test_the_page_launches_on_the_compiled_model_once_it_is_ready():
+    """Explorer.warm: the part set's compiled model is made in a thread while launches run the
+    Python functions; once ready, launches use it, with the figures ``simulate`` gives."""
+    import time
+
+    mine = Explorer(BASE)
+    values = {**mine.start, "cylinder.volume": "26 L"}
+    assert mine.launch(values)[1].solver["model_code"] == "python"  # the first: not ready yet
+    for _ in range(1200):
+        if mine.warm(BASE):
+            break
+        time.sleep(0.5)
+    assert mine.warm(BASE)
+    _, result = mine.launch({**values, "cylinder.volume": "27 L"})
+    assert result.solver["model_code"] == "compiled"
+    assert result.summary["exit_velocity_m_s"] == exit_velocity("cylinder.volume='27 L'")

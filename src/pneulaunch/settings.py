@@ -27,6 +27,13 @@ class SolverConfig(BaseModel):
         "gas-dynamic air ahead the default LSODA is RK45, which gets through the column's ringing)",
     )
     output_interval: Time = Field(2e-4, description="spacing of the stored histories [s]")
+    model_code: Literal["auto", "compiled"] = Field(
+        "auto",
+        description="the model's code the integrator calls: auto, its Python functions unless the "
+        "part set needs their numba twins (a real gas, the gas-dynamic air ahead); compiled, the twins "
+        "always (the same figures, a launch and its histories 2-10 x faster, but numba loads in about "
+        "2 s and a part set compiles once, about 15 s: for a process that launches many times)",
+    )
 
     @model_validator(mode="after")
     def _check_samples(self) -> SolverConfig:

@@ -25,7 +25,7 @@ from pneulaunch.solvers.reference import ReferenceRun, SolverOptions, integrate
 def solver_options(config: LaunchConfig) -> SolverOptions:
     """The reference solver's options of ``config.solver``."""
     s = config.solver
-    return SolverOptions(s.method, s.rtol, s.atol, s.max_time, s.output_interval)
+    return SolverOptions(s.method, s.rtol, s.atol, s.max_time, s.output_interval, s.model_code)
 
 
 def simulate(config: LaunchConfig, cancelled: Callable[[], bool] | None = None) -> Result:

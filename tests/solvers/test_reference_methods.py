@@ -175,3 +175,21 @@ def test_jacobian_sparsity_covers_the_jacobian():
         shifted[j] += step
         changed = parts.derivative(1e-3, shifted, params, True) != base
         assert not (changed & ~pattern[:, j]).any(), j
+
+
+@pytest.mark.parametrize("overrides", [[], ["robot.tail_seal=true", "tube.elevation=30 deg"]])
+def test_the_compiled_model_code_gives_the_same_launch_bit_for_bit(overrides):
+    """``solver.model_code = "compiled"``: the numba twins of the same source in place of the
+    Python functions; the same summary, events and histories, to the last bit."""
+    config = pneulaunch.load_config(preset="minirobot", overrides=overrides)
+    python = pneulaunch.simulate(config)
+    compiled = pneulaunch.simulate(
+        pneulaunch.load_config(preset="minirobot", overrides=[*overrides, "solver.model_code=compiled"])
+    )
+    assert (python.solver["model_code"], compiled.solver["model_code"]) == ("python", "compiled")
+    assert python.summary == compiled.summary
+    assert [(e.name, e.time) for e in python.events] == [(e.name, e.time) for e in compiled.events]
+    assert python.solver["rhs_evaluations"] == compiled.solver["rhs_evaluations"]
+    for name in python.histories:
+        np.testing.assert_array_equal(python.histories[name], compiled.histories[name], err_msg=name)
+    assert python.warnings == compiled.warnings

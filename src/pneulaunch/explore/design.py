@@ -216,6 +216,8 @@ class Explorer:
         self._tickets: dict[str, int] = {}  # page -> the number of its newest run
         self.superseded = 0  # runs stopped because their page asked for a newer one
         self._interval: float | None = None  # the drawn histories' spacing (display_interval)
+        self._ready: set[Any] = set()  # part sets whose compiled model is ready (warm)
+        self._warming: set[Any] = set()  # part sets being compiled or loaded
 
     def value(self, key: str, config: LaunchConfig | None = None) -> Any:
         """The value of ``key`` in ``config`` (default the base) [SI]."""
@@ -247,10 +249,43 @@ class Explorer:
         return self._interval
 
     def shown(self, config: LaunchConfig) -> LaunchConfig:
-        """``config`` as the page launches it: the histories at :meth:`display_interval` (the
-        TOML and the report keep the design's own)."""
-        solver = config.solver.model_copy(update={"output_interval": self.display_interval()})
-        return config.model_copy(update={"solver": solver})
+        """``config`` as the page launches it: the histories at :meth:`display_interval`, and
+        the model's compiled code (``solver.model_code``, the same figures) once its part set is
+        compiled (:meth:`warm`); the TOML and the report keep the design's own."""
+        update: dict[str, Any] = {"output_interval": self.display_interval()}
+        if self.warm(config):
+            update["model_code"] = "compiled"
+        return config.model_copy(update={"solver": config.solver.model_copy(update=update)})
+
+    def warm(self, config: LaunchConfig) -> bool:
+        """Whether the model's compiled code for ``config``'s part set is ready; if not, it is
+        made in a thread of its own (loaded from the disk cache in about 2 s, or compiled once,
+        about 15 s), while the page's launches run the Python functions. The warm-up's launch
+        is a millisecond of scipy's RK45 (pure Python: safe beside another thread's LSODA)."""
+        from pneulaunch import parts
+        from pneulaunch.parameters import parameters_from_config
+
+        part_set = parts.in_use(parameters_from_config(config))
+        with self._guard:
+            if part_set in self._ready:
+                return True
+            if part_set in self._warming:
+                return False
+            self._warming.add(part_set)
+        short = {"model_code": "compiled", "method": "RK45", "max_time": 1e-3, "output_interval": 1e-4}
+        brief = config.model_copy(update={"solver": config.solver.model_copy(update=short)})
+        threading.Thread(target=self._warm_up, args=(brief, part_set), daemon=True).start()
+        return False
+
+    def _warm_up(self, config: LaunchConfig, part_set: Any) -> None:
+        from pneulaunch.simulation import simulate
+
+        try:
+            simulate(config).histories["time"]  # the histories' table compiled too
+        except Exception:  # a design the compiled code cannot run: its launches stay in Python
+            return
+        with self._guard:
+            self._ready.add(part_set)
 
     def ticket(self, page: str) -> Callable[[], bool]:
         """A new run for the browser page ``page``: a callable that answers True once the page

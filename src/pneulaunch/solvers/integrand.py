@@ -56,6 +56,7 @@ class Integrand(NamedTuple):
     # what tracks the peaks over the steps (track_series, track_series_where): pneulaunch.solvers.steps
     # or, with the compiled model, its twin (an air dart's 4,000 steps cost 0.1 s in Python)
     tracks: Any = steps
+    compiled: bool = False  # the model's numba twins (else its Python functions)
 
 
 # The method for the gas-dynamic column where the configured one is the default LSODA (measured in
@@ -66,7 +67,7 @@ class Integrand(NamedTuple):
 GAS_DYNAMIC_METHOD = "RK45"
 
 
-def integrand(params: LaunchParameters, method: str) -> Integrand:
+def integrand(params: LaunchParameters, method: str, model_code: str = "auto") -> Integrand:
     """What integrates a launch: the model's Python functions and the configured method.
 
     With the real gas (its table lookups and, in the tube, the phase solve of
@@ -78,14 +79,21 @@ def integrand(params: LaunchParameters, method: str) -> Integrand:
     and Radau get the Jacobian's sparsity, which saves most of the finite differences). While the robot
     is held and the column has settled at rest (:func:`_column_departure` below the relative tolerance),
     the column's rates are held at zero: the robot's states alone are integrated, with LSODA on
-    their banded Jacobian.
+    their banded Jacobian. With ``model_code`` "compiled" (``solver.model_code``) the twins serve
+    every part set: the same source, the same figures (bit for bit on the presets' part sets,
+    ``tests/solvers/test_reference_methods.py``).
     """
-    if not (gas_dynamic(params) or thermo.is_real(params)):
+    if model_code != "compiled" and not (gas_dynamic(params) or thermo.is_real(params)):
 
         def derived(times: np.ndarray, states: np.ndarray, moving: bool) -> np.ndarray:
             return _derived_table(evaluate, times, states, params, moving)
 
         return Integrand(derivative, evaluate, derived, method, {})
+    return _compiled_integrand(params, method)
+
+
+def _compiled_integrand(params: LaunchParameters, method: str) -> Integrand:
+    """:func:`integrand` on the model's numba twins of the launch's part set."""
     from pneulaunch.solvers.compiled import compiled_modules
 
     twins = compiled_modules(parts.in_use(params))
@@ -115,7 +123,14 @@ def integrand(params: LaunchParameters, method: str) -> Integrand:
     if not gas_dynamic(params):  # the real gas: compiled (its table lookups and the tube's phase
         # solve cost about 1 ms a call in Python), with the configured method
         return Integrand(
-            twin_derivative, twin_evaluate, twin_derived, method, {}, event=twin_event, tracks=tracks
+            twin_derivative,
+            twin_evaluate,
+            twin_derived,
+            method,
+            {},
+            event=twin_event,
+            tracks=tracks,
+            compiled=True,
         )
     method = GAS_DYNAMIC_METHOD if method == "LSODA" else method
     options: dict[str, Any] = {}
@@ -125,7 +140,14 @@ def integrand(params: LaunchParameters, method: str) -> Integrand:
     if params.blowby_coefficient <= 0.0:  # gas blown by feeds the column: it never holds still
         band = {"lband": N_BASE - 1, "uband": N_BASE - 1}  # the held cells' rows and columns are zero
         held = Integrand(
-            twin_held, twin_evaluate, twin_derived, "LSODA", band, event=twin_event, tracks=tracks
+            twin_held,
+            twin_evaluate,
+            twin_derived,
+            "LSODA",
+            band,
+            event=twin_event,
+            tracks=tracks,
+            compiled=True,
         )
     stepper = None
     if method == "RK45":  # scipy's steps cost 0.4 ms of Python each; these some microseconds
@@ -144,6 +166,7 @@ def integrand(params: LaunchParameters, method: str) -> Integrand:
         twin_event,
         stepper,
         tracks,
+        True,
     )
 
 

@@ -75,6 +75,7 @@ class SolverOptions(NamedTuple):
     atol: float = 1e-9  # on states scaled by model.state_scales
     max_time: float = 2.0  # [s]
     output_interval: float = 1e-4  # [s], of the histories
+    model_code: str = "auto"  # "compiled": the model's numba twins always (integrand.integrand)
 
 
 def _terminal(kind: int, params: LaunchParameters, value: Any = events.value) -> Any:
@@ -215,10 +216,9 @@ def integrate(
     outside the model's range) ``failed`` and the integrator's reason, and no floating-point
     warnings on the way. ``gas`` names the charge in a real-gas limit's reason.
 
-    ``cancelled``, where given, is asked between segments, at each right-hand-side evaluation
-    of scipy's integrators and between the compiled stepper's blocks of steps; once it answers
-    True the run stops with :class:`~pneulaunch.errors.CancelledError` (an explorer's superseded
-    run, a user's stop).
+    ``cancelled``, where given, is asked between segments, at each of scipy's right-hand-side
+    evaluations and between the compiled stepper's blocks of steps; once it answers True the
+    run stops with :class:`~pneulaunch.errors.CancelledError` (an explorer's superseded run).
     """
     with np.errstate(all="ignore"):
         return _Launch(params, options, gas, cancelled).run()
@@ -233,7 +233,7 @@ class _Launch:
         self.started = wallclock.perf_counter()
         self.cancelled = cancelled
         self.params, self.options, self.gas = params, options, gas
-        self.parts = integrand(params, options.method)
+        self.parts = integrand(params, options.method, options.model_code)
         self.y0 = initial_state(params)
         self.y = self.y0.copy()
         self.atol = options.atol * state_scales(params)
@@ -420,6 +420,7 @@ class _Launch:
         )
         solver = {
             "method": self.parts.method,
+            "model_code": "compiled" if self.parts.compiled else "python",
             "rtol": self.options.rtol,
             "atol": self.options.atol,
             "rhs_evaluations": self.evaluations,
