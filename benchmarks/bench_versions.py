@@ -109,7 +109,7 @@ report(elapsed, objective=result.objective, evaluations=result.evaluations, gene
     "simulate": """\
 import statistics
 from pneulaunch import load_config, simulate
-config = load_config(preset="minirobot")
+config = load_config(preset="minirobot", overrides=ARGS.get("overrides", []))
 simulate(config)  # warm-up
 times = []
 for _ in range(ARGS["runs"]):
@@ -201,6 +201,7 @@ ROWS = {
     7: Row(7, "README's first command, empty cache (pip excluded)", "s", slow=True, fresh_cache=True),
     8: Row(8, "`simulate()` of an air dart with `gas_dynamic`", "s", slow=True, timed_out=True),
     9: Row(9, "real gas over ideal, per design", "x", slow=False),
+    10: Row(10, "`simulate()` minirobot in-process, `solver.model_code = compiled`", "ms", slow=False),
 }
 
 
@@ -280,6 +281,8 @@ def command(row: Row, args: argparse.Namespace, scratch: Path) -> tuple[str, lis
         return "dart", [], {"dart": DART}
     if row.number == 9:
         return "realgas", [], {"designs": 200 if quick else 2000, "box": TABLE_1, "pairs": 1 if quick else 3}
+    if row.number == 10:  # the key is new in 844aa6d: earlier versions refuse it
+        return "simulate", [], {"runs": 3 if quick else 20, "overrides": ["solver.model_code=compiled"]}
     raise ValueError(row.number)
 
 

@@ -132,10 +132,12 @@ def test_ctrl_c_says_what_it_left(tmp_path):
         stderr=subprocess.PIPE,
         text=True,
         env=dict(os.environ, PYTHONUNBUFFERED="1"),
+        # as from a terminal: a suite started in the background (`pytest &`, nohup) has SIGINT
+        # ignored, the child inherits that, and Python then installs no KeyboardInterrupt
+        # handler at all: the study ran to its end (returncode 0) on two fresh-clone runs
+        preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL),
     )
-    # into the run (a loaded machine may still be importing: Ctrl-C is said either way); with
-    # 8192 samples and 6 s the study had finished before the signal on a fresh clone's full run
-    time.sleep(3)
+    time.sleep(3)  # into the run (a loaded machine may still be importing: Ctrl-C is said either way)
     process.send_signal(signal.SIGINT)
     _, err = process.communicate(timeout=120)
     assert process.returncode == 130

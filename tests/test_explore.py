@@ -397,7 +397,8 @@ def test_a_map_of_two_keys_in_the_page(browser, url, tmp_path):
     page.keyboard.type("valve.area")
     page.keyboard.press("Enter")
     page.click("#sweep-run")
-    page.wait_for_selector("#sweep .heatmaplayer image", timeout=120_000)
+    # a fresh machine compiles the parallel kernel here (441 designs): minutes under load
+    page.wait_for_selector("#sweep .heatmaplayer image", timeout=900_000)
     assert page.inner_text("#sweep-error") == ""
     page.locator("#sweep").screenshot(path=tmp_path / "map.png")
     assert page.text_content("#sweep .ytitle") == "valve.area [mm^2]"  # shown as the CLI shows areas
