@@ -261,12 +261,17 @@ class Explorer:
         """Whether the model's compiled code for ``config``'s part set is ready; if not, it is
         made in a thread of its own (loaded from the disk cache in about 2 s, or compiled once,
         about 15 s), while the page's launches run the Python functions. The warm-up's launch
-        is a millisecond of scipy's RK45 (pure Python: safe beside another thread's LSODA)."""
-        from pneulaunch import parts
-        from pneulaunch.parameters import parameters_from_config
+        is a millisecond of scipy's RK45 (pure Python: safe beside another thread's LSODA). A
+        real gas and the gas-dynamic column run compiled whatever ``model_code`` says (their
+        launch compiles them, in the solver's lock): nothing to warm."""
+        from pneulaunch import parts, thermo
+        from pneulaunch.parameters import ahead_model, parameters_from_config
 
-        part_set = parts.in_use(parameters_from_config(config))
+        params = parameters_from_config(config)
+        part_set = parts.in_use(params)
         with self._guard:
+            if thermo.is_real(params) or ahead_model(config) == "gas_dynamic":
+                self._ready.add(part_set)
             if part_set in self._ready:
                 return True
             if part_set in self._warming:
