@@ -92,8 +92,8 @@ def test_the_launch_gives_solve_ivps_figures(monkeypatch):
     assert compiled.solver["method"] == "RK45"
     made = integrand.integrand
 
-    def without_stepper(params, method):
-        return made(params, method)._replace(stepper=None)
+    def without_stepper(params, method, *model_code):
+        return made(params, method, *model_code)._replace(stepper=None)
 
     monkeypatch.setattr("pneulaunch.solvers.reference.integrand", without_stepper)
     scipy = pneulaunch.simulate(config)
@@ -112,7 +112,7 @@ def test_a_stalled_dart_is_held_where_solve_ivps_is(monkeypatch):
     compiled = pneulaunch.simulate(dart())
     made = integrand.integrand
     monkeypatch.setattr(
-        "pneulaunch.solvers.reference.integrand", lambda p, m: made(p, m)._replace(stepper=None)
+        "pneulaunch.solvers.reference.integrand", lambda p, m, *code: made(p, m, *code)._replace(stepper=None)
     )
     scipy = pneulaunch.simulate(dart())
     assert [e.name for e in compiled.events] == [e.name for e in scipy.events]
